@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(caligo VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "RVR-exact hybrid raster/calligraphic flight-simulator visual systems")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CALIGO_BUILD_TESTS "Build the GoogleTest suites and register them with CTest" ON)
+option(CALIGO_BUILD_BENCH "Build the Google Benchmark suites in bench/" ON)
+option(CALIGO_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(CALIGO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CaligoWarnings)
+
+if(CALIGO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(tomlplusplus REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(apps)
+
+if(CALIGO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CALIGO_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+add_executable(caligo
+  caligo/main.cpp
+  caligo/cli_support.cpp
+  caligo/rvr_command.cpp
+)
+target_link_libraries(caligo PRIVATE caligo::core CLI11::CLI11 nlohmann_json::nlohmann_json
+                                     caligo::warnings)

@@ -1,0 +1,47 @@
+// Shared pieces of the command line: exit codes, usage errors that name the option, unit-bearing
+// option parsing, and output in text or JSON.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "caligo/core/units.hpp"
+
+namespace caligo::cli {
+
+// Exit codes of every subcommand (DESIGN.md, Interfaces).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitCheckFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+// Bad usage or bad input, with a message that already names the option or file at fault.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+using Json = nlohmann::ordered_json;
+
+// Parse `text`, given for `option`, with one of the core unit parsers; a failure becomes a
+// UsageError naming the option.
+template <class Parser>
+auto parse_option(std::string_view option, const std::string& text, Parser parser) {
+  try {
+    return parser(text);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string(option) + ": " + e.what());
+  }
+}
+
+// A plain number for an option whose unit is in its name (e.g. --size-arcmin): finite, > 0.
+double parse_positive_number(std::string_view option, const std::string& text);
+
+// Prints `doc` as indented JSON when `json` is set, otherwise as aligned "key  value" lines
+// (nested objects flattened with dots), followed by a newline.
+void print_result(const Json& doc, bool json);
+
+}  // namespace caligo::cli

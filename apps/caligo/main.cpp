@@ -1,0 +1,39 @@
+// caligo: one executable, one subcommand per job. Exit codes: 0 success, 1 a check failed,
+// 2 bad usage or bad input (the message names the option or file at fault).
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_support.hpp"
+#include "rvr_command.hpp"
+
+int main(int argc, char** argv) {
+  using namespace caligo::cli;
+  CLI::App app{
+      "caligo: physically exact RVR for hybrid raster/calligraphic flight-simulator displays"};
+  app.name("caligo");
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "caligo 0.1.0");
+  add_rvr_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints CLI11's message naming the option
+    return kExitBadInput;
+  } catch (const UsageError& e) {
+    std::cerr << "caligo: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "caligo: error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  return kExitOk;
+}

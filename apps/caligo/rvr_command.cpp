@@ -1,0 +1,361 @@
+// `caligo rvr ...`: the RVR instrument model at the command line.
+#include "rvr_command.hpp"
+
+#include <array>
+#include <memory>
+#include <optional>
+
+#include "caligo/core/atmosphere.hpp"
+#include "caligo/core/instrument.hpp"
+#include "caligo/core/threshold.hpp"
+#include "cli_support.hpp"
+
+namespace caligo::cli {
+namespace {
+
+// Options that choose the visual threshold function; shared by every rvr subcommand.
+struct ThresholdArgs {
+  std::string model;
+  std::string calibration;
+  double field_factor = 1.0;
+  std::string night_switch = "2fL";
+
+  void add(CLI::App& cmd, const std::string& option_name, bool required,
+           const std::string& default_model = "icao") {
+    model = default_model;
+    auto* opt = cmd.add_option(option_name, model,
+                               "visual threshold function: faa, icao, custom (needs "
+                               "--calibration) or blackwell")
+                    ->check(CLI::IsMember({"faa", "icao", "custom", "blackwell"}));
+    if (required) {
+      opt->required();
+    } else {
+      opt->capture_default_str();
+    }
+    cmd.add_option("--calibration", calibration,
+                   "TOML calibration file of the custom threshold (docs/threshold-calibration.md)");
+    cmd.add_option("--field-factor", field_factor,
+                   "blackwell only: multiple of Blackwell's laboratory threshold (1 = laboratory)")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    cmd.add_option("--night-switch", night_switch,
+                   "faa/icao: background luminance below which the night limit applies")
+        ->capture_default_str();
+  }
+
+  std::unique_ptr<ThresholdModel> build() const {
+    ThresholdOptions o;
+    o.calibration_path = calibration;
+    o.field_factor = field_factor;
+    o.night_switch = parse_option("--night-switch", night_switch, parse_luminance);
+    if (model == "custom" && calibration.empty()) {
+      throw UsageError("--calibration: the custom threshold model needs a calibration file");
+    }
+    try {
+      return make_threshold_model(model, o);
+    } catch (const CalibrationError& e) {
+      throw UsageError(std::string("--calibration: ") + e.what());
+    }
+  }
+};
+
+// Light intensity: the circuit's maximum and the step it is set to.
+struct LightArgs {
+  std::string light;
+  int step = 5;
+
+  void add(CLI::App& cmd, bool required, const std::string& default_light = "10000cd") {
+    light = default_light;
+    auto* opt = cmd.add_option("--light", light,
+                               "runway light intensity toward the observer at step 5 (cd, kcd)");
+    if (required) {
+      opt->required();
+    } else {
+      opt->capture_default_str();
+    }
+    cmd.add_option("--step", step, "runway light step 1..5 (5 = brightest; 100/25/5/1/0.2 %)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 5));
+  }
+
+  Candela intensity() const {
+    const Candela max = parse_option("--light", light, parse_intensity);
+    return intensity_at_step(max, step);
+  }
+};
+
+struct InstrumentArgs {
+  bool cutoff = false;
+  void add(CLI::App& cmd) {
+    cmd.add_flag("--koschmieder-cutoff", cutoff,
+                 "apply the FAA rule that zeroes Koschmieder's range below 2 fL (off by default)");
+  }
+  InstrumentOptions options() const {
+    InstrumentOptions o;
+    o.koschmieder_cutoff_enabled = cutoff;
+    return o;
+  }
+};
+
+// --- rvr threshold ------------------------------------------------------------------------------
+
+void add_threshold(CLI::App& rvr) {
+  struct Args {
+    ThresholdArgs threshold;
+    std::string background;
+    std::string size_arcmin;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = rvr.add_subcommand("threshold", "visual threshold illuminance E_t at a background");
+  args->threshold.add(*cmd, "--model", true);
+  cmd->add_option("--background", args->background,
+                  "background luminance B (cd/m2, nt, fL), e.g. 8cd/m2")
+      ->required();
+  cmd->add_option("--size-arcmin", args->size_arcmin,
+                  "angular diameter of the light (arc-minutes): adds the threshold luminance "
+                  "E_t/Ω + B");
+  cmd->add_flag("--json", args->json, "print JSON");
+  cmd->callback([args] {
+    const auto model = args->threshold.build();
+    const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
+    std::optional<Radians> size;
+    double size_arcmin = 0.0;
+    if (!args->size_arcmin.empty()) {
+      size_arcmin = parse_positive_number("--size-arcmin", args->size_arcmin);
+      size = arc_minutes(size_arcmin);
+    }
+    const Lux et = model->threshold(b, size);
+    Json out;
+    out["model"] = std::string(model->name());
+    out["background_cd_m2"] = b.value();
+    out["threshold_lx"] = et.value();
+    if (size) {
+      const Steradians omega = disc_solid_angle(*size);
+      out["size_arcmin"] = size_arcmin;
+      out["solid_angle_sr"] = omega.value();
+      // The luminance a disc of that size must have to be just visible: E_t / Ω above B.
+      out["threshold_luminance_cd_m2"] = et.value() / omega.value() + b.value();
+    }
+    print_result(out, args->json);
+  });
+}
+
+Json reported_json(Metres rvr, ReportingRules rules, const std::string& runway) {
+  const ReportedRvr rep = report_rvr(rvr, rules);
+  Json r;
+  r["rules"] = std::string(to_string(rules));
+  r["text"] = rep.text;
+  r["value"] = rep.value;
+  r["unit"] = rep.in_feet ? "ft" : "m";
+  r["value_m"] = rep.value_m.value();
+  r["bound"] = rep.bound == ReportedRvr::Bound::below_minimum   ? "below_minimum"
+               : rep.bound == ReportedRvr::Bound::above_maximum ? "above_maximum"
+                                                                : "none";
+  if (!runway.empty()) r["metar"] = metar_rvr_group(runway, rep);
+  return r;
+}
+
+// --- rvr forward --------------------------------------------------------------------------------
+
+void add_forward(CLI::App& rvr) {
+  struct Args {
+    ThresholdArgs threshold;
+    LightArgs light;
+    InstrumentArgs instrument;
+    std::string sigma, mor, background, rules = "faa", runway;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = rvr.add_subcommand("forward", "what the RVR instrument reports for an atmosphere");
+  auto* sigma_opt = cmd->add_option("--sigma", args->sigma, "extinction coefficient (/m, /km)");
+  auto* mor_opt = cmd->add_option("--mor", args->mor, "meteorological optical range (m, km, ft)");
+  sigma_opt->excludes(mor_opt);
+  mor_opt->excludes(sigma_opt);
+  cmd->add_option("--background", args->background, "background luminance B (cd/m2, nt, fL)")
+      ->required();
+  args->light.add(*cmd, true);
+  args->threshold.add(*cmd, "--threshold", true);
+  args->instrument.add(*cmd);
+  cmd->add_option("--rules", args->rules, "reporting rules: faa (ft), faa-legacy (ft), icao (m)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"faa", "faa-legacy", "icao"}));
+  cmd->add_option("--runway", args->runway, "runway designator for the METAR group, e.g. 28L")
+      ->check([](const std::string& s) {
+        return is_runway_designator(s) ? std::string()
+                                       : "'" + s + "' is not 01..36 with an optional L, C or R";
+      });
+  cmd->add_flag("--json", args->json, "print JSON");
+  cmd->callback([args] {
+    if (args->sigma.empty() == args->mor.empty()) {
+      throw UsageError("give exactly one of --sigma (/m, /km) or --mor (m, km, ft)");
+    }
+    const PerMetre sigma = args->sigma.empty()
+                               ? extinction_from_mor(parse_option("--mor", args->mor, parse_length))
+                               : parse_option("--sigma", args->sigma, parse_extinction);
+    const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
+    const auto model = args->threshold.build();
+    const Candela light = args->light.intensity();
+    const RvrReading r = instrument_rvr(sigma, b, light, *model, args->instrument.options());
+    Json out;
+    out["sigma_per_m"] = r.sigma.value();
+    out["mor_m"] = r.mor.value();
+    out["koschmieder_m"] = r.koschmieder.value();
+    out["allard_m"] = r.allard.value();
+    out["rvr_m"] = r.rvr.value();
+    out["rvr_ft"] = to_feet(r.rvr);
+    out["governing"] = std::string(to_string(r.governing));
+    out["threshold_model"] = std::string(model->name());
+    out["threshold_lx"] = r.threshold.value();
+    out["background_cd_m2"] = b.value();
+    out["light_cd"] = light.value();
+    out["reported"] = reported_json(r.rvr, parse_reporting_rules(args->rules), args->runway);
+    print_result(out, args->json);
+  });
+}
+
+// --- rvr inverse --------------------------------------------------------------------------------
+
+void add_inverse(CLI::App& rvr) {
+  struct Args {
+    ThresholdArgs threshold;
+    LightArgs light;
+    InstrumentArgs instrument;
+    std::string rvr, background;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = rvr.add_subcommand(
+      "inverse", "the extinction a simulator must render for the instrument to read an RVR");
+  cmd->add_option("--rvr", args->rvr, "runway visual range to simulate (m, km, ft)")->required();
+  cmd->add_option("--background", args->background, "background luminance B (cd/m2, nt, fL)")
+      ->required();
+  args->light.add(*cmd, true);
+  args->threshold.add(*cmd, "--threshold", true);
+  args->instrument.add(*cmd);
+  cmd->add_flag("--json", args->json, "print JSON");
+  cmd->callback([args] {
+    const Metres rvr_m = parse_option("--rvr", args->rvr, parse_length);
+    const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
+    const auto model = args->threshold.build();
+    const Candela light = args->light.intensity();
+    ExtinctionSetting s;
+    try {
+      s = extinction_for_rvr(rvr_m, b, light, *model, args->instrument.options());
+    } catch (const std::domain_error& e) {
+      throw UsageError(std::string("--rvr: ") + e.what());
+    }
+    Json out;
+    out["sigma_per_m"] = s.sigma.value();
+    out["mor_m"] = s.mor.value();
+    out["governing"] = std::string(to_string(s.governing));
+    out["sigma_koschmieder_per_m"] = s.sigma_koschmieder.value();
+    out["sigma_allard_per_m"] = s.sigma_allard.value();
+    out["threshold_model"] = std::string(model->name());
+    out["threshold_lx"] = s.threshold.value();
+    out["rvr_m"] = rvr_m.value();
+    out["background_cd_m2"] = b.value();
+    out["light_cd"] = light.value();
+    print_result(out, args->json);
+  });
+}
+
+// --- rvr table ----------------------------------------------------------------------------------
+
+struct Category {
+  const char* name;
+  double minimum_rvr_ft;
+};
+// Minimum RVR by approach category, from the RVR paper's table (physics.md).
+constexpr std::array kCategories{Category{"nonprecision", 2400}, Category{"CAT I", 1800},
+                                 Category{"CAT II", 1200}, Category{"CAT IIIa", 700},
+                                 Category{"CAT IIIb", 150}};
+struct Lighting {
+  const char* name;
+  double background_cd_m2;
+};
+constexpr std::array kLightings{Lighting{"day", 1e4}, Lighting{"twilight", 10.0},
+                                Lighting{"night", 1e-3}};
+
+void add_table(CLI::App& rvr) {
+  struct Args {
+    ThresholdArgs threshold;
+    LightArgs light;
+    InstrumentArgs instrument;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = rvr.add_subcommand(
+      "table", "extinction for each approach category's minimum RVR, by day, twilight and night");
+  args->threshold.add(*cmd, "--threshold", false);
+  args->light.add(*cmd, false);
+  args->instrument.add(*cmd);
+  cmd->add_flag("--json", args->json, "print JSON");
+  cmd->callback([args] {
+    const auto model = args->threshold.build();
+    const Candela light = args->light.intensity();
+    Json rows = Json::array();
+    for (const Category& c : kCategories) {
+      for (const Lighting& l : kLightings) {
+        const Metres rvr_m = feet(c.minimum_rvr_ft);
+        const CandelaPerM2 b(l.background_cd_m2);
+        Json row;
+        row["category"] = c.name;
+        row["rvr_ft"] = c.minimum_rvr_ft;
+        row["rvr_m"] = rvr_m.value();
+        row["lighting"] = l.name;
+        row["background_cd_m2"] = b.value();
+        try {
+          const ExtinctionSetting s =
+              extinction_for_rvr(rvr_m, b, light, *model, args->instrument.options());
+          row["sigma_per_m"] = s.sigma.value();
+          row["mor_m"] = s.mor.value();
+          row["governing"] = std::string(to_string(s.governing));
+          row["threshold_lx"] = s.threshold.value();
+        } catch (const std::domain_error&) {
+          row["sigma_per_m"] = nullptr;
+          row["mor_m"] = nullptr;
+          row["governing"] = "unreachable";
+          row["threshold_lx"] = model->threshold(b).value();
+        }
+        rows.push_back(row);
+      }
+    }
+    if (args->json) {
+      Json out;
+      out["threshold_model"] = std::string(model->name());
+      out["light_cd"] = light.value();
+      out["rows"] = rows;
+      print_result(out, true);
+      return;
+    }
+    std::printf("RVR inverse: threshold %s, lights %s cd (step %d)\n",
+                std::string(model->name()).c_str(), format_number(light.value(), 6).c_str(),
+                args->light.step);
+    std::printf("%-13s %8s %8s  %-9s %12s %13s %10s  %-11s\n", "category", "RVR ft", "RVR m",
+                "lighting", "B cd/m2", "sigma /m", "MOR m", "governing");
+    for (const Json& r : rows) {
+      const bool ok = !r["sigma_per_m"].is_null();
+      std::printf("%-13s %8.0f %8.1f  %-9s %12.4g %13s %10s  %-11s\n",
+                  r["category"].get<std::string>().c_str(), r["rvr_ft"].get<double>(),
+                  r["rvr_m"].get<double>(), r["lighting"].get<std::string>().c_str(),
+                  r["background_cd_m2"].get<double>(),
+                  ok ? format_number(r["sigma_per_m"].get<double>(), 6).c_str() : "-",
+                  ok ? format_number(r["mor_m"].get<double>(), 6).c_str() : "-",
+                  r["governing"].get<std::string>().c_str());
+    }
+  });
+}
+
+}  // namespace
+
+void add_rvr_command(CLI::App& app) {
+  auto* rvr = app.add_subcommand("rvr", "the RVR instrument model: thresholds, forward, inverse");
+  rvr->require_subcommand(1);
+  add_threshold(*rvr);
+  add_forward(*rvr);
+  add_inverse(*rvr);
+  add_table(*rvr);
+}
+
+}  // namespace caligo::cli

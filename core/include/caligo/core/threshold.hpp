@@ -1,0 +1,137 @@
+// Visual threshold functions E_t(B): the least illuminance at the eye (lx) at which a light is
+// seen against a background of luminance B (cd/m²).
+//
+// One small interface, four models:
+//  - FAA:  log10 E_t = 0.64 log10 B - 5.7, and 6.8e-6 lx at night.
+//  - ICAO: log10 E_t = 0.57 x + 0.05 x² - 6.66 (x = log10 B), and 8.0e-7 lx at night.
+//    (Both as quoted by the RVR paper, "Improved RVR Simulation via HDR Rendering", fig. 4.)
+//    "Night" is B below a switch luminance, 2 fL by default: the FAA instrument's day/night
+//    photometer switch. The paper's worked example (B = 8 cd/m², ICAO → 8.47 cd/m²) uses the
+//    day curve at 8 cd/m², which places the switch below 8 cd/m².
+//  - custom: monotone interpolation of control points in (log10 B, log10 E_t), from a TOML
+//    calibration file (docs/threshold-calibration.md); the paper's pilot-tuned curve is of this kind.
+//  - blackwell: Blackwell's 1946 laboratory data in the closed-form fit of Crumey (2014,
+//    MNRAS 442:2600), times a field factor F. The only model that resolves the light's size.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "caligo/core/units.hpp"
+
+namespace caligo {
+
+class ThresholdModel {
+ public:
+  virtual ~ThresholdModel() = default;
+
+  // The model's name as the command line spells it: "faa", "icao", "custom", "blackwell".
+  [[nodiscard]] virtual std::string_view name() const = 0;
+
+  // E_t for a light seen against background luminance B > 0. `angular_diameter` is the light's
+  // apparent diameter; point-source models (FAA, ICAO, custom) ignore it. Throws
+  // std::invalid_argument for B not finite and > 0.
+  [[nodiscard]] virtual Lux threshold(CandelaPerM2 background,
+                                      std::optional<Radians> angular_diameter = {}) const = 0;
+};
+
+// Day/night switch of the standard curves: below it the night limit applies.
+inline constexpr CandelaPerM2 kFaaNightSwitch = foot_lamberts(2.0);
+
+class FaaThreshold final : public ThresholdModel {
+ public:
+  explicit FaaThreshold(CandelaPerM2 night_switch = kFaaNightSwitch) : night_switch_(night_switch) {}
+  [[nodiscard]] std::string_view name() const override { return "faa"; }
+  [[nodiscard]] Lux threshold(CandelaPerM2 background,
+                              std::optional<Radians> angular_diameter = {}) const override;
+  static constexpr Lux kNightLimit{6.8e-6};
+
+ private:
+  CandelaPerM2 night_switch_;
+};
+
+class IcaoThreshold final : public ThresholdModel {
+ public:
+  explicit IcaoThreshold(CandelaPerM2 night_switch = kFaaNightSwitch) : night_switch_(night_switch) {}
+  [[nodiscard]] std::string_view name() const override { return "icao"; }
+  [[nodiscard]] Lux threshold(CandelaPerM2 background,
+                              std::optional<Radians> angular_diameter = {}) const override;
+  static constexpr Lux kNightLimit{8.0e-7};
+
+ private:
+  CandelaPerM2 night_switch_;
+};
+
+// One control point of a custom curve.
+struct ThresholdPoint {
+  double log10_background_cd_m2;
+  double log10_threshold_lx;
+};
+
+// Monotone piecewise-cubic Hermite interpolation (Fritsch & Carlson 1980) through the control
+// points in log-log space: where the points rise the curve rises, with no overshoot. Outside the
+// points the curve is held at its end values. At least two points, strictly increasing in
+// log10 B, all finite; otherwise std::invalid_argument.
+class CustomThreshold final : public ThresholdModel {
+ public:
+  explicit CustomThreshold(std::vector<ThresholdPoint> points, std::string label = "custom");
+  [[nodiscard]] std::string_view name() const override { return "custom"; }
+  [[nodiscard]] Lux threshold(CandelaPerM2 background,
+                              std::optional<Radians> angular_diameter = {}) const override;
+
+  [[nodiscard]] const std::vector<ThresholdPoint>& points() const { return points_; }
+  [[nodiscard]] const std::string& label() const { return label_; }
+  // Run-time adjustment (the paper's threshold tool): replace the curve, re-validated.
+  void set_points(std::vector<ThresholdPoint> points);
+
+ private:
+  std::vector<ThresholdPoint> points_;
+  std::vector<double> slopes_;  // Hermite tangents d(log10 E_t)/d(log10 B) at each point
+  std::string label_;
+};
+
+// Parse a calibration file's text (format: docs/threshold-calibration.md). `source_name` is
+// used in messages, which name the file, line and key of the problem. Throws CalibrationError.
+CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::string source_name);
+CustomThreshold load_threshold_calibration(const std::string& path);
+
+class CalibrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class BlackwellThreshold final : public ThresholdModel {
+ public:
+  // F = 1 is Blackwell's laboratory threshold (50 % detection, observers who knew where and when
+  // to look); field factors of 2 to 3.5 are typical of real observation.
+  explicit BlackwellThreshold(double field_factor = 1.0);
+  [[nodiscard]] std::string_view name() const override { return "blackwell"; }
+  // Without a diameter: the point-source threshold F B R(B). With one: F B A C(B, A), A the
+  // disc's solid angle, which tends to the point-source value as A -> 0.
+  [[nodiscard]] Lux threshold(CandelaPerM2 background,
+                              std::optional<Radians> angular_diameter = {}) const override;
+  [[nodiscard]] double field_factor() const { return field_factor_; }
+
+  // Crumey's R(B) (sr) and C∞(B) (large-target contrast), exposed for tests and reports.
+  static double ricco_area_sr(CandelaPerM2 background);
+  static double large_target_contrast(CandelaPerM2 background);
+
+ private:
+  double field_factor_;
+};
+
+struct ThresholdOptions {
+  std::string calibration_path;  // required for "custom"
+  double field_factor = 1.0;     // "blackwell" only
+  CandelaPerM2 night_switch = kFaaNightSwitch;  // "faa", "icao"
+};
+
+// Builds a model by name ("faa", "icao", "custom", "blackwell"). Unknown names and missing
+// calibration files throw std::invalid_argument / CalibrationError with the reason.
+std::unique_ptr<ThresholdModel> make_threshold_model(std::string_view name,
+                                                     const ThresholdOptions& options = {});
+
+}  // namespace caligo

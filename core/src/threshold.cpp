@@ -1,0 +1,274 @@
+#include "caligo/core/threshold.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <toml++/toml.h>
+
+namespace caligo {
+namespace {
+
+double checked_log10_background(CandelaPerM2 background, std::string_view model) {
+  const double b = background.value();
+  if (!std::isfinite(b) || !(b > 0.0)) {
+    throw std::invalid_argument(std::string(model) +
+                                " threshold: background luminance must be finite and > 0 cd/m2");
+  }
+  return std::log10(b);
+}
+
+}  // namespace
+
+// --- FAA and ICAO -------------------------------------------------------------------------------
+
+Lux FaaThreshold::threshold(CandelaPerM2 background, std::optional<Radians>) const {
+  const double x = checked_log10_background(background, "faa");
+  if (background < night_switch_) return kNightLimit;
+  return Lux(std::pow(10.0, 0.64 * x - 5.7));
+}
+
+Lux IcaoThreshold::threshold(CandelaPerM2 background, std::optional<Radians>) const {
+  const double x = checked_log10_background(background, "icao");
+  if (background < night_switch_) return kNightLimit;
+  return Lux(std::pow(10.0, 0.57 * x + 0.05 * x * x - 6.66));
+}
+
+// --- custom -------------------------------------------------------------------------------------
+
+CustomThreshold::CustomThreshold(std::vector<ThresholdPoint> points, std::string label)
+    : label_(std::move(label)) {
+  set_points(std::move(points));
+}
+
+// Fritsch & Carlson (1980), "Monotone piecewise cubic interpolation", SIAM J. Numer. Anal. 17:
+// secant slopes d_k; interior tangents are the weighted harmonic mean of neighbouring secants
+// when they have the same sign (zero otherwise), which keeps every segment monotone; end tangents
+// from the one-sided three-point formula, limited the same way.
+void CustomThreshold::set_points(std::vector<ThresholdPoint> points) {
+  if (points.size() < 2) {
+    throw std::invalid_argument("custom threshold: needs at least two control points");
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!std::isfinite(points[i].log10_background_cd_m2) ||
+        !std::isfinite(points[i].log10_threshold_lx)) {
+      throw std::invalid_argument("custom threshold: control point " + std::to_string(i + 1) +
+                                  " is not finite");
+    }
+    if (i > 0 && !(points[i].log10_background_cd_m2 > points[i - 1].log10_background_cd_m2)) {
+      throw std::invalid_argument("custom threshold: control point " + std::to_string(i + 1) +
+                                  " does not increase in log10_background_cd_m2");
+    }
+  }
+  const std::size_t n = points.size();
+  std::vector<double> h(n - 1), d(n - 1);
+  for (std::size_t k = 0; k + 1 < n; ++k) {
+    h[k] = points[k + 1].log10_background_cd_m2 - points[k].log10_background_cd_m2;
+    d[k] = (points[k + 1].log10_threshold_lx - points[k].log10_threshold_lx) / h[k];
+  }
+  std::vector<double> m(n, 0.0);
+  if (n == 2) {
+    m[0] = m[1] = d[0];
+  } else {
+    for (std::size_t k = 1; k + 1 < n; ++k) {
+      if (d[k - 1] * d[k] > 0.0) {
+        const double w1 = 2.0 * h[k] + h[k - 1];
+        const double w2 = h[k] + 2.0 * h[k - 1];
+        m[k] = (w1 + w2) / (w1 / d[k - 1] + w2 / d[k]);
+      }
+    }
+    const auto end_slope = [](double h0, double h1, double d0, double d1) {
+      double s = ((2.0 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
+      if (s * d0 <= 0.0) return 0.0;
+      if (d0 * d1 <= 0.0 && std::fabs(s) > std::fabs(3.0 * d0)) s = 3.0 * d0;
+      return s;
+    };
+    m[0] = end_slope(h[0], h[1], d[0], d[1]);
+    m[n - 1] = end_slope(h[n - 2], h[n - 3], d[n - 2], d[n - 3]);
+  }
+  points_ = std::move(points);
+  slopes_ = std::move(m);
+}
+
+Lux CustomThreshold::threshold(CandelaPerM2 background, std::optional<Radians>) const {
+  const double x = checked_log10_background(background, "custom");
+  if (x <= points_.front().log10_background_cd_m2) {
+    return Lux(std::pow(10.0, points_.front().log10_threshold_lx));
+  }
+  if (x >= points_.back().log10_background_cd_m2) {
+    return Lux(std::pow(10.0, points_.back().log10_threshold_lx));
+  }
+  const auto it = std::upper_bound(
+      points_.begin(), points_.end(), x,
+      [](double v, const ThresholdPoint& p) { return v < p.log10_background_cd_m2; });
+  const std::size_t k = static_cast<std::size_t>(it - points_.begin()) - 1;
+  const double x0 = points_[k].log10_background_cd_m2;
+  const double h = points_[k + 1].log10_background_cd_m2 - x0;
+  const double t = (x - x0) / h;
+  // Cubic Hermite basis.
+  const double t2 = t * t, t3 = t2 * t;
+  const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t;
+  const double h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+  const double y = h00 * points_[k].log10_threshold_lx + h10 * h * slopes_[k] +
+                   h01 * points_[k + 1].log10_threshold_lx + h11 * h * slopes_[k + 1];
+  return Lux(std::pow(10.0, y));
+}
+
+namespace {
+
+std::string where(const std::string& source, const toml::node& node, std::string_view key) {
+  std::ostringstream s;
+  s << source << ":" << node.source().begin.line << ": key '" << key << "'";
+  return s.str();
+}
+
+double required_number(const toml::table& table, std::string_view key, const std::string& source,
+                       const std::string& context) {
+  const toml::node* node = table.get(key);
+  if (node == nullptr) {
+    std::ostringstream s;
+    s << source << ":" << table.source().begin.line << ": " << context << " lacks key '" << key
+      << "'";
+    throw CalibrationError(s.str());
+  }
+  const std::optional<double> v = node->value<double>();
+  if (!v || !(node->is_floating_point() || node->is_integer())) {
+    throw CalibrationError(where(source, *node, key) + " must be a number");
+  }
+  if (!std::isfinite(*v)) throw CalibrationError(where(source, *node, key) + " must be finite");
+  return *v;
+}
+
+void refuse_unknown_keys(const toml::table& table, std::initializer_list<std::string_view> known,
+                         const std::string& source) {
+  for (const auto& [key, node] : table) {
+    if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
+      throw CalibrationError(where(source, node, key.str()) + " is not part of the format");
+    }
+  }
+}
+
+}  // namespace
+
+CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::string source_name) {
+  toml::table doc;
+  try {
+    doc = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << source_name << ":" << e.source().begin.line << ": " << e.description();
+    throw CalibrationError(s.str());
+  }
+  refuse_unknown_keys(doc, {"format", "version", "label", "point"}, source_name);
+
+  const toml::node* format = doc.get("format");
+  if (format == nullptr || format->value<std::string>() != "caligo.threshold-calibration") {
+    throw CalibrationError(source_name +
+                           ":1: key 'format' must be \"caligo.threshold-calibration\"");
+  }
+  const toml::node* version = doc.get("version");
+  if (version == nullptr || version->value<std::int64_t>() != 1) {
+    throw CalibrationError(source_name + ": key 'version' must be 1 (the only version so far)");
+  }
+  std::string label = "custom";
+  if (const toml::node* l = doc.get("label")) {
+    if (!l->is_string()) throw CalibrationError(where(source_name, *l, "label") + " must be a string");
+    label = *l->value<std::string>();
+  }
+  const toml::node* pts = doc.get("point");
+  if (pts == nullptr || !pts->is_array_of_tables()) {
+    throw CalibrationError(source_name + ": needs [[point]] tables (at least two)");
+  }
+  std::vector<ThresholdPoint> points;
+  for (const toml::node& item : *pts->as_array()) {
+    const toml::table& t = *item.as_table();
+    const std::string context = "[[point]] " + std::to_string(points.size() + 1);
+    refuse_unknown_keys(t, {"log10_background_cd_m2", "log10_threshold_lx"}, source_name);
+    points.push_back({required_number(t, "log10_background_cd_m2", source_name, context),
+                      required_number(t, "log10_threshold_lx", source_name, context)});
+    if (points.size() >= 2 &&
+        !(points.back().log10_background_cd_m2 > points[points.size() - 2].log10_background_cd_m2)) {
+      throw CalibrationError(where(source_name, *t.get("log10_background_cd_m2"),
+                                   "log10_background_cd_m2") +
+                             " must increase from one [[point]] to the next");
+    }
+  }
+  if (points.size() < 2) {
+    throw CalibrationError(source_name + ": needs at least two [[point]] tables");
+  }
+  return CustomThreshold(std::move(points), std::move(label));
+}
+
+CustomThreshold load_threshold_calibration(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw CalibrationError(path + ": cannot open the calibration file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw CalibrationError(path + ": read error");
+  return parse_threshold_calibration(text.str(), path);
+}
+
+// --- Blackwell / Crumey -------------------------------------------------------------------------
+
+// Crumey (2014), "Human contrast threshold and astronomical visibility", MNRAS 442, eqs. for the
+// Blackwell (1946) data: R(B) = (sqrt(a1 B^-1/2 + a2 B^-1/4 + a3) + a4 B^-1/4 + a5)² sr,
+// C∞(B) = sqrt(b1 B^-1/2 + b2 B^-1/4 + b3) + b4 B^-1/4 + b5, C(A) = ((R/A)^q + C∞^q)^(1/q).
+BlackwellThreshold::BlackwellThreshold(double field_factor) : field_factor_(field_factor) {
+  if (!std::isfinite(field_factor) || !(field_factor > 0.0)) {
+    throw std::invalid_argument("blackwell threshold: field factor must be finite and > 0");
+  }
+}
+
+double BlackwellThreshold::ricco_area_sr(CandelaPerM2 background) {
+  const double b = background.value();
+  const double b4 = std::pow(b, -0.25), b2 = b4 * b4;
+  const double s = std::sqrt(5.949e-8 * b2 - 2.389e-7 * b4 + 2.459e-7) + 4.120e-4 * b4 - 4.225e-4;
+  return s * s;
+}
+
+double BlackwellThreshold::large_target_contrast(CandelaPerM2 background) {
+  const double b = background.value();
+  const double b4 = std::pow(b, -0.25), b2 = b4 * b4;
+  return std::sqrt(9.606e-6 * b2 - 4.112e-5 * b4 + 5.019e-5) + 4.837e-3 * b4 - 4.884e-3;
+}
+
+Lux BlackwellThreshold::threshold(CandelaPerM2 background,
+                                  std::optional<Radians> angular_diameter) const {
+  const double x = checked_log10_background(background, "blackwell");
+  const double b = background.value();
+  const double r = ricco_area_sr(background);
+  if (!angular_diameter) return Lux(field_factor_ * b * r);
+  const double d = angular_diameter->value();
+  if (!std::isfinite(d) || !(d > 0.0)) {
+    throw std::invalid_argument("blackwell threshold: angular diameter must be finite and > 0");
+  }
+  const double a = disc_solid_angle(*angular_diameter).value();
+  const double q = x < std::log10(0.193)   ? 0.6
+                   : x < std::log10(3.426) ? 0.8861 + 0.4 * x
+                                           : 1.146 - 0.0885 * x;
+  const double c = std::pow(std::pow(r / a, q) + std::pow(large_target_contrast(background), q),
+                            1.0 / q);
+  return Lux(field_factor_ * b * a * c);
+}
+
+// --- factory ------------------------------------------------------------------------------------
+
+std::unique_ptr<ThresholdModel> make_threshold_model(std::string_view name,
+                                                     const ThresholdOptions& options) {
+  if (name == "faa") return std::make_unique<FaaThreshold>(options.night_switch);
+  if (name == "icao") return std::make_unique<IcaoThreshold>(options.night_switch);
+  if (name == "blackwell") return std::make_unique<BlackwellThreshold>(options.field_factor);
+  if (name == "custom") {
+    if (options.calibration_path.empty()) {
+      throw std::invalid_argument(
+          "the custom threshold model needs a calibration file (--calibration FILE)");
+    }
+    return std::make_unique<CustomThreshold>(load_threshold_calibration(options.calibration_path));
+  }
+  throw std::invalid_argument("unknown threshold model '" + std::string(name) +
+                              "': expected faa, icao, custom or blackwell");
+}
+
+}  // namespace caligo

@@ -1,0 +1,145 @@
+#include "caligo/core/units.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <span>
+
+namespace caligo {
+namespace {
+
+struct UnitSpelling {
+  std::string_view symbol;  // compared case-insensitively, spaces removed
+  double to_si;             // multiply the number by this to get SI
+};
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+bool same_symbol(std::string_view given, std::string_view symbol) {
+  if (given.size() != symbol.size()) return false;
+  for (std::size_t i = 0; i < given.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(given[i])) !=
+        std::tolower(static_cast<unsigned char>(symbol[i])))
+      return false;
+  }
+  return true;
+}
+
+// Parses "<number><unit>" and returns the value in SI. `kind` and `expected` go into messages.
+double parse_quantity(std::string_view text, std::string_view kind, std::string_view expected,
+                      std::span<const UnitSpelling> units) {
+  const std::string_view s = trim(text);
+  if (s.empty()) {
+    throw UnitError("empty value: expected " + std::string(kind) + " in " + std::string(expected));
+  }
+  double number = 0.0;
+  const char* first = s.data();
+  const char* last = s.data() + s.size();
+  // from_chars accepts "nan"/"inf" spellings; they are refused below as non-finite.
+  const auto [ptr, ec] = std::from_chars(first, last, number);
+  if (ec == std::errc::result_out_of_range) {
+    throw UnitError("'" + std::string(s) + "' is out of the range of a double");
+  }
+  if (ec != std::errc() || ptr == first) {
+    throw UnitError("'" + std::string(s) + "' does not start with a number: expected " +
+                    std::string(kind) + " such as 10" + std::string(units.front().symbol) +
+                    " (units: " + std::string(expected) + ")");
+  }
+  if (!std::isfinite(number)) {
+    throw UnitError("'" + std::string(s) + "' is not a finite number");
+  }
+  const std::string_view unit = trim(std::string_view(ptr, static_cast<std::size_t>(last - ptr)));
+  if (unit.empty()) {
+    throw UnitError("'" + std::string(s) + "' has no unit: give " + std::string(kind) + " in " +
+                    std::string(expected));
+  }
+  const auto it = std::find_if(units.begin(), units.end(),
+                               [&](const UnitSpelling& u) { return same_symbol(unit, u.symbol); });
+  if (it == units.end()) {
+    throw UnitError("unknown unit '" + std::string(unit) + "' for " + std::string(kind) +
+                    ": expected " + std::string(expected));
+  }
+  const double si = number * it->to_si;
+  if (!std::isfinite(si)) {
+    throw UnitError("'" + std::string(s) + "' overflows when converted to SI");
+  }
+  if (!(si > 0.0)) {
+    throw UnitError("'" + std::string(s) + "': " + std::string(kind) + " must be greater than zero");
+  }
+  return si;
+}
+
+constexpr std::array kLengthUnits{
+    UnitSpelling{"m", 1.0},
+    UnitSpelling{"km", 1000.0},
+    UnitSpelling{"ft", kMetresPerFoot},
+};
+constexpr std::array kLuminanceUnits{
+    UnitSpelling{"cd/m2", 1.0},       UnitSpelling{"cd/m^2", 1.0},
+    UnitSpelling{"cd/m\xc2\xb2", 1.0},  // cd/m²
+    UnitSpelling{"nt", 1.0},          UnitSpelling{"fL", kCdM2PerFootLambert},
+    UnitSpelling{"ftL", kCdM2PerFootLambert},
+};
+constexpr std::array kIntensityUnits{
+    UnitSpelling{"cd", 1.0},
+    UnitSpelling{"kcd", 1000.0},
+};
+constexpr std::array kIlluminanceUnits{
+    UnitSpelling{"lx", 1.0},
+    UnitSpelling{"lux", 1.0},
+    UnitSpelling{"fc", kLuxPerFootCandle},
+};
+constexpr std::array kExtinctionUnits{
+    UnitSpelling{"/m", 1.0},
+    UnitSpelling{"1/m", 1.0},
+    UnitSpelling{"/km", 1e-3},
+    UnitSpelling{"1/km", 1e-3},
+};
+
+}  // namespace
+
+Metres parse_length(std::string_view text) {
+  return Metres(parse_quantity(text, "a length", "m, km or ft", kLengthUnits));
+}
+
+CandelaPerM2 parse_luminance(std::string_view text) {
+  return CandelaPerM2(parse_quantity(text, "a luminance", "cd/m2, nt or fL", kLuminanceUnits));
+}
+
+Candela parse_intensity(std::string_view text) {
+  return Candela(parse_quantity(text, "a luminous intensity", "cd or kcd", kIntensityUnits));
+}
+
+Lux parse_illuminance(std::string_view text) {
+  return Lux(parse_quantity(text, "an illuminance", "lx or fc", kIlluminanceUnits));
+}
+
+PerMetre parse_extinction(std::string_view text) {
+  return PerMetre(
+      parse_quantity(text, "an extinction coefficient", "/m or /km", kExtinctionUnits));
+}
+
+std::string format_number(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", std::clamp(digits, 1, 17), v);
+  return buf;
+}
+
+std::string format_length(Metres m, LengthUnit unit, int digits) {
+  return unit == LengthUnit::feet ? format_number(to_feet(m), digits) + " ft"
+                                  : format_number(m.value(), digits) + " m";
+}
+
+std::string format_luminance(CandelaPerM2 b, LuminanceUnit unit, int digits) {
+  return unit == LuminanceUnit::foot_lamberts ? format_number(to_foot_lamberts(b), digits) + " fL"
+                                              : format_number(b.value(), digits) + " cd/m2";
+}
+
+}  // namespace caligo
