@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -120,12 +121,13 @@ namespace {
 
 struct Band {
   double from;  // first reportable value of the band
+  double to;    // last reportable value of the band
   double step;  // increment inside the band
 };
 
-// Reportable scales, in the rules' own unit. A value at or above a band's `from` is rounded down
-// onto that band's grid; values between the last grid point of one band and the next band's
-// first value round down to that last grid point.
+// Reportable scales, in the rules' own unit: the values from..to by step of each band. A value is
+// rounded down onto the grid of the highest band whose `from` it reaches, and never beyond that
+// band's `to` (so 900 ft, between the 100-ft and the 200-ft bands, reports as 800 ft).
 struct Scale {
   double minimum;
   double maximum;
@@ -135,10 +137,12 @@ struct Scale {
 
 Scale scale_of(ReportingRules rules) {
   switch (rules) {
-    case ReportingRules::faa: return {100, 6000, {{{100, 100}, {1000, 200}, {3500, 500}}}, true};
+    case ReportingRules::faa:
+      return {100, 6000, {{{100, 800, 100}, {1000, 3000, 200}, {3500, 6000, 500}}}, true};
     case ReportingRules::faa_legacy:
-      return {600, 6000, {{{600, 200}, {3500, 500}, {6000, 500}}}, true};
-    case ReportingRules::icao: return {50, 2000, {{{50, 25}, {400, 50}, {800, 100}}}, false};
+      return {600, 6000, {{{600, 3000, 200}, {3500, 6000, 500}, {6000, 6000, 500}}}, true};
+    case ReportingRules::icao:
+      return {50, 2000, {{{50, 400, 25}, {400, 800, 50}, {800, 2000, 100}}}, false};
   }
   throw std::invalid_argument("unknown reporting rules");
 }
@@ -148,7 +152,7 @@ double round_down_onto_scale(double v, const Scale& s) {
   for (const Band& b : s.bands) {
     if (v >= b.from) band = &b;
   }
-  return band->from + std::floor((v - band->from) / band->step) * band->step;
+  return std::min(band->to, band->from + std::floor((v - band->from) / band->step) * band->step);
 }
 
 }  // namespace
@@ -167,7 +171,7 @@ ReportedRvr report_rvr(Metres rvr, ReportingRules rules) {
   if (v < s.minimum) {
     r.bound = ReportedRvr::Bound::below_minimum;
     reported = s.minimum;
-  } else if (v > s.maximum) {
+  } else if (in_unit * (1.0 - 1e-9) > s.maximum) {
     r.bound = ReportedRvr::Bound::above_maximum;
     reported = s.maximum;
   } else {

@@ -1,0 +1,17 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest executable per module; every TEST is registered with CTest on its own.
+add_executable(caligo_core_tests
+  core/atmosphere_test.cpp
+  core/instrument_test.cpp
+  core/threshold_test.cpp
+  core/units_test.cpp
+)
+target_link_libraries(caligo_core_tests PRIVATE caligo::core GTest::gtest_main caligo::warnings)
+target_compile_definitions(caligo_core_tests PRIVATE
+  CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(caligo_core_tests DISCOVERY_TIMEOUT 60)
+
+add_subdirectory(cli)
+add_subdirectory(fuzz)

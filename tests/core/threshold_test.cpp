@@ -1,0 +1,232 @@
+#include "caligo/core/threshold.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace caligo {
+namespace {
+
+// The paper's worked check: display peak 20 cd/m², fog at 40 % (B = 8 cd/m²), a 5 arc-minute
+// light. Brightness at threshold E_t/Ω + B: 12.54 cd/m² (FAA) and 8.47 cd/m² (ICAO).
+double brightness_at_threshold(const ThresholdModel& m) {
+  const CandelaPerM2 b(0.4 * 20.0);
+  const Steradians omega = disc_solid_angle(arc_minutes(5.0));
+  return m.threshold(b).value() / omega.value() + b.value();
+}
+
+TEST(Threshold, PaperWorkedExampleFaa) {
+  EXPECT_NEAR(brightness_at_threshold(FaaThreshold()), 12.54, 0.005);
+}
+
+TEST(Threshold, PaperWorkedExampleIcao) {
+  EXPECT_NEAR(brightness_at_threshold(IcaoThreshold()), 8.47, 0.005);
+}
+
+TEST(Threshold, FaaCurveAndNightLimit) {
+  const FaaThreshold faa;
+  // log10 E_t = 0.64 log10 B - 5.7; at 2 fL the curve gives 6.838e-6 lx (physics.md).
+  EXPECT_NEAR(faa.threshold(foot_lamberts(2.0)).value(), 6.838e-6, 0.001e-6);
+  EXPECT_NEAR(faa.threshold(CandelaPerM2(1000.0)).value(), std::pow(10.0, 0.64 * 3 - 5.7), 1e-15);
+  EXPECT_EQ(faa.threshold(CandelaPerM2(1.0)).value(), 6.8e-6);
+  EXPECT_EQ(faa.threshold(CandelaPerM2(1e-5)).value(), 6.8e-6);
+}
+
+TEST(Threshold, IcaoCurveAndNightLimit) {
+  const IcaoThreshold icao;
+  // The ICAO curve reaches 8.0e-7 lx at B = 8.213 cd/m² (physics.md).
+  EXPECT_NEAR(icao.threshold(CandelaPerM2(8.213)).value(), 8.0e-7, 8.0e-7 * 1e-3);
+  EXPECT_NEAR(icao.threshold(CandelaPerM2(1e4)).value(), std::pow(10.0, 0.57 * 4 + 0.8 - 6.66),
+              1e-15);
+  EXPECT_EQ(icao.threshold(CandelaPerM2(1e-3)).value(), 8.0e-7);
+}
+
+TEST(Threshold, NightSwitchIsConfigurable) {
+  const IcaoThreshold icao(CandelaPerM2(50.0));  // the Annex 3 table's night band
+  EXPECT_EQ(icao.threshold(CandelaPerM2(8.0)).value(), 8.0e-7);
+}
+
+TEST(Threshold, StandardCurvesRiseWithBackgroundInDaylight) {
+  for (const char* name : {"faa", "icao"}) {
+    const auto m = make_threshold_model(name);
+    double last = 0.0;
+    for (double b = 7.0; b < 1e5; b *= 1.1) {
+      const double et = m->threshold(CandelaPerM2(b)).value();
+      EXPECT_GT(et, last) << name << " at B=" << b;
+      last = et;
+    }
+  }
+}
+
+TEST(Threshold, RefusesBadBackground) {
+  const FaaThreshold faa;
+  EXPECT_THROW((void)faa.threshold(CandelaPerM2(0.0)), std::invalid_argument);
+  EXPECT_THROW((void)faa.threshold(CandelaPerM2(-1.0)), std::invalid_argument);
+  EXPECT_THROW((void)IcaoThreshold().threshold(CandelaPerM2(NAN)), std::invalid_argument);
+  EXPECT_THROW((void)BlackwellThreshold().threshold(CandelaPerM2(INFINITY)), std::invalid_argument);
+}
+
+// --- custom ---
+
+std::vector<ThresholdPoint> test_points() {
+  return {{-4.0, -6.0}, {0.0, -5.9}, {1.0, -5.5}, {3.0, -4.2}, {4.5, -3.2}};
+}
+
+TEST(CustomThreshold, PassesThroughItsControlPoints) {
+  const CustomThreshold c(test_points());
+  for (const ThresholdPoint& p : test_points()) {
+    EXPECT_NEAR(std::log10(c.threshold(CandelaPerM2(std::pow(10.0, p.log10_background_cd_m2)))
+                               .value()),
+                p.log10_threshold_lx, 1e-12);
+  }
+}
+
+TEST(CustomThreshold, MonotoneWithoutOvershoot) {
+  const CustomThreshold c({{-4.0, -6.0}, {-1.0, -6.0}, {0.0, -5.0}, {0.1, -4.0}, {3.0, -4.0}});
+  double last = -1e9;
+  for (double x = -5.0; x <= 4.0; x += 0.001) {
+    const double y = std::log10(c.threshold(CandelaPerM2(std::pow(10.0, x))).value());
+    EXPECT_GE(y, last - 1e-12) << "at log10 B = " << x;
+    EXPECT_GE(y, -6.0 - 1e-12);
+    EXPECT_LE(y, -4.0 + 1e-12);  // no overshoot above the flat top
+    last = y;
+  }
+}
+
+TEST(CustomThreshold, HeldAtItsEndValuesOutside) {
+  const CustomThreshold c(test_points());
+  EXPECT_NEAR(c.threshold(CandelaPerM2(1e-9)).value(), 1e-6, 1e-18);
+  EXPECT_NEAR(c.threshold(CandelaPerM2(1e9)).value(), std::pow(10.0, -3.2), 1e-15);
+}
+
+TEST(CustomThreshold, AdjustableAtRunTime) {
+  CustomThreshold c(test_points());
+  std::vector<ThresholdPoint> p = c.points();
+  p[1].log10_threshold_lx = -5.7;
+  c.set_points(p);
+  EXPECT_NEAR(std::log10(c.threshold(CandelaPerM2(1.0)).value()), -5.7, 1e-12);
+  p[2].log10_background_cd_m2 = -2.0;  // no longer increasing
+  EXPECT_THROW(c.set_points(p), std::invalid_argument);
+}
+
+TEST(CustomThreshold, RefusesBadControlPoints) {
+  EXPECT_THROW(CustomThreshold({{0.0, -6.0}}), std::invalid_argument);
+  EXPECT_THROW(CustomThreshold({{0.0, -6.0}, {0.0, -5.0}}), std::invalid_argument);
+  EXPECT_THROW(CustomThreshold({{0.0, -6.0}, {NAN, -5.0}}), std::invalid_argument);
+}
+
+TEST(CustomThreshold, LoadsTheDocumentedFormat) {
+  const CustomThreshold c =
+      load_threshold_calibration(std::string(CALIGO_TEST_DATA_DIR) + "/threshold_pilot_tuned.toml");
+  EXPECT_EQ(c.label(), "test curve");
+  ASSERT_EQ(c.points().size(), 5u);
+  EXPECT_NEAR(c.threshold(CandelaPerM2(10.0)).value(), std::pow(10.0, -5.5), 1e-15);
+}
+
+std::string calibration_error(const std::string& text) {
+  try {
+    (void)parse_threshold_calibration(text, "cal.toml");
+  } catch (const CalibrationError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+constexpr const char* kHeader = "format = \"caligo.threshold-calibration\"\nversion = 1\n";
+
+TEST(CustomThreshold, ErrorsNameFileLineAndKey) {
+  EXPECT_EQ(calibration_error(std::string(kHeader) +
+                              "[[point]]\nlog10_background_cd_m2 = 0\nlog10_threshold_lx = -6\n"
+                              "[[point]]\nlog10_background_cd_m2 = 'x'\nlog10_threshold_lx = -5\n"),
+            "cal.toml:7: key 'log10_background_cd_m2' must be a number");
+  EXPECT_EQ(calibration_error(std::string(kHeader) +
+                              "[[point]]\nlog10_background_cd_m2 = 1\nlog10_threshold_lx = -6\n"
+                              "[[point]]\nlog10_background_cd_m2 = 0.5\nlog10_threshold_lx = -5\n"),
+            "cal.toml:7: key 'log10_background_cd_m2' must increase from one [[point]] to the next");
+  EXPECT_EQ(calibration_error(std::string(kHeader) +
+                              "[[point]]\nlog10_background_cd_m2 = 0\nlog10_treshold_lx = -6\n"),
+            "cal.toml:5: key 'log10_treshold_lx' is not part of the format");
+  EXPECT_EQ(calibration_error(std::string(kHeader) + "[[point]]\nlog10_background_cd_m2 = 0\n"),
+            "cal.toml:3: [[point]] 1 lacks key 'log10_threshold_lx'");
+  EXPECT_NE(calibration_error(std::string(kHeader) + "[[point]\n").find("cal.toml:3:"),
+            std::string::npos);
+  EXPECT_NE(calibration_error("version = 1\n").find("key 'format'"), std::string::npos);
+  EXPECT_NE(calibration_error(std::string(kHeader) + "[[point]]\nlog10_background_cd_m2 = 0\n"
+                                                     "log10_threshold_lx = -6\n")
+                .find("at least two"),
+            std::string::npos);
+  EXPECT_NE(calibration_error(std::string(kHeader) + "[[point]]\nlog10_background_cd_m2 = nan\n"
+                                                     "log10_threshold_lx = -6\n")
+                .find("must be finite"),
+            std::string::npos);
+}
+
+TEST(CustomThreshold, MissingFileIsAClearError) {
+  EXPECT_THROW((void)load_threshold_calibration("/nonexistent/cal.toml"), CalibrationError);
+}
+
+// --- Blackwell ---
+
+TEST(Blackwell, PointSourceLimitOfTheSizedThreshold) {
+  const BlackwellThreshold bw;
+  for (double b : {1e-4, 1e-2, 1.0, 100.0, 1e4}) {
+    const double point = bw.threshold(CandelaPerM2(b)).value();
+    const double tiny = bw.threshold(CandelaPerM2(b), arc_minutes(0.01)).value();
+    EXPECT_NEAR(tiny / point, 1.0, 2e-3) << "B=" << b;
+    EXPECT_NEAR(point, b * BlackwellThreshold::ricco_area_sr(CandelaPerM2(b)), 1e-20);
+  }
+}
+
+TEST(Blackwell, LargerTargetsNeedMoreLight) {
+  const BlackwellThreshold bw;
+  for (double b : {1e-3, 1.0, 1e3}) {
+    double last = 0.0;
+    for (double d : {0.6, 3.6, 9.68, 18.2, 55.2, 121.0}) {  // Blackwell's stimulus diameters
+      const double et = bw.threshold(CandelaPerM2(b), arc_minutes(d)).value();
+      EXPECT_GT(et, last) << "B=" << b << " d=" << d;
+      last = et;
+    }
+  }
+}
+
+TEST(Blackwell, LargeTargetTendsToTheLargeTargetContrast) {
+  const BlackwellThreshold bw;
+  const CandelaPerM2 b(100.0);
+  const Radians d = arc_minutes(3000.0);
+  const double c = bw.threshold(b, d).value() / (b.value() * disc_solid_angle(d).value());
+  EXPECT_NEAR(c / BlackwellThreshold::large_target_contrast(b), 1.0, 0.01);
+}
+
+TEST(Blackwell, FieldFactorScales) {
+  const double lab = BlackwellThreshold(1.0).threshold(CandelaPerM2(10.0)).value();
+  EXPECT_NEAR(BlackwellThreshold(3.0).threshold(CandelaPerM2(10.0)).value(), 3.0 * lab, 1e-20);
+  EXPECT_THROW(BlackwellThreshold(0.0), std::invalid_argument);
+}
+
+TEST(Blackwell, IcaoSitsAFewTimesAboveTheLaboratory) {
+  // physics.md: the ICAO curve is about 3× the laboratory threshold between 7 and 1e4 cd/m².
+  const BlackwellThreshold bw;
+  const IcaoThreshold icao;
+  for (double b = 10.0; b <= 1e4; b *= 10.0) {
+    const double ratio = icao.threshold(CandelaPerM2(b)).value() /
+                         bw.threshold(CandelaPerM2(b)).value();
+    EXPECT_GT(ratio, 1.5) << "B=" << b;
+    EXPECT_LT(ratio, 8.0) << "B=" << b;
+  }
+}
+
+TEST(ThresholdFactory, BuildsByName) {
+  EXPECT_EQ(make_threshold_model("faa")->name(), "faa");
+  EXPECT_EQ(make_threshold_model("icao")->name(), "icao");
+  EXPECT_EQ(make_threshold_model("blackwell")->name(), "blackwell");
+  ThresholdOptions o;
+  o.calibration_path = std::string(CALIGO_TEST_DATA_DIR) + "/threshold_pilot_tuned.toml";
+  EXPECT_EQ(make_threshold_model("custom", o)->name(), "custom");
+  EXPECT_THROW((void)make_threshold_model("custom"), std::invalid_argument);
+  EXPECT_THROW((void)make_threshold_model("nasa"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace caligo
