@@ -20,6 +20,15 @@ if(CALIGO_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(CALIGO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CALIGO_FUZZ needs clang (libFuzzer); configure with the 'fuzz' preset")
+  endif()
+  # Instrument all code for coverage feedback; only the fuzz binaries link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 find_package(tomlplusplus REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)

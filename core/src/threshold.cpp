@@ -57,6 +57,13 @@ void CustomThreshold::set_points(std::vector<ThresholdPoint> points) {
       throw std::invalid_argument("custom threshold: control point " + std::to_string(i + 1) +
                                   " is not finite");
     }
+    // 1e-20..1e20 cd/m² and lx spans every physical case with room to spare, and keeps
+    // 10^y finite and normal.
+    if (std::fabs(points[i].log10_background_cd_m2) > 20.0 ||
+        std::fabs(points[i].log10_threshold_lx) > 20.0) {
+      throw std::invalid_argument("custom threshold: control point " + std::to_string(i + 1) +
+                                  " lies outside log10 values -20..20");
+    }
     if (i > 0 && !(points[i].log10_background_cd_m2 > points[i - 1].log10_background_cd_m2)) {
       throw std::invalid_argument("custom threshold: control point " + std::to_string(i + 1) +
                                   " does not increase in log10_background_cd_m2");
@@ -198,7 +205,11 @@ CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::str
   if (points.size() < 2) {
     throw CalibrationError(source_name + ": needs at least two [[point]] tables");
   }
-  return CustomThreshold(std::move(points), std::move(label));
+  try {
+    return CustomThreshold(std::move(points), std::move(label));
+  } catch (const std::invalid_argument& e) {
+    throw CalibrationError(source_name + ": " + e.what());
+  }
 }
 
 CustomThreshold load_threshold_calibration(const std::string& path) {

@@ -115,6 +115,7 @@ TEST(CustomThreshold, RefusesBadControlPoints) {
   EXPECT_THROW(CustomThreshold({{0.0, -6.0}}), std::invalid_argument);
   EXPECT_THROW(CustomThreshold({{0.0, -6.0}, {0.0, -5.0}}), std::invalid_argument);
   EXPECT_THROW(CustomThreshold({{0.0, -6.0}, {NAN, -5.0}}), std::invalid_argument);
+  EXPECT_THROW(CustomThreshold({{0.0, -6.0}, {1.0, 400.0}}), std::invalid_argument);
 }
 
 TEST(CustomThreshold, LoadsTheDocumentedFormat) {

@@ -74,7 +74,7 @@ struct ThresholdPoint {
 // Monotone piecewise-cubic Hermite interpolation (Fritsch & Carlson 1980) through the control
 // points in log-log space: where the points rise the curve rises, with no overshoot. Outside the
 // points the curve is held at its end values. At least two points, strictly increasing in
-// log10 B, all finite; otherwise std::invalid_argument.
+// log10 B, all within log10 values -20..20; otherwise std::invalid_argument.
 class CustomThreshold final : public ThresholdModel {
  public:
   explicit CustomThreshold(std::vector<ThresholdPoint> points, std::string label = "custom");

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Installs what is needed, builds and runs every test:
+#   1. Release build: unit, command-line and fuzz-corpus replay tests (CTest);
+#   2. the same suite under AddressSanitizer + UndefinedBehaviorSanitizer;
+#   3. the libFuzzer targets (clang), a bounded run over their corpora.
+# `scripts/test.sh release|asan|fuzz` runs one pass only.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+bash scripts/install-deps.sh
+passes=("$@")
+[ ${#passes[@]} -gt 0 ] || passes=(release asan fuzz)
+jobs=$(nproc)
+for pass in "${passes[@]}"; do
+  case "$pass" in
+    release|asan|fuzz) ;;
+    *) echo "test.sh: unknown pass '$pass' (release, asan, fuzz)" >&2; exit 2 ;;
+  esac
+  echo "=== test pass: $pass ==="
+  cmake --preset "$pass"
+  cmake --build --preset "$pass" -j "$jobs"
+  if [ "$pass" = fuzz ]; then
+    ctest --preset "$pass" -R '^fuzz\.' -j "$jobs"
+  else
+    ctest --preset "$pass" -j "$jobs"
+  fi
+done
