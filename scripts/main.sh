@@ -4,6 +4,6 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/install-deps.sh
-cmake --preset release -DCALIGO_BUILD_TESTS=OFF
+cmake --preset release
 cmake --build --preset release --target caligo
 ./build/release/apps/caligo rvr table "$@"

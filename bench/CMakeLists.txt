@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+
+# Each figure is read as a ratio against a floor measured in the same run (machines are shared).
+add_executable(caligo_core_bench core_bench.cpp)
+target_link_libraries(caligo_core_bench PRIVATE caligo::core benchmark::benchmark caligo::warnings)
