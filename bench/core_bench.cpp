@@ -88,9 +88,8 @@ void BM_InstrumentInverse(benchmark::State& state) {
   std::size_t k = 0;
   for (auto _ : state) {
     const std::size_t i = k++ & 1023;
-    benchmark::DoNotOptimize(extinction_for_rvr(Metres(3.0 / in.sigma[i]),
-                                                CandelaPerM2(in.background[i]),
-                                                Candela(in.intensity[i]), icao));
+    benchmark::DoNotOptimize(extinction_for_rvr(
+        Metres(3.0 / in.sigma[i]), CandelaPerM2(in.background[i]), Candela(in.intensity[i]), icao));
   }
 }
 BENCHMARK(BM_InstrumentInverse);

@@ -15,3 +15,12 @@ gtest_discover_tests(caligo_core_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
 add_subdirectory(fuzz)
+
+# The code follows the root .clang-format.
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME style.clang_format
+           COMMAND ${CMAKE_COMMAND} -E env CLANG_FORMAT=${CLANG_FORMAT}
+                   bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -11,7 +11,9 @@ void require(bool ok, const char* what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
-bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
+bool positive_finite(double v) {
+  return std::isfinite(v) && v > 0.0;
+}
 
 // Solves w + ln w = y for w > 0 (so w e^w = e^y: w = W0(e^y), the principal Lambert W of a
 // positive argument given by its logarithm). Newton's method on t = ln w, where
@@ -72,9 +74,11 @@ Metres allard_range(Candela intensity, PerMetre sigma, Lux threshold) {
 }
 
 PerMetre allard_extinction(Candela intensity, Metres range, Lux threshold) {
-  require(positive_finite(intensity.value()), "allard_extinction: intensity must be finite and > 0");
+  require(positive_finite(intensity.value()),
+          "allard_extinction: intensity must be finite and > 0");
   require(positive_finite(range.value()), "allard_extinction: range must be finite and > 0");
-  require(positive_finite(threshold.value()), "allard_extinction: threshold must be finite and > 0");
+  require(positive_finite(threshold.value()),
+          "allard_extinction: threshold must be finite and > 0");
   const double r = range.value();
   // ln(R² E_t / I) in sums of logs, so no product under- or overflows.
   return PerMetre(-(2.0 * std::log(r) + std::log(threshold.value()) - std::log(intensity.value())) /

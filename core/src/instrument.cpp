@@ -1,8 +1,8 @@
 #include "caligo/core/instrument.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -102,9 +102,12 @@ Candela intensity_at_step(Candela maximum, int step, const LightStepTable& table
 
 std::string_view to_string(ReportingRules rules) {
   switch (rules) {
-    case ReportingRules::faa: return "faa";
-    case ReportingRules::faa_legacy: return "faa-legacy";
-    case ReportingRules::icao: return "icao";
+    case ReportingRules::faa:
+      return "faa";
+    case ReportingRules::faa_legacy:
+      return "faa-legacy";
+    case ReportingRules::icao:
+      return "icao";
   }
   return "?";
 }

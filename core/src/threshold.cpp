@@ -181,7 +181,8 @@ CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::str
   }
   std::string label = "custom";
   if (const toml::node* l = doc.get("label")) {
-    if (!l->is_string()) throw CalibrationError(where(source_name, *l, "label") + " must be a string");
+    if (!l->is_string())
+      throw CalibrationError(where(source_name, *l, "label") + " must be a string");
     label = *l->value<std::string>();
   }
   const toml::node* pts = doc.get("point");
@@ -195,11 +196,11 @@ CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::str
     refuse_unknown_keys(t, {"log10_background_cd_m2", "log10_threshold_lx"}, source_name);
     points.push_back({required_number(t, "log10_background_cd_m2", source_name, context),
                       required_number(t, "log10_threshold_lx", source_name, context)});
-    if (points.size() >= 2 &&
-        !(points.back().log10_background_cd_m2 > points[points.size() - 2].log10_background_cd_m2)) {
-      throw CalibrationError(where(source_name, *t.get("log10_background_cd_m2"),
-                                   "log10_background_cd_m2") +
-                             " must increase from one [[point]] to the next");
+    if (points.size() >= 2 && !(points.back().log10_background_cd_m2 >
+                                points[points.size() - 2].log10_background_cd_m2)) {
+      throw CalibrationError(
+          where(source_name, *t.get("log10_background_cd_m2"), "log10_background_cd_m2") +
+          " must increase from one [[point]] to the next");
     }
   }
   if (points.size() < 2) {
@@ -259,8 +260,8 @@ Lux BlackwellThreshold::threshold(CandelaPerM2 background,
   const double q = x < std::log10(0.193)   ? 0.6
                    : x < std::log10(3.426) ? 0.8861 + 0.4 * x
                                            : 1.146 - 0.0885 * x;
-  const double c = std::pow(std::pow(r / a, q) + std::pow(large_target_contrast(background), q),
-                            1.0 / q);
+  const double c =
+      std::pow(std::pow(r / a, q) + std::pow(large_target_contrast(background), q), 1.0 / q);
   return Lux(field_factor_ * b * a * c);
 }
 

@@ -71,7 +71,8 @@ double parse_quantity(std::string_view text, std::string_view kind, std::string_
     throw UnitError("'" + std::string(s) + "' overflows when converted to SI");
   }
   if (!(si > 0.0)) {
-    throw UnitError("'" + std::string(s) + "': " + std::string(kind) + " must be greater than zero");
+    throw UnitError("'" + std::string(s) + "': " + std::string(kind) +
+                    " must be greater than zero");
   }
   return si;
 }
@@ -82,9 +83,11 @@ constexpr std::array kLengthUnits{
     UnitSpelling{"ft", kMetresPerFoot},
 };
 constexpr std::array kLuminanceUnits{
-    UnitSpelling{"cd/m2", 1.0},       UnitSpelling{"cd/m^2", 1.0},
+    UnitSpelling{"cd/m2", 1.0},
+    UnitSpelling{"cd/m^2", 1.0},
     UnitSpelling{"cd/m\xc2\xb2", 1.0},  // cd/m²
-    UnitSpelling{"nt", 1.0},          UnitSpelling{"fL", kCdM2PerFootLambert},
+    UnitSpelling{"nt", 1.0},
+    UnitSpelling{"fL", kCdM2PerFootLambert},
     UnitSpelling{"ftL", kCdM2PerFootLambert},
 };
 constexpr std::array kIntensityUnits{
@@ -122,8 +125,7 @@ Lux parse_illuminance(std::string_view text) {
 }
 
 PerMetre parse_extinction(std::string_view text) {
-  return PerMetre(
-      parse_quantity(text, "an extinction coefficient", "/m or /km", kExtinctionUnits));
+  return PerMetre(parse_quantity(text, "an extinction coefficient", "/m or /km", kExtinctionUnits));
 }
 
 std::string format_number(double v, int digits) {

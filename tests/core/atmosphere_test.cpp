@@ -80,8 +80,8 @@ TEST(Allard, RobustForEveryPositiveInput) {
             << "I=" << i << " sigma=" << sigma << " Et=" << et << " R=" << r;
         const double residual = std::log(i) - sigma * r - 2.0 * std::log(r) - std::log(et);
         const double scale = sigma * r + 2.0;  // d(residual)/d(ln R)
-        EXPECT_LE(std::fabs(residual), 1e-9 * scale + 1e-13 * (std::fabs(std::log(i)) +
-                                                               std::fabs(std::log(et))))
+        EXPECT_LE(std::fabs(residual),
+                  1e-9 * scale + 1e-13 * (std::fabs(std::log(i)) + std::fabs(std::log(et))))
             << "I=" << i << " sigma=" << sigma << " Et=" << et;
       }
     }
@@ -105,7 +105,8 @@ TEST(Allard, RefusesBadInput) {
   EXPECT_THROW((void)allard_range(Candela(1.0), PerMetre(0.01), Lux(NAN)), std::invalid_argument);
   EXPECT_THROW((void)allard_range(Candela(INFINITY), PerMetre(0.01), Lux(1e-6)),
                std::invalid_argument);
-  EXPECT_THROW((void)allard_extinction(Candela(1.0), Metres(0.0), Lux(1e-6)), std::invalid_argument);
+  EXPECT_THROW((void)allard_extinction(Candela(1.0), Metres(0.0), Lux(1e-6)),
+               std::invalid_argument);
   EXPECT_THROW((void)allard_illuminance(Candela(1.0), PerMetre(0.01), Metres(0.0)),
                std::invalid_argument);
 }

@@ -65,8 +65,8 @@ TEST(Instrument, ForwardNamesTheGoverningLaw) {
   EXPECT_NEAR(night.rvr.value(), 1208.92, 0.005);
   EXPECT_NEAR(night.koschmieder.value(), 400.0, 1e-9);
   // Bright day, dim lights: Koschmieder governs and RVR = MOR.
-  const RvrReading day = instrument_rvr(extinction_from_mor(Metres(1500.0)), CandelaPerM2(3e4),
-                                        Candela(20.0), icao);
+  const RvrReading day =
+      instrument_rvr(extinction_from_mor(Metres(1500.0)), CandelaPerM2(3e4), Candela(20.0), icao);
   EXPECT_EQ(day.governing, GoverningLaw::koschmieder);
   EXPECT_NEAR(day.rvr.value(), 1500.0, 1e-9);
 }
@@ -122,8 +122,8 @@ TEST(Instrument, RaisingTheLightStepRaisesSigmaOnlyWhenAllardGoverns) {
     EXPECT_NEAR(instrument_rvr(s.sigma, CandelaPerM2(1e-3), i, icao).rvr.value(), 500.0, 1e-7);
   }
   const FaaThreshold faa;
-  const ExtinctionSetting first =
-      extinction_for_rvr(Metres(2000.0), CandelaPerM2(3e4), intensity_at_step(Candela(1e4), 1), faa);
+  const ExtinctionSetting first = extinction_for_rvr(Metres(2000.0), CandelaPerM2(3e4),
+                                                     intensity_at_step(Candela(1e4), 1), faa);
   for (int step = 1; step <= 5; ++step) {
     const ExtinctionSetting s = extinction_for_rvr(Metres(2000.0), CandelaPerM2(3e4),
                                                    intensity_at_step(Candela(1e4), step), faa);
@@ -159,9 +159,15 @@ TEST(LightSteps, DefaultTableIsFivePercentagesOfMaximum) {
 
 // --- Reporting ---
 
-std::string faa(double ft) { return report_rvr(feet(ft), ReportingRules::faa).text; }
-std::string legacy(double ft) { return report_rvr(feet(ft), ReportingRules::faa_legacy).text; }
-std::string icao(double m) { return report_rvr(Metres(m), ReportingRules::icao).text; }
+std::string faa(double ft) {
+  return report_rvr(feet(ft), ReportingRules::faa).text;
+}
+std::string legacy(double ft) {
+  return report_rvr(feet(ft), ReportingRules::faa_legacy).text;
+}
+std::string icao(double m) {
+  return report_rvr(Metres(m), ReportingRules::icao).text;
+}
 
 TEST(Reporting, FaaIncrementsAndLimits) {
   EXPECT_EQ(faa(50), "M0100FT");

@@ -77,9 +77,9 @@ std::vector<ThresholdPoint> test_points() {
 TEST(CustomThreshold, PassesThroughItsControlPoints) {
   const CustomThreshold c(test_points());
   for (const ThresholdPoint& p : test_points()) {
-    EXPECT_NEAR(std::log10(c.threshold(CandelaPerM2(std::pow(10.0, p.log10_background_cd_m2)))
-                               .value()),
-                p.log10_threshold_lx, 1e-12);
+    EXPECT_NEAR(
+        std::log10(c.threshold(CandelaPerM2(std::pow(10.0, p.log10_background_cd_m2))).value()),
+        p.log10_threshold_lx, 1e-12);
   }
 }
 
@@ -142,10 +142,11 @@ TEST(CustomThreshold, ErrorsNameFileLineAndKey) {
                               "[[point]]\nlog10_background_cd_m2 = 0\nlog10_threshold_lx = -6\n"
                               "[[point]]\nlog10_background_cd_m2 = 'x'\nlog10_threshold_lx = -5\n"),
             "cal.toml:7: key 'log10_background_cd_m2' must be a number");
-  EXPECT_EQ(calibration_error(std::string(kHeader) +
-                              "[[point]]\nlog10_background_cd_m2 = 1\nlog10_threshold_lx = -6\n"
-                              "[[point]]\nlog10_background_cd_m2 = 0.5\nlog10_threshold_lx = -5\n"),
-            "cal.toml:7: key 'log10_background_cd_m2' must increase from one [[point]] to the next");
+  EXPECT_EQ(
+      calibration_error(std::string(kHeader) +
+                        "[[point]]\nlog10_background_cd_m2 = 1\nlog10_threshold_lx = -6\n"
+                        "[[point]]\nlog10_background_cd_m2 = 0.5\nlog10_threshold_lx = -5\n"),
+      "cal.toml:7: key 'log10_background_cd_m2' must increase from one [[point]] to the next");
   EXPECT_EQ(calibration_error(std::string(kHeader) +
                               "[[point]]\nlog10_background_cd_m2 = 0\nlog10_treshold_lx = -6\n"),
             "cal.toml:5: key 'log10_treshold_lx' is not part of the format");
@@ -211,8 +212,8 @@ TEST(Blackwell, IcaoSitsAFewTimesAboveTheLaboratory) {
   const BlackwellThreshold bw;
   const IcaoThreshold icao;
   for (double b = 10.0; b <= 1e4; b *= 10.0) {
-    const double ratio = icao.threshold(CandelaPerM2(b)).value() /
-                         bw.threshold(CandelaPerM2(b)).value();
+    const double ratio =
+        icao.threshold(CandelaPerM2(b)).value() / bw.threshold(CandelaPerM2(b)).value();
     EXPECT_GT(ratio, 1.5) << "B=" << b;
     EXPECT_LT(ratio, 8.0) << "B=" << b;
   }

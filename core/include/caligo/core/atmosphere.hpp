@@ -23,8 +23,12 @@ Metres koschmieder_range(PerMetre sigma, double contrast_threshold = kMorContras
 PerMetre koschmieder_extinction(Metres range, double contrast_threshold = kMorContrastThreshold);
 
 // Meteorological optical range: Koschmieder's range at C_t = 0.05.
-inline Metres mor_from_extinction(PerMetre sigma) { return koschmieder_range(sigma); }
-inline PerMetre extinction_from_mor(Metres mor) { return koschmieder_extinction(mor); }
+inline Metres mor_from_extinction(PerMetre sigma) {
+  return koschmieder_range(sigma);
+}
+inline PerMetre extinction_from_mor(Metres mor) {
+  return koschmieder_extinction(mor);
+}
 
 // Illuminance at the eye from a light of intensity I at distance R: E = I exp(-sigma R) / R².
 Lux allard_illuminance(Candela intensity, PerMetre sigma, Metres range);
@@ -38,7 +42,8 @@ Metres allard_range(Candela intensity, PerMetre sigma, Lux threshold);
 
 // The extinction at which a light of intensity I is at threshold E_t at range R:
 // sigma_a = -(1/R) ln(R² E_t / I). Not positive when even in perfectly clear air the light is
-// at or below threshold at R (I/R² <= E_t): no atmosphere lets it be seen that far. R > 0, I > 0, E_t > 0.
+// at or below threshold at R (I/R² <= E_t): no atmosphere lets it be seen that far. R > 0, I > 0,
+// E_t > 0.
 PerMetre allard_extinction(Candela intensity, Metres range, Lux threshold);
 
 }  // namespace caligo

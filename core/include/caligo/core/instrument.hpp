@@ -10,11 +10,11 @@
 // The FAA specification zeroes R_k below B = 2 fL; the paper leaves that out (it makes RVR jump
 // at dawn and dusk), so it is an option here, off by default.
 //
-// Inverse: sigma = max(sigma_k, sigma_a), sigma_k = -ln(C_t)/RVR, sigma_a = -(1/RVR) ln(RVR² E_t/I).
-// Where sigma_a <= sigma_k the lights are not what limits the range (sigma_a <= 0 means that even in
-// clear air they fall below threshold before the RVR) and Koschmieder governs. Raising the light step raises
-// sigma_a only, so it changes sigma only while Allard governs: brighter lights, the same visible
-// range (the paper's "user acceptance" lesson; see docs/rvr-model.md).
+// Inverse: sigma = max(sigma_k, sigma_a), sigma_k = -ln(C_t)/RVR, sigma_a = -(1/RVR) ln(RVR²
+// E_t/I). Where sigma_a <= sigma_k the lights are not what limits the range (sigma_a <= 0 means
+// that even in clear air they fall below threshold before the RVR) and Koschmieder governs. Raising
+// the light step raises sigma_a only, so it changes sigma only while Allard governs: brighter
+// lights, the same visible range (the paper's "user acceptance" lesson; see docs/rvr-model.md).
 #pragma once
 
 #include <array>
@@ -92,10 +92,10 @@ ReportingRules parse_reporting_rules(std::string_view text);
 struct ReportedRvr {
   enum class Bound { none, below_minimum, above_maximum };  // METAR prefix M / P
   Bound bound = Bound::none;
-  int value = 0;           // the reportable value in the rules' unit (ft or m)
+  int value = 0;  // the reportable value in the rules' unit (ft or m)
   bool in_feet = false;
-  Metres value_m{0.0};     // the same value in metres
-  std::string text;        // e.g. "2400FT", "M0600FT", "P2000", "1000"
+  Metres value_m{0.0};  // the same value in metres
+  std::string text;     // e.g. "2400FT", "M0600FT", "P2000", "1000"
 };
 
 // Rounds down to the next reportable value (values between steps are rounded down in both

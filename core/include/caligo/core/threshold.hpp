@@ -9,7 +9,8 @@
 //    photometer switch. The paper's worked example (B = 8 cd/m², ICAO → 8.47 cd/m²) uses the
 //    day curve at 8 cd/m², which places the switch below 8 cd/m².
 //  - custom: monotone interpolation of control points in (log10 B, log10 E_t), from a TOML
-//    calibration file (docs/threshold-calibration.md); the paper's pilot-tuned curve is of this kind.
+//    calibration file (docs/threshold-calibration.md); the paper's pilot-tuned curve is of this
+//    kind.
 //  - blackwell: Blackwell's 1946 laboratory data in the closed-form fit of Crumey (2014,
 //    MNRAS 442:2600), times a field factor F. The only model that resolves the light's size.
 #pragma once
@@ -43,7 +44,8 @@ inline constexpr CandelaPerM2 kFaaNightSwitch = foot_lamberts(2.0);
 
 class FaaThreshold final : public ThresholdModel {
  public:
-  explicit FaaThreshold(CandelaPerM2 night_switch = kFaaNightSwitch) : night_switch_(night_switch) {}
+  explicit FaaThreshold(CandelaPerM2 night_switch = kFaaNightSwitch)
+      : night_switch_(night_switch) {}
   [[nodiscard]] std::string_view name() const override { return "faa"; }
   [[nodiscard]] Lux threshold(CandelaPerM2 background,
                               std::optional<Radians> angular_diameter = {}) const override;
@@ -55,7 +57,8 @@ class FaaThreshold final : public ThresholdModel {
 
 class IcaoThreshold final : public ThresholdModel {
  public:
-  explicit IcaoThreshold(CandelaPerM2 night_switch = kFaaNightSwitch) : night_switch_(night_switch) {}
+  explicit IcaoThreshold(CandelaPerM2 night_switch = kFaaNightSwitch)
+      : night_switch_(night_switch) {}
   [[nodiscard]] std::string_view name() const override { return "icao"; }
   [[nodiscard]] Lux threshold(CandelaPerM2 background,
                               std::optional<Radians> angular_diameter = {}) const override;
@@ -124,8 +127,8 @@ class BlackwellThreshold final : public ThresholdModel {
 };
 
 struct ThresholdOptions {
-  std::string calibration_path;  // required for "custom"
-  double field_factor = 1.0;     // "blackwell" only
+  std::string calibration_path;                 // required for "custom"
+  double field_factor = 1.0;                    // "blackwell" only
   CandelaPerM2 night_switch = kFaaNightSwitch;  // "faa", "icao"
 };
 

@@ -42,26 +42,38 @@ struct ExtinctionTag {};
 struct SolidAngleTag {};
 struct AngleTag {};
 
-using Metres = Quantity<LengthTag>;            // m
-using Candela = Quantity<IntensityTag>;        // cd
-using Lux = Quantity<IlluminanceTag>;          // lx = cd·sr/m²
-using CandelaPerM2 = Quantity<LuminanceTag>;   // cd/m²
-using PerMetre = Quantity<ExtinctionTag>;      // 1/m (atmospheric extinction coefficient sigma)
-using Steradians = Quantity<SolidAngleTag>;    // sr
-using Radians = Quantity<AngleTag>;            // rad
+using Metres = Quantity<LengthTag>;           // m
+using Candela = Quantity<IntensityTag>;       // cd
+using Lux = Quantity<IlluminanceTag>;         // lx = cd·sr/m²
+using CandelaPerM2 = Quantity<LuminanceTag>;  // cd/m²
+using PerMetre = Quantity<ExtinctionTag>;     // 1/m (atmospheric extinction coefficient sigma)
+using Steradians = Quantity<SolidAngleTag>;   // sr
+using Radians = Quantity<AngleTag>;           // rad
 
 // Exact or defined conversion factors (NIST SP 811).
 inline constexpr double kMetresPerFoot = 0.3048;
-inline constexpr double kCdM2PerFootLambert = 3.4262591;  // 1 fL = (1/π) cd/ft²
+inline constexpr double kCdM2PerFootLambert = 3.4262591;   // 1 fL = (1/π) cd/ft²
 inline constexpr double kLuxPerFootCandle = 10.763910417;  // 1 fc = 1 lm/ft²
 inline constexpr double kPi = 3.14159265358979323846;
 
-constexpr Metres feet(double ft) { return Metres(ft * kMetresPerFoot); }
-constexpr double to_feet(Metres m) { return m.value() / kMetresPerFoot; }
-constexpr CandelaPerM2 foot_lamberts(double fl) { return CandelaPerM2(fl * kCdM2PerFootLambert); }
-constexpr double to_foot_lamberts(CandelaPerM2 b) { return b.value() / kCdM2PerFootLambert; }
-constexpr Radians arc_minutes(double a) { return Radians(a * kPi / (180.0 * 60.0)); }
-constexpr double to_arc_minutes(Radians r) { return r.value() * 180.0 * 60.0 / kPi; }
+constexpr Metres feet(double ft) {
+  return Metres(ft * kMetresPerFoot);
+}
+constexpr double to_feet(Metres m) {
+  return m.value() / kMetresPerFoot;
+}
+constexpr CandelaPerM2 foot_lamberts(double fl) {
+  return CandelaPerM2(fl * kCdM2PerFootLambert);
+}
+constexpr double to_foot_lamberts(CandelaPerM2 b) {
+  return b.value() / kCdM2PerFootLambert;
+}
+constexpr Radians arc_minutes(double a) {
+  return Radians(a * kPi / (180.0 * 60.0));
+}
+constexpr double to_arc_minutes(Radians r) {
+  return r.value() * 180.0 * 60.0 / kPi;
+}
 
 // Solid angle of a disc of small angular diameter d: Ω = π/4 d² (small-angle form, as the paper
 // uses for its 5 arc-minute light; the exact cone 2π(1 - cos(d/2)) differs by < 1e-7 here).
@@ -79,11 +91,11 @@ class UnitError : public std::invalid_argument {
 // Parsers for "<number><unit>" with optional spaces between, e.g. "2400ft", "730 m", "8cd/m2",
 // "2fL", "10000cd", "8e-7lx", "0.003/m". A number without a unit is refused. Every parser
 // refuses NaN and Inf; the ranges are those a physical quantity of that kind can take.
-Metres parse_length(std::string_view text);              // m, km, ft; > 0
-CandelaPerM2 parse_luminance(std::string_view text);     // cd/m2, nt, fL; > 0
-Candela parse_intensity(std::string_view text);          // cd, kcd; > 0
-Lux parse_illuminance(std::string_view text);            // lx, fc; > 0
-PerMetre parse_extinction(std::string_view text);        // /m, /km (also 1/m, 1/km); > 0
+Metres parse_length(std::string_view text);           // m, km, ft; > 0
+CandelaPerM2 parse_luminance(std::string_view text);  // cd/m2, nt, fL; > 0
+Candela parse_intensity(std::string_view text);       // cd, kcd; > 0
+Lux parse_illuminance(std::string_view text);         // lx, fc; > 0
+PerMetre parse_extinction(std::string_view text);     // /m, /km (also 1/m, 1/km); > 0
 
 enum class LengthUnit { metres, feet };
 enum class LuminanceUnit { cd_per_m2, foot_lamberts };
