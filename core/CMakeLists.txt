@@ -1,5 +1,8 @@
 add_library(caligo_core
   src/atmosphere.cpp
+  src/ephemeris.cpp
+  src/illumination.cpp
+  src/time.cpp
   src/instrument.cpp
   src/threshold.cpp
   src/units.cpp

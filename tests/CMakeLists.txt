@@ -4,8 +4,11 @@ include(GoogleTest)
 # One GoogleTest executable per module; every TEST is registered with CTest on its own.
 add_executable(caligo_core_tests
   core/atmosphere_test.cpp
+  core/ephemeris_test.cpp
+  core/illumination_test.cpp
   core/instrument_test.cpp
   core/threshold_test.cpp
+  core/time_test.cpp
   core/units_test.cpp
 )
 target_link_libraries(caligo_core_tests PRIVATE caligo::core GTest::gtest_main caligo::warnings)
