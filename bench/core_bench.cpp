@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "caligo/core/atmosphere.hpp"
+#include "caligo/core/illumination.hpp"
 #include "caligo/core/instrument.hpp"
 #include "caligo/core/threshold.hpp"
 
@@ -93,6 +94,19 @@ void BM_InstrumentInverse(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_InstrumentInverse);
+
+// One full sky: sun and moon ephemeris, topocentric places, refraction, illuminance and the
+// background luminance. Issue 3 asks for <= 20 µs so that it can run every frame.
+void BM_EvaluateSky(benchmark::State& state) {
+  const Observer zurich{47.45, 8.56, Metres(430.0)};
+  const double t0 = parse_iso8601("2026-12-13T15:00:00Z").unix_seconds;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        evaluate_sky(UtcTime{t0 + 17.0 * static_cast<double>(k++ & 1023)}, zurich));
+  }
+}
+BENCHMARK(BM_EvaluateSky);
 
 }  // namespace
 

@@ -4,6 +4,7 @@ include(GoogleTest)
 # One GoogleTest executable per module; every TEST is registered with CTest on its own.
 add_executable(caligo_core_tests
   core/atmosphere_test.cpp
+  core/dusk_test.cpp
   core/ephemeris_test.cpp
   core/illumination_test.cpp
   core/instrument_test.cpp

@@ -4,11 +4,13 @@
 #include <array>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "caligo/core/atmosphere.hpp"
 #include "caligo/core/instrument.hpp"
 #include "caligo/core/threshold.hpp"
 #include "cli_support.hpp"
+#include "sky_args.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -97,6 +99,33 @@ struct InstrumentArgs {
   }
 };
 
+// The background luminance B: given directly, or from the real sky at a place and time.
+struct BackgroundArgs {
+  std::string background;
+  SkyArgs sky;
+
+  void add(CLI::App& cmd) {
+    cmd.add_option("--background", background,
+                   "background luminance B (cd/m2, nt, fL); or give --lat/--lon/--time");
+    sky.add(cmd);
+  }
+  [[nodiscard]] bool given() const { return !background.empty() || sky.given(); }
+
+  // B, and the sky it came from (when it did) into `out["sky"]`.
+  CandelaPerM2 resolve(Json& out) const {
+    if (!background.empty() && sky.given()) {
+      throw UsageError("--background: give it or --lat/--lon/--time, not both");
+    }
+    if (background.empty() && !sky.given()) {
+      throw UsageError("--background is required (cd/m2, nt, fL), or --lat/--lon/--time");
+    }
+    if (!background.empty()) return parse_option("--background", background, parse_luminance);
+    const SkyState s = sky.evaluate();
+    out["sky"] = sky_json(s);
+    return s.background;
+  }
+};
+
 // --- rvr threshold ------------------------------------------------------------------------------
 
 void add_threshold(CLI::App& rvr) {
@@ -163,7 +192,8 @@ void add_forward(CLI::App& rvr) {
     ThresholdArgs threshold;
     LightArgs light;
     InstrumentArgs instrument;
-    std::string sigma, mor, background, rules = "faa", runway;
+    BackgroundArgs background;
+    std::string sigma, mor, rules = "faa", runway;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -172,8 +202,7 @@ void add_forward(CLI::App& rvr) {
   auto* mor_opt = cmd->add_option("--mor", args->mor, "meteorological optical range (m, km, ft)");
   sigma_opt->excludes(mor_opt);
   mor_opt->excludes(sigma_opt);
-  cmd->add_option("--background", args->background, "background luminance B (cd/m2, nt, fL)")
-      ->required();
+  args->background.add(*cmd);
   args->light.add(*cmd, true);
   args->threshold.add(*cmd, "--threshold", true);
   args->instrument.add(*cmd);
@@ -193,7 +222,8 @@ void add_forward(CLI::App& rvr) {
     const PerMetre sigma = args->sigma.empty()
                                ? extinction_from_mor(parse_option("--mor", args->mor, parse_length))
                                : parse_option("--sigma", args->sigma, parse_extinction);
-    const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
+    Json sky;
+    const CandelaPerM2 b = args->background.resolve(sky);
     const auto model = args->threshold.build();
     const Candela light = args->light.intensity();
     const RvrReading r = instrument_rvr(sigma, b, light, *model, args->instrument.options());
@@ -210,6 +240,7 @@ void add_forward(CLI::App& rvr) {
     out["background_cd_m2"] = b.value();
     out["light_cd"] = light.value();
     out["reported"] = reported_json(r.rvr, parse_reporting_rules(args->rules), args->runway);
+    if (!sky.empty()) out["sky"] = sky["sky"];
     print_result(out, args->json);
   });
 }
@@ -221,22 +252,23 @@ void add_inverse(CLI::App& rvr) {
     ThresholdArgs threshold;
     LightArgs light;
     InstrumentArgs instrument;
-    std::string rvr, background;
+    BackgroundArgs background;
+    std::string rvr;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = rvr.add_subcommand(
       "inverse", "the extinction a simulator must render for the instrument to read an RVR");
   cmd->add_option("--rvr", args->rvr, "runway visual range to simulate (m, km, ft)")->required();
-  cmd->add_option("--background", args->background, "background luminance B (cd/m2, nt, fL)")
-      ->required();
+  args->background.add(*cmd);
   args->light.add(*cmd, true);
   args->threshold.add(*cmd, "--threshold", true);
   args->instrument.add(*cmd);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     const Metres rvr_m = parse_option("--rvr", args->rvr, parse_length);
-    const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
+    Json sky;
+    const CandelaPerM2 b = args->background.resolve(sky);
     const auto model = args->threshold.build();
     const Candela light = args->light.intensity();
     ExtinctionSetting s;
@@ -256,6 +288,7 @@ void add_inverse(CLI::App& rvr) {
     out["rvr_m"] = rvr_m.value();
     out["background_cd_m2"] = b.value();
     out["light_cd"] = light.value();
+    if (!sky.empty()) out["sky"] = sky["sky"];
     print_result(out, args->json);
   });
 }
@@ -282,21 +315,32 @@ void add_table(CLI::App& rvr) {
     ThresholdArgs threshold;
     LightArgs light;
     InstrumentArgs instrument;
+    BackgroundArgs background;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = rvr.add_subcommand(
-      "table", "extinction for each approach category's minimum RVR, by day, twilight and night");
+      "table",
+      "extinction for each approach category's minimum RVR, by day, twilight and night (or at "
+      "--background, or under the sky at --lat/--lon/--time)");
   args->threshold.add(*cmd, "--threshold", false);
   args->light.add(*cmd, false);
   args->instrument.add(*cmd);
+  args->background.add(*cmd);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     const auto model = args->threshold.build();
     const Candela light = args->light.intensity();
+    // The three standard lightings, or the one background given.
+    std::vector<Lighting> lightings(kLightings.begin(), kLightings.end());
+    Json sky;
+    if (args->background.given()) {
+      const CandelaPerM2 b = args->background.resolve(sky);
+      lightings = {Lighting{sky.empty() ? "given" : "sky", b.value()}};
+    }
     Json rows = Json::array();
     for (const Category& c : kCategories) {
-      for (const Lighting& l : kLightings) {
+      for (const Lighting& l : lightings) {
         const Metres rvr_m = feet(c.minimum_rvr_ft);
         const CandelaPerM2 b(l.background_cd_m2);
         Json row;
@@ -325,9 +369,17 @@ void add_table(CLI::App& rvr) {
       Json out;
       out["threshold_model"] = std::string(model->name());
       out["light_cd"] = light.value();
+      if (!sky.empty()) out["sky"] = sky["sky"];
       out["rows"] = rows;
       print_result(out, true);
       return;
+    }
+    if (!sky.empty()) {
+      std::printf("sky at %s: sun elevation %.2f deg, ambient %s lx, background %s cd/m2\n",
+                  sky["sky"]["time"].get<std::string>().c_str(),
+                  sky["sky"]["sun"]["elevation_deg"].get<double>(),
+                  format_number(sky["sky"]["ambient_illuminance_lx"].get<double>(), 4).c_str(),
+                  format_number(sky["sky"]["background_luminance_cd_m2"].get<double>(), 4).c_str());
     }
     std::printf("RVR inverse: threshold %s, lights %s cd (step %d)\n",
                 std::string(model->name()).c_str(), format_number(light.value(), 6).c_str(),

@@ -12,8 +12,9 @@ namespace caligo {
 namespace {
 
 struct UnitSpelling {
-  std::string_view symbol;  // compared case-insensitively, spaces removed
-  double to_si;             // multiply the number by this to get SI
+  std::string_view symbol;  // compared case-insensitively
+  double to_si;             // SI value = number * to_si + offset
+  double offset = 0.0;      // only temperatures have one
 };
 
 std::string_view trim(std::string_view s) {
@@ -33,8 +34,10 @@ bool same_symbol(std::string_view given, std::string_view symbol) {
 }
 
 // Parses "<number><unit>" and returns the value in SI. `kind` and `expected` go into messages.
+enum class Sign { positive, non_negative, any };
+
 double parse_quantity(std::string_view text, std::string_view kind, std::string_view expected,
-                      std::span<const UnitSpelling> units) {
+                      std::span<const UnitSpelling> units, Sign sign = Sign::positive) {
   const std::string_view s = trim(text);
   if (s.empty()) {
     throw UnitError("empty value: expected " + std::string(kind) + " in " + std::string(expected));
@@ -66,13 +69,16 @@ double parse_quantity(std::string_view text, std::string_view kind, std::string_
     throw UnitError("unknown unit '" + std::string(unit) + "' for " + std::string(kind) +
                     ": expected " + std::string(expected));
   }
-  const double si = number * it->to_si;
+  const double si = number * it->to_si + it->offset;
   if (!std::isfinite(si)) {
     throw UnitError("'" + std::string(s) + "' overflows when converted to SI");
   }
-  if (!(si > 0.0)) {
+  if (sign == Sign::positive && !(si > 0.0)) {
     throw UnitError("'" + std::string(s) + "': " + std::string(kind) +
                     " must be greater than zero");
+  }
+  if (sign == Sign::non_negative && si < 0.0) {
+    throw UnitError("'" + std::string(s) + "': " + std::string(kind) + " must not be negative");
   }
   return si;
 }
@@ -106,6 +112,24 @@ constexpr std::array kExtinctionUnits{
     UnitSpelling{"1/km", 1e-3},
 };
 
+constexpr std::array kPressureUnits{
+    UnitSpelling{"hPa", 1.0},  UnitSpelling{"mbar", 1.0},           UnitSpelling{"Pa", 0.01},
+    UnitSpelling{"kPa", 10.0}, UnitSpelling{"inHg", 33.8638866667},
+};
+// Temperatures are returned in °C, the unit the refraction formula takes.
+constexpr std::array kTemperatureUnits{
+    UnitSpelling{"C", 1.0},
+    UnitSpelling{"\xc2\xb0"
+                 "C",
+                 1.0},  // °C
+    UnitSpelling{"degC", 1.0},
+    UnitSpelling{"K", 1.0, -273.15},
+    UnitSpelling{"F", 5.0 / 9.0, -32.0 * 5.0 / 9.0},
+};
+constexpr std::array kAngleUnits{
+    UnitSpelling{"deg", 1.0}, UnitSpelling{"\xc2\xb0", 1.0},  // °
+};
+
 }  // namespace
 
 Metres parse_length(std::string_view text) {
@@ -126,6 +150,35 @@ Lux parse_illuminance(std::string_view text) {
 
 PerMetre parse_extinction(std::string_view text) {
   return PerMetre(parse_quantity(text, "an extinction coefficient", "/m or /km", kExtinctionUnits));
+}
+
+Metres parse_elevation(std::string_view text) {
+  return Metres(parse_quantity(text, "an elevation", "m, km or ft", kLengthUnits, Sign::any));
+}
+
+double parse_pressure_hpa(std::string_view text) {
+  return parse_quantity(text, "a pressure", "hPa, mbar, Pa, kPa or inHg", kPressureUnits,
+                        Sign::non_negative);
+}
+
+double parse_temperature_c(std::string_view text) {
+  const double c =
+      parse_quantity(text, "a temperature", "C (degC), K or F", kTemperatureUnits, Sign::any);
+  if (!(c > -273.15)) {
+    throw UnitError("'" + std::string(trim(text)) + "' is at or below absolute zero");
+  }
+  return c;
+}
+
+double parse_degrees(std::string_view text) {
+  const std::string_view s = trim(text);
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec == std::errc() && ptr == s.data() + s.size() && !s.empty()) {
+    if (!std::isfinite(v)) throw UnitError("'" + std::string(s) + "' is not a finite number");
+    return v;
+  }
+  return parse_quantity(text, "an angle", "degrees (deg)", kAngleUnits, Sign::any);
 }
 
 std::string format_number(double v, int digits) {

@@ -71,3 +71,51 @@ caligo_cli_test(bad_step 2 "--step"
   rvr table --step 6)
 caligo_cli_test(unreachable_with_cutoff 2 "--rvr: with the Koschmieder cut-off"
   rvr inverse --rvr 2000m --background 1cd/m2 --light 20cd --threshold faa --koschmieder-cutoff)
+
+# caligo sky: the NREL SPA reference point, series, and bad input.
+set(SPA --lat 39.742476 --lon -105.1786 --time 2003-10-17T12:30:30-07:00 --elevation 1830.14m
+        --pressure 820hPa --temperature 11C --delta-t 67)
+caligo_cli_test(sky_spa 0 "\"azimuth_deg\": 194\\.33[0-9]+,\n +\"elevation_deg\": 39\\.88"
+  sky ${SPA} --json)
+caligo_cli_test(sky_text 0 "background_luminance_cd_m2 +[0-9]"
+  sky --lat 47.45 --lon 8.56 --time 2026-12-13T16:00Z --sky overcast)
+caligo_cli_test(sky_airless 0 "sun\\.elevation_deg +39\\.87"
+  sky --lat 39.742476 --lon -105.1786 --time 2003-10-17T12:30:30-07:00 --elevation 1830.14m
+      --pressure 0hPa --delta-t 67)
+caligo_cli_test(sky_series_csv 0 "^time,sun_azimuth_deg[^\n]*(\n2026-12-13T1[5-7]:[0-9]0:00Z,[^\n]*){13}$"
+  sky --lat 47.45 --lon 8.56 --from 2026-12-13T15:30Z --to 2026-12-13T17:30Z --step 10min --csv)
+caligo_cli_test(sky_series_json 0 "\"time\": \"2026-12-13T15:40:00\\.000Z\""
+  sky --lat 47.45 --lon 8.56 --from 2026-12-13T15:30Z --to 2026-12-13T15:40Z --step 10min --json)
+caligo_cli_test(rvr_inverse_sky 0 "\"background_luminance_cd_m2\""
+  rvr inverse --rvr 550m --lat 47.45 --lon 8.56 --time 2026-12-13T16:00Z --sky thin
+              --light 10000cd --threshold icao --json)
+caligo_cli_test(rvr_table_sky 0 "sky at 2026-12-13T16:00:00\\.000Z"
+  rvr table --lat 47.45 --lon 8.56 --time 2026-12-13T16:00Z)
+
+caligo_cli_test(sky_bad_lat 2 "--lat: 91 is outside -90\\.\\.90 degrees"
+  sky --lat 91 --lon 0 --time 2026-12-13T16:00Z)
+caligo_cli_test(sky_bad_lon 2 "--lon: -181 is outside"
+  sky --lat 0 --lon -181 --time 2026-12-13T16:00Z)
+caligo_cli_test(sky_bad_time 2 "--time: time 'yesterday'"
+  sky --lat 0 --lon 0 --time yesterday)
+caligo_cli_test(sky_time_without_zone 2 "missing zone designator"
+  sky --lat 0 --lon 0 --time 2026-12-13T16:00:00)
+caligo_cli_test(sky_no_time 2 "--time: required"
+  sky --lat 0 --lon 0)
+caligo_cli_test(sky_zero_step 2 "--step: duration '0min' must be finite and greater than zero"
+  sky --lat 0 --lon 0 --from 2026-12-13T15:30Z --to 2026-12-13T17:30Z --step 0min)
+caligo_cli_test(sky_negative_step 2 "--step: .*greater than zero"
+  sky --lat 0 --lon 0 --from 2026-12-13T15:30Z --to 2026-12-13T17:30Z --step -5min)
+caligo_cli_test(sky_too_many_rows 2 "rows exceed the limit of 1e6"
+  sky --lat 0 --lon 0 --from 2026-01-01T00:00Z --to 2027-01-01T00:00Z --step 1s)
+caligo_cli_test(sky_backwards 2 "--to: .* is before --from"
+  sky --lat 0 --lon 0 --from 2026-12-13T17:30Z --to 2026-12-13T15:30Z --step 10min)
+caligo_cli_test(sky_bad_condition 2 "--sky: sky condition 'cloudy'"
+  sky --lat 0 --lon 0 --time 2026-12-13T16:00Z --sky cloudy)
+caligo_cli_test(sky_pressure_without_unit 2 "--pressure: '820' has no unit"
+  sky --lat 0 --lon 0 --time 2026-12-13T16:00Z --pressure 820)
+caligo_cli_test(sky_absolute_zero 2 "--temperature: .*absolute zero"
+  sky --lat 0 --lon 0 --time 2026-12-13T16:00Z --temperature -300C)
+caligo_cli_test(rvr_background_and_sky 2 "not both"
+  rvr inverse --rvr 550m --background 1cd/m2 --lat 0 --lon 0 --time 2026-12-13T16:00Z
+              --light 10000cd --threshold icao)

@@ -96,6 +96,11 @@ CandelaPerM2 parse_luminance(std::string_view text);  // cd/m2, nt, fL; > 0
 Candela parse_intensity(std::string_view text);       // cd, kcd; > 0
 Lux parse_illuminance(std::string_view text);         // lx, fc; > 0
 PerMetre parse_extinction(std::string_view text);     // /m, /km (also 1/m, 1/km); > 0
+Metres parse_elevation(std::string_view text);        // m, km, ft; any finite value
+double parse_pressure_hpa(std::string_view text);     // hPa, mbar, Pa, kPa, inHg; >= 0
+double parse_temperature_c(std::string_view text);    // C (degC), K, F; above 0 K
+// An angle in degrees: a plain number, or with "deg" or "°". Finite.
+double parse_degrees(std::string_view text);
 
 enum class LengthUnit { metres, feet };
 enum class LuminanceUnit { cd_per_m2, foot_lamberts };
