@@ -27,5 +27,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   check(caligo::parse_intensity, text);
   check(caligo::parse_illuminance, text);
   check(caligo::parse_extinction, text);
+  // Signed or zero-allowed quantities: finite, or a UnitError.
+  for (auto parse : {+[](std::string_view t) { return caligo::parse_elevation(t).value(); },
+                     +[](std::string_view t) { return caligo::parse_pressure_hpa(t); },
+                     +[](std::string_view t) { return caligo::parse_temperature_c(t); },
+                     +[](std::string_view t) { return caligo::parse_degrees(t); }}) {
+    try {
+      if (!std::isfinite(parse(text))) std::abort();
+    } catch (const caligo::UnitError&) {
+    }
+  }
   return 0;
 }
