@@ -4,6 +4,7 @@ add_library(caligo_core
   src/illumination.cpp
   src/time.cpp
   src/instrument.cpp
+  src/lightpoint.cpp
   src/threshold.cpp
   src/units.cpp
 )

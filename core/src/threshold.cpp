@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <toml++/toml.h>
+#include "toml_support.hpp"
 
 namespace caligo {
 namespace {
@@ -123,91 +123,33 @@ Lux CustomThreshold::threshold(CandelaPerM2 background, std::optional<Radians>) 
   return Lux(std::pow(10.0, y));
 }
 
-namespace {
-
-std::string where(const std::string& source, const toml::node& node, std::string_view key) {
-  std::ostringstream s;
-  s << source << ":" << node.source().begin.line << ": key '" << key << "'";
-  return s.str();
-}
-
-double required_number(const toml::table& table, std::string_view key, const std::string& source,
-                       const std::string& context) {
-  const toml::node* node = table.get(key);
-  if (node == nullptr) {
-    std::ostringstream s;
-    s << source << ":" << table.source().begin.line << ": " << context << " lacks key '" << key
-      << "'";
-    throw CalibrationError(s.str());
-  }
-  const std::optional<double> v = node->value<double>();
-  if (!v || !(node->is_floating_point() || node->is_integer())) {
-    throw CalibrationError(where(source, *node, key) + " must be a number");
-  }
-  if (!std::isfinite(*v)) throw CalibrationError(where(source, *node, key) + " must be finite");
-  return *v;
-}
-
-void refuse_unknown_keys(const toml::table& table, std::initializer_list<std::string_view> known,
-                         const std::string& source) {
-  for (const auto& [key, node] : table) {
-    if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
-      throw CalibrationError(where(source, node, key.str()) + " is not part of the format");
-    }
-  }
-}
-
-}  // namespace
-
 CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::string source_name) {
-  toml::table doc;
-  try {
-    doc = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream s;
-    s << source_name << ":" << e.source().begin.line << ": " << e.description();
-    throw CalibrationError(s.str());
-  }
-  refuse_unknown_keys(doc, {"format", "version", "label", "point"}, source_name);
-
-  const toml::node* format = doc.get("format");
-  if (format == nullptr || format->value<std::string>() != "caligo.threshold-calibration") {
-    throw CalibrationError(source_name +
-                           ":1: key 'format' must be \"caligo.threshold-calibration\"");
-  }
-  const toml::node* version = doc.get("version");
-  if (version == nullptr || version->value<std::int64_t>() != 1) {
-    throw CalibrationError(source_name + ": key 'version' must be 1 (the only version so far)");
-  }
-  std::string label = "custom";
-  if (const toml::node* l = doc.get("label")) {
-    if (!l->is_string())
-      throw CalibrationError(where(source_name, *l, "label") + " must be a string");
-    label = *l->value<std::string>();
-  }
+  const toml_support::Reader<CalibrationError> in(source_name);
+  const toml::table doc = in.parse(toml_text);
+  in.refuse_unknown_keys(doc, {"format", "version", "label", "point"});
+  in.require_header(doc, "caligo.threshold-calibration");
+  const std::string label = in.optional_string(doc, "label").value_or("custom");
   const toml::node* pts = doc.get("point");
   if (pts == nullptr || !pts->is_array_of_tables()) {
     throw CalibrationError(source_name + ": needs [[point]] tables (at least two)");
   }
   std::vector<ThresholdPoint> points;
-  for (const toml::node& item : *pts->as_array()) {
-    const toml::table& t = *item.as_table();
+  in.each_table(doc, "point", [&](const toml::table& t) {
     const std::string context = "[[point]] " + std::to_string(points.size() + 1);
-    refuse_unknown_keys(t, {"log10_background_cd_m2", "log10_threshold_lx"}, source_name);
-    points.push_back({required_number(t, "log10_background_cd_m2", source_name, context),
-                      required_number(t, "log10_threshold_lx", source_name, context)});
+    in.refuse_unknown_keys(t, {"log10_background_cd_m2", "log10_threshold_lx"});
+    points.push_back({in.number(t, "log10_background_cd_m2", context),
+                      in.number(t, "log10_threshold_lx", context)});
     if (points.size() >= 2 && !(points.back().log10_background_cd_m2 >
                                 points[points.size() - 2].log10_background_cd_m2)) {
-      throw CalibrationError(
-          where(source_name, *t.get("log10_background_cd_m2"), "log10_background_cd_m2") +
-          " must increase from one [[point]] to the next");
+      in.fail(*t.get("log10_background_cd_m2"), "log10_background_cd_m2",
+              "must increase from one [[point]] to the next");
     }
-  }
+  });
   if (points.size() < 2) {
     throw CalibrationError(source_name + ": needs at least two [[point]] tables");
   }
   try {
-    return CustomThreshold(std::move(points), std::move(label));
+    return CustomThreshold(std::move(points), label);
   } catch (const std::invalid_argument& e) {
     throw CalibrationError(source_name + ": " + e.what());
   }

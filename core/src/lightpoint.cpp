@@ -1,0 +1,153 @@
+#include "caligo/core/lightpoint.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace caligo {
+namespace {
+
+constexpr double kDeg = kPi / 180.0;
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument(what);
+}
+
+bool in_open(double v, double lo, double hi) {
+  return std::isfinite(v) && v > lo && v < hi;
+}
+
+}  // namespace
+
+void BeamPattern::validate() const {
+  require(in_open(main_horizontal_deg, 0, 89) && in_open(half_horizontal_deg, 0, 89) &&
+              in_open(tenth_horizontal_deg, 0, 89),
+          "beam: horizontal half-angles must lie in (0, 89) degrees");
+  require(in_open(main_vertical_deg, 0, 89) && in_open(half_vertical_deg, 0, 89) &&
+              in_open(tenth_vertical_deg, 0, 89),
+          "beam: vertical half-angles must lie in (0, 89) degrees");
+  require(main_horizontal_deg < half_horizontal_deg && half_horizontal_deg < tenth_horizontal_deg,
+          "beam: horizontal half-angles must grow from the main beam to the 50 % and 10 % curves");
+  require(main_vertical_deg < half_vertical_deg && half_vertical_deg < tenth_vertical_deg,
+          "beam: vertical half-angles must grow from the main beam to the 50 % and 10 % curves");
+  require(std::isfinite(toe_in_deg) && std::fabs(toe_in_deg) <= 45.0,
+          "beam: toe-in must lie within ±45 degrees");
+  require(std::isfinite(elevation_setting_deg) && elevation_setting_deg >= -10.0 &&
+              elevation_setting_deg <= 45.0,
+          "beam: elevation setting must lie in -10..45 degrees");
+}
+
+// Along the ray from the axis through (x, y) in the tangent plane, each curve k lies at
+// t_k = t / ρ_k, with t = |(x, y)| and ρ_k = sqrt((x/A_k)² + (y/B_k)²). The intensity is
+// piecewise linear in t through (t1, 1), (t2, 0.5), (t3, 0.1), (t3 + (t3 - t2), 0).
+double BeamPattern::fraction(double forward, double right, double up) const {
+  if (omnidirectional) return 1.0;
+  if (!(forward > 0.0)) return 0.0;
+  const double horizontal = std::hypot(forward, right);
+  const double x = right / forward;  // tan of the horizontal angle
+  const double y = up / horizontal;  // tan of the vertical angle
+  const double t = std::hypot(x, y);
+  const auto rho = [&](double a_deg, double b_deg) {
+    return std::hypot(x / std::tan(a_deg * kDeg), y / std::tan(b_deg * kDeg));
+  };
+  const double r1 = rho(main_horizontal_deg, main_vertical_deg);
+  if (r1 <= 1.0) return 1.0;
+  const double t1 = t / r1;
+  const double t2 = t / rho(half_horizontal_deg, half_vertical_deg);
+  const double t3 = t / rho(tenth_horizontal_deg, tenth_vertical_deg);
+  if (t <= t2) return 1.0 - 0.5 * (t - t1) / (t2 - t1);
+  if (t <= t3) return 0.5 - 0.4 * (t - t2) / (t3 - t2);
+  const double t4 = t3 + (t3 - t2);
+  if (t < t4) return 0.1 * (t4 - t) / (t4 - t3);
+  return 0.0;
+}
+
+double BeamPattern::fraction_at_angles(double horizontal_deg, double vertical_deg) const {
+  // Direction with the given azimuth and elevation from the axis.
+  const double h = horizontal_deg * kDeg, v = vertical_deg * kDeg;
+  return fraction(std::cos(v) * std::cos(h), std::cos(v) * std::sin(h), std::sin(v));
+}
+
+void FlashSequence::validate() const {
+  require(std::isfinite(period_s) && period_s > 0.0 && period_s <= 3600.0,
+          "flash: period must lie in (0, 3600] s");
+  require(std::isfinite(on_s) && on_s > 0.0 && on_s <= period_s,
+          "flash: on-time must lie in (0, period]");
+  require(std::isfinite(phase_s), "flash: phase must be finite");
+}
+
+bool FlashSequence::on_during(double t_s, double frame_s, double extra_phase_s) const {
+  // Position of the frame start within the period; the flash [0, on) of this or the next
+  // period overlaps [u, u + frame).
+  double u = std::fmod(t_s - phase_s - extra_phase_s, period_s);
+  if (u < 0.0) u += period_s;
+  return u < on_s || u + frame_s > period_s;
+}
+
+std::string_view to_string(DisplayMode m) {
+  switch (m) {
+    case DisplayMode::raster:
+      return "raster";
+    case DisplayMode::calligraphic:
+      return "calligraphic";
+    case DisplayMode::either:
+      return "either";
+  }
+  return "?";
+}
+
+DisplayMode parse_display_mode(std::string_view text) {
+  if (text == "raster") return DisplayMode::raster;
+  if (text == "calligraphic") return DisplayMode::calligraphic;
+  if (text == "either") return DisplayMode::either;
+  throw std::invalid_argument("display mode '" + std::string(text) +
+                              "': expected raster, calligraphic or either");
+}
+
+namespace {
+constexpr std::string_view kKindNames[kLightKindCount] = {"edge",
+                                                          "centreline",
+                                                          "approach",
+                                                          "approach_side_row",
+                                                          "approach_crossbar",
+                                                          "approach_flasher",
+                                                          "tdz",
+                                                          "threshold",
+                                                          "end",
+                                                          "reil",
+                                                          "other"};
+}
+
+std::string_view to_string(LightKind k) {
+  return kKindNames[static_cast<int>(k)];
+}
+
+LightKind parse_light_kind(std::string_view text) {
+  for (int i = 0; i < kLightKindCount; ++i) {
+    if (kKindNames[i] == text) return static_cast<LightKind>(i);
+  }
+  throw std::invalid_argument("light kind '" + std::string(text) +
+                              "': expected edge, centreline, approach, approach_side_row, "
+                              "approach_crossbar, approach_flasher, tdz, threshold, end, reil "
+                              "or other");
+}
+
+void LightDefinition::validate() const {
+  const std::string who = "light definition '" + name + "': ";
+  require(std::isfinite(intensity.value()) && intensity.value() > 0.0 && intensity.value() <= 1e7,
+          who + "intensity must lie in (0, 1e7] cd");
+  require(std::isfinite(lens_diameter.value()) && lens_diameter.value() > 0.0 &&
+              lens_diameter.value() <= 10.0,
+          who + "lens diameter must lie in (0, 10] m");
+  require(std::isfinite(colour.x) && std::isfinite(colour.y) && colour.x > 0 && colour.y > 0 &&
+              colour.x + colour.y <= 1.0,
+          who + "chromaticity must have x > 0, y > 0, x + y <= 1");
+  require(step_group >= 0 && step_group < 64, who + "step group must lie in 0..63");
+  try {
+    beam.validate();
+    if (flash) flash->validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(who + e.what());
+  }
+}
+
+}  // namespace caligo

@@ -1,0 +1,149 @@
+// Reading caligo's TOML formats with errors that name the file, the line and the key.
+// Internal to caligo::core (not a public header).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include <toml++/toml.h>
+
+namespace caligo::toml_support {
+
+// `Error` is the exception a format throws (CalibrationError, SceneError, ...).
+template <class Error>
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[nodiscard]] const std::string& source() const { return source_; }
+
+  toml::table parse(std::string_view text) const {
+    try {
+      return toml::parse(text, source_);
+    } catch (const toml::parse_error& e) {
+      std::ostringstream s;
+      s << source_ << ":" << e.source().begin.line << ": " << e.description();
+      throw Error(s.str());
+    }
+  }
+
+  [[nodiscard]] std::string where(const toml::node& node, std::string_view key) const {
+    std::ostringstream s;
+    s << source_ << ":" << node.source().begin.line << ": key '" << key << "'";
+    return s.str();
+  }
+
+  [[noreturn]] void fail(const toml::node& node, std::string_view key,
+                         const std::string& what) const {
+    throw Error(where(node, key) + " " + what);
+  }
+
+  [[noreturn]] void fail_missing(const toml::node& table, std::string_view context,
+                                 std::string_view key) const {
+    std::ostringstream s;
+    s << source_ << ":" << table.source().begin.line << ": " << context << " lacks key '" << key
+      << "'";
+    throw Error(s.str());
+  }
+
+  void refuse_unknown_keys(const toml::table& table,
+                           std::initializer_list<std::string_view> known) const {
+    for (const auto& [key, node] : table) {
+      if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
+        fail(node, key.str(), "is not part of the format");
+      }
+    }
+  }
+
+  [[nodiscard]] std::optional<double> optional_number(const toml::table& t,
+                                                      std::string_view key) const {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) return std::nullopt;
+    if (!(node->is_floating_point() || node->is_integer())) fail(*node, key, "must be a number");
+    const double v = *node->value<double>();
+    if (!std::isfinite(v)) fail(*node, key, "must be finite");
+    return v;
+  }
+
+  [[nodiscard]] double number(const toml::table& t, std::string_view key,
+                              std::string_view context) const {
+    const std::optional<double> v = optional_number(t, key);
+    if (!v) fail_missing(t, context, key);
+    return *v;
+  }
+
+  // A number in [lo, hi], or `fallback` when absent.
+  [[nodiscard]] double number_in(const toml::table& t, std::string_view key, double lo, double hi,
+                                 double fallback) const {
+    const std::optional<double> v = optional_number(t, key);
+    if (!v) return fallback;
+    if (*v < lo || *v > hi) {
+      std::ostringstream s;
+      s << "must lie in " << lo << ".." << hi;
+      fail(*t.get(key), key, s.str());
+    }
+    return *v;
+  }
+
+  [[nodiscard]] std::optional<std::string> optional_string(const toml::table& t,
+                                                           std::string_view key) const {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) return std::nullopt;
+    if (!node->is_string()) fail(*node, key, "must be a string");
+    return *node->value<std::string>();
+  }
+
+  [[nodiscard]] std::string string(const toml::table& t, std::string_view key,
+                                   std::string_view context) const {
+    std::optional<std::string> v = optional_string(t, key);
+    if (!v) fail_missing(t, context, key);
+    return *v;
+  }
+
+  [[nodiscard]] bool boolean(const toml::table& t, std::string_view key, bool fallback) const {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) return fallback;
+    if (!node->is_boolean()) fail(*node, key, "must be true or false");
+    return *node->value<bool>();
+  }
+
+  [[nodiscard]] const toml::table* optional_table(const toml::table& t,
+                                                  std::string_view key) const {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) return nullptr;
+    if (!node->is_table()) fail(*node, key, "must be a table");
+    return node->as_table();
+  }
+
+  // The tables of an array of tables `[[key]]` (empty when absent).
+  template <class F>
+  void each_table(const toml::table& t, std::string_view key, F&& f) const {
+    const toml::node* node = t.get(key);
+    if (node == nullptr) return;
+    if (!node->is_array_of_tables()) fail(*node, key, "must be an array of tables [[...]]");
+    for (const toml::node& item : *node->as_array()) f(*item.as_table());
+  }
+
+  // `format = "<name>"` and `version = 1` at the top of a document.
+  void require_header(const toml::table& doc, std::string_view format_name) const {
+    const toml::node* format = doc.get("format");
+    if (format == nullptr || format->value<std::string>() != format_name) {
+      throw Error(source_ + ":1: key 'format' must be \"" + std::string(format_name) + "\"");
+    }
+    const toml::node* version = doc.get("version");
+    if (version == nullptr || version->value<std::int64_t>() != 1) {
+      throw Error(source_ + ": key 'version' must be 1 (the only version so far)");
+    }
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace caligo::toml_support
