@@ -1,12 +1,16 @@
 add_library(caligo_core
   src/atmosphere.cpp
+  src/conditions.cpp
   src/ephemeris.cpp
   src/illumination.cpp
   src/time.cpp
   src/instrument.cpp
   src/lightpoint.cpp
+  src/scene.cpp
+  src/scheduler.cpp
   src/threshold.cpp
   src/units.cpp
+  src/view.cpp
 )
 add_library(caligo::core ALIAS caligo_core)
 target_include_directories(caligo_core PUBLIC
@@ -15,3 +19,5 @@ target_link_libraries(caligo_core
   PUBLIC glm::glm
   PRIVATE tomlplusplus::tomlplusplus caligo::warnings)
 target_compile_features(caligo_core PUBLIC cxx_std_20)
+# The scheduler's per-light kernel must vectorise: sqrt without the errno path.
+set_source_files_properties(src/scheduler.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")

@@ -1,5 +1,6 @@
 #include "caligo/core/lightpoint.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -38,27 +39,26 @@ void BeamPattern::validate() const {
 
 // Along the ray from the axis through (x, y) in the tangent plane, each curve k lies at
 // t_k = t / ρ_k, with t = |(x, y)| and ρ_k = sqrt((x/A_k)² + (y/B_k)²). The intensity is
-// piecewise linear in t through (t1, 1), (t2, 0.5), (t3, 0.1), (t3 + (t3 - t2), 0).
+// piecewise linear in t through (t1, 1), (t2, 0.5), (t3, 0.1), (t3 + (t3 - t2), 0); with
+// q_k = 1/ρ_k = t_k/t each piece's parameter is a ratio of q's and t itself drops out.
+// The scheduler's vectorised kernel evaluates the same expressions in single precision.
 double BeamPattern::fraction(double forward, double right, double up) const {
   if (omnidirectional) return 1.0;
   if (!(forward > 0.0)) return 0.0;
-  const double horizontal = std::hypot(forward, right);
-  const double x = right / forward;  // tan of the horizontal angle
-  const double y = up / horizontal;  // tan of the vertical angle
-  const double t = std::hypot(x, y);
+  const double x = right / forward;                 // tan of the horizontal angle
+  const double y = up / std::hypot(forward, right);  // tan of the vertical angle
   const auto rho = [&](double a_deg, double b_deg) {
     return std::hypot(x / std::tan(a_deg * kDeg), y / std::tan(b_deg * kDeg));
   };
-  const double r1 = rho(main_horizontal_deg, main_vertical_deg);
-  if (r1 <= 1.0) return 1.0;
-  const double t1 = t / r1;
-  const double t2 = t / rho(half_horizontal_deg, half_vertical_deg);
-  const double t3 = t / rho(tenth_horizontal_deg, tenth_vertical_deg);
-  if (t <= t2) return 1.0 - 0.5 * (t - t1) / (t2 - t1);
-  if (t <= t3) return 0.5 - 0.4 * (t - t2) / (t3 - t2);
-  const double t4 = t3 + (t3 - t2);
-  if (t < t4) return 0.1 * (t4 - t) / (t4 - t3);
-  return 0.0;
+  const double rho1 = rho(main_horizontal_deg, main_vertical_deg);
+  if (rho1 <= 1.0) return 1.0;
+  const double rho2 = rho(half_horizontal_deg, half_vertical_deg);
+  const double rho3 = rho(tenth_horizontal_deg, tenth_vertical_deg);
+  const double q1 = 1.0 / rho1, q2 = 1.0 / rho2, q3 = 1.0 / rho3;
+  if (rho2 <= 1.0) return 1.0 - 0.5 * (1.0 - q1) / (q2 - q1);
+  if (rho3 <= 1.0) return 0.5 - 0.4 * (1.0 - q2) / (q3 - q2);
+  const double q4 = 2.0 * q3 - q2;
+  return 0.1 * std::max(q4 - 1.0, 0.0) / (q4 - q3);
 }
 
 double BeamPattern::fraction_at_angles(double horizontal_deg, double vertical_deg) const {

@@ -1,0 +1,49 @@
+// From what the instructor sets (RVR, time or background, light step) to what a frame needs
+// (sigma, B, E_t): the instrument model run backwards with the scene's own runway edge lights.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "caligo/core/illumination.hpp"
+#include "caligo/core/instrument.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/core/scheduler.hpp"
+
+namespace caligo {
+
+inline constexpr CandelaPerM2 kDefaultNightBackground{1e-3};
+
+struct ConditionInputs {
+  Metres rvr = feet(1200.0);
+  std::optional<CandelaPerM2> background;  // overrides the sky's
+  std::optional<UtcTime> time;             // the sky at the scene's reference point (or observer)
+  std::optional<Observer> observer;
+  SkyOptions sky{};
+  int light_step = 5;
+  LightStepTable step_table{};
+  InstrumentOptions instrument{};
+  std::string runway;  // landing end for the instrument and the eye; empty: the scene's first
+  std::optional<Candela> instrument_light;  // overrides the end's edge-light rating
+};
+
+struct Conditions {
+  std::size_t runway_end = 0;  // index into scene.runway_ends
+  CandelaPerM2 background{kDefaultNightBackground};
+  std::optional<SkyState> sky;
+  Candela instrument_intensity{0.0};  // at the step
+  ExtinctionSetting extinction{};
+  int light_step = 5;
+  double time_s = 0.0;  // frame clock: the Unix time of `time`, else 0
+
+  // A frame at `eye` under these conditions.
+  [[nodiscard]] FrameConditions frame(const EyePoint& eye,
+                                      const LightStepTable& table = {}) const;
+};
+
+// std::invalid_argument for an unknown runway or an end without edge lights (and no override);
+// std::domain_error when no atmosphere gives that RVR (FAA cut-off with weak lights).
+Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshold,
+                              const ConditionInputs& in);
+
+}  // namespace caligo

@@ -1,0 +1,126 @@
+// The common lightpoint scheduler: for every light, every frame, its physical visibility and the
+// display path that draws it.
+//
+// Per frame: cull by range (a uniform grid over the scene, so the cost follows the lights within
+// reach, not the size of the database), by beam (seen from behind, nothing) and by frustum; then
+// for each light the intensity toward the eye from its beam, E = I exp(-sigma R) / R² (Allard),
+// the visibility ratio V = E / E_t(B), screen position, angular size (lens diameter / R) and
+// flash state. Lights with V below the cull ratio are not drawn. Path: the definition's display
+// mode and the channel's calligraphic capability; when a channel's calligraphic time budget is
+// exceeded the least significant lights move to raster and are counted ("significance versus
+// stress").
+//
+// Deterministic: the work is split into fixed runs of lights and joined in order, so the output
+// is bit-identical whatever the thread count.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "caligo/core/instrument.hpp"
+#include "caligo/core/lightpoint.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/core/view.hpp"
+
+namespace caligo {
+
+struct FrameConditions {
+  PerMetre sigma{0.0};  // >= 0
+  Lux threshold{8e-7};  // E_t at the background B_w, > 0
+  int light_step = 5;   // 1..5, every step group
+  LightStepTable step_table{};
+  EyePoint eye{};
+  double time_s = 0.0;  // frame start, for flash sequences (seconds on any fixed clock)
+  double frame_s = 1.0 / 60.0;
+};
+
+struct SchedulerOptions {
+  // Lights delivering less than this multiple of threshold are not drawn (1: the visible ones).
+  double cull_visibility_ratio = 1.0;
+  // Calligraphic cost per point until the calligraphic module times the field exactly: mean slew,
+  // settle and dwell of a typical projector.
+  double calligraphic_point_cost_s = 5e-6;
+  int threads = 1;
+  double grid_cell_m = 250.0;
+};
+
+enum class DisplayPath : std::uint8_t { raster, calligraphic };
+std::string_view to_string(DisplayPath p);
+
+struct ScheduledLight {
+  std::uint32_t id;
+  std::uint32_t definition;
+  LightKind kind;
+  DisplayPath path;
+  std::uint16_t channel;
+  double range_m;
+  double intensity_cd;   // toward the eye, at the current step, from the beam
+  double illuminance_lx;  // at the eye
+  double visibility_ratio;
+  double screen_x_px, screen_y_px;
+  double angular_size_arcmin;
+};
+
+struct ChannelLights {
+  std::vector<ScheduledLight> raster;        // by light id
+  std::vector<ScheduledLight> calligraphic;  // by light id
+  int shed_to_raster = 0;                    // calligraphic candidates moved by the budget
+  double calligraphic_estimated_s = 0.0;
+};
+
+struct FrameCounts {
+  int lights_total = 0;
+  int evaluated = 0;  // within the grid cells that the cull radius reaches
+  int in_view = 0;    // of those, inside a channel's frustum
+  int visible = 0;    // in view, flash on, V >= 1
+  int raster = 0;
+  int calligraphic = 0;
+  int shed_to_raster = 0;
+  int flash_off = 0;  // in view and bright enough, but dark this frame
+  int culled = 0;     // lights_total - raster - calligraphic
+};
+
+struct FrameSchedule {
+  std::vector<ChannelLights> channels;
+  FrameCounts counts;
+  double cull_radius_m = 0.0;
+  // Range of the farthest visible light of each kind (0 when none is visible).
+  std::array<double, kLightKindCount> farthest_visible_m{};
+};
+
+class LightpointScheduler {
+ public:
+  // The scene and channels are validated (std::invalid_argument) and copied into the
+  // scheduler's own layout: lights sorted into grid cells, and by definition within a cell.
+  LightpointScheduler(const Scene& scene, std::vector<Channel> channels,
+                      SchedulerOptions options = {});
+
+  [[nodiscard]] FrameSchedule schedule(const FrameConditions& frame) const;
+
+  // The largest range at which any light of the scene could reach the cull ratio of threshold.
+  [[nodiscard]] double cull_radius_m(const FrameConditions& frame) const;
+
+  [[nodiscard]] const std::vector<Channel>& channels() const { return channels_; }
+  [[nodiscard]] std::size_t light_count() const { return id_.size(); }
+
+ private:
+  struct Run {  // lights [begin, end) of one definition in one cell
+    std::uint32_t begin, end, definition;
+  };
+  std::vector<LightDefinition> definitions_;
+  std::vector<Channel> channels_;
+  SchedulerOptions options_;
+  // Lights, structure of arrays, in grid-cell order.
+  std::vector<double> x_, y_, z_;
+  std::vector<float> fx_, fy_, fz_, rx_, ry_, ux_, uy_, uz_;  // beam axes (right has no z)
+  std::vector<float> flash_phase_;
+  std::vector<std::uint32_t> id_;
+  std::vector<LightKind> kind_;
+  std::vector<Run> runs_;
+  std::vector<std::uint32_t> cell_first_run_;  // size cells + 1
+  double grid_x0_ = 0, grid_y0_ = 0, cell_ = 250;
+  int nx_ = 1, ny_ = 1;
+};
+
+}  // namespace caligo

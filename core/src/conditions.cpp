@@ -1,0 +1,56 @@
+#include "caligo/core/conditions.hpp"
+
+#include <stdexcept>
+
+namespace caligo {
+
+FrameConditions Conditions::frame(const EyePoint& eye, const LightStepTable& table) const {
+  FrameConditions f;
+  f.sigma = extinction.sigma;
+  f.threshold = extinction.threshold;
+  f.light_step = light_step;
+  f.step_table = table;
+  f.eye = eye;
+  f.time_s = time_s;
+  return f;
+}
+
+Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshold,
+                              const ConditionInputs& in) {
+  if (scene.runway_ends.empty() && !in.instrument_light) {
+    throw std::invalid_argument(
+        "the scene has no runway: give the instrument's light intensity explicitly");
+  }
+  Conditions c;
+  if (!in.runway.empty()) {
+    bool found = false;
+    for (std::size_t i = 0; i < scene.runway_ends.size(); ++i) {
+      if (scene.runway_ends[i].designator == in.runway) c.runway_end = i, found = true;
+    }
+    if (!found) throw std::invalid_argument("the scene has no runway end '" + in.runway + "'");
+  }
+  c.light_step = in.light_step;
+  if (in.time) {
+    c.time_s = in.time->unix_seconds;
+    c.sky = evaluate_sky(*in.time, in.observer.value_or(scene.reference), in.sky);
+    c.background = c.sky->background;
+  }
+  if (in.background) c.background = *in.background;
+  Candela rating{0.0};
+  if (in.instrument_light) {
+    rating = *in.instrument_light;
+  } else {
+    const RunwayEnd& end = scene.runway_ends[c.runway_end];
+    if (!end.edge_definition) {
+      throw std::invalid_argument("runway end " + end.designator +
+                                  " has no edge lights for the RVR instrument");
+    }
+    rating = scene.definitions[*end.edge_definition].intensity;
+  }
+  c.instrument_intensity = intensity_at_step(rating, in.light_step, in.step_table);
+  c.extinction =
+      extinction_for_rvr(in.rvr, c.background, c.instrument_intensity, threshold, in.instrument);
+  return c;
+}
+
+}  // namespace caligo
