@@ -3,3 +3,7 @@ find_package(benchmark REQUIRED)
 # Each figure is read as a ratio against a floor measured in the same run (machines are shared).
 add_executable(caligo_core_bench core_bench.cpp)
 target_link_libraries(caligo_core_bench PRIVATE caligo::core benchmark::benchmark caligo::warnings)
+
+add_executable(caligo_scheduler_bench scheduler_bench.cpp)
+target_link_libraries(caligo_scheduler_bench PRIVATE caligo::core benchmark::benchmark
+                                                     caligo::warnings)

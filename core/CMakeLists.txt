@@ -19,5 +19,7 @@ target_link_libraries(caligo_core
   PUBLIC glm::glm
   PRIVATE tomlplusplus::tomlplusplus caligo::warnings)
 target_compile_features(caligo_core PUBLIC cxx_std_20)
-# The scheduler's per-light kernel must vectorise: sqrt without the errno path.
-set_source_files_properties(src/scheduler.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno")
+# The scheduler's per-light kernel must vectorise: sqrt without the errno path, and compares
+# and selects that may be if-converted (neither changes a result: caligo reads no errno and traps
+# no floating-point exception).
+set_source_files_properties(src/scheduler.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

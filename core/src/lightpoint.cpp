@@ -45,7 +45,7 @@ void BeamPattern::validate() const {
 double BeamPattern::fraction(double forward, double right, double up) const {
   if (omnidirectional) return 1.0;
   if (!(forward > 0.0)) return 0.0;
-  const double x = right / forward;                 // tan of the horizontal angle
+  const double x = right / forward;                  // tan of the horizontal angle
   const double y = up / std::hypot(forward, right);  // tan of the vertical angle
   const auto rho = [&](double a_deg, double b_deg) {
     return std::hypot(x / std::tan(a_deg * kDeg), y / std::tan(b_deg * kDeg));

@@ -99,7 +99,8 @@ struct EndBuilder {
     p.east_m = frame.east(x, y);
     p.north_m = frame.north(x, y);
     p.up_m = frame.z0 + z;
-    p.axis_azimuth_deg = frame.axis_toward_approach(y, scene.definitions[definition].beam.toe_in_deg);
+    p.axis_azimuth_deg =
+        frame.axis_toward_approach(y, scene.definitions[definition].beam.toe_in_deg);
     p.flash_phase_s = flash_phase_s;
     scene.lights.push_back(p);
   }
@@ -117,16 +118,14 @@ LightDefinition flashing(LightDefinition d, double period_s, double on_s) {
 
 void add_approach(EndBuilder& b, ApproachSystem system) {
   Scene& s = b.scene;
-  const std::uint32_t centre =
-      define(s, def("approach centreline white", 20000, 0.2, kAviationWhite, kApproachBeam, 5,
-                    kApproachGroup));
-  const std::uint32_t crossbar =
-      define(s, def("approach crossbar white", 20000, 0.2, kAviationWhite, kApproachBeam, 5,
-                    kApproachGroup));
-  const std::uint32_t flasher = define(
-      s, flashing(def("approach sequenced flasher", 20000, 0.15, kAviationWhite, kFlasherBeam, 3,
-                      kApproachGroup),
-                  0.5, 0.02));
+  const std::uint32_t centre = define(s, def("approach centreline white", 20000, 0.2,
+                                             kAviationWhite, kApproachBeam, 5, kApproachGroup));
+  const std::uint32_t crossbar = define(s, def("approach crossbar white", 20000, 0.2,
+                                               kAviationWhite, kApproachBeam, 5, kApproachGroup));
+  const std::uint32_t flasher =
+      define(s, flashing(def("approach sequenced flasher", 20000, 0.15, kAviationWhite,
+                             kFlasherBeam, 3, kApproachGroup),
+                         0.5, 0.02));
   const double z = 0.5;
   // Centreline barrettes: 5 lights, 1.03 m apart (FAA L-850 style), one per station.
   const auto centreline_stations = [&](double from_ft, double to_ft, double step_ft) {
@@ -147,7 +146,8 @@ void add_approach(EndBuilder& b, ApproachSystem system) {
     b.bar(crossbar, LightKind::approach_crossbar, -ft * kFoot, -4.5, -1.5, per_side, z);
   };
   switch (system) {
-    case ApproachSystem::none: return;
+    case ApproachSystem::none:
+      return;
     case ApproachSystem::alsf2: {  // 2400 ft, CAT II/III
       const std::uint32_t side = define(s, def("approach side row red", 5000, 0.2, kAviationRed,
                                                kSideRowBeam, 4, kApproachGroup));
@@ -219,8 +219,8 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
     const double spacing = end.centreline_spacing->value();
     const double cd = spacing < 20.0 ? 2500 : 5000;
     const std::string tag = spacing < 20.0 ? "centreline 15 m" : "centreline 30 m";
-    const std::uint32_t white = define(
-        s, def(tag + " white", cd, 0.2, kAviationWhite, kCentrelineBeam, 8, kRunwayGroup));
+    const std::uint32_t white =
+        define(s, def(tag + " white", cd, 0.2, kAviationWhite, kCentrelineBeam, 8, kRunwayGroup));
     const std::uint32_t red = define(
         s, def(tag + " red", 0.25 * cd, 0.2, kAviationRed, kCentrelineBeam, 8, kRunwayGroup));
     int index = 0;
@@ -271,20 +271,28 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
 
 std::string_view to_string(ApproachSystem a) {
   switch (a) {
-    case ApproachSystem::none: return "none";
-    case ApproachSystem::alsf2: return "ALSF-2";
-    case ApproachSystem::alsf1: return "ALSF-1";
-    case ApproachSystem::malsr: return "MALSR";
-    case ApproachSystem::ssalr: return "SSALR";
+    case ApproachSystem::none:
+      return "none";
+    case ApproachSystem::alsf2:
+      return "ALSF-2";
+    case ApproachSystem::alsf1:
+      return "ALSF-1";
+    case ApproachSystem::malsr:
+      return "MALSR";
+    case ApproachSystem::ssalr:
+      return "SSALR";
   }
   return "?";
 }
 
 std::string_view to_string(EdgeLighting e) {
   switch (e) {
-    case EdgeLighting::none: return "none";
-    case EdgeLighting::hirl: return "HIRL";
-    case EdgeLighting::mirl: return "MIRL";
+    case EdgeLighting::none:
+      return "none";
+    case EdgeLighting::hirl:
+      return "HIRL";
+    case EdgeLighting::mirl:
+      return "MIRL";
   }
   return "?";
 }
@@ -348,8 +356,7 @@ Chromaticity read_colour(const Reader& in, const toml::table& t) {
 }
 
 // [a, b] pairs of half-angles in degrees.
-void read_pair(const Reader& in, const toml::table& t, std::string_view key, double& a,
-               double& b) {
+void read_pair(const Reader& in, const toml::table& t, std::string_view key, double& a, double& b) {
   const toml::node* node = t.get(key);
   if (node == nullptr) return;
   const toml::array* arr = node->as_array();
@@ -407,21 +414,31 @@ RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_v
   RunwayEndLighting e;
   e.designator = in.string(t, "designator", context);
   const std::string approach = in.optional_string(t, "approach").value_or("none");
-  if (approach == "ALSF-2") e.approach = ApproachSystem::alsf2;
-  else if (approach == "ALSF-1") e.approach = ApproachSystem::alsf1;
-  else if (approach == "MALSR") e.approach = ApproachSystem::malsr;
-  else if (approach == "SSALR") e.approach = ApproachSystem::ssalr;
+  if (approach == "ALSF-2")
+    e.approach = ApproachSystem::alsf2;
+  else if (approach == "ALSF-1")
+    e.approach = ApproachSystem::alsf1;
+  else if (approach == "MALSR")
+    e.approach = ApproachSystem::malsr;
+  else if (approach == "SSALR")
+    e.approach = ApproachSystem::ssalr;
   else if (approach != "none") {
     in.fail(*t.get("approach"), "approach", "must be ALSF-2, ALSF-1, MALSR, SSALR or none");
   }
   const std::string edge = in.optional_string(t, "edge").value_or("HIRL");
-  if (edge == "HIRL") e.edge = EdgeLighting::hirl;
-  else if (edge == "MIRL") e.edge = EdgeLighting::mirl;
-  else if (edge == "none") e.edge = EdgeLighting::none;
-  else in.fail(*t.get("edge"), "edge", "must be HIRL, MIRL or none");
+  if (edge == "HIRL")
+    e.edge = EdgeLighting::hirl;
+  else if (edge == "MIRL")
+    e.edge = EdgeLighting::mirl;
+  else if (edge == "none")
+    e.edge = EdgeLighting::none;
+  else
+    in.fail(*t.get("edge"), "edge", "must be HIRL, MIRL or none");
   const std::string centreline = in.optional_string(t, "centreline").value_or("none");
-  if (centreline == "15m") e.centreline_spacing = Metres(15.0);
-  else if (centreline == "30m") e.centreline_spacing = Metres(30.0);
+  if (centreline == "15m")
+    e.centreline_spacing = Metres(15.0);
+  else if (centreline == "30m")
+    e.centreline_spacing = Metres(30.0);
   else if (centreline != "none") {
     in.fail(*t.get("centreline"), "centreline", "must be \"15m\", \"30m\" or \"none\"");
   }
@@ -437,8 +454,8 @@ RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_v
 Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
   const Reader in(source_name);
   const toml::table doc = in.parse(toml_text);
-  in.refuse_unknown_keys(doc, {"format", "version", "name", "reference", "runway", "definition",
-                               "light"});
+  in.refuse_unknown_keys(
+      doc, {"format", "version", "name", "reference", "runway", "definition", "light"});
   in.require_header(doc, "caligo.scene");
   Scene scene;
   scene.name = in.optional_string(doc, "name").value_or(source_name);
@@ -553,6 +570,8 @@ reil = true
 )";
 }
 
-Scene default_scene() { return parse_scene(default_scene_toml(), "<default airport>"); }
+Scene default_scene() {
+  return parse_scene(default_scene_toml(), "<default airport>");
+}
 
 }  // namespace caligo

@@ -5,9 +5,11 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "caligo/core/atmosphere.hpp"
 
@@ -26,8 +28,8 @@ inline float exp_nonpositive(float x) {
   const float n = (clamped * 1.44269504f + 12582912.0f) - 12582912.0f;  // round to nearest
   const float r = (clamped - n * 0.693145752f) - n * 1.42860677e-6f;
   const float p =
-      1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6 + r * (1.0f / 24 + r * (1.0f / 120 +
-                                                                          r * (1.0f / 720))))));
+      1.0f + r * (1.0f + r * (0.5f + r * (1.0f / 6 +
+                                          r * (1.0f / 24 + r * (1.0f / 120 + r * (1.0f / 720))))));
   const std::int32_t bits = (static_cast<std::int32_t>(n) + 127) << 23;
   const float scale = std::bit_cast<float>(bits);
   return x < -87.0f ? 0.0f : p * scale;
@@ -45,10 +47,142 @@ struct ChannelFrame {
   float tan_h, tan_v;
 };
 
-struct Scratch {
-  std::unique_ptr<float[]> visibility, illuminance, intensity, range;
-  std::unique_ptr<std::uint16_t[]> mask;  // bit c: inside channel c's frustum
+// The light arrays the kernel reads, and the per-light results it writes.
+struct KernelArrays {
+  const float *x, *y, *z;  // relative to the centre of the light's grid cell
+  const float *fx, *fy, *fz, *rx, *ry, *ux, *uy, *uz;
+  float *visibility, *illuminance, *intensity, *range;
+  std::uint32_t* mask;
 };
+
+struct KernelFrame {
+  double eye_x, eye_y, eye_z;  // world
+  float sigma, inv_threshold;
+};
+
+// Pass 1 over lights [begin, end) of one definition: beam, Allard, visibility, frusta. Plain
+// float arithmetic on arrays with the channel count fixed at compile time, no calls and no
+// branches, so that the loop vectorises. kChannels = 0: any count up to 16 (not vectorised).
+template <int kChannels>
+[[gnu::always_inline]] inline void evaluate_lights_restrict(
+    const float* __restrict px, const float* __restrict py, const float* __restrict pz,
+    const float* __restrict fx, const float* __restrict fy, const float* __restrict fz,
+    const float* __restrict rx, const float* __restrict ry, const float* __restrict ux,
+    const float* __restrict uy, const float* __restrict uz, float* __restrict out_v,
+    float* __restrict out_e, float* __restrict out_i, float* __restrict out_r,
+    std::uint32_t* __restrict out_mask, const KernelFrame& f, const DefinitionFrame& d,
+    const ChannelFrame* channels, int channel_count, double cell_x, double cell_y,
+    std::uint32_t begin, std::uint32_t end) {
+  const float i0 = d.intensity_cd;
+  const float h1 = d.inv_tan_h[0], h2 = d.inv_tan_h[1], h3 = d.inv_tan_h[2];
+  const float v1 = d.inv_tan_v[0], v2 = d.inv_tan_v[1], v3 = d.inv_tan_v[2];
+  const float omni = d.omni ? 1.0f : 0.0f;
+  const int nch = kChannels > 0 ? kChannels : channel_count;
+  // The eye relative to the cell centre: the large coordinates cancel here, once per run, in
+  // double; per light only float offsets of at most a cell remain.
+  const float eye_x = static_cast<float>(f.eye_x - cell_x);
+  const float eye_y = static_cast<float>(f.eye_y - cell_y);
+  const float eye_z = static_cast<float>(f.eye_z);
+  const float sigma = f.sigma, inv_threshold = f.inv_threshold;
+  for (std::size_t k = begin; k < end; ++k) {
+    // From the light to the eye.
+    const float vx = eye_x - px[k];
+    const float vy = eye_y - py[k];
+    const float vz = eye_z - pz[k];
+    const float r2 = std::max(vx * vx + vy * vy + vz * vz, 1e-6f);
+    const float r = std::sqrt(r2);
+    const float fc = vx * fx[k] + vy * fy[k] + vz * fz[k];
+    const float rc = vx * rx[k] + vy * ry[k];
+    const float uc = vx * ux[k] + vy * uy[k] + vz * uz[k];
+    // Beam: tangent-plane coordinates and the elliptical radii of the three curves, with the
+    // expressions of BeamPattern::fraction.
+    const float fpos = std::max(fc, 1e-9f * r);
+    const float x = rc / fpos;
+    const float y = uc / std::sqrt(fpos * fpos + rc * rc);
+    const float rho1 = std::sqrt((x * h1) * (x * h1) + (y * v1) * (y * v1));
+    const float rho2 = std::sqrt((x * h2) * (x * h2) + (y * v2) * (y * v2));
+    const float rho3 = std::sqrt((x * h3) * (x * h3) + (y * v3) * (y * v3));
+    const float q1 = 1.0f / std::max(rho1, 1e-20f);
+    const float q2 = 1.0f / std::max(rho2, 1e-20f);
+    const float q3 = 1.0f / std::max(rho3, 1e-20f);
+    const float q4 = 2.0f * q3 - q2;
+    const float s1 = 1.0f - 0.5f * (1.0f - q1) / std::max(q2 - q1, 1e-20f);
+    const float s2 = 0.5f - 0.4f * (1.0f - q2) / std::max(q3 - q2, 1e-20f);
+    const float s3 = 0.1f * std::max(q4 - 1.0f, 0.0f) / std::max(q4 - q3, 1e-20f);
+    // Selects, innermost curve last (each a blend, not a branch).
+    float frac = s3;
+    frac = rho3 <= 1.0f ? s2 : frac;
+    frac = rho2 <= 1.0f ? s1 : frac;
+    frac = rho1 <= 1.0f ? 1.0f : frac;
+    frac = fc > 0.0f ? frac : 0.0f;
+    frac = std::max(frac, omni);
+    const float intensity = i0 * frac;
+    const float e = intensity * exp_nonpositive(-sigma * r) / r2;
+    out_i[k] = intensity;
+    out_e[k] = e;
+    out_v[k] = e * inv_threshold;
+    out_r[k] = r;
+    // Frusta: the light as seen from the eye is -v. Bitwise & rather than &&, and the channels
+    // unrolled at compile time: no branches in the loop.
+    const auto inside = [&](int c) -> unsigned {
+      const ChannelFrame& ch = channels[c];
+      const float zc = -(vx * ch.fx + vy * ch.fy + vz * ch.fz);
+      const float xc = -(vx * ch.rx + vy * ch.ry + vz * ch.rz);
+      const float yc = -(vx * ch.ux + vy * ch.uy + vz * ch.uz);
+      const bool in =
+          (zc > 1e-3f) & (std::fabs(xc) <= ch.tan_h * zc) & (std::fabs(yc) <= ch.tan_v * zc);
+      return in ? (1u << c) : 0u;
+    };
+    unsigned mask = 0;
+    if constexpr (kChannels > 0) {
+      [&]<int... C>(std::integer_sequence<int, C...>) {
+        ((mask |= inside(C)), ...);
+      }
+      (std::make_integer_sequence<int, kChannels>{});
+    } else {
+      for (int c = 0; c < nch; ++c) mask |= inside(c);
+    }
+    out_mask[k] = mask;
+  }
+}
+
+// The arrays as separate restrict-qualified parameters, so that the compiler knows the
+// outputs alias no input and vectorises without run-time alias checks; compiled for AVX-512,
+// AVX2 and the x86-64 baseline, chosen at load time by the CPU. The clones perform the same
+// IEEE single-precision operations (no fused multiply-add), so every clone gives the same bits.
+#define CALIGO_KERNEL(N)                                                                         \
+  [[gnu::target_clones("avx512f", "avx2", "default")]] void evaluate_lights_##N(                 \
+      const KernelArrays& a, const KernelFrame& f, const DefinitionFrame& d,                     \
+      const ChannelFrame* channels, int channel_count, double cell_x, double cell_y,             \
+      std::uint32_t begin, std::uint32_t end) {                                                  \
+    evaluate_lights_restrict<N>(a.x, a.y, a.z, a.fx, a.fy, a.fz, a.rx, a.ry, a.ux, a.uy, a.uz,   \
+                                a.visibility, a.illuminance, a.intensity, a.range, a.mask, f, d, \
+                                channels, channel_count, cell_x, cell_y, begin, end);            \
+  }
+CALIGO_KERNEL(0)
+CALIGO_KERNEL(1)
+CALIGO_KERNEL(2)
+CALIGO_KERNEL(3)
+CALIGO_KERNEL(4)
+#undef CALIGO_KERNEL
+
+using Kernel = void (*)(const KernelArrays&, const KernelFrame&, const DefinitionFrame&,
+                        const ChannelFrame*, int, double, double, std::uint32_t, std::uint32_t);
+
+Kernel kernel_for(int channels) {
+  switch (channels) {
+    case 1:
+      return &evaluate_lights_1;
+    case 2:
+      return &evaluate_lights_2;
+    case 3:
+      return &evaluate_lights_3;
+    case 4:
+      return &evaluate_lights_4;
+    default:
+      return &evaluate_lights_0;
+  }
+}
 
 }  // namespace
 
@@ -60,6 +194,10 @@ LightpointScheduler::LightpointScheduler(const Scene& scene, std::vector<Channel
                                          SchedulerOptions options)
     : definitions_(scene.definitions), channels_(std::move(channels)), options_(options) {
   scene.validate();
+  for (const LightDefinition& d : definitions_) {
+    significance_.push_back(d.significance);
+    calligraphic_allowed_.push_back(d.mode != DisplayMode::raster ? 1 : 0);
+  }
   if (channels_.empty() || channels_.size() > kMaxChannels) {
     throw std::invalid_argument("scheduler: between 1 and 16 channels");
   }
@@ -127,7 +265,12 @@ LightpointScheduler::LightpointScheduler(const Scene& scene, std::vector<Channel
     const double r[3] = {std::cos(az), -std::sin(az), 0.0};
     const double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
                          r[0] * f[1] - r[1] * f[0]};
-    x_[k] = p.east_m, y_[k] = p.north_m, z_[k] = p.up_m;
+    const std::size_t c = cell[order[k]];
+    const double cx = x0 + (static_cast<double>(c % nx_) + 0.5) * cell_;
+    const double cy = y0 + (static_cast<double>(c / nx_) + 0.5) * cell_;
+    x_[k] = static_cast<float>(p.east_m - cx);
+    y_[k] = static_cast<float>(p.north_m - cy);
+    z_[k] = static_cast<float>(p.up_m);
     fx_[k] = static_cast<float>(f[0]), fy_[k] = static_cast<float>(f[1]);
     fz_[k] = static_cast<float>(f[2]);
     rx_[k] = static_cast<float>(r[0]), ry_[k] = static_cast<float>(r[1]);
@@ -136,10 +279,9 @@ LightpointScheduler::LightpointScheduler(const Scene& scene, std::vector<Channel
     flash_phase_[k] = static_cast<float>(p.flash_phase_s);
     id_[k] = p.id;
     kind_[k] = p.kind;
-    const std::size_t c = cell[order[k]];
     if (runs_.empty() || cell[order[k - 1]] != c || runs_.back().definition != p.definition) {
-      runs_.push_back({static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k + 1),
-                       p.definition});
+      runs_.push_back(
+          {static_cast<std::uint32_t>(k), static_cast<std::uint32_t>(k + 1), p.definition, cx, cy});
     } else {
       runs_.back().end = static_cast<std::uint32_t>(k + 1);
     }
@@ -150,6 +292,15 @@ LightpointScheduler::LightpointScheduler(const Scene& scene, std::vector<Channel
   for (std::size_t c = 1; c < cell_first_run_.size(); ++c) {
     cell_first_run_[c] = std::max(cell_first_run_[c], cell_first_run_[c - 1]);
   }
+}
+
+double LightpointScheduler::read_all_light_arrays() const {
+  float sum = 0.0f;
+  for (std::size_t k = 0; k < id_.size(); ++k) {
+    sum += x_[k] + y_[k] + z_[k] + fx_[k] + fy_[k] + fz_[k] + rx_[k] + ry_[k] + ux_[k] + uy_[k] +
+           uz_[k] + flash_phase_[k];
+  }
+  return sum;
 }
 
 double LightpointScheduler::cull_radius_m(const FrameConditions& f) const {
@@ -163,6 +314,12 @@ double LightpointScheduler::cull_radius_m(const FrameConditions& f) const {
 }
 
 FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
+  FrameSchedule out;
+  schedule_into(f, out);
+  return out;
+}
+
+void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule& out) const {
   if (!std::isfinite(f.sigma.value()) || f.sigma.value() < 0.0) {
     throw std::invalid_argument("schedule: sigma must be finite and >= 0");
   }
@@ -173,8 +330,13 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
       !std::isfinite(f.time_s) || !(f.frame_s > 0.0)) {
     throw std::invalid_argument("schedule: eye position, time and frame period must be finite");
   }
-  FrameSchedule out;
   out.channels.resize(channels_.size());
+  for (ChannelLights& c : out.channels) {
+    c.raster.clear(), c.calligraphic.clear();
+    c.shed_to_raster = 0, c.calligraphic_estimated_s = 0.0;
+  }
+  out.counts = FrameCounts{};
+  out.farthest_visible_m.fill(0.0);
   out.counts.lights_total = static_cast<int>(id_.size());
   const double radius = cull_radius_m(f);
   out.cull_radius_m = radius;
@@ -182,8 +344,8 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
   std::vector<DefinitionFrame> defs(definitions_.size());
   for (std::size_t d = 0; d < defs.size(); ++d) {
     const LightDefinition& ld = definitions_[d];
-    defs[d].intensity_cd = static_cast<float>(
-        intensity_at_step(ld.intensity, f.light_step, f.step_table).value());
+    defs[d].intensity_cd =
+        static_cast<float>(intensity_at_step(ld.intensity, f.light_step, f.step_table).value());
     const double a[3] = {ld.beam.main_horizontal_deg, ld.beam.half_horizontal_deg,
                          ld.beam.tenth_horizontal_deg};
     const double b[3] = {ld.beam.main_vertical_deg, ld.beam.half_vertical_deg,
@@ -223,82 +385,56 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
       const int iy1 = clamp_cell((ey + radius) / cell_, ny_);
       for (int iy = iy0; iy <= iy1; ++iy) {
         const std::size_t row = static_cast<std::size_t>(iy) * nx_;
-        for (std::uint32_t r = cell_first_run_[row + ix0]; r < cell_first_run_[row + ix1 + 1]; ++r) {
+        for (std::uint32_t r = cell_first_run_[row + ix0]; r < cell_first_run_[row + ix1 + 1];
+             ++r) {
           runs.push_back(runs_[r]);
         }
       }
     }
   }
 
+  // Per-light results, in buffers kept from frame to frame (one frame at a time).
+  const std::lock_guard<std::mutex> lock(scratch_mutex_);
   const std::size_t n = id_.size();
-  Scratch s;
-  s.visibility.reset(new float[n]);
-  s.illuminance.reset(new float[n]);
-  s.intensity.reset(new float[n]);
-  s.range.reset(new float[n]);
-  s.mask.reset(new std::uint16_t[n]);
-
-  const float sigma = static_cast<float>(f.sigma.value());
-  const float inv_threshold = static_cast<float>(1.0 / f.threshold.value());
+  if (scratch_visibility_.size() != n) {
+    scratch_visibility_.resize(n), scratch_illuminance_.resize(n), scratch_intensity_.resize(n);
+    scratch_range_.resize(n), scratch_mask_.resize(n);
+  }
+  const KernelArrays arrays{x_.data(),
+                            y_.data(),
+                            z_.data(),
+                            fx_.data(),
+                            fy_.data(),
+                            fz_.data(),
+                            rx_.data(),
+                            ry_.data(),
+                            ux_.data(),
+                            uy_.data(),
+                            uz_.data(),
+                            scratch_visibility_.data(),
+                            scratch_illuminance_.data(),
+                            scratch_intensity_.data(),
+                            scratch_range_.data(),
+                            scratch_mask_.data()};
+  const KernelFrame kf{f.eye.east_m, f.eye.north_m, f.eye.up_m, static_cast<float>(f.sigma.value()),
+                       static_cast<float>(1.0 / f.threshold.value())};
   const float cull_ratio = static_cast<float>(options_.cull_visibility_ratio);
   const int channel_count = static_cast<int>(chans.size());
-
-  // Pass 1 over one run: beam, Allard, visibility, frustum. Plain float arithmetic on arrays, no
-  // calls and no branches, so that it vectorises.
+  const Kernel kernel = kernel_for(channel_count);
   const auto evaluate_run = [&](const Run& run) {
-    const DefinitionFrame& d = defs[run.definition];
-    const float i0 = d.intensity_cd;
-    const float h1 = d.inv_tan_h[0], h2 = d.inv_tan_h[1], h3 = d.inv_tan_h[2];
-    const float v1 = d.inv_tan_v[0], v2 = d.inv_tan_v[1], v3 = d.inv_tan_v[2];
-    const bool omni = d.omni;
-    for (std::uint32_t k = run.begin; k < run.end; ++k) {
-      // From the light to the eye, in float once the large coordinates have cancelled.
-      const float vx = static_cast<float>(f.eye.east_m - x_[k]);
-      const float vy = static_cast<float>(f.eye.north_m - y_[k]);
-      const float vz = static_cast<float>(f.eye.up_m - z_[k]);
-      const float r2 = std::max(vx * vx + vy * vy + vz * vz, 1e-6f);
-      const float r = std::sqrt(r2);
-      const float fc = vx * fx_[k] + vy * fy_[k] + vz * fz_[k];
-      const float rc = vx * rx_[k] + vy * ry_[k];
-      const float uc = vx * ux_[k] + vy * uy_[k] + vz * uz_[k];
-      // Beam: tangent-plane coordinates and the elliptical radii of the three curves
-      // (see BeamPattern::fraction for the model).
-      const float fpos = std::max(fc, 1e-9f * r);
-      const float x = rc / fpos;
-      const float y = uc / std::sqrt(fpos * fpos + rc * rc);
-      const float rho1 = std::sqrt((x * h1) * (x * h1) + (y * v1) * (y * v1));
-      const float rho2 = std::sqrt((x * h2) * (x * h2) + (y * v2) * (y * v2));
-      const float rho3 = std::sqrt((x * h3) * (x * h3) + (y * v3) * (y * v3));
-      const float q1 = 1.0f / std::max(rho1, 1e-20f);
-      const float q2 = 1.0f / std::max(rho2, 1e-20f);
-      const float q3 = 1.0f / std::max(rho3, 1e-20f);
-      const float q4 = 2.0f * q3 - q2;
-      const float s1 = 1.0f - 0.5f * (1.0f - q1) / std::max(q2 - q1, 1e-20f);
-      const float s2 = 0.5f - 0.4f * (1.0f - q2) / std::max(q3 - q2, 1e-20f);
-      const float s3 = 0.1f * std::max(q4 - 1.0f, 0.0f) / std::max(q4 - q3, 1e-20f);
-      float frac = rho1 <= 1.0f ? 1.0f : (rho2 <= 1.0f ? s1 : (rho3 <= 1.0f ? s2 : s3));
-      frac = fc > 0.0f ? frac : 0.0f;
-      frac = omni ? 1.0f : frac;
-      const float intensity = i0 * frac;
-      const float e = intensity * exp_nonpositive(-sigma * r) / r2;
-      s.intensity[k] = intensity;
-      s.illuminance[k] = e;
-      s.visibility[k] = e * inv_threshold;
-      s.range[k] = r;
-      // Frusta: the light as seen from the eye is -v.
-      std::uint16_t mask = 0;
-      for (int c = 0; c < channel_count; ++c) {
-        const ChannelFrame& ch = chans[c];
-        const float zc = -(vx * ch.fx + vy * ch.fy + vz * ch.fz);
-        const float xc = -(vx * ch.rx + vy * ch.ry + vz * ch.rz);
-        const float yc = -(vx * ch.ux + vy * ch.uy + vz * ch.uz);
-        const bool inside =
-            zc > 1e-3f && std::fabs(xc) <= ch.tan_h * zc && std::fabs(yc) <= ch.tan_v * zc;
-        mask = static_cast<std::uint16_t>(mask | (inside ? 1u << c : 0u));
-      }
-      s.mask[k] = mask;
-    }
+    kernel(arrays, kf, defs[run.definition], chans.data(), channel_count, run.cell_x, run.cell_y,
+           run.begin, run.end);
   };
+  struct ScratchView {
+    const float *visibility, *illuminance, *intensity, *range;
+    const std::uint32_t* mask;
+  } const s{scratch_visibility_.data(), scratch_illuminance_.data(), scratch_intensity_.data(),
+            scratch_range_.data(), scratch_mask_.data()};
+  std::vector<double> tan_h, tan_v;
+  for (const Channel& c : channels_) {
+    tan_h.push_back(std::tan(c.horizontal_fov_deg * kDeg / 2.0));
+    tan_v.push_back(std::tan(c.vertical_fov_deg * kDeg / 2.0));
+  }
 
   // Pass 2: the lights in view, bright enough, and lit this frame become scheduled lights.
   struct Part {
@@ -306,27 +442,52 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
     FrameCounts counts;
     std::array<double, kLightKindCount> farthest{};
   };
+  // Per channel: 1/tan of the half fields, and the pixel scale.
+  struct Projection {
+    double inv_tan_h, inv_tan_v, half_w, half_h;
+  };
+  std::vector<Projection> projections;
+  for (std::size_t c = 0; c < channels_.size(); ++c) {
+    projections.push_back({1.0 / tan_h[c], 1.0 / tan_v[c], channels_[c].width_px / 2.0,
+                           channels_[c].height_px / 2.0});
+  }
   const auto collect_run = [&](const Run& run, Part& part) {
     const LightDefinition& ld = definitions_[run.definition];
+    const double arcmin_per_rad = 180.0 * 60.0 / kPi;
+    const double lens_arcmin = ld.lens_diameter.value() * arcmin_per_rad;
+    part.counts.evaluated += static_cast<int>(run.end - run.begin);
     for (std::uint32_t k = run.begin; k < run.end; ++k) {
-      ++part.counts.evaluated;
-      const std::uint16_t mask = s.mask[k];
+      const std::uint32_t mask = s.mask[k];
       if (mask == 0) continue;
       ++part.counts.in_view;
-      if (!(s.visibility[k] >= cull_ratio)) continue;
+      const float v_ratio = s.visibility[k];
+      if (!(v_ratio >= cull_ratio)) continue;
       if (ld.flash && !ld.flash->on_during(f.time_s, f.frame_s, flash_phase_[k])) {
         ++part.counts.flash_off;
         continue;
       }
       // Exactly one channel draws it: the one whose centre it is nearest.
       int best = -1;
-      ScreenPoint best_point;
+      double best_x = 0, best_y = 0, best_centrality = 0;
+      const double d[3] = {run.cell_x + x_[k] - f.eye.east_m, run.cell_y + y_[k] - f.eye.north_m,
+                           z_[k] - f.eye.up_m};
       for (int c = 0; c < channel_count; ++c) {
         if ((mask & (1u << c)) == 0) continue;
-        const ScreenPoint p = project(views[c], channels_[c], f.eye, x_[k], y_[k], z_[k]);
-        if (best < 0 || p.centrality < best_point.centrality) best = c, best_point = p;
+        const ViewBasis& v = views[c];
+        const double inv_z =
+            1.0 / (d[0] * v.forward[0] + d[1] * v.forward[1] + d[2] * v.forward[2]);
+        const double nx = (d[0] * v.right[0] + d[1] * v.right[1] + d[2] * v.right[2]) * inv_z *
+                          projections[c].inv_tan_h;
+        const double ny =
+            (d[0] * v.up[0] + d[1] * v.up[1] + d[2] * v.up[2]) * inv_z * projections[c].inv_tan_v;
+        const double centrality = nx * nx + ny * ny;
+        if (best < 0 || centrality < best_centrality) {
+          best = c, best_centrality = centrality;
+          best_x = (nx + 1.0) * projections[c].half_w;
+          best_y = (1.0 - ny) * projections[c].half_h;
+        }
       }
-      ScheduledLight l;
+      ScheduledLight& l = part.lights.emplace_back();
       l.id = id_[k];
       l.definition = run.definition;
       l.kind = kind_[k];
@@ -335,16 +496,15 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
       l.range_m = s.range[k];
       l.intensity_cd = s.intensity[k];
       l.illuminance_lx = s.illuminance[k];
-      l.visibility_ratio = s.visibility[k];
-      l.screen_x_px = best_point.x_px;
-      l.screen_y_px = best_point.y_px;
-      l.angular_size_arcmin = to_arc_minutes(Radians(ld.lens_diameter.value() / l.range_m));
-      if (l.visibility_ratio >= 1.0) {
+      l.visibility_ratio = v_ratio;
+      l.screen_x_px = static_cast<float>(best_x);
+      l.screen_y_px = static_cast<float>(best_y);
+      l.angular_size_arcmin = static_cast<float>(lens_arcmin / l.range_m);
+      if (v_ratio >= 1.0f) {
         ++part.counts.visible;
         double& far = part.farthest[static_cast<int>(l.kind)];
-        far = std::max(far, l.range_m);
+        far = std::max(far, static_cast<double>(l.range_m));
       }
-      part.lights.push_back(l);
     }
   };
 
@@ -363,6 +523,9 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
     }
   }
   std::vector<Part> parts(threads);
+  // Reuse the previous frame's list memory for the first part.
+  parts[0].lights.swap(out.channels[0].raster);
+  parts[0].lights.clear();
   const auto work = [&](int p) {
     for (std::size_t r = part_first[p]; r < part_first[p + 1]; ++r) evaluate_run(runs[r]);
     for (std::size_t r = part_first[p]; r < part_first[p + 1]; ++r) collect_run(runs[r], parts[p]);
@@ -375,8 +538,8 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
     for (std::thread& t : pool) t.join();
   }
 
-  // Join the parts in order, then assign paths per channel.
-  std::vector<std::vector<ScheduledLight>> per_channel(channels_.size());
+  // Join the parts in order into each channel's raster list; then the budget moves the chosen
+  // calligraphic lights out of it.
   for (const Part& part : parts) {
     out.counts.evaluated += part.counts.evaluated;
     out.counts.in_view += part.counts.in_view;
@@ -385,50 +548,63 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
     for (int k = 0; k < kLightKindCount; ++k) {
       out.farthest_visible_m[k] = std::max(out.farthest_visible_m[k], part.farthest[k]);
     }
-    for (const ScheduledLight& l : part.lights) per_channel[l.channel].push_back(l);
+  }
+  if (parts.size() == 1 && channels_.size() == 1) {
+    std::swap(out.channels[0].raster, parts[0].lights);  // the common case: no copy
+  } else {
+    for (const Part& part : parts) {
+      for (const ScheduledLight& l : part.lights) out.channels[l.channel].raster.push_back(l);
+    }
   }
   for (std::size_t c = 0; c < channels_.size(); ++c) {
-    std::vector<ScheduledLight>& lights = per_channel[c];
     ChannelLights& lists = out.channels[c];
-    // Candidates for calligraphic drawing, most significant first (then brightest, then id).
-    std::vector<std::size_t> candidates;
-    for (std::size_t i = 0; i < lights.size(); ++i) {
-      if (channels_[c].calligraphic && definitions_[lights[i].definition].mode != DisplayMode::raster) {
-        candidates.push_back(i);
+    std::vector<ScheduledLight>& lights = lists.raster;
+    // Calligraphic candidates with their sort keys; the budget keeps the most significant, then
+    // the brightest, then the lowest id: a total order, so the choice is deterministic.
+    std::vector<Candidate>& candidates = scratch_candidates_;
+    candidates.clear();
+    if (channels_[c].calligraphic) {
+      for (std::size_t i = 0; i < lights.size(); ++i) {
+        const std::uint32_t d = lights[i].definition;
+        if (calligraphic_allowed_[d]) {
+          candidates.push_back({significance_[d], lights[i].visibility_ratio, lights[i].id,
+                                static_cast<std::uint32_t>(i)});
+        }
       }
     }
-    std::sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) {
-      const int sa = definitions_[lights[a].definition].significance;
-      const int sb = definitions_[lights[b].definition].significance;
-      if (sa != sb) return sa > sb;
-      if (lights[a].visibility_ratio != lights[b].visibility_ratio) {
-        return lights[a].visibility_ratio > lights[b].visibility_ratio;
-      }
-      return lights[a].id < lights[b].id;
-    });
+    const auto before = [](const Candidate& a, const Candidate& b) {
+      if (a.significance != b.significance) return a.significance > b.significance;
+      if (a.visibility != b.visibility) return a.visibility > b.visibility;
+      return a.id < b.id;
+    };
     const double cost = options_.calligraphic_point_cost_s;
-    const auto fit = static_cast<std::size_t>(
-        std::floor(channels_[c].calligraphic_budget_s / cost + 1e-9));
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      if (k < fit) {
-        lights[candidates[k]].path = DisplayPath::calligraphic;
-      } else {
-        ++lists.shed_to_raster;
-      }
+    const auto fit =
+        static_cast<std::size_t>(std::floor(channels_[c].calligraphic_budget_s / cost + 1e-9));
+    if (candidates.size() > fit) {
+      std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(fit),
+                       candidates.end(), before);
+      lists.shed_to_raster = static_cast<int>(candidates.size() - fit);
+      candidates.resize(fit);
     }
-    for (const ScheduledLight& l : lights) {
-      (l.path == DisplayPath::calligraphic ? lists.calligraphic : lists.raster).push_back(l);
+    // Move the chosen lights to the calligraphic list (in raster-list order), and fill their
+    // places from the end of the raster list, highest place first: O(chosen), deterministic.
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Candidate& a, const Candidate& b) { return a.index < b.index; });
+    lists.calligraphic.reserve(candidates.size());
+    for (const Candidate& k : candidates) {
+      lights[k.index].path = DisplayPath::calligraphic;
+      lists.calligraphic.push_back(lights[k.index]);
     }
-    const auto by_id = [](const ScheduledLight& a, const ScheduledLight& b) { return a.id < b.id; };
-    std::sort(lists.raster.begin(), lists.raster.end(), by_id);
-    std::sort(lists.calligraphic.begin(), lists.calligraphic.end(), by_id);
+    for (auto it = candidates.rbegin(); it != candidates.rend(); ++it) {
+      lights[it->index] = lights.back();
+      lights.pop_back();
+    }
     lists.calligraphic_estimated_s = static_cast<double>(lists.calligraphic.size()) * cost;
     out.counts.raster += static_cast<int>(lists.raster.size());
     out.counts.calligraphic += static_cast<int>(lists.calligraphic.size());
     out.counts.shed_to_raster += lists.shed_to_raster;
   }
   out.counts.culled = out.counts.lights_total - out.counts.raster - out.counts.calligraphic;
-  return out;
 }
 
 }  // namespace caligo

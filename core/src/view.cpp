@@ -63,9 +63,8 @@ std::vector<Channel> side_by_side_channels(int count, double fov_deg) {
     Channel c;
     c.name = count == 1 ? "centre" : "channel " + std::to_string(i + 1);
     c.horizontal_fov_deg = fov_deg;
-    c.vertical_fov_deg = 2.0 * std::atan(std::tan(fov_deg * kDeg / 2.0) * c.height_px /
-                                         c.width_px) /
-                         kDeg;
+    c.vertical_fov_deg =
+        2.0 * std::atan(std::tan(fov_deg * kDeg / 2.0) * c.height_px / c.width_px) / kDeg;
     c.yaw_offset_deg = (i - (count - 1) / 2.0) * fov_deg;
     channels.push_back(c);
   }

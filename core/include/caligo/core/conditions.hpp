@@ -37,8 +37,7 @@ struct Conditions {
   double time_s = 0.0;  // frame clock: the Unix time of `time`, else 0
 
   // A frame at `eye` under these conditions.
-  [[nodiscard]] FrameConditions frame(const EyePoint& eye,
-                                      const LightStepTable& table = {}) const;
+  [[nodiscard]] FrameConditions frame(const EyePoint& eye, const LightStepTable& table = {}) const;
 };
 
 // std::invalid_argument for an unknown runway or an end without edge lights (and no override);

@@ -39,7 +39,7 @@ struct RunwayEndLighting {
 
 struct RunwayDescription {
   double centre_east_m = 0.0, centre_north_m = 0.0;  // runway centre, airport frame
-  double heading_deg = 0.0;  // true heading when landing on `first`
+  double heading_deg = 0.0;                          // true heading when landing on `first`
   Metres length{3000.0};
   Metres width{45.0};
   Metres elevation{0.0};  // of the runway surface, above the airport reference point's datum

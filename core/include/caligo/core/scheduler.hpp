@@ -16,6 +16,7 @@
 
 #include <array>
 #include <cstdint>
+#include <mutex>
 #include <vector>
 
 #include "caligo/core/instrument.hpp"
@@ -48,24 +49,27 @@ struct SchedulerOptions {
 enum class DisplayPath : std::uint8_t { raster, calligraphic };
 std::string_view to_string(DisplayPath p);
 
+// One light of a frame (single precision: 40 bytes, relative error below 1e-7).
 struct ScheduledLight {
   std::uint32_t id;
   std::uint32_t definition;
   LightKind kind;
   DisplayPath path;
   std::uint16_t channel;
-  double range_m;
-  double intensity_cd;   // toward the eye, at the current step, from the beam
-  double illuminance_lx;  // at the eye
-  double visibility_ratio;
-  double screen_x_px, screen_y_px;
-  double angular_size_arcmin;
+  float range_m;
+  float intensity_cd;    // toward the eye, at the current step, from the beam
+  float illuminance_lx;  // at the eye
+  float visibility_ratio;
+  float screen_x_px, screen_y_px;  // from the channel's top-left corner
+  float angular_size_arcmin;
 };
 
 struct ChannelLights {
-  std::vector<ScheduledLight> raster;        // by light id
-  std::vector<ScheduledLight> calligraphic;  // by light id
-  int shed_to_raster = 0;                    // calligraphic candidates moved by the budget
+  // In the scheduler's order (grid cell, definition, id; the calligraphic lights' places in the
+  // raster list refilled from its end): deterministic whatever the thread count.
+  std::vector<ScheduledLight> raster;
+  std::vector<ScheduledLight> calligraphic;
+  int shed_to_raster = 0;  // calligraphic candidates moved by the budget
   double calligraphic_estimated_s = 0.0;
 };
 
@@ -97,28 +101,50 @@ class LightpointScheduler {
                       SchedulerOptions options = {});
 
   [[nodiscard]] FrameSchedule schedule(const FrameConditions& frame) const;
+  // The same into `out`, reusing its lists' memory: the frame loop's form, which allocates
+  // nothing once the lists have grown to the scene's needs.
+  void schedule_into(const FrameConditions& frame, FrameSchedule& out) const;
 
   // The largest range at which any light of the scene could reach the cull ratio of threshold.
   [[nodiscard]] double cull_radius_m(const FrameConditions& frame) const;
 
   [[nodiscard]] const std::vector<Channel>& channels() const { return channels_; }
+
+  // Reads every per-light array once and returns a checksum: the memory floor that a frame's
+  // evaluation is measured against in bench/ (no arithmetic beyond the sum).
+  [[nodiscard]] double read_all_light_arrays() const;
   [[nodiscard]] std::size_t light_count() const { return id_.size(); }
 
  private:
   struct Run {  // lights [begin, end) of one definition in one cell
     std::uint32_t begin, end, definition;
+    double cell_x, cell_y;  // the cell's centre, world
   };
   std::vector<LightDefinition> definitions_;
   std::vector<Channel> channels_;
   SchedulerOptions options_;
-  // Lights, structure of arrays, in grid-cell order.
-  std::vector<double> x_, y_, z_;
+  // Lights, structure of arrays, in grid-cell order. Horizontal positions relative to the
+  // centre of the light's cell (float keeps 15 µm over a 250 m cell), height absolute.
+  std::vector<float> x_, y_, z_;
   std::vector<float> fx_, fy_, fz_, rx_, ry_, ux_, uy_, uz_;  // beam axes (right has no z)
   std::vector<float> flash_phase_;
   std::vector<std::uint32_t> id_;
   std::vector<LightKind> kind_;
   std::vector<Run> runs_;
   std::vector<std::uint32_t> cell_first_run_;  // size cells + 1
+  // Per-light results of the frame being scheduled (kept to avoid reallocating every frame).
+  mutable std::mutex scratch_mutex_;
+  mutable std::vector<float> scratch_visibility_, scratch_illuminance_, scratch_intensity_,
+      scratch_range_;
+  mutable std::vector<std::uint32_t> scratch_mask_;
+  struct Candidate {
+    int significance;
+    float visibility;
+    std::uint32_t id, index;
+  };
+  mutable std::vector<Candidate> scratch_candidates_;
+  std::vector<int> significance_;                   // by definition
+  std::vector<std::uint8_t> calligraphic_allowed_;  // by definition: mode is not raster
   double grid_x0_ = 0, grid_y0_ = 0, cell_ = 250;
   int nx_ = 1, ny_ = 1;
 };

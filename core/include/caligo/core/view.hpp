@@ -30,7 +30,7 @@ struct Channel {
   double pitch_offset_deg = 0.0;  // up positive
   bool calligraphic = true;       // the projector on this channel can draw calligraphic lights
   double calligraphic_budget_s = 2.5e-3;  // calligraphic time per field
-  void validate() const;          // std::invalid_argument naming the field
+  void validate() const;                  // std::invalid_argument naming the field
 };
 
 // `count` channels side by side, each `fov_deg` wide, centred on the line of sight.
