@@ -1,7 +1,9 @@
 add_executable(caligo
   caligo/main.cpp
   caligo/cli_support.cpp
+  caligo/condition_args.cpp
   caligo/rvr_command.cpp
+  caligo/schedule_command.cpp
   caligo/sky_args.cpp
   caligo/sky_command.cpp
 )

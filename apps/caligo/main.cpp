@@ -8,6 +8,7 @@
 
 #include "cli_support.hpp"
 #include "rvr_command.hpp"
+#include "schedule_command.hpp"
 #include "sky_command.hpp"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "caligo 0.1.0");
   add_rvr_command(app);
   add_sky_command(app);
+  add_schedule_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -10,94 +10,11 @@
 #include "caligo/core/instrument.hpp"
 #include "caligo/core/threshold.hpp"
 #include "cli_support.hpp"
+#include "instrument_args.hpp"
 #include "sky_args.hpp"
 
 namespace caligo::cli {
 namespace {
-
-// Options that choose the visual threshold function; shared by every rvr subcommand.
-struct ThresholdArgs {
-  std::string model;
-  std::string calibration;
-  double field_factor = 1.0;
-  std::string night_switch = "2fL";
-
-  void add(CLI::App& cmd, const std::string& option_name, bool required,
-           const std::string& default_model = "icao") {
-    model = default_model;
-    auto* opt = cmd.add_option(option_name, model,
-                               "visual threshold function: faa, icao, custom (needs "
-                               "--calibration) or blackwell")
-                    ->check(CLI::IsMember({"faa", "icao", "custom", "blackwell"}));
-    if (required) {
-      opt->required();
-    } else {
-      opt->capture_default_str();
-    }
-    cmd.add_option("--calibration", calibration,
-                   "TOML calibration file of the custom threshold (docs/threshold-calibration.md)");
-    cmd.add_option("--field-factor", field_factor,
-                   "blackwell only: multiple of Blackwell's laboratory threshold (1 = laboratory)")
-        ->capture_default_str()
-        ->check(CLI::PositiveNumber);
-    cmd.add_option("--night-switch", night_switch,
-                   "faa/icao: background luminance below which the night limit applies")
-        ->capture_default_str();
-  }
-
-  std::unique_ptr<ThresholdModel> build() const {
-    ThresholdOptions o;
-    o.calibration_path = calibration;
-    o.field_factor = field_factor;
-    o.night_switch = parse_option("--night-switch", night_switch, parse_luminance);
-    if (model == "custom" && calibration.empty()) {
-      throw UsageError("--calibration: the custom threshold model needs a calibration file");
-    }
-    try {
-      return make_threshold_model(model, o);
-    } catch (const CalibrationError& e) {
-      throw UsageError(std::string("--calibration: ") + e.what());
-    }
-  }
-};
-
-// Light intensity: the circuit's maximum and the step it is set to.
-struct LightArgs {
-  std::string light;
-  int step = 5;
-
-  void add(CLI::App& cmd, bool required, const std::string& default_light = "10000cd") {
-    light = default_light;
-    auto* opt = cmd.add_option("--light", light,
-                               "runway light intensity toward the observer at step 5 (cd, kcd)");
-    if (required) {
-      opt->required();
-    } else {
-      opt->capture_default_str();
-    }
-    cmd.add_option("--step", step, "runway light step 1..5 (5 = brightest; 100/25/5/1/0.2 %)")
-        ->capture_default_str()
-        ->check(CLI::Range(1, 5));
-  }
-
-  Candela intensity() const {
-    const Candela max = parse_option("--light", light, parse_intensity);
-    return intensity_at_step(max, step);
-  }
-};
-
-struct InstrumentArgs {
-  bool cutoff = false;
-  void add(CLI::App& cmd) {
-    cmd.add_flag("--koschmieder-cutoff", cutoff,
-                 "apply the FAA rule that zeroes Koschmieder's range below 2 fL (off by default)");
-  }
-  InstrumentOptions options() const {
-    InstrumentOptions o;
-    o.koschmieder_cutoff_enabled = cutoff;
-    return o;
-  }
-};
 
 // The background luminance B: given directly, or from the real sky at a place and time.
 struct BackgroundArgs {

@@ -1,0 +1,140 @@
+#include "condition_args.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace caligo::cli {
+
+void ConditionArgs::add(CLI::App& cmd) {
+  cmd.add_option("--scene", scene, "scene file (TOML, docs/scene-format.md) or 'default'")
+      ->capture_default_str();
+  cmd.add_option("--rvr", rvr, "runway visual range set by the instructor (m, ft)")
+      ->capture_default_str();
+  cmd.add_option("--background", background,
+                 "background luminance B (cd/m2, nt, fL); overrides the sky model's "
+                 "(default without --time: night, 1e-3 cd/m2)");
+  cmd.add_option("--runway", runway, "landing end for the instrument and the eye (default: first)");
+  cmd.add_option("--eye-distance", eye_distance,
+                 "eye on a 3 deg glide path this far before the threshold (m, ft); 0: on the "
+                 "runway at the aiming point, 5 m up (default)");
+  cmd.add_option("--eye", eye, "eye position east,north,up in metres (with --heading, --pitch)");
+  cmd.add_option("--heading", heading, "eye heading, degrees east of north (with --eye)");
+  cmd.add_option("--pitch", pitch, "eye pitch, degrees up (with --eye)")->capture_default_str();
+  cmd.add_option("--channels", channels, "display channels side by side, 60 deg each")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16));
+  sky.add(cmd);
+  threshold.add(cmd, "--threshold", false);
+  light.add(cmd, false, "");
+  instrument.add(cmd);
+}
+
+namespace {
+
+std::vector<double> parse_triple(const std::string& option, const std::string& text) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    try {
+      std::size_t used = 0;
+      const double x = std::stod(part, &used);
+      if (used != part.size() || !std::isfinite(x)) throw std::invalid_argument(part);
+      v.push_back(x);
+    } catch (const std::exception&) {
+      throw UsageError(option + ": '" + text + "' is not x,y,z in metres (three numbers)");
+    }
+  }
+  if (v.size() != 3) throw UsageError(option + ": '" + text + "' is not x,y,z (three numbers)");
+  return v;
+}
+
+}  // namespace
+
+PipelineSetup ConditionArgs::resolve() const {
+  PipelineSetup p;
+  try {
+    p.scene = scene == "default" ? default_scene() : load_scene(scene);
+  } catch (const SceneError& e) {
+    throw UsageError(std::string("--scene: ") + e.what());
+  }
+  p.threshold = threshold.build();
+  ConditionInputs in;
+  in.rvr = parse_option("--rvr", rvr, parse_length);
+  p.rvr_m = in.rvr.value();
+  if (!background.empty())
+    in.background = parse_option("--background", background, parse_luminance);
+  if (!sky.time.empty()) {
+    in.time = sky.parse_time("--time", sky.time);
+    if (!sky.lat.empty() || !sky.lon.empty()) {
+      sky.require_complete(false);
+      in.observer = sky.observer();
+    }
+    in.sky = sky.options();
+  } else if (!sky.lat.empty() || !sky.lon.empty()) {
+    throw UsageError("--lat/--lon: give --time too (the sky needs a time)");
+  }
+  in.light_step = light.step;
+  in.instrument = instrument.options();
+  in.runway = runway;
+  if (!light.light.empty())
+    in.instrument_light = parse_option("--light", light.light, parse_intensity);
+  try {
+    p.conditions = resolve_conditions(p.scene, *p.threshold, in);
+  } catch (const std::domain_error& e) {
+    throw UsageError(std::string("--rvr: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--runway: ") + e.what());
+  }
+  // The eye.
+  if (!eye.empty() && !eye_distance.empty()) {
+    throw UsageError("--eye: give --eye with --heading, or --eye-distance, not both");
+  }
+  if (!eye.empty()) {
+    if (heading.empty()) throw UsageError("--heading: required with --eye (degrees east of north)");
+    const std::vector<double> xyz = parse_triple("--eye", eye);
+    p.eye.east_m = xyz[0], p.eye.north_m = xyz[1], p.eye.up_m = xyz[2];
+    p.eye.heading_deg = parse_option("--heading", heading, parse_degrees);
+    p.eye.pitch_deg = parse_option("--pitch", pitch, parse_degrees);
+    if (std::fabs(p.eye.pitch_deg) > 90.0) throw UsageError("--pitch: outside -90..90 degrees");
+  } else {
+    if (p.scene.runway_ends.empty()) {
+      throw UsageError("--eye: the scene has no runway, so give --eye x,y,z --heading D");
+    }
+    const Metres distance = eye_distance.empty()
+                                ? Metres(0.0)
+                                : parse_option("--eye-distance", eye_distance, parse_elevation);
+    try {
+      p.eye = eye_on_approach(p.scene.runway_ends[p.conditions.runway_end], distance);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--eye-distance: ") + e.what());
+    }
+  }
+  p.channels = side_by_side_channels(channels);
+  return p;
+}
+
+Json conditions_json(const PipelineSetup& p) {
+  const Conditions& c = p.conditions;
+  Json out;
+  out["scene"] = p.scene.name;
+  out["rvr_m"] = p.rvr_m;
+  out["sigma_per_m"] = c.extinction.sigma.value();
+  out["mor_m"] = c.extinction.mor.value();
+  out["governing"] = std::string(to_string(c.extinction.governing));
+  out["background_cd_m2"] = c.background.value();
+  out["threshold_model"] = std::string(p.threshold->name());
+  out["threshold_lx"] = c.extinction.threshold.value();
+  out["light_step"] = c.light_step;
+  out["instrument_light_cd"] = c.instrument_intensity.value();
+  out["runway"] = p.scene.runway_ends.empty() ? "" : p.scene.runway_ends[c.runway_end].designator;
+  out["eye"] = {{"east_m", p.eye.east_m},
+                {"north_m", p.eye.north_m},
+                {"up_m", p.eye.up_m},
+                {"heading_deg", p.eye.heading_deg},
+                {"pitch_deg", p.eye.pitch_deg}};
+  if (c.sky) out["sky"] = sky_json(*c.sky);
+  return out;
+}
+
+}  // namespace caligo::cli

@@ -1,0 +1,52 @@
+// The condition options every pipeline command shares (schedule, and the render, calligraphic,
+// emulate, check and send commands that follow it), with one meaning everywhere:
+// --scene, --rvr, --time with --lat/--lon/--sky, --background, --step, the threshold model,
+// the instrument options, the runway, the eye and the channels.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "caligo/core/conditions.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/core/view.hpp"
+#include "cli_support.hpp"
+#include "instrument_args.hpp"
+#include "sky_args.hpp"
+
+namespace caligo::cli {
+
+struct PipelineSetup {
+  Scene scene;
+  std::unique_ptr<ThresholdModel> threshold;
+  Conditions conditions;
+  EyePoint eye;
+  std::vector<Channel> channels;
+  double rvr_m = 0.0;
+};
+
+struct ConditionArgs {
+  std::string scene = "default";
+  std::string rvr = "1200ft";
+  std::string background;
+  std::string runway;
+  std::string eye_distance;
+  std::string eye;  // x,y,z in metres (east, north, up)
+  std::string heading, pitch = "0";
+  int channels = 1;
+  SkyArgs sky;
+  ThresholdArgs threshold;
+  LightArgs light;  // --step (and --light as an override of the instrument's edge lights)
+  InstrumentArgs instrument;
+
+  void add(CLI::App& cmd);
+  [[nodiscard]] PipelineSetup resolve() const;
+};
+
+// The conditions of a setup as JSON (`conditions` object of every pipeline command).
+Json conditions_json(const PipelineSetup& setup);
+
+}  // namespace caligo::cli
