@@ -8,6 +8,9 @@ add_executable(caligo_core_tests
   core/ephemeris_test.cpp
   core/illumination_test.cpp
   core/instrument_test.cpp
+  core/lightpoint_test.cpp
+  core/scene_test.cpp
+  core/scheduler_test.cpp
   core/threshold_test.cpp
   core/time_test.cpp
   core/units_test.cpp

@@ -20,7 +20,8 @@ void ConditionArgs::add(CLI::App& cmd) {
   cmd.add_option("--eye", eye, "eye position east,north,up in metres (with --heading, --pitch)");
   cmd.add_option("--heading", heading, "eye heading, degrees east of north (with --eye)");
   cmd.add_option("--pitch", pitch, "eye pitch, degrees up (with --eye)")->capture_default_str();
-  cmd.add_option("--channels", channels, "display channels side by side, 60 deg each")
+  cmd.add_option("--channels", channels,
+                 "display channels side by side, 60 deg each (3: a 180 deg view)")
       ->capture_default_str()
       ->check(CLI::Range(1, 16));
   sky.add(cmd);
@@ -101,7 +102,8 @@ PipelineSetup ConditionArgs::resolve() const {
     if (p.scene.runway_ends.empty()) {
       throw UsageError("--eye: the scene has no runway, so give --eye x,y,z --heading D");
     }
-    const Metres distance = eye_distance.empty()
+    // Zero needs no unit ("--eye-distance 0": on the runway).
+    const Metres distance = eye_distance.empty() || eye_distance == "0"
                                 ? Metres(0.0)
                                 : parse_option("--eye-distance", eye_distance, parse_elevation);
     try {

@@ -36,7 +36,7 @@ struct ConditionArgs {
   std::string eye_distance;
   std::string eye;  // x,y,z in metres (east, north, up)
   std::string heading, pitch = "0";
-  int channels = 1;
+  int channels = 3;
   SkyArgs sky;
   ThresholdArgs threshold;
   LightArgs light;  // --step (and --light as an override of the instrument's edge lights)

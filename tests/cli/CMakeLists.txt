@@ -119,3 +119,43 @@ caligo_cli_test(sky_absolute_zero 2 "--temperature: .*absolute zero"
 caligo_cli_test(rvr_background_and_sky 2 "not both"
   rvr inverse --rvr 550m --background 1cd/m2 --lat 0 --lon 0 --time 2026-12-13T16:00Z
               --light 10000cd --threshold icao)
+
+# caligo schedule.
+caligo_cli_test(schedule_default 0 "lights_total +1097"
+  schedule)
+caligo_cli_test(schedule_cat_i_json 0 "\"edge\": 7[0-3][0-9]\\.[0-9]+"
+  schedule --rvr 2400ft --eye-distance 0 --json)
+caligo_cli_test(schedule_approach 0 "\"approach\": [1-9][0-9]+"
+  schedule --rvr 1800ft --eye-distance 1km --json)
+caligo_cli_test(schedule_eye 0 "conditions\\.eye\\.heading_deg +280"
+  schedule --eye 1477,-260,20 --heading 280 --pitch -3)
+caligo_cli_test(schedule_sky 0 "\"background_luminance_cd_m2\""
+  schedule --time 2026-12-13T16:00Z --sky overcast --json)
+caligo_cli_test(schedule_one_channel 0 "\"name\": \"centre\""
+  schedule --channels 1 --json)
+add_test(NAME cli.schedule_dump_lights
+  COMMAND ${EXPECT} 0 "\"visibility_ratio\"" -- bash -c
+    "$<TARGET_FILE:caligo> schedule --dump-lights ${CMAKE_CURRENT_BINARY_DIR}/dump.json > /dev/null && head -c 400 ${CMAKE_CURRENT_BINARY_DIR}/dump.json")
+add_test(NAME cli.schedule_threads_do_not_change_output
+  COMMAND ${EXPECT} 0 "" -- bash -c
+    "diff <($<TARGET_FILE:caligo> schedule --json --rvr 2400ft --dump-lights ${CMAKE_CURRENT_BINARY_DIR}/t1.json --threads 1 | grep -v dump_lights) <($<TARGET_FILE:caligo> schedule --json --rvr 2400ft --dump-lights ${CMAKE_CURRENT_BINARY_DIR}/t4.json --threads 4 | grep -v dump_lights) && cmp ${CMAKE_CURRENT_BINARY_DIR}/t1.json ${CMAKE_CURRENT_BINARY_DIR}/t4.json")
+caligo_cli_test(schedule_eye_without_heading 2 "--heading: required with --eye"
+  schedule --eye 0,0,10)
+caligo_cli_test(schedule_bad_eye 2 "--eye: '1,2' is not x,y,z"
+  schedule --eye 1,2 --heading 10)
+caligo_cli_test(schedule_both_eyes 2 "not both"
+  schedule --eye 0,0,10 --heading 10 --eye-distance 100m)
+caligo_cli_test(schedule_negative_eye_distance 2 "--eye-distance: eye distance must lie in 0"
+  schedule --eye-distance -5m)
+caligo_cli_test(schedule_missing_scene 2 "--scene: /nonexistent.toml: cannot open the scene file"
+  schedule --scene /nonexistent.toml)
+caligo_cli_test(schedule_bad_scene 2 "--scene: .*bad_scene.toml:6: key 'lenght_m' is not part of the format"
+  schedule --scene ${DATA}/bad_scene.toml)
+caligo_cli_test(schedule_zero_rvr 2 "--rvr: '0ft': a length must be greater than zero"
+  schedule --rvr 0ft)
+caligo_cli_test(schedule_unknown_runway 2 "--runway: the scene has no runway end '99'"
+  schedule --runway 99)
+caligo_cli_test(schedule_lat_without_time 2 "give --time too"
+  schedule --lat 47 --lon 8)
+caligo_cli_test(schedule_bad_step 2 "--step"
+  schedule --step 0)

@@ -1,0 +1,167 @@
+#include "caligo/core/scene.hpp"
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace caligo {
+namespace {
+
+std::map<LightKind, int> count_kinds(const Scene& s) {
+  std::map<LightKind, int> n;
+  for (const LightPoint& p : s.lights) ++n[p.kind];
+  return n;
+}
+
+TEST(DefaultScene, IsACatIIIRunwayWithEverySystem) {
+  const Scene s = default_scene();
+  ASSERT_EQ(s.runway_ends.size(), 2u);
+  EXPECT_EQ(s.runway_ends[0].designator, "28");
+  EXPECT_EQ(s.runway_ends[1].designator, "10");
+  EXPECT_DOUBLE_EQ(s.runway_ends[0].length.value(), 3000.0);
+  EXPECT_DOUBLE_EQ(s.runway_ends[0].width.value(), 45.0);
+  // The thresholds are 3000 m apart, on a 280°/100° line through the reference point.
+  const double de = s.runway_ends[1].threshold_east_m - s.runway_ends[0].threshold_east_m;
+  const double dn = s.runway_ends[1].threshold_north_m - s.runway_ends[0].threshold_north_m;
+  EXPECT_NEAR(std::hypot(de, dn), 3000.0, 1e-9);
+  EXPECT_NEAR(std::atan2(de, dn) * 180 / kPi + 360.0, 280.0, 1e-9);
+  const auto n = count_kinds(s);
+  // HIRL every 60 m both sides, both directions: 2 × 2 × 51.
+  EXPECT_EQ(n.at(LightKind::edge), 204);
+  // 15 m centreline, both directions: 2 × 200.
+  EXPECT_EQ(n.at(LightKind::centreline), 400);
+  // TDZ on 28: 30 rows × 2 barrettes × 3 lights.
+  EXPECT_EQ(n.at(LightKind::tdz), 180);
+  // ALSF-2 on 28: 24 barrettes of 5; MALSR on 10: 7 barrettes of 5.
+  EXPECT_EQ(n.at(LightKind::approach), 24 * 5 + 7 * 5);
+  // ALSF-2 flashers 1000-2400 ft (15) and MALSR RAIL 1600-2400 ft (5).
+  EXPECT_EQ(n.at(LightKind::approach_flasher), 20);
+  EXPECT_EQ(n.at(LightKind::approach_side_row), 9 * 2 * 3);
+  EXPECT_EQ(n.at(LightKind::threshold), 2 * 16);
+  EXPECT_EQ(n.at(LightKind::end), 2 * 9);
+  EXPECT_EQ(n.at(LightKind::reil), 2);
+  EXPECT_NO_THROW(s.validate());
+  ASSERT_TRUE(s.runway_ends[0].edge_definition.has_value());
+  EXPECT_DOUBLE_EQ(s.definitions[*s.runway_ends[0].edge_definition].intensity.value(), 10000.0);
+}
+
+TEST(DefaultScene, UsesThePhysicsReferenceIntensities) {
+  const Scene s = default_scene();
+  std::map<std::string, double> cd;
+  for (const LightDefinition& d : s.definitions) cd[d.name] = d.intensity.value();
+  EXPECT_EQ(cd.at("approach centreline white"), 20000);
+  EXPECT_EQ(cd.at("approach side row red"), 5000);
+  EXPECT_EQ(cd.at("threshold green"), 10000);
+  EXPECT_EQ(cd.at("touchdown zone"), 5000);
+  EXPECT_EQ(cd.at("centreline 15 m white"), 2500);
+  EXPECT_EQ(cd.at("HIRL edge white"), 10000);
+  EXPECT_EQ(cd.at("HIRL edge yellow"), 4000);  // 0.40 × white
+  EXPECT_EQ(cd.at("runway end red"), 2500);
+}
+
+TEST(DefaultScene, EdgeLightsTurnYellowOverTheLast600m) {
+  const Scene s = default_scene();
+  const RunwayEnd& e = s.runway_ends[0];
+  const double h = e.heading_deg * kPi / 180;
+  for (const LightPoint& p : s.lights) {
+    if (p.kind != LightKind::edge) continue;
+    // Only the lights that face 28's approach (their axis points back toward 100°).
+    if (std::fabs(std::remainder(p.axis_azimuth_deg - 100.0, 360.0)) > 10) continue;
+    const double x = (p.east_m - e.threshold_east_m) * std::sin(h) +
+                     (p.north_m - e.threshold_north_m) * std::cos(h);
+    const bool yellow = s.definitions[p.definition].name.find("yellow") != std::string::npos;
+    EXPECT_EQ(yellow, x > 2400.0 + 1e-6) << x;
+  }
+}
+
+constexpr const char* kHeader = "format = \"caligo.scene\"\nversion = 1\n";
+
+std::string scene_error(const std::string& text) {
+  try {
+    (void)parse_scene(text, "s.toml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(SceneFile, ExplicitLightsAndDefinitions) {
+  const Scene s = parse_scene(std::string(kHeader) + R"(
+name = "two lights"
+[[definition]]
+name = "obstruction"
+intensity_cd = 2000
+colour = "red"
+mode = "raster"
+significance = 2
+beam = { omnidirectional = true }
+flash = { period_s = 1.0, on_s = 0.5 }
+[[light]]
+definition = "obstruction"
+kind = "other"
+east_m = 100
+north_m = 200
+up_m = 30
+[[light]]
+definition = "obstruction"
+east_m = -100
+north_m = 0
+)",
+                              "s.toml");
+  EXPECT_EQ(s.name, "two lights");
+  ASSERT_EQ(s.lights.size(), 2u);
+  EXPECT_EQ(s.definitions[0].mode, DisplayMode::raster);
+  EXPECT_TRUE(s.definitions[0].beam.omnidirectional);
+  ASSERT_TRUE(s.definitions[0].flash.has_value());
+  EXPECT_EQ(s.lights[0].up_m, 30.0);
+  EXPECT_TRUE(s.runway_ends.empty());
+}
+
+TEST(SceneFile, EveryApproachSystemBuilds) {
+  for (const char* a : {"ALSF-2", "ALSF-1", "MALSR", "SSALR", "none"}) {
+    const Scene s = parse_scene(std::string(kHeader) +
+                                    "[[runway]]\nheading_deg = 90\n"
+                                    "[runway.first]\ndesignator = \"09\"\napproach = \"" +
+                                    a +
+                                    "\"\nedge = \"MIRL\"\ncentreline = \"30m\"\n"
+                                    "[runway.second]\ndesignator = \"27\"\nedge = \"none\"\n",
+                                "s.toml");
+    EXPECT_GT(s.lights.size(), 50u) << a;
+    EXPECT_NO_THROW(s.validate());
+  }
+}
+
+TEST(SceneFile, ErrorsNameFileLineAndKey) {
+  EXPECT_EQ(scene_error(std::string(kHeader) + "[[runway]]\nheading_deg = 90\nlenght_m = 3\n"),
+            "s.toml:5: key 'lenght_m' is not part of the format");
+  EXPECT_EQ(
+      scene_error(std::string(kHeader) +
+                  "[[runway]]\nheading_deg = 90\nlength_m = 50\n"
+                  "[runway.first]\ndesignator = \"09\"\n[runway.second]\ndesignator = \"27\"\n"),
+      "s.toml:5: key 'length_m' must lie in 100..6000");
+  EXPECT_EQ(scene_error(std::string(kHeader) +
+                        "[[runway]]\nheading_deg = 90\n[runway.first]\ndesignator = \"09\"\n"
+                        "approach = \"ALSF-3\"\n[runway.second]\ndesignator = \"27\"\n"),
+            "s.toml:7: key 'approach' must be ALSF-2, ALSF-1, MALSR, SSALR or none");
+  EXPECT_EQ(scene_error(std::string(kHeader) + "[[light]]\ndefinition = \"nope\"\neast_m = 1\n"
+                                               "north_m = 2\n"),
+            "s.toml:4: key 'definition' names no definition");
+  EXPECT_EQ(scene_error(std::string(kHeader) + "[[definition]]\nname = \"x\"\n"),
+            "s.toml:3: [[definition]] lacks key 'intensity_cd'");
+  EXPECT_EQ(
+      scene_error(std::string(kHeader) + "[[definition]]\nname = \"x\"\nintensity_cd = 'a'\n"),
+      "s.toml:5: key 'intensity_cd' must be a number");
+  EXPECT_NE(scene_error(std::string(kHeader) + "[[definition]]\nname = \"x\"\nintensity_cd = 10\n"
+                                               "beam = { main_deg = [20, 5] }\n")
+                .find("must grow from the main beam"),
+            std::string::npos);
+  EXPECT_NE(scene_error(std::string(kHeader) + "[[light\n").find("s.toml:3:"), std::string::npos);
+  EXPECT_NE(scene_error("version = 1\n").find("key 'format'"), std::string::npos);
+  EXPECT_NE(scene_error(std::string(kHeader)).find("no lights"), std::string::npos);
+  EXPECT_THROW((void)load_scene("/nonexistent/scene.toml"), SceneError);
+}
+
+}  // namespace
+}  // namespace caligo

@@ -1,0 +1,369 @@
+#include "caligo/core/scheduler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "caligo/core/conditions.hpp"
+
+namespace caligo {
+namespace {
+
+constexpr double kDeg = kPi / 180.0;
+
+// Beam-frame components of the direction from a light to the eye, built independently of the
+// scheduler: forward along the axis (azimuth, elevation setting), right horizontal, up = r × f.
+double beam_fraction(const LightDefinition& d, double axis_azimuth_deg, double vx, double vy,
+                     double vz) {
+  const double az = axis_azimuth_deg * kDeg, el = d.beam.elevation_setting_deg * kDeg;
+  const double f[3] = {std::cos(el) * std::sin(az), std::cos(el) * std::cos(az), std::sin(el)};
+  const double r[3] = {std::cos(az), -std::sin(az), 0.0};
+  const double u[3] = {r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2],
+                       r[0] * f[1] - r[1] * f[0]};
+  return d.beam.fraction(vx * f[0] + vy * f[1] + vz * f[2], vx * r[0] + vy * r[1] + vz * r[2],
+                         vx * u[0] + vy * u[1] + vz * u[2]);
+}
+
+// The range beyond which no light of a row of `kind` (lights facing the approach to end 0) is
+// visible, found along the row continuously: every 0.1 m from the eye to the row's last light a
+// virtual light of the row's definition is evaluated in double precision.
+double continuous_crossing(const Scene& s, LightKind kind, const FrameConditions& f,
+                           const Channel& channel) {
+  const RunwayEnd& e = s.runway_ends[0];
+  const double h = e.heading_deg * kDeg;
+  const double toward_approach = std::fmod(e.heading_deg + 180.0, 360.0);
+  struct Row {
+    double y, z, last_x, axis;
+    std::map<double, std::uint32_t> definition_by_x;
+  };
+  std::map<long, Row> rows;
+  for (const LightPoint& p : s.lights) {
+    if (p.kind != kind) continue;
+    if (std::fabs(std::remainder(p.axis_azimuth_deg - toward_approach, 360.0)) > 10) continue;
+    const double de = p.east_m - e.threshold_east_m, dn = p.north_m - e.threshold_north_m;
+    const double x = de * std::sin(h) + dn * std::cos(h);
+    const double y = -de * std::cos(h) + dn * std::sin(h);
+    Row& row = rows[std::lround(y * 100)];
+    row.y = y, row.z = p.up_m, row.axis = p.axis_azimuth_deg;
+    row.last_x = std::max(row.last_x, x);
+    row.definition_by_x[x] = p.definition;
+  }
+  const ViewBasis view = channel_basis(f.eye, channel);
+  double crossing = 0.0;
+  for (const auto& [key, row] : rows) {
+    for (double x = row.last_x; x > 0.0; x -= 0.1) {
+      const double east = e.threshold_east_m + x * std::sin(h) - row.y * std::cos(h);
+      const double north = e.threshold_north_m + x * std::cos(h) + row.y * std::sin(h);
+      if (!project(view, channel, f.eye, east, north, row.z).inside) continue;
+      auto it = row.definition_by_x.lower_bound(x);
+      if (it == row.definition_by_x.end()) --it;
+      const LightDefinition& d = s.definitions[it->second];
+      const double vx = f.eye.east_m - east, vy = f.eye.north_m - north, vz = f.eye.up_m - row.z;
+      const double range = std::sqrt(vx * vx + vy * vy + vz * vz);
+      const double i = intensity_at_step(d.intensity, f.light_step).value() *
+                       beam_fraction(d, row.axis, vx, vy, vz);
+      const double e_lx = i * std::exp(-f.sigma.value() * range) / (range * range);
+      if (e_lx >= f.threshold.value()) {
+        crossing = std::max(crossing, range);
+        break;  // the farthest point of this row that reaches threshold
+      }
+    }
+  }
+  return crossing;
+}
+
+struct Case {
+  double rvr_ft;
+  double background_cd_m2;
+};
+
+class OnTheRunway : public ::testing::TestWithParam<Case> {};
+
+// Acceptance: on the runway at the aiming point, for RVR 150-2400 ft by day and by night, the
+// farthest visible light of each kind lies within one light spacing of the range at which that
+// kind's intensity meets threshold; for the instrument's lights (the edge lights) that range is the
+// RVR itself wherever Allard's law governs.
+TEST_P(OnTheRunway, FarthestVisibleLightMeetsThresholdRange) {
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  ConditionInputs in;
+  in.rvr = feet(GetParam().rvr_ft);
+  in.background = CandelaPerM2(GetParam().background_cd_m2);
+  const Conditions c = resolve_conditions(scene, icao, in);
+  // A 180° view (three 60° channels): at CAT IIIb the edge lights at the RVR are 31° off the
+  // line of sight, outside a single forward channel.
+  const std::vector<Channel> channels = side_by_side_channels(3);
+  const FrameConditions f = c.frame(eye_on_approach(scene.runway_ends[0], Metres(0.0)));
+  const LightpointScheduler scheduler(scene, channels);
+  const FrameSchedule frame = scheduler.schedule(f);
+
+  const std::pair<LightKind, double> kinds[] = {
+      {LightKind::edge, 60.0}, {LightKind::centreline, 15.0}, {LightKind::tdz, 30.0}};
+  for (const auto& [kind, spacing] : kinds) {
+    double crossing = 0.0;
+    for (const Channel& ch : channels) {
+      crossing = std::max(crossing, continuous_crossing(scene, kind, f, ch));
+    }
+    const double farthest = frame.farthest_visible_m[static_cast<int>(kind)];
+    EXPECT_LE(farthest, crossing + 0.5) << to_string(kind);
+    EXPECT_GE(farthest, crossing - spacing) << to_string(kind);
+    if (kind == LightKind::edge && c.extinction.governing == GoverningLaw::allard) {
+      EXPECT_NEAR(crossing, in.rvr.value(), 0.5) << "edge lights meet threshold at the RVR";
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(RvrDayNight, OnTheRunway,
+                         ::testing::Values(Case{150, 1e-3}, Case{700, 1e-3}, Case{1200, 1e-3},
+                                           Case{1800, 1e-3}, Case{2400, 1e-3}, Case{150, 1e4},
+                                           Case{700, 1e4}, Case{1200, 1e4}, Case{1800, 1e4},
+                                           Case{2400, 1e4}));
+
+FrameConditions night_frame(const Scene& scene, double rvr_ft, Metres eye_distance) {
+  const IcaoThreshold icao;
+  ConditionInputs in;
+  in.rvr = feet(rvr_ft);
+  const Conditions c = resolve_conditions(scene, icao, in);
+  return c.frame(eye_on_approach(scene.runway_ends[0], eye_distance));
+}
+
+TEST(Scheduler, KernelAgreesWithTheScalarBeamAndAllard) {
+  const Scene scene = default_scene();
+  const FrameConditions f = night_frame(scene, 2400, Metres(500.0));
+  const LightpointScheduler scheduler(scene, side_by_side_channels(1));
+  const FrameSchedule frame = scheduler.schedule(f);
+  int checked = 0;
+  for (const ChannelLights& c : frame.channels) {
+    for (const auto* list : {&c.raster, &c.calligraphic}) {
+      for (const ScheduledLight& l : *list) {
+        const LightPoint& p = scene.lights[l.id];
+        const LightDefinition& d = scene.definitions[p.definition];
+        const double vx = f.eye.east_m - p.east_m, vy = f.eye.north_m - p.north_m,
+                     vz = f.eye.up_m - p.up_m;
+        const double range = std::sqrt(vx * vx + vy * vy + vz * vz);
+        const double i = intensity_at_step(d.intensity, f.light_step).value() *
+                         beam_fraction(d, p.axis_azimuth_deg, vx, vy, vz);
+        EXPECT_NEAR(l.range_m / range, 1.0, 1e-6);
+        EXPECT_NEAR(l.intensity_cd, i, 1e-4 * i + 1e-3);
+        const double e = allard_illuminance(Candela(i), f.sigma, Metres(range)).value();
+        EXPECT_NEAR(l.illuminance_lx / e, 1.0, 2e-5);
+        EXPECT_NEAR(l.visibility_ratio / (e / f.threshold.value()), 1.0, 2e-5);
+        EXPECT_NEAR(l.angular_size_arcmin, to_arc_minutes(Radians(d.lens_diameter.value() / range)),
+                    1e-4);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+Scene one_light(double axis_azimuth_deg) {
+  Scene s;
+  LightDefinition d;
+  d.name = "test";
+  d.intensity = Candela(1000.0);
+  s.definitions.push_back(d);
+  LightPoint p;
+  p.east_m = 0.0, p.north_m = 100.0;
+  p.axis_azimuth_deg = axis_azimuth_deg;
+  s.lights.push_back(p);
+  return s;
+}
+
+TEST(Scheduler, SeenFromBehindItsBeamALightDeliversNothing) {
+  FrameConditions f;
+  f.sigma = PerMetre(0.0);
+  f.threshold = Lux(1e-9);
+  f.eye = EyePoint{};  // at the origin looking north, at the light 100 m away
+  const auto drawn = [&](double axis) {
+    const LightpointScheduler s(one_light(axis), side_by_side_channels(1));
+    return s.schedule(f).counts.raster + s.schedule(f).counts.calligraphic;
+  };
+  EXPECT_EQ(drawn(180.0), 1);  // shining south, toward the eye
+  EXPECT_EQ(drawn(0.0), 0);    // shining north, away from it
+  EXPECT_EQ(drawn(90.0), 0);   // sideways: 90° off axis
+}
+
+Scene airport_with_random_lights(int extra, double min_range_m) {
+  Scene s = default_scene();
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < extra; ++i) {
+    LightPoint p;
+    p.id = static_cast<std::uint32_t>(s.lights.size());
+    p.definition = static_cast<std::uint32_t>(i % s.definitions.size());
+    p.kind = LightKind::other;
+    const double r = min_range_m + 3000.0 * u(rng), a = 2 * kPi * u(rng);
+    p.east_m = r * std::sin(a), p.north_m = r * std::cos(a), p.up_m = 5 * u(rng);
+    p.axis_azimuth_deg = 360.0 * u(rng);
+    s.lights.push_back(p);
+  }
+  return s;
+}
+
+void expect_same(const FrameSchedule& a, const FrameSchedule& b) {
+  ASSERT_EQ(a.channels.size(), b.channels.size());
+  EXPECT_EQ(a.counts.visible, b.counts.visible);
+  EXPECT_EQ(a.counts.in_view, b.counts.in_view);
+  EXPECT_EQ(a.counts.evaluated, b.counts.evaluated);
+  EXPECT_EQ(a.farthest_visible_m, b.farthest_visible_m);
+  for (std::size_t c = 0; c < a.channels.size(); ++c) {
+    for (const auto& [la, lb] :
+         {std::pair{&a.channels[c].raster, &b.channels[c].raster},
+          std::pair{&a.channels[c].calligraphic, &b.channels[c].calligraphic}}) {
+      ASSERT_EQ(la->size(), lb->size());
+      for (std::size_t i = 0; i < la->size(); ++i) {
+        // Bit-identical records.
+        EXPECT_EQ(std::memcmp(&(*la)[i], &(*lb)[i], sizeof(ScheduledLight)), 0) << i;
+      }
+    }
+  }
+}
+
+TEST(Scheduler, BitIdenticalWhateverTheThreadCount) {
+  const Scene scene = airport_with_random_lights(100000, 0.0);
+  const FrameConditions f = night_frame(scene, 2400, Metres(300.0));
+  SchedulerOptions one, many;
+  many.threads = 7;
+  const std::vector<Channel> channels = side_by_side_channels(3);
+  const FrameSchedule a = LightpointScheduler(scene, channels, one).schedule(f);
+  const FrameSchedule b = LightpointScheduler(scene, channels, many).schedule(f);
+  EXPECT_GT(a.counts.raster + a.counts.calligraphic, 300);
+  expect_same(a, b);
+  SchedulerOptions two;
+  two.threads = 2;
+  expect_same(a, LightpointScheduler(scene, channels, two).schedule(f));
+}
+
+TEST(Scheduler, ALightInTheOverlapOfTwoChannelsIsDrawnByExactlyOne) {
+  const Scene scene = airport_with_random_lights(20000, 0.0);
+  const FrameConditions f = night_frame(scene, 2400, Metres(300.0));
+  std::vector<Channel> channels = side_by_side_channels(3, 50.0);
+  for (Channel& c : channels) c.horizontal_fov_deg = 70.0;  // 20° of overlap each side
+  const FrameSchedule frame = LightpointScheduler(scene, channels).schedule(f);
+  std::set<std::uint32_t> seen;
+  int overlap = 0;
+  for (std::size_t c = 0; c < frame.channels.size(); ++c) {
+    for (const auto* list : {&frame.channels[c].raster, &frame.channels[c].calligraphic}) {
+      for (const ScheduledLight& l : *list) {
+        EXPECT_TRUE(seen.insert(l.id).second) << "light " << l.id << " drawn twice";
+        EXPECT_EQ(l.channel, c);
+        // In more than one frustum? Then this channel is the one whose centre it is nearest.
+        const LightPoint& p = scene.lights[l.id];
+        int inside = 0;
+        double best = 1e9;
+        std::size_t best_c = 0;
+        for (std::size_t k = 0; k < channels.size(); ++k) {
+          const ScreenPoint sp = project(channel_basis(f.eye, channels[k]), channels[k], f.eye,
+                                         p.east_m, p.north_m, p.up_m);
+          if (!sp.inside) continue;
+          ++inside;
+          if (sp.centrality < best) best = sp.centrality, best_c = k;
+        }
+        if (inside > 1) ++overlap;
+        EXPECT_EQ(best_c, c);
+      }
+    }
+  }
+  EXPECT_GE(overlap, 5);
+}
+
+TEST(Scheduler, OverBudgetTheLeastSignificantLightsMoveToRaster) {
+  const Scene scene = default_scene();
+  const FrameConditions f = night_frame(scene, 2400, Metres(0.0));
+  std::vector<Channel> channels = side_by_side_channels(1);
+  channels[0].calligraphic_budget_s = 40 * 5e-6;  // room for 40 points
+  const FrameSchedule frame = LightpointScheduler(scene, channels).schedule(f);
+  const ChannelLights& lists = frame.channels[0];
+  ASSERT_GT(lists.raster.size() + lists.calligraphic.size(), 40u);
+  EXPECT_EQ(lists.calligraphic.size(), 40u);
+  EXPECT_LE(lists.calligraphic_estimated_s, channels[0].calligraphic_budget_s + 1e-12);
+  EXPECT_EQ(lists.shed_to_raster, static_cast<int>(lists.raster.size()));
+  int least_kept = 1000, most_shed = -1000;
+  for (const ScheduledLight& l : lists.calligraphic) {
+    least_kept = std::min(least_kept, scene.definitions[l.definition].significance);
+  }
+  for (const ScheduledLight& l : lists.raster) {
+    most_shed = std::max(most_shed, scene.definitions[l.definition].significance);
+  }
+  EXPECT_GE(least_kept, most_shed);
+  // A channel without calligraphic capability draws everything raster.
+  channels[0].calligraphic = false;
+  const FrameSchedule raster_only = LightpointScheduler(scene, channels).schedule(f);
+  EXPECT_EQ(raster_only.counts.calligraphic, 0);
+  EXPECT_EQ(raster_only.counts.shed_to_raster, 0);
+  EXPECT_EQ(raster_only.counts.raster, frame.counts.raster + frame.counts.calligraphic);
+}
+
+TEST(Scheduler, RasterOnlyDefinitionsStayRaster) {
+  Scene scene = default_scene();
+  for (LightDefinition& d : scene.definitions) d.mode = DisplayMode::raster;
+  const FrameSchedule frame = LightpointScheduler(scene, side_by_side_channels(1))
+                                  .schedule(night_frame(scene, 1800, Metres(0)));
+  EXPECT_EQ(frame.counts.calligraphic, 0);
+  EXPECT_GT(frame.counts.raster, 0);
+}
+
+TEST(Scheduler, FarLightsAreNotEvaluated) {
+  const Scene plain = default_scene();
+  const Scene far = airport_with_random_lights(200000, 20000.0);
+  const FrameConditions f = night_frame(plain, 1200, Metres(1000.0));
+  const FrameSchedule a = LightpointScheduler(plain, side_by_side_channels(1)).schedule(f);
+  const FrameSchedule b = LightpointScheduler(far, side_by_side_channels(1)).schedule(f);
+  // None of the far lights is even evaluated (the grid's cells differ between the two scenes,
+  // so the airport lights evaluated may differ by a cell's worth).
+  EXPECT_LE(b.counts.evaluated, static_cast<int>(plain.lights.size()));
+  EXPECT_EQ(a.counts.visible, b.counts.visible);
+  EXPECT_EQ(a.farthest_visible_m, b.farthest_visible_m);
+  EXPECT_EQ(b.counts.lights_total, a.counts.lights_total + 200000);
+  EXPECT_LT(a.counts.evaluated, a.counts.lights_total);
+}
+
+TEST(Scheduler, SequencedFlashersFireInTurn) {
+  const Scene scene = default_scene();
+  // On the approach 1500 m out, clear of fog, at night.
+  FrameConditions f = night_frame(scene, 2400, Metres(1500.0));
+  f.sigma = PerMetre(1e-4);
+  const LightpointScheduler scheduler(scene, side_by_side_channels(1));
+  std::set<std::uint32_t> lit_at_some_time;
+  for (int frame_index = 0; frame_index < 30; ++frame_index) {
+    f.time_s = frame_index / 60.0;
+    const FrameSchedule frame = scheduler.schedule(f);
+    int lit = 0;
+    for (const ScheduledLight& l : frame.channels[0].raster) {
+      if (l.kind == LightKind::approach_flasher) ++lit, lit_at_some_time.insert(l.id);
+    }
+    for (const ScheduledLight& l : frame.channels[0].calligraphic) {
+      if (l.kind == LightKind::approach_flasher) ++lit, lit_at_some_time.insert(l.id);
+    }
+    EXPECT_LE(lit, 3) << "frame " << frame_index;  // a 20 ms flash every 1/30 s
+    EXPECT_GT(frame.counts.flash_off, 0);
+  }
+  EXPECT_EQ(lit_at_some_time.size(), 15u);  // every ALSF-2 flasher in half a second
+}
+
+TEST(Scheduler, RefusesBadInput) {
+  const Scene scene = default_scene();
+  EXPECT_THROW(LightpointScheduler(scene, {}), std::invalid_argument);
+  SchedulerOptions bad;
+  bad.threads = 0;
+  EXPECT_THROW(LightpointScheduler(scene, side_by_side_channels(1), bad), std::invalid_argument);
+  const LightpointScheduler s(scene, side_by_side_channels(1));
+  FrameConditions f;
+  f.sigma = PerMetre(NAN);
+  EXPECT_THROW((void)s.schedule(f), std::invalid_argument);
+  f.sigma = PerMetre(0.01);
+  f.threshold = Lux(0.0);
+  EXPECT_THROW((void)s.schedule(f), std::invalid_argument);
+  Scene broken = scene;
+  broken.lights[0].definition = 999;
+  EXPECT_THROW(LightpointScheduler(broken, side_by_side_channels(1)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace caligo
