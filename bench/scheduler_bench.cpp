@@ -16,12 +16,14 @@ namespace {
 
 using namespace caligo;
 
-// 1e6 lights spread through the view of one channel looking north, within 600 m, beams toward
-// the eye ± 60°, one definition (20000 cd, as the approach lights). Night, sigma for 900 m.
+// 1e6 lights spread through the view of one channel looking north, within 600 m, one definition
+// (20000 cd, as the approach lights). Night, sigma for MOR 900 m. Beams either all round (a
+// general lights database: taxiway, apron, obstruction and city lights face every way) or all
+// within ±60° of the eye (a stress case: a quarter of the million is then drawn).
 struct Field {
   Scene scene;
   FrameConditions frame;
-  Field() {
+  explicit Field(double beam_spread_deg) {
     LightDefinition d;
     d.name = "field";
     d.intensity = Candela(20000.0);
@@ -37,7 +39,7 @@ struct Field {
       p.east_m = range * std::sin(az);
       p.north_m = range * std::cos(az);
       p.up_m = -(5.0 + 10.0 * u(rng));  // below the eye, inside the 36° vertical field
-      p.axis_azimuth_deg = 180.0 + (u(rng) - 0.5) * 120.0;
+      p.axis_azimuth_deg = 180.0 + (u(rng) - 0.5) * beam_spread_deg;
       scene.lights.push_back(p);
     }
     frame.sigma = extinction_from_mor(Metres(900.0));
@@ -45,34 +47,43 @@ struct Field {
     frame.eye = EyePoint{0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   }
 };
-const Field& field() {
-  static const Field f;
-  return f;
+const Field& field(bool facing) {
+  static const Field all_round(360.0), toward_eye(120.0);
+  return facing ? toward_eye : all_round;
 }
-const LightpointScheduler& field_scheduler() {
-  static const LightpointScheduler s(field().scene, side_by_side_channels(1));
-  return s;
+const LightpointScheduler& field_scheduler(bool facing) {
+  static const LightpointScheduler all_round(field(false).scene, side_by_side_channels(1));
+  static const LightpointScheduler toward_eye(field(true).scene, side_by_side_channels(1));
+  return facing ? toward_eye : all_round;
 }
 
 void BM_MillionLights_PlainRead_Floor(benchmark::State& state) {
-  const LightpointScheduler& s = field_scheduler();
+  const LightpointScheduler& s = field_scheduler(false);
   for (auto _ : state) benchmark::DoNotOptimize(s.read_all_light_arrays());
   state.SetItemsProcessed(state.iterations() * 1000000);
 }
 BENCHMARK(BM_MillionLights_PlainRead_Floor)->Unit(benchmark::kMillisecond);
 
-void BM_MillionLights_FullEvaluation(benchmark::State& state) {
-  const LightpointScheduler& s = field_scheduler();
+void full_evaluation(benchmark::State& state, bool facing) {
+  const LightpointScheduler& s = field_scheduler(facing);
   FrameSchedule last;  // reused frame to frame, as a frame loop does
   for (auto _ : state) {
-    s.schedule_into(field().frame, last);
+    s.schedule_into(field(facing).frame, last);
     benchmark::DoNotOptimize(last.counts.visible);
   }
   state.counters["evaluated"] = last.counts.evaluated;
+  state.counters["in_view"] = last.counts.in_view;
   state.counters["drawn"] = last.counts.raster + last.counts.calligraphic;
   state.SetItemsProcessed(state.iterations() * 1000000);
 }
-BENCHMARK(BM_MillionLights_FullEvaluation)->Unit(benchmark::kMillisecond);
+void BM_MillionLights_FullEvaluation_BeamsAllRound(benchmark::State& state) {
+  full_evaluation(state, false);
+}
+BENCHMARK(BM_MillionLights_FullEvaluation_BeamsAllRound)->Unit(benchmark::kMillisecond);
+void BM_MillionLights_FullEvaluation_BeamsTowardEye(benchmark::State& state) {
+  full_evaluation(state, true);
+}
+BENCHMARK(BM_MillionLights_FullEvaluation_BeamsTowardEye)->Unit(benchmark::kMillisecond);
 
 // The default airport, CAT II (1200 ft) at night, eye 1 km before the threshold.
 struct Airport {

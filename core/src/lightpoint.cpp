@@ -39,9 +39,12 @@ void BeamPattern::validate() const {
 
 // Along the ray from the axis through (x, y) in the tangent plane, each curve k lies at
 // t_k = t / ρ_k, with t = |(x, y)| and ρ_k = sqrt((x/A_k)² + (y/B_k)²). The intensity is
-// piecewise linear in t through (t1, 1), (t2, 0.5), (t3, 0.1), (t3 + (t3 - t2), 0); with
-// q_k = 1/ρ_k = t_k/t each piece's parameter is a ratio of q's and t itself drops out.
-// The scheduler's vectorised kernel evaluates the same expressions in single precision.
+// piecewise linear in t through (t1, 1), (t2, 0.5), (t3, 0.1), (t3 + (t3 - t2), 0). In terms of
+// the ρ's alone (t cancels), the parameter of each piece is
+//   (t - t1)/(t2 - t1) = ρ2(ρ1 - 1)/(ρ1 - ρ2),   (t - t2)/(t3 - t2) = ρ3(ρ2 - 1)/(ρ2 - ρ3),
+//   (t4 - t)/(t4 - t3) = (2ρ2 - ρ3 - ρ2ρ3)/(ρ2 - ρ3),
+// with ρ1 > ρ2 > ρ3 for nested curves. The scheduler's vectorised kernel evaluates the same
+// expressions in single precision.
 double BeamPattern::fraction(double forward, double right, double up) const {
   if (omnidirectional) return 1.0;
   if (!(forward > 0.0)) return 0.0;
@@ -54,11 +57,9 @@ double BeamPattern::fraction(double forward, double right, double up) const {
   if (rho1 <= 1.0) return 1.0;
   const double rho2 = rho(half_horizontal_deg, half_vertical_deg);
   const double rho3 = rho(tenth_horizontal_deg, tenth_vertical_deg);
-  const double q1 = 1.0 / rho1, q2 = 1.0 / rho2, q3 = 1.0 / rho3;
-  if (rho2 <= 1.0) return 1.0 - 0.5 * (1.0 - q1) / (q2 - q1);
-  if (rho3 <= 1.0) return 0.5 - 0.4 * (1.0 - q2) / (q3 - q2);
-  const double q4 = 2.0 * q3 - q2;
-  return 0.1 * std::max(q4 - 1.0, 0.0) / (q4 - q3);
+  if (rho2 <= 1.0) return 1.0 - 0.5 * rho2 * (rho1 - 1.0) / (rho1 - rho2);
+  if (rho3 <= 1.0) return 0.5 - 0.4 * rho3 * (rho2 - 1.0) / (rho2 - rho3);
+  return 0.1 * std::max(2.0 * rho2 - rho3 - rho2 * rho3, 0.0) / (rho2 - rho3);
 }
 
 double BeamPattern::fraction_at_angles(double horizontal_deg, double vertical_deg) const {

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
-#include <mutex>
 #include <numeric>
 #include <stdexcept>
 #include <thread>
@@ -44,15 +43,24 @@ struct DefinitionFrame {
 
 struct ChannelFrame {
   float rx, ry, rz, ux, uy, uz, fx, fy, fz;
-  float tan_h, tan_v;
+  float inv_tan_h, inv_tan_v;  // 1 / tan of the half fields of view
 };
 
 // The light arrays the kernel reads, and the per-light results it writes.
 struct KernelArrays {
   const float *x, *y, *z;  // relative to the centre of the light's grid cell
   const float *fx, *fy, *fz, *rx, *ry, *ux, *uy, *uz;
-  float *visibility, *illuminance, *intensity, *range;
-  std::uint32_t* mask;
+};
+
+// Results of one block of lights: small enough to stay in the first-level cache between the
+// vectorised pass that writes it and the scalar pass that reads it, so that per-light results
+// never travel to memory.
+constexpr std::uint32_t kBlock = 256;
+struct BlockResults {
+  float visibility[kBlock], intensity[kBlock], range[kBlock];
+  std::uint32_t channel[kBlock];       // drawing channel + 1, 0 = in no frustum
+  float ndc_x[kBlock], ndc_y[kBlock];  // in that channel, -1..1 (y up)
+  std::uint32_t drawn[kBlock];         // indices into the block (pass 2)
 };
 
 struct KernelFrame {
@@ -69,10 +77,10 @@ template <int kChannels>
     const float* __restrict fx, const float* __restrict fy, const float* __restrict fz,
     const float* __restrict rx, const float* __restrict ry, const float* __restrict ux,
     const float* __restrict uy, const float* __restrict uz, float* __restrict out_v,
-    float* __restrict out_e, float* __restrict out_i, float* __restrict out_r,
-    std::uint32_t* __restrict out_mask, const KernelFrame& f, const DefinitionFrame& d,
-    const ChannelFrame* channels, int channel_count, double cell_x, double cell_y,
-    std::uint32_t begin, std::uint32_t end) {
+    float* __restrict out_i, float* __restrict out_r, std::uint32_t* __restrict out_channel,
+    float* __restrict out_nx, float* __restrict out_ny, const KernelFrame& f,
+    const DefinitionFrame& d, const ChannelFrame* channels, int channel_count, double cell_x,
+    double cell_y, std::uint32_t begin, std::uint32_t end) {
   const float i0 = d.intensity_cd;
   const float h1 = d.inv_tan_h[0], h2 = d.inv_tan_h[1], h3 = d.inv_tan_h[2];
   const float v1 = d.inv_tan_v[0], v2 = d.inv_tan_v[1], v3 = d.inv_tan_v[2];
@@ -94,55 +102,68 @@ template <int kChannels>
     const float fc = vx * fx[k] + vy * fy[k] + vz * fz[k];
     const float rc = vx * rx[k] + vy * ry[k];
     const float uc = vx * ux[k] + vy * uy[k] + vz * uz[k];
-    // Beam: tangent-plane coordinates and the elliptical radii of the three curves, with the
-    // expressions of BeamPattern::fraction.
+    // Beam, with the expressions of BeamPattern::fraction: the elliptical radii ρ_k of the
+    // direction against the three curves, from its tangent-plane coordinates x = r/f and
+    // y = u/|(f, r)| squared (no square root), and one division for the piece it falls in.
     const float fpos = std::max(fc, 1e-9f * r);
-    const float x = rc / fpos;
-    const float y = uc / std::sqrt(fpos * fpos + rc * rc);
-    const float rho1 = std::sqrt((x * h1) * (x * h1) + (y * v1) * (y * v1));
-    const float rho2 = std::sqrt((x * h2) * (x * h2) + (y * v2) * (y * v2));
-    const float rho3 = std::sqrt((x * h3) * (x * h3) + (y * v3) * (y * v3));
-    const float q1 = 1.0f / std::max(rho1, 1e-20f);
-    const float q2 = 1.0f / std::max(rho2, 1e-20f);
-    const float q3 = 1.0f / std::max(rho3, 1e-20f);
-    const float q4 = 2.0f * q3 - q2;
-    const float s1 = 1.0f - 0.5f * (1.0f - q1) / std::max(q2 - q1, 1e-20f);
-    const float s2 = 0.5f - 0.4f * (1.0f - q2) / std::max(q3 - q2, 1e-20f);
-    const float s3 = 0.1f * std::max(q4 - 1.0f, 0.0f) / std::max(q4 - q3, 1e-20f);
-    // Selects, innermost curve last (each a blend, not a branch).
-    float frac = s3;
-    frac = rho3 <= 1.0f ? s2 : frac;
-    frac = rho2 <= 1.0f ? s1 : frac;
+    const float inv_f2 = 1.0f / (fpos * fpos);
+    const float inv_h2 = 1.0f / (fpos * fpos + rc * rc);
+    const float x2 = rc * rc * inv_f2, y2 = uc * uc * inv_h2;
+    const float rho1 = std::sqrt(x2 * (h1 * h1) + y2 * (v1 * v1));
+    const float rho2 = std::sqrt(x2 * (h2 * h2) + y2 * (v2 * v2));
+    const float rho3 = std::sqrt(x2 * (h3 * h3) + y2 * (v3 * v3));
+    const bool in2 = rho2 <= 1.0f, in3 = rho3 <= 1.0f;
+    // Between the main and 50 % curves: 1 - 0.5 ρ2(ρ1 - 1)/(ρ1 - ρ2); between the 50 % and
+    // 10 % curves: 0.5 - 0.4 ρ3(ρ2 - 1)/(ρ2 - ρ3); beyond: 0.1 max(2ρ2 - ρ3 - ρ2ρ3, 0)/(ρ2 - ρ3).
+    const float base = in2 ? 1.0f : (in3 ? 0.5f : 0.0f);
+    const float scale = in2 ? -0.5f : (in3 ? -0.4f : 0.1f);
+    const float num =
+        in2 ? rho2 * (rho1 - 1.0f)
+            : (in3 ? rho3 * (rho2 - 1.0f) : std::max(2.0f * rho2 - rho3 - rho2 * rho3, 0.0f));
+    const float den = std::max(in2 ? rho1 - rho2 : rho2 - rho3, 1e-30f);
+    float frac = base + scale * (num / den);
     frac = rho1 <= 1.0f ? 1.0f : frac;
     frac = fc > 0.0f ? frac : 0.0f;
     frac = std::max(frac, omni);
     const float intensity = i0 * frac;
-    const float e = intensity * exp_nonpositive(-sigma * r) / r2;
-    out_i[k] = intensity;
-    out_e[k] = e;
-    out_v[k] = e * inv_threshold;
-    out_r[k] = r;
-    // Frusta: the light as seen from the eye is -v. Bitwise & rather than &&, and the channels
-    // unrolled at compile time: no branches in the loop.
-    const auto inside = [&](int c) -> unsigned {
+    const float e = intensity * exp_nonpositive(-sigma * r) / r2;  // Allard
+    // Outputs are indexed from `begin`: the caller's block buffer.
+    out_i[k - begin] = intensity;
+    out_v[k - begin] = e * inv_threshold;
+    out_r[k - begin] = r;
+    // Channels: the light as seen from the eye is -v. Of the channels whose frustum holds it,
+    // the one whose centre it is nearest draws it (so a light in an overlap is drawn once).
+    // Bitwise & rather than &&, selects rather than ifs, and the channels unrolled at compile
+    // time: no branches in the loop.
+    std::uint32_t best = 0;  // channel + 1; 0 = in no frustum
+    float best_centrality = 3.0e38f, best_nx = 0.0f, best_ny = 0.0f;
+    const auto consider = [&](int c) {
       const ChannelFrame& ch = channels[c];
       const float zc = -(vx * ch.fx + vy * ch.fy + vz * ch.fz);
       const float xc = -(vx * ch.rx + vy * ch.ry + vz * ch.rz);
       const float yc = -(vx * ch.ux + vy * ch.uy + vz * ch.uz);
-      const bool in =
-          (zc > 1e-3f) & (std::fabs(xc) <= ch.tan_h * zc) & (std::fabs(yc) <= ch.tan_v * zc);
-      return in ? (1u << c) : 0u;
+      const float inv_z = 1.0f / std::max(zc, 1e-3f);
+      const float nx = xc * inv_z * ch.inv_tan_h;
+      const float ny = yc * inv_z * ch.inv_tan_v;
+      const float centrality = nx * nx + ny * ny;
+      const bool take = (zc > 1e-3f) & (std::fabs(nx) <= 1.0f) & (std::fabs(ny) <= 1.0f) &
+                        (centrality < best_centrality);
+      best = take ? static_cast<std::uint32_t>(c + 1) : best;
+      best_centrality = take ? centrality : best_centrality;
+      best_nx = take ? nx : best_nx;
+      best_ny = take ? ny : best_ny;
     };
-    unsigned mask = 0;
     if constexpr (kChannels > 0) {
       [&]<int... C>(std::integer_sequence<int, C...>) {
-        ((mask |= inside(C)), ...);
+        (consider(C), ...);
       }
       (std::make_integer_sequence<int, kChannels>{});
     } else {
-      for (int c = 0; c < nch; ++c) mask |= inside(c);
+      for (int c = 0; c < nch; ++c) consider(c);
     }
-    out_mask[k] = mask;
+    out_channel[k - begin] = best;
+    out_nx[k - begin] = best_nx;
+    out_ny[k - begin] = best_ny;
   }
 }
 
@@ -150,14 +171,15 @@ template <int kChannels>
 // outputs alias no input and vectorises without run-time alias checks; compiled for AVX-512,
 // AVX2 and the x86-64 baseline, chosen at load time by the CPU. The clones perform the same
 // IEEE single-precision operations (no fused multiply-add), so every clone gives the same bits.
-#define CALIGO_KERNEL(N)                                                                         \
-  [[gnu::target_clones("avx512f", "avx2", "default")]] void evaluate_lights_##N(                 \
-      const KernelArrays& a, const KernelFrame& f, const DefinitionFrame& d,                     \
-      const ChannelFrame* channels, int channel_count, double cell_x, double cell_y,             \
-      std::uint32_t begin, std::uint32_t end) {                                                  \
-    evaluate_lights_restrict<N>(a.x, a.y, a.z, a.fx, a.fy, a.fz, a.rx, a.ry, a.ux, a.uy, a.uz,   \
-                                a.visibility, a.illuminance, a.intensity, a.range, a.mask, f, d, \
-                                channels, channel_count, cell_x, cell_y, begin, end);            \
+#define CALIGO_KERNEL(N)                                                                          \
+  [[gnu::target_clones("avx512f", "avx2", "default")]] void evaluate_lights_##N(                  \
+      const KernelArrays& a, BlockResults& out, const KernelFrame& f, const DefinitionFrame& d,   \
+      const ChannelFrame* channels, int channel_count, double cell_x, double cell_y,              \
+      std::uint32_t begin, std::uint32_t end) {                                                   \
+    evaluate_lights_restrict<N>(a.x, a.y, a.z, a.fx, a.fy, a.fz, a.rx, a.ry, a.ux, a.uy, a.uz,    \
+                                out.visibility, out.intensity, out.range, out.channel, out.ndc_x, \
+                                out.ndc_y, f, d, channels, channel_count, cell_x, cell_y, begin,  \
+                                end);                                                             \
   }
 CALIGO_KERNEL(0)
 CALIGO_KERNEL(1)
@@ -166,8 +188,9 @@ CALIGO_KERNEL(3)
 CALIGO_KERNEL(4)
 #undef CALIGO_KERNEL
 
-using Kernel = void (*)(const KernelArrays&, const KernelFrame&, const DefinitionFrame&,
-                        const ChannelFrame*, int, double, double, std::uint32_t, std::uint32_t);
+using Kernel = void (*)(const KernelArrays&, BlockResults&, const KernelFrame&,
+                        const DefinitionFrame&, const ChannelFrame*, int, double, double,
+                        std::uint32_t, std::uint32_t);
 
 Kernel kernel_for(int channels) {
   switch (channels) {
@@ -366,8 +389,8 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
                      static_cast<float>(v.up[1]), static_cast<float>(v.up[2]),
                      static_cast<float>(v.forward[0]), static_cast<float>(v.forward[1]),
                      static_cast<float>(v.forward[2]),
-                     static_cast<float>(std::tan(c.horizontal_fov_deg * kDeg / 2.0)),
-                     static_cast<float>(std::tan(c.vertical_fov_deg * kDeg / 2.0))});
+                     static_cast<float>(1.0 / std::tan(c.horizontal_fov_deg * kDeg / 2.0)),
+                     static_cast<float>(1.0 / std::tan(c.vertical_fov_deg * kDeg / 2.0))});
   }
 
   // The runs in reach: cell rows that the square around the eye covers.
@@ -393,117 +416,66 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     }
   }
 
-  // Per-light results, in buffers kept from frame to frame (one frame at a time).
-  const std::lock_guard<std::mutex> lock(scratch_mutex_);
-  const std::size_t n = id_.size();
-  if (scratch_visibility_.size() != n) {
-    scratch_visibility_.resize(n), scratch_illuminance_.resize(n), scratch_intensity_.resize(n);
-    scratch_range_.resize(n), scratch_mask_.resize(n);
-  }
-  const KernelArrays arrays{x_.data(),
-                            y_.data(),
-                            z_.data(),
-                            fx_.data(),
-                            fy_.data(),
-                            fz_.data(),
-                            rx_.data(),
-                            ry_.data(),
-                            ux_.data(),
-                            uy_.data(),
-                            uz_.data(),
-                            scratch_visibility_.data(),
-                            scratch_illuminance_.data(),
-                            scratch_intensity_.data(),
-                            scratch_range_.data(),
-                            scratch_mask_.data()};
+  const KernelArrays arrays{x_.data(),  y_.data(),  z_.data(),  fx_.data(), fy_.data(), fz_.data(),
+                            rx_.data(), ry_.data(), ux_.data(), uy_.data(), uz_.data()};
   const KernelFrame kf{f.eye.east_m, f.eye.north_m, f.eye.up_m, static_cast<float>(f.sigma.value()),
                        static_cast<float>(1.0 / f.threshold.value())};
   const float cull_ratio = static_cast<float>(options_.cull_visibility_ratio);
+  const float threshold_lx = static_cast<float>(f.threshold.value());
   const int channel_count = static_cast<int>(chans.size());
   const Kernel kernel = kernel_for(channel_count);
-  const auto evaluate_run = [&](const Run& run) {
-    kernel(arrays, kf, defs[run.definition], chans.data(), channel_count, run.cell_x, run.cell_y,
-           run.begin, run.end);
-  };
-  struct ScratchView {
-    const float *visibility, *illuminance, *intensity, *range;
-    const std::uint32_t* mask;
-  } const s{scratch_visibility_.data(), scratch_illuminance_.data(), scratch_intensity_.data(),
-            scratch_range_.data(), scratch_mask_.data()};
-  std::vector<double> tan_h, tan_v;
-  for (const Channel& c : channels_) {
-    tan_h.push_back(std::tan(c.horizontal_fov_deg * kDeg / 2.0));
-    tan_v.push_back(std::tan(c.vertical_fov_deg * kDeg / 2.0));
-  }
-
   // Pass 2: the lights in view, bright enough, and lit this frame become scheduled lights.
   struct Part {
     std::vector<ScheduledLight> lights;
     FrameCounts counts;
     std::array<double, kLightKindCount> farthest{};
   };
-  // Per channel: 1/tan of the half fields, and the pixel scale.
-  struct Projection {
-    double inv_tan_h, inv_tan_v, half_w, half_h;
-  };
-  std::vector<Projection> projections;
-  for (std::size_t c = 0; c < channels_.size(); ++c) {
-    projections.push_back({1.0 / tan_h[c], 1.0 / tan_v[c], channels_[c].width_px / 2.0,
-                           channels_[c].height_px / 2.0});
-  }
-  const auto collect_run = [&](const Run& run, Part& part) {
+  // Pass 1 over a block (vectorised), then pass 2 over its results while they are in cache.
+  const auto evaluate_run = [&](const Run& run, BlockResults& block, Part& part) {
     const LightDefinition& ld = definitions_[run.definition];
     const double arcmin_per_rad = 180.0 * 60.0 / kPi;
     const double lens_arcmin = ld.lens_diameter.value() * arcmin_per_rad;
     part.counts.evaluated += static_cast<int>(run.end - run.begin);
-    for (std::uint32_t k = run.begin; k < run.end; ++k) {
-      const std::uint32_t mask = s.mask[k];
-      if (mask == 0) continue;
-      ++part.counts.in_view;
-      const float v_ratio = s.visibility[k];
-      if (!(v_ratio >= cull_ratio)) continue;
-      if (ld.flash && !ld.flash->on_during(f.time_s, f.frame_s, flash_phase_[k])) {
-        ++part.counts.flash_off;
-        continue;
+    for (std::uint32_t b = run.begin; b < run.end; b += kBlock) {
+      const std::uint32_t e = std::min(run.end, b + kBlock);
+      kernel(arrays, block, kf, defs[run.definition], chans.data(), channel_count, run.cell_x,
+             run.cell_y, b, e);
+      // The block's lights in view and bright enough, gathered without branches.
+      std::uint32_t n_drawn = 0, n_in_view = 0;
+      for (std::uint32_t i = 0; i < e - b; ++i) {
+        const bool in_view = block.channel[i] != 0;
+        n_in_view += in_view ? 1u : 0u;
+        block.drawn[n_drawn] = i;
+        n_drawn += (in_view & (block.visibility[i] >= cull_ratio)) ? 1u : 0u;
       }
-      // Exactly one channel draws it: the one whose centre it is nearest.
-      int best = -1;
-      double best_x = 0, best_y = 0, best_centrality = 0;
-      const double d[3] = {run.cell_x + x_[k] - f.eye.east_m, run.cell_y + y_[k] - f.eye.north_m,
-                           z_[k] - f.eye.up_m};
-      for (int c = 0; c < channel_count; ++c) {
-        if ((mask & (1u << c)) == 0) continue;
-        const ViewBasis& v = views[c];
-        const double inv_z =
-            1.0 / (d[0] * v.forward[0] + d[1] * v.forward[1] + d[2] * v.forward[2]);
-        const double nx = (d[0] * v.right[0] + d[1] * v.right[1] + d[2] * v.right[2]) * inv_z *
-                          projections[c].inv_tan_h;
-        const double ny =
-            (d[0] * v.up[0] + d[1] * v.up[1] + d[2] * v.up[2]) * inv_z * projections[c].inv_tan_v;
-        const double centrality = nx * nx + ny * ny;
-        if (best < 0 || centrality < best_centrality) {
-          best = c, best_centrality = centrality;
-          best_x = (nx + 1.0) * projections[c].half_w;
-          best_y = (1.0 - ny) * projections[c].half_h;
+      part.counts.in_view += static_cast<int>(n_in_view);
+      for (std::uint32_t j = 0; j < n_drawn; ++j) {
+        const std::uint32_t i = block.drawn[j];
+        const std::uint32_t k = b + i;
+        if (ld.flash && !ld.flash->on_during(f.time_s, f.frame_s, flash_phase_[k])) {
+          ++part.counts.flash_off;
+          continue;
         }
-      }
-      ScheduledLight& l = part.lights.emplace_back();
-      l.id = id_[k];
-      l.definition = run.definition;
-      l.kind = kind_[k];
-      l.path = DisplayPath::raster;
-      l.channel = static_cast<std::uint16_t>(best);
-      l.range_m = s.range[k];
-      l.intensity_cd = s.intensity[k];
-      l.illuminance_lx = s.illuminance[k];
-      l.visibility_ratio = v_ratio;
-      l.screen_x_px = static_cast<float>(best_x);
-      l.screen_y_px = static_cast<float>(best_y);
-      l.angular_size_arcmin = static_cast<float>(lens_arcmin / l.range_m);
-      if (v_ratio >= 1.0f) {
-        ++part.counts.visible;
-        double& far = part.farthest[static_cast<int>(l.kind)];
-        far = std::max(far, static_cast<double>(l.range_m));
+        const std::uint32_t c = block.channel[i] - 1;
+        const float v_ratio = block.visibility[i];
+        ScheduledLight& l = part.lights.emplace_back();
+        l.id = id_[k];
+        l.definition = run.definition;
+        l.kind = kind_[k];
+        l.path = DisplayPath::raster;
+        l.channel = static_cast<std::uint16_t>(c);
+        l.range_m = block.range[i];
+        l.intensity_cd = block.intensity[i];
+        l.illuminance_lx = v_ratio * threshold_lx;
+        l.visibility_ratio = v_ratio;
+        l.screen_x_px = (block.ndc_x[i] + 1.0f) * 0.5f * static_cast<float>(channels_[c].width_px);
+        l.screen_y_px = (1.0f - block.ndc_y[i]) * 0.5f * static_cast<float>(channels_[c].height_px);
+        l.angular_size_arcmin = static_cast<float>(lens_arcmin / l.range_m);
+        if (v_ratio >= 1.0f) {
+          ++part.counts.visible;
+          double& far = part.farthest[static_cast<int>(l.kind)];
+          far = std::max(far, static_cast<double>(l.range_m));
+        }
       }
     }
   };
@@ -527,8 +499,10 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
   parts[0].lights.swap(out.channels[0].raster);
   parts[0].lights.clear();
   const auto work = [&](int p) {
-    for (std::size_t r = part_first[p]; r < part_first[p + 1]; ++r) evaluate_run(runs[r]);
-    for (std::size_t r = part_first[p]; r < part_first[p + 1]; ++r) collect_run(runs[r], parts[p]);
+    BlockResults block;
+    for (std::size_t r = part_first[p]; r < part_first[p + 1]; ++r) {
+      evaluate_run(runs[r], block, parts[p]);
+    }
   };
   if (threads == 1) {
     work(0);
@@ -561,7 +535,8 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     std::vector<ScheduledLight>& lights = lists.raster;
     // Calligraphic candidates with their sort keys; the budget keeps the most significant, then
     // the brightest, then the lowest id: a total order, so the choice is deterministic.
-    std::vector<Candidate>& candidates = scratch_candidates_;
+    // Kept per thread from frame to frame, so that a frame loop does not allocate.
+    thread_local std::vector<Candidate> candidates;
     candidates.clear();
     if (channels_[c].calligraphic) {
       for (std::size_t i = 0; i < lights.size(); ++i) {

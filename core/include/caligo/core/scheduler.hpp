@@ -16,7 +16,6 @@
 
 #include <array>
 #include <cstdint>
-#include <mutex>
 #include <vector>
 
 #include "caligo/core/instrument.hpp"
@@ -132,17 +131,11 @@ class LightpointScheduler {
   std::vector<LightKind> kind_;
   std::vector<Run> runs_;
   std::vector<std::uint32_t> cell_first_run_;  // size cells + 1
-  // Per-light results of the frame being scheduled (kept to avoid reallocating every frame).
-  mutable std::mutex scratch_mutex_;
-  mutable std::vector<float> scratch_visibility_, scratch_illuminance_, scratch_intensity_,
-      scratch_range_;
-  mutable std::vector<std::uint32_t> scratch_mask_;
   struct Candidate {
     int significance;
     float visibility;
     std::uint32_t id, index;
   };
-  mutable std::vector<Candidate> scratch_candidates_;
   std::vector<int> significance_;                   // by definition
   std::vector<std::uint8_t> calligraphic_allowed_;  // by definition: mode is not raster
   double grid_x0_ = 0, grid_y0_ = 0, cell_ = 250;
