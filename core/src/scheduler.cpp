@@ -61,11 +61,12 @@ struct BlockResults {
   std::uint32_t channel[kBlock];       // drawing channel + 1, 0 = in no frustum
   float ndc_x[kBlock], ndc_y[kBlock];  // in that channel, -1..1 (y up)
   std::uint32_t drawn[kBlock];         // indices into the block (pass 2)
+  std::uint32_t in_view;               // lights of the block inside a frustum
 };
 
 struct KernelFrame {
   double eye_x, eye_y, eye_z;  // world
-  float sigma, inv_threshold;
+  float sigma, inv_threshold, cull_ratio;
 };
 
 // Pass 1 over lights [begin, end) of one definition: beam, Allard, visibility, frusta. Plain
@@ -78,9 +79,10 @@ template <int kChannels>
     const float* __restrict rx, const float* __restrict ry, const float* __restrict ux,
     const float* __restrict uy, const float* __restrict uz, float* __restrict out_v,
     float* __restrict out_i, float* __restrict out_r, std::uint32_t* __restrict out_channel,
-    float* __restrict out_nx, float* __restrict out_ny, const KernelFrame& f,
-    const DefinitionFrame& d, const ChannelFrame* channels, int channel_count, double cell_x,
-    double cell_y, std::uint32_t begin, std::uint32_t end) {
+    float* __restrict out_nx, float* __restrict out_ny, std::uint32_t& in_view_count,
+    const KernelFrame& f, const DefinitionFrame& d, const ChannelFrame* channels, int channel_count,
+    double cell_x, double cell_y, std::uint32_t begin, std::uint32_t end) {
+  std::uint32_t in_view = 0;
   const float i0 = d.intensity_cd;
   const float h1 = d.inv_tan_h[0], h2 = d.inv_tan_h[1], h3 = d.inv_tan_h[2];
   const float v1 = d.inv_tan_v[0], v2 = d.inv_tan_v[1], v3 = d.inv_tan_v[2];
@@ -161,10 +163,13 @@ template <int kChannels>
     } else {
       for (int c = 0; c < nch; ++c) consider(c);
     }
-    out_channel[k - begin] = best;
+    // Only the lights bright enough to draw keep their channel; the others count as in view.
+    in_view += best != 0 ? 1u : 0u;
+    out_channel[k - begin] = out_v[k - begin] >= f.cull_ratio ? best : 0u;
     out_nx[k - begin] = best_nx;
     out_ny[k - begin] = best_ny;
   }
+  in_view_count = in_view;
 }
 
 // The arrays as separate restrict-qualified parameters, so that the compiler knows the
@@ -178,8 +183,8 @@ template <int kChannels>
       std::uint32_t begin, std::uint32_t end) {                                                   \
     evaluate_lights_restrict<N>(a.x, a.y, a.z, a.fx, a.fy, a.fz, a.rx, a.ry, a.ux, a.uy, a.uz,    \
                                 out.visibility, out.intensity, out.range, out.channel, out.ndc_x, \
-                                out.ndc_y, f, d, channels, channel_count, cell_x, cell_y, begin,  \
-                                end);                                                             \
+                                out.ndc_y, out.in_view, f, d, channels, channel_count, cell_x,    \
+                                cell_y, begin, end);                                              \
   }
 CALIGO_KERNEL(0)
 CALIGO_KERNEL(1)
@@ -418,46 +423,56 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
 
   const KernelArrays arrays{x_.data(),  y_.data(),  z_.data(),  fx_.data(), fy_.data(), fz_.data(),
                             rx_.data(), ry_.data(), ux_.data(), uy_.data(), uz_.data()};
-  const KernelFrame kf{f.eye.east_m, f.eye.north_m, f.eye.up_m, static_cast<float>(f.sigma.value()),
-                       static_cast<float>(1.0 / f.threshold.value())};
-  const float cull_ratio = static_cast<float>(options_.cull_visibility_ratio);
+  const KernelFrame kf{f.eye.east_m,
+                       f.eye.north_m,
+                       f.eye.up_m,
+                       static_cast<float>(f.sigma.value()),
+                       static_cast<float>(1.0 / f.threshold.value()),
+                       static_cast<float>(options_.cull_visibility_ratio)};
   const float threshold_lx = static_cast<float>(f.threshold.value());
   const int channel_count = static_cast<int>(chans.size());
   const Kernel kernel = kernel_for(channel_count);
   // Pass 2: the lights in view, bright enough, and lit this frame become scheduled lights.
   struct Part {
     std::vector<ScheduledLight> lights;
+    std::vector<Candidate> candidates;  // calligraphic candidates, when gathered here
     FrameCounts counts;
     std::array<double, kLightKindCount> farthest{};
   };
+  // With one thread and one channel the calligraphic candidates are gathered as the lights are
+  // made, saving a pass over the list.
+  const bool gather_candidates = channels_.size() == 1 && channels_[0].calligraphic;
   // Pass 1 over a block (vectorised), then pass 2 over its results while they are in cache.
   const auto evaluate_run = [&](const Run& run, BlockResults& block, Part& part) {
     const LightDefinition& ld = definitions_[run.definition];
     const double arcmin_per_rad = 180.0 * 60.0 / kPi;
     const double lens_arcmin = ld.lens_diameter.value() * arcmin_per_rad;
+    const bool flashes = ld.flash.has_value();
     part.counts.evaluated += static_cast<int>(run.end - run.begin);
     for (std::uint32_t b = run.begin; b < run.end; b += kBlock) {
       const std::uint32_t e = std::min(run.end, b + kBlock);
       kernel(arrays, block, kf, defs[run.definition], chans.data(), channel_count, run.cell_x,
              run.cell_y, b, e);
-      // The block's lights in view and bright enough, gathered without branches.
-      std::uint32_t n_drawn = 0, n_in_view = 0;
+      // The block's lights to draw, gathered without branches.
+      std::uint32_t n_drawn = 0;
       for (std::uint32_t i = 0; i < e - b; ++i) {
-        const bool in_view = block.channel[i] != 0;
-        n_in_view += in_view ? 1u : 0u;
         block.drawn[n_drawn] = i;
-        n_drawn += (in_view & (block.visibility[i] >= cull_ratio)) ? 1u : 0u;
+        n_drawn += block.channel[i] != 0 ? 1u : 0u;
       }
-      part.counts.in_view += static_cast<int>(n_in_view);
+      part.counts.in_view += static_cast<int>(block.in_view);
       for (std::uint32_t j = 0; j < n_drawn; ++j) {
         const std::uint32_t i = block.drawn[j];
         const std::uint32_t k = b + i;
-        if (ld.flash && !ld.flash->on_during(f.time_s, f.frame_s, flash_phase_[k])) {
+        if (flashes && !ld.flash->on_during(f.time_s, f.frame_s, flash_phase_[k])) {
           ++part.counts.flash_off;
           continue;
         }
         const std::uint32_t c = block.channel[i] - 1;
         const float v_ratio = block.visibility[i];
+        if (gather_candidates && calligraphic_allowed_[run.definition]) {
+          part.candidates.push_back({significance_[run.definition], block.visibility[i], id_[k],
+                                     static_cast<std::uint32_t>(part.lights.size())});
+        }
         ScheduledLight& l = part.lights.emplace_back();
         l.id = id_[k];
         l.definition = run.definition;
@@ -495,9 +510,13 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     }
   }
   std::vector<Part> parts(threads);
-  // Reuse the previous frame's list memory for the first part.
+  // Reuse the previous frame's list memory for the first part. Candidates are kept per thread
+  // from frame to frame, so that a frame loop does not allocate.
+  thread_local std::vector<Candidate> candidates;
   parts[0].lights.swap(out.channels[0].raster);
   parts[0].lights.clear();
+  parts[0].candidates.swap(candidates);
+  parts[0].candidates.clear();
   const auto work = [&](int p) {
     BlockResults block;
     for (std::size_t r = part_first[p]; r < part_first[p + 1]; ++r) {
@@ -535,10 +554,10 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     std::vector<ScheduledLight>& lights = lists.raster;
     // Calligraphic candidates with their sort keys; the budget keeps the most significant, then
     // the brightest, then the lowest id: a total order, so the choice is deterministic.
-    // Kept per thread from frame to frame, so that a frame loop does not allocate.
-    thread_local std::vector<Candidate> candidates;
     candidates.clear();
-    if (channels_[c].calligraphic) {
+    if (gather_candidates && parts.size() == 1) {
+      candidates.swap(parts[0].candidates);
+    } else if (channels_[c].calligraphic) {
       for (std::size_t i = 0; i < lights.size(); ++i) {
         const std::uint32_t d = lights[i].definition;
         if (calligraphic_allowed_[d]) {
