@@ -148,8 +148,9 @@ template <int kChannels>
       const float nx = xc * inv_z * ch.inv_tan_h;
       const float ny = yc * inv_z * ch.inv_tan_v;
       const float centrality = nx * nx + ny * ny;
-      const bool take = (zc > 1e-3f) & (std::fabs(nx) <= 1.0f) & (std::fabs(ny) <= 1.0f) &
-                        (centrality < best_centrality);
+      const bool take = (static_cast<int>(zc > 1e-3f) & static_cast<int>(std::fabs(nx) <= 1.0f) &
+                         static_cast<int>(std::fabs(ny) <= 1.0f) &
+                         static_cast<int>(centrality < best_centrality)) != 0;
       best = take ? static_cast<std::uint32_t>(c + 1) : best;
       best_centrality = take ? centrality : best_centrality;
       best_nx = take ? nx : best_nx;

@@ -1,7 +1,7 @@
 # Fuzz targets for every parser. With CALIGO_FUZZ (clang) each becomes a libFuzzer binary;
 # in every other build the same entry point replays the corpus in tests/fuzz/corpus/<target>/
 # as a regression test, so a crash once found stays fixed.
-set(CALIGO_FUZZ_TARGETS fuzz_units fuzz_threshold_calibration fuzz_time)
+set(CALIGO_FUZZ_TARGETS fuzz_units fuzz_threshold_calibration fuzz_time fuzz_scene)
 
 foreach(target IN LISTS CALIGO_FUZZ_TARGETS)
   if(CALIGO_FUZZ)
