@@ -107,10 +107,13 @@ template <int kChannels>
     // Beam, with the expressions of BeamPattern::fraction: the elliptical radii ρ_k of the
     // direction against the three curves, from its tangent-plane coordinates x = r/f and
     // y = u/|(f, r)| squared (no square root), and one division for the piece it falls in.
-    const float fpos = std::max(fc, 1e-9f * r);
-    const float inv_f2 = 1.0f / (fpos * fpos);
-    const float inv_h2 = 1.0f / (fpos * fpos + rc * rc);
-    const float x2 = rc * rc * inv_f2, y2 = uc * uc * inv_h2;
+    // Clamped at 89.99° off axis (past any beam's 10 % curve) so that no product below underflows.
+    const float fpos = std::max(fc, 1e-4f * r);
+    // x² = r²/f², y² = u²/(f² + r²), over one common denominator: one division.
+    const float f2 = fpos * fpos, horizontal2 = f2 + rc * rc;
+    const float inv_denominator = 1.0f / (f2 * horizontal2);
+    const float x2 = rc * rc * horizontal2 * inv_denominator;
+    const float y2 = uc * uc * f2 * inv_denominator;
     const float rho1 = std::sqrt(x2 * (h1 * h1) + y2 * (v1 * v1));
     const float rho2 = std::sqrt(x2 * (h2 * h2) + y2 * (v2 * v2));
     const float rho3 = std::sqrt(x2 * (h3 * h3) + y2 * (v3 * v3));
