@@ -13,6 +13,10 @@ option(CALIGO_SANITIZE "Build everything with AddressSanitizer + UndefinedBehavi
 option(CALIGO_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+# Bit-identical results on every machine: no fused multiply-add contraction (GCC contracts by
+# default in C++, and only some CPUs, or some of the scheduler's instruction-set clones, have FMA).
+add_compile_options(-ffp-contract=off)
 include(CaligoWarnings)
 
 if(CALIGO_SANITIZE)

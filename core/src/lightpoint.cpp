@@ -37,29 +37,30 @@ void BeamPattern::validate() const {
           "beam: elevation setting must lie in -10..45 degrees");
 }
 
-// Along the ray from the axis through (x, y) in the tangent plane, each curve k lies at
-// t_k = t / ρ_k, with t = |(x, y)| and ρ_k = sqrt((x/A_k)² + (y/B_k)²). The intensity is
-// piecewise linear in t through (t1, 1), (t2, 0.5), (t3, 0.1), (t3 + (t3 - t2), 0). In terms of
-// the ρ's alone (t cancels), the parameter of each piece is
-//   (t - t1)/(t2 - t1) = ρ2(ρ1 - 1)/(ρ1 - ρ2),   (t - t2)/(t3 - t2) = ρ3(ρ2 - 1)/(ρ2 - ρ3),
-//   (t4 - t)/(t4 - t3) = (2ρ2 - ρ3 - ρ2ρ3)/(ρ2 - ρ3),
-// with ρ1 > ρ2 > ρ3 for nested curves. The scheduler's vectorised kernel evaluates the same
-// expressions in single precision.
+// Along the ray from the axis through (x, y) in the tangent plane, each curve k lies where
+// t² = t_k² = t²/s_k, with t = |(x, y)| and s_k = ρ_k² = (x/A_k)² + (y/B_k)². The intensity is
+// piecewise linear in t² through (t1², 1), (t2², 0.5), (t3², 0.1), (t3² + (t3² - t2²), 0). In
+// terms of the s's alone (t cancels), the parameter of each piece is
+//   (t² - t1²)/(t2² - t1²) = s2(s1 - 1)/(s1 - s2),   (t² - t2²)/(t3² - t2²) = s3(s2 - 1)/(s2 - s3),
+//   (t4² - t²)/(t4² - t3²) = (2s2 - s3 - s2s3)/(s2 - s3),
+// with s1 > s2 > s3 for nested curves: no square roots, which the scheduler's vectorised kernel
+// (the same expressions in single precision) needs to be fast.
 double BeamPattern::fraction(double forward, double right, double up) const {
   if (omnidirectional) return 1.0;
   if (!(forward > 0.0)) return 0.0;
   const double x = right / forward;                  // tan of the horizontal angle
   const double y = up / std::hypot(forward, right);  // tan of the vertical angle
-  const auto rho = [&](double a_deg, double b_deg) {
-    return std::hypot(x / std::tan(a_deg * kDeg), y / std::tan(b_deg * kDeg));
+  const auto s = [&](double a_deg, double b_deg) {
+    const double u = x / std::tan(a_deg * kDeg), v = y / std::tan(b_deg * kDeg);
+    return u * u + v * v;
   };
-  const double rho1 = rho(main_horizontal_deg, main_vertical_deg);
-  if (rho1 <= 1.0) return 1.0;
-  const double rho2 = rho(half_horizontal_deg, half_vertical_deg);
-  const double rho3 = rho(tenth_horizontal_deg, tenth_vertical_deg);
-  if (rho2 <= 1.0) return 1.0 - 0.5 * rho2 * (rho1 - 1.0) / (rho1 - rho2);
-  if (rho3 <= 1.0) return 0.5 - 0.4 * rho3 * (rho2 - 1.0) / (rho2 - rho3);
-  return 0.1 * std::max(2.0 * rho2 - rho3 - rho2 * rho3, 0.0) / (rho2 - rho3);
+  const double s1 = s(main_horizontal_deg, main_vertical_deg);
+  if (s1 <= 1.0) return 1.0;
+  const double s2 = s(half_horizontal_deg, half_vertical_deg);
+  const double s3 = s(tenth_horizontal_deg, tenth_vertical_deg);
+  if (s2 <= 1.0) return 1.0 - 0.5 * s2 * (s1 - 1.0) / (s1 - s2);
+  if (s3 <= 1.0) return 0.5 - 0.4 * s3 * (s2 - 1.0) / (s2 - s3);
+  return 0.1 * std::max(2.0 * s2 - s3 - s2 * s3, 0.0) / (s2 - s3);
 }
 
 double BeamPattern::fraction_at_angles(double horizontal_deg, double vertical_deg) const {

@@ -104,9 +104,9 @@ template <int kChannels>
     const float fc = vx * fx[k] + vy * fy[k] + vz * fz[k];
     const float rc = vx * rx[k] + vy * ry[k];
     const float uc = vx * ux[k] + vy * uy[k] + vz * uz[k];
-    // Beam, with the expressions of BeamPattern::fraction: the elliptical radii ρ_k of the
-    // direction against the three curves, from its tangent-plane coordinates x = r/f and
-    // y = u/|(f, r)| squared (no square root), and one division for the piece it falls in.
+    // Beam, with the expressions of BeamPattern::fraction: from the tangent-plane coordinates
+    // x = r/f and y = u/|(f, r)|, squared (no square roots), and one division for the piece the
+    // direction falls in.
     // Clamped at 89.99° off axis (past any beam's 10 % curve) so that no product below underflows.
     const float fpos = std::max(fc, 1e-4f * r);
     // x² = r²/f², y² = u²/(f² + r²), over one common denominator: one division.
@@ -114,20 +114,20 @@ template <int kChannels>
     const float inv_denominator = 1.0f / (f2 * horizontal2);
     const float x2 = rc * rc * horizontal2 * inv_denominator;
     const float y2 = uc * uc * f2 * inv_denominator;
-    const float rho1 = std::sqrt(x2 * (h1 * h1) + y2 * (v1 * v1));
-    const float rho2 = std::sqrt(x2 * (h2 * h2) + y2 * (v2 * v2));
-    const float rho3 = std::sqrt(x2 * (h3 * h3) + y2 * (v3 * v3));
-    const bool in2 = rho2 <= 1.0f, in3 = rho3 <= 1.0f;
-    // Between the main and 50 % curves: 1 - 0.5 ρ2(ρ1 - 1)/(ρ1 - ρ2); between the 50 % and
-    // 10 % curves: 0.5 - 0.4 ρ3(ρ2 - 1)/(ρ2 - ρ3); beyond: 0.1 max(2ρ2 - ρ3 - ρ2ρ3, 0)/(ρ2 - ρ3).
+    // Squared elliptical radii s_k = ρ_k² of the direction against the three curves.
+    const float s1 = x2 * (h1 * h1) + y2 * (v1 * v1);
+    const float s2 = x2 * (h2 * h2) + y2 * (v2 * v2);
+    const float s3 = x2 * (h3 * h3) + y2 * (v3 * v3);
+    const bool in2 = s2 <= 1.0f, in3 = s3 <= 1.0f;
+    // Between the main and 50 % curves: 1 - 0.5 s2(s1 - 1)/(s1 - s2); between the 50 % and
+    // 10 % curves: 0.5 - 0.4 s3(s2 - 1)/(s2 - s3); beyond: 0.1 max(2s2 - s3 - s2s3, 0)/(s2 - s3).
     const float base = in2 ? 1.0f : (in3 ? 0.5f : 0.0f);
     const float scale = in2 ? -0.5f : (in3 ? -0.4f : 0.1f);
-    const float num =
-        in2 ? rho2 * (rho1 - 1.0f)
-            : (in3 ? rho3 * (rho2 - 1.0f) : std::max(2.0f * rho2 - rho3 - rho2 * rho3, 0.0f));
-    const float den = std::max(in2 ? rho1 - rho2 : rho2 - rho3, 1e-30f);
+    const float num = in2 ? s2 * (s1 - 1.0f)
+                          : (in3 ? s3 * (s2 - 1.0f) : std::max(2.0f * s2 - s3 - s2 * s3, 0.0f));
+    const float den = std::max(in2 ? s1 - s2 : s2 - s3, 1e-30f);
     float frac = base + scale * (num / den);
-    frac = rho1 <= 1.0f ? 1.0f : frac;
+    frac = s1 <= 1.0f ? 1.0f : frac;
     frac = fc > 0.0f ? frac : 0.0f;
     frac = std::max(frac, omni);
     const float intensity = i0 * frac;
@@ -147,17 +147,25 @@ template <int kChannels>
       const float zc = -(vx * ch.fx + vy * ch.fy + vz * ch.fz);
       const float xc = -(vx * ch.rx + vy * ch.ry + vz * ch.rz);
       const float yc = -(vx * ch.ux + vy * ch.uy + vz * ch.uz);
-      const float inv_z = 1.0f / std::max(zc, 1e-3f);
-      const float nx = xc * inv_z * ch.inv_tan_h;
-      const float ny = yc * inv_z * ch.inv_tan_v;
-      const float centrality = nx * nx + ny * ny;
-      const bool take = (static_cast<int>(zc > 1e-3f) & static_cast<int>(std::fabs(nx) <= 1.0f) &
-                         static_cast<int>(std::fabs(ny) <= 1.0f) &
-                         static_cast<int>(centrality < best_centrality)) != 0;
-      best = take ? static_cast<std::uint32_t>(c + 1) : best;
-      best_centrality = take ? centrality : best_centrality;
-      best_nx = take ? nx : best_nx;
-      best_ny = take ? ny : best_ny;
+      if constexpr (kChannels == 1) {
+        // One channel: inside or not, by multiplications; pass 2 finds the screen position.
+        const bool take =
+            (static_cast<int>(zc > 1e-3f) & static_cast<int>(std::fabs(xc) * ch.inv_tan_h <= zc) &
+             static_cast<int>(std::fabs(yc) * ch.inv_tan_v <= zc)) != 0;
+        best = take ? 1u : 0u;
+      } else {
+        const float inv_z = 1.0f / std::max(zc, 1e-3f);
+        const float nx = xc * inv_z * ch.inv_tan_h;
+        const float ny = yc * inv_z * ch.inv_tan_v;
+        const float centrality = nx * nx + ny * ny;
+        const bool take = (static_cast<int>(zc > 1e-3f) & static_cast<int>(std::fabs(nx) <= 1.0f) &
+                           static_cast<int>(std::fabs(ny) <= 1.0f) &
+                           static_cast<int>(centrality < best_centrality)) != 0;
+        best = take ? static_cast<std::uint32_t>(c + 1) : best;
+        best_centrality = take ? centrality : best_centrality;
+        best_nx = take ? nx : best_nx;
+        best_ny = take ? ny : best_ny;
+      }
     };
     if constexpr (kChannels > 0) {
       [&]<int... C>(std::integer_sequence<int, C...>) {
@@ -170,8 +178,10 @@ template <int kChannels>
     // Only the lights bright enough to draw keep their channel; the others count as in view.
     in_view += best != 0 ? 1u : 0u;
     out_channel[k - begin] = out_v[k - begin] >= f.cull_ratio ? best : 0u;
-    out_nx[k - begin] = best_nx;
-    out_ny[k - begin] = best_ny;
+    if constexpr (kChannels != 1) {
+      out_nx[k - begin] = best_nx;
+      out_ny[k - begin] = best_ny;
+    }
   }
   in_view_count = in_view;
 }
@@ -452,6 +462,9 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     const double arcmin_per_rad = 180.0 * 60.0 / kPi;
     const double lens_arcmin = ld.lens_diameter.value() * arcmin_per_rad;
     const bool flashes = ld.flash.has_value();
+    const float eye_cell_x = static_cast<float>(f.eye.east_m - run.cell_x);
+    const float eye_cell_y = static_cast<float>(f.eye.north_m - run.cell_y);
+    const float eye_z = static_cast<float>(f.eye.up_m);
     part.counts.evaluated += static_cast<int>(run.end - run.begin);
     for (std::uint32_t b = run.begin; b < run.end; b += kBlock) {
       const std::uint32_t e = std::min(run.end, b + kBlock);
@@ -473,6 +486,17 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
         }
         const std::uint32_t c = block.channel[i] - 1;
         const float v_ratio = block.visibility[i];
+        float nx = 0.0f, ny = 0.0f;
+        if (channel_count == 1) {  // the kernel decided inside/outside only
+          // The light as seen from the eye, in float as in the kernel.
+          const ChannelFrame& ch = chans[0];
+          const float dx = x_[k] - eye_cell_x, dy = y_[k] - eye_cell_y, dz = z_[k] - eye_z;
+          const float inv_z = 1.0f / (dx * ch.fx + dy * ch.fy + dz * ch.fz);
+          nx = (dx * ch.rx + dy * ch.ry + dz * ch.rz) * inv_z * ch.inv_tan_h;
+          ny = (dx * ch.ux + dy * ch.uy + dz * ch.uz) * inv_z * ch.inv_tan_v;
+        } else {
+          nx = block.ndc_x[i], ny = block.ndc_y[i];
+        }
         if (gather_candidates && calligraphic_allowed_[run.definition]) {
           part.candidates.push_back({significance_[run.definition], block.visibility[i], id_[k],
                                      static_cast<std::uint32_t>(part.lights.size())});
@@ -487,8 +511,8 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
         l.intensity_cd = block.intensity[i];
         l.illuminance_lx = v_ratio * threshold_lx;
         l.visibility_ratio = v_ratio;
-        l.screen_x_px = (block.ndc_x[i] + 1.0f) * 0.5f * static_cast<float>(channels_[c].width_px);
-        l.screen_y_px = (1.0f - block.ndc_y[i]) * 0.5f * static_cast<float>(channels_[c].height_px);
+        l.screen_x_px = (nx + 1.0f) * 0.5f * static_cast<float>(channels_[c].width_px);
+        l.screen_y_px = (1.0f - ny) * 0.5f * static_cast<float>(channels_[c].height_px);
         l.angular_size_arcmin = static_cast<float>(lens_arcmin / l.range_m);
         if (v_ratio >= 1.0f) {
           ++part.counts.visible;

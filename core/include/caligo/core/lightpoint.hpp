@@ -32,8 +32,9 @@ inline constexpr Chromaticity kAviationYellow{0.5700, 0.4200};
 //
 // Model, in the beam's tangent plane (x = tan of the horizontal angle, y = tan of the vertical
 // angle; the curves' semi-axes are tan a and tan b): the intensity is the rated value inside the
-// main-beam curve, falls linearly along each ray from the axis to 50 % at the second curve and
-// to 10 % at the third, and from there to zero over the same width again. Behind the light's
+// main-beam curve, falls along each ray from the axis, linearly in the square of the distance
+// from the axis, to 50 % at the second curve and to 10 % at the third, and from there to zero
+// over the same width (in that square) again. Behind the light's
 // plane (more than 90° off axis) it gives nothing. An omnidirectional light gives its rating in
 // every direction.
 struct BeamPattern {
