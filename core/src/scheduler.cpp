@@ -457,11 +457,18 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
   // made, saving a pass over the list.
   const bool gather_candidates = channels_.size() == 1 && channels_[0].calligraphic;
   // Pass 1 over a block (vectorised), then pass 2 over its results while they are in cache.
+  std::vector<float> half_width, half_height;  // pixels, per channel
+  for (const Channel& c : channels_) {
+    half_width.push_back(0.5f * static_cast<float>(c.width_px));
+    half_height.push_back(0.5f * static_cast<float>(c.height_px));
+  }
   const auto evaluate_run = [&](const Run& run, BlockResults& block, Part& part) {
     const LightDefinition& ld = definitions_[run.definition];
     const double arcmin_per_rad = 180.0 * 60.0 / kPi;
-    const double lens_arcmin = ld.lens_diameter.value() * arcmin_per_rad;
+    const float lens_arcmin = static_cast<float>(ld.lens_diameter.value() * arcmin_per_rad);
     const bool flashes = ld.flash.has_value();
+    const bool candidates_here = gather_candidates && calligraphic_allowed_[run.definition] != 0;
+    const int significance = significance_[run.definition];
     const float eye_cell_x = static_cast<float>(f.eye.east_m - run.cell_x);
     const float eye_cell_y = static_cast<float>(f.eye.north_m - run.cell_y);
     const float eye_z = static_cast<float>(f.eye.up_m);
@@ -497,9 +504,9 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
         } else {
           nx = block.ndc_x[i], ny = block.ndc_y[i];
         }
-        if (gather_candidates && calligraphic_allowed_[run.definition]) {
-          part.candidates.push_back({significance_[run.definition], block.visibility[i], id_[k],
-                                     static_cast<std::uint32_t>(part.lights.size())});
+        if (candidates_here) {
+          part.candidates.push_back(
+              {significance, v_ratio, id_[k], static_cast<std::uint32_t>(part.lights.size())});
         }
         ScheduledLight& l = part.lights.emplace_back();
         l.id = id_[k];
@@ -511,9 +518,9 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
         l.intensity_cd = block.intensity[i];
         l.illuminance_lx = v_ratio * threshold_lx;
         l.visibility_ratio = v_ratio;
-        l.screen_x_px = (nx + 1.0f) * 0.5f * static_cast<float>(channels_[c].width_px);
-        l.screen_y_px = (1.0f - ny) * 0.5f * static_cast<float>(channels_[c].height_px);
-        l.angular_size_arcmin = static_cast<float>(lens_arcmin / l.range_m);
+        l.screen_x_px = (nx + 1.0f) * half_width[c];
+        l.screen_y_px = (1.0f - ny) * half_height[c];
+        l.angular_size_arcmin = lens_arcmin / l.range_m;
         if (v_ratio >= 1.0f) {
           ++part.counts.visible;
           double& far = part.farthest[static_cast<int>(l.kind)];
