@@ -39,6 +39,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_subdirectory(core)
+add_subdirectory(raster)
 add_subdirectory(apps)
 
 if(CALIGO_BUILD_TESTS)

@@ -2,10 +2,11 @@ add_executable(caligo
   caligo/main.cpp
   caligo/cli_support.cpp
   caligo/condition_args.cpp
+  caligo/display_command.cpp
   caligo/rvr_command.cpp
   caligo/schedule_command.cpp
   caligo/sky_args.cpp
   caligo/sky_command.cpp
 )
-target_link_libraries(caligo PRIVATE caligo::core CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(caligo PRIVATE caligo::core caligo::raster CLI11::CLI11 nlohmann_json::nlohmann_json
                                      caligo::warnings)

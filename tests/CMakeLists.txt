@@ -4,6 +4,7 @@ include(GoogleTest)
 # One GoogleTest executable per module; every TEST is registered with CTest on its own.
 add_executable(caligo_core_tests
   core/atmosphere_test.cpp
+  core/display_mapping_test.cpp
   core/dusk_test.cpp
   core/ephemeris_test.cpp
   core/illumination_test.cpp
@@ -19,6 +20,12 @@ target_link_libraries(caligo_core_tests PRIVATE caligo::core GTest::gtest_main c
 target_compile_definitions(caligo_core_tests PRIVATE
   CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(caligo_core_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(caligo_raster_tests
+  raster/display_test.cpp
+)
+target_link_libraries(caligo_raster_tests PRIVATE caligo::raster GTest::gtest_main caligo::warnings)
+gtest_discover_tests(caligo_raster_tests DISCOVERY_TIMEOUT 60)
 
 add_subdirectory(cli)
 add_subdirectory(fuzz)

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_support.hpp"
+#include "display_command.hpp"
 #include "rvr_command.hpp"
 #include "schedule_command.hpp"
 #include "sky_command.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   add_rvr_command(app);
   add_sky_command(app);
   add_schedule_command(app);
+  add_display_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

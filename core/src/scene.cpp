@@ -5,7 +5,7 @@
 #include <map>
 #include <sstream>
 
-#include "toml_support.hpp"
+#include "caligo/core/toml_reader.hpp"
 
 namespace caligo {
 namespace {

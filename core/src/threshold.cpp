@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "toml_support.hpp"
+#include "caligo/core/toml_reader.hpp"
 
 namespace caligo {
 namespace {

@@ -159,3 +159,15 @@ caligo_cli_test(schedule_lat_without_time 2 "give --time too"
   schedule --lat 47 --lon 8)
 caligo_cli_test(schedule_bad_step 2 "--step"
   schedule --step 0)
+
+# caligo display-threshold: the paper's check on the default display.
+caligo_cli_test(display_threshold_faa 0 "threshold_luminance_cd_m2 +12\\.54"
+  display-threshold --background 8cd/m2 --size-arcmin 5 --threshold faa)
+caligo_cli_test(display_threshold_icao 0 "\"threshold_luminance_cd_m2\": 8\\.47[0-9]*,\n +\"background_drive\""
+  display-threshold --background 8cd/m2 --threshold icao --json)
+caligo_cli_test(display_threshold_unreachable 0 "threshold_reachable +false"
+  display-threshold --background 19cd/m2 --size-arcmin 1 --threshold faa)
+caligo_cli_test(display_missing_file 2 "--display: /nonexistent.toml: cannot open the display file"
+  display-threshold --display /nonexistent.toml --background 8cd/m2)
+caligo_cli_test(display_no_background 2 "--background is required"
+  display-threshold)

@@ -1,5 +1,5 @@
 // Reading caligo's TOML formats with errors that name the file, the line and the key.
-// Internal to caligo::core (not a public header).
+// Shared by every module that reads one of caligo's TOML formats (scene, calibration, display).
 #pragma once
 
 #include <algorithm>

@@ -1,0 +1,89 @@
+#include "caligo/raster/display.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace caligo::raster {
+namespace {
+
+TEST(Eotf, GammaAndItsExactInverse) {
+  const Eotf e = Eotf::gamma(2.2, CandelaPerM2(0.02), CandelaPerM2(20.0));
+  EXPECT_DOUBLE_EQ(e.luminance(0.0).value(), 0.02);
+  EXPECT_DOUBLE_EQ(e.luminance(1.0).value(), 20.0);
+  EXPECT_NEAR(e.luminance(0.5).value(), 0.02 + 19.98 * std::pow(0.5, 2.2), 1e-12);
+  for (double d = 0.0; d <= 1.0; d += 1.0 / 255) {
+    EXPECT_NEAR(e.drive(e.luminance(d)), d, 1e-12) << d;
+  }
+  EXPECT_EQ(e.drive(CandelaPerM2(0.001)), 0.0);  // below black
+  EXPECT_EQ(e.drive(CandelaPerM2(50.0)), 1.0);   // above peak
+  EXPECT_EQ(e.drive(CandelaPerM2(NAN)), 0.0);
+}
+
+TEST(Eotf, MeasuredTableAndItsExactInverse) {
+  const Eotf e = Eotf::table({{0.0, 0.5}, {0.25, 1.0}, {0.5, 4.0}, {0.75, 15.0}, {1.0, 48.0}});
+  EXPECT_DOUBLE_EQ(e.black().value(), 0.5);
+  EXPECT_DOUBLE_EQ(e.peak().value(), 48.0);
+  EXPECT_NEAR(e.luminance(0.375).value(), 2.5, 1e-12);
+  for (double d = 0.0; d <= 1.0; d += 0.01) EXPECT_NEAR(e.drive(e.luminance(d)), d, 1e-12) << d;
+  EXPECT_THROW(Eotf::table({{0.0, 1.0}, {0.5, 0.5}, {1.0, 2.0}}), std::invalid_argument);
+  EXPECT_THROW(Eotf::table({{0.1, 1.0}, {1.0, 2.0}}), std::invalid_argument);
+  EXPECT_THROW(Eotf::gamma(0.5, CandelaPerM2(0), CandelaPerM2(10)), std::invalid_argument);
+  EXPECT_THROW(Eotf::gamma(2.2, CandelaPerM2(10), CandelaPerM2(5)), std::invalid_argument);
+}
+
+TEST(Display, DefaultProfile) {
+  const DisplayProfile d = default_display();
+  EXPECT_EQ(d.width_px, 1920);
+  EXPECT_EQ(d.height_px, 1080);
+  EXPECT_DOUBLE_EQ(d.eotf.peak().value(), 20.0);
+  EXPECT_TRUE(d.eotf.is_gamma());
+  EXPECT_NEAR(d.vertical_fov_deg(), 35.98, 0.01);
+}
+
+TEST(Display, PortableCalibrationGivesTheSameLuminanceOnTwoDisplays) {
+  // Two displays with different gammas, tables, peaks and blacks: the same scene intent in cd/m²
+  // decodes, each through its own EOTF, to the same cd/m² wherever both can reach it.
+  const DisplayProfile a = default_display();
+  const DisplayProfile b = parse_display(R"(format = "caligo.display"
+version = 1
+[raster]
+eotf = { table = [[0.0, 0.3], [0.2, 1.0], [0.5, 6.0], [0.8, 20.0], [1.0, 35.0]] }
+primaries = { red = [0.68, 0.32], green = [0.265, 0.69], blue = [0.15, 0.06] }
+)",
+                                         "b.toml");
+  for (double l = 0.3; l <= 20.0; l *= 1.07) {
+    const CandelaPerM2 intent(l);
+    EXPECT_NEAR(a.eotf.luminance(a.eotf.drive(intent)).value() / l, 1.0, 1e-9) << l;
+    EXPECT_NEAR(b.eotf.luminance(b.eotf.drive(intent)).value() / l, 1.0, 1e-9) << l;
+  }
+}
+
+std::string display_error(const std::string& text) {
+  try {
+    (void)parse_display(text, "d.toml");
+  } catch (const DisplayError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(Display, ErrorsNameFileLineAndKey) {
+  const std::string h = "format = \"caligo.display\"\nversion = 1\n";
+  EXPECT_EQ(display_error(h + "[raster]\npeak_cd_m2 = -3\n"),
+            "d.toml:4: key 'peak_cd_m2' must lie in 0.1..100000");
+  EXPECT_EQ(display_error(h + "[raster]\nwidht_px = 3\n"),
+            "d.toml:4: key 'widht_px' is not part of the format");
+  EXPECT_NE(display_error(h + "[raster]\neotf = { gamma = 2.2, table = [[0, 0], [1, 1]] }\n")
+                .find("not both"),
+            std::string::npos);
+  EXPECT_NE(display_error(h + "[raster]\neotf = { table = [[0, 1], [1, 0.5]] }\n").find("rise"),
+            std::string::npos);
+  EXPECT_NE(display_error(h + "[raster]\nprimaries = { red = [0.9, 0.3] }\n").find("x + y <= 1"),
+            std::string::npos);
+  EXPECT_NE(display_error(h).find("needs a [raster] table"), std::string::npos);
+  EXPECT_THROW((void)load_display("/nonexistent.toml"), DisplayError);
+}
+
+}  // namespace
+}  // namespace caligo::raster
