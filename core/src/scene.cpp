@@ -524,11 +524,7 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
 }
 
 Scene load_scene(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw SceneError(path + ": cannot open the scene file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_scene(text.str(), path);
+  return parse_scene(toml_support::read_text_file<SceneError>(path, "scene file"), path);
 }
 
 std::string_view default_scene_toml() {

@@ -156,12 +156,8 @@ CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::str
 }
 
 CustomThreshold load_threshold_calibration(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw CalibrationError(path + ": cannot open the calibration file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw CalibrationError(path + ": read error");
-  return parse_threshold_calibration(text.str(), path);
+  return parse_threshold_calibration(
+      toml_support::read_text_file<CalibrationError>(path, "calibration file"), path);
 }
 
 // --- Blackwell / Crumey -------------------------------------------------------------------------

@@ -161,11 +161,7 @@ DisplayProfile parse_display(std::string_view text, const std::string& source) {
 }
 
 DisplayProfile load_display(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw DisplayError(path + ": cannot open the display file");
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_display(text.str(), path);
+  return parse_display(toml_support::read_text_file<DisplayError>(path, "display file"), path);
 }
 
 std::string_view default_display_toml() {
