@@ -1,9 +1,7 @@
 #include "caligo/core/scene.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <sstream>
 
 #include "caligo/core/toml_reader.hpp"
 
