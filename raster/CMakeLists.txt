@@ -1,5 +1,6 @@
 add_library(caligo_raster
   src/display.cpp
+  src/dither.cpp
 )
 add_library(caligo::raster ALIAS caligo_raster)
 target_include_directories(caligo_raster PUBLIC

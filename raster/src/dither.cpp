@@ -1,0 +1,164 @@
+#include "caligo/raster/dither.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+namespace caligo::raster {
+namespace {
+
+constexpr int kN = kBlueNoiseSize;
+constexpr int kCells = kN * kN;
+constexpr int kTile = 16;  // the void-and-cluster tile
+constexpr int kTileCells = kTile * kTile;
+
+// Void-and-cluster (Ulichney, "The void-and-cluster method for dither array generation", 1993)
+// on a 16 × 16 torus: a Gaussian (σ = 1.5 pixels) energy; the tightest cluster is the set cell
+// with the most energy, the largest void the empty cell with the least.
+struct Energy {
+  std::vector<float> kernel = std::vector<float>(kTileCells);
+  std::vector<float> e = std::vector<float>(kTileCells, 0.0f);
+  Energy() {
+    for (int dy = 0; dy < kTile; ++dy) {
+      for (int dx = 0; dx < kTile; ++dx) {
+        const int wx = std::min(dx, kTile - dx), wy = std::min(dy, kTile - dy);
+        kernel[dy * kTile + dx] =
+            std::exp(-static_cast<float>(wx * wx + wy * wy) / (2.0f * 1.5f * 1.5f));
+      }
+    }
+  }
+  void add(int cell, float sign) {
+    const int cx = cell % kTile, cy = cell / kTile;
+    for (int y = 0; y < kTile; ++y) {
+      const int dy = (y - cy + kTile) % kTile;
+      for (int x = 0; x < kTile; ++x) {
+        e[y * kTile + x] += sign * kernel[dy * kTile + (x - cx + kTile) % kTile];
+      }
+    }
+  }
+  // Among cells in `state`, the one with the most (tightest cluster) or least (largest void)
+  // energy; ties to the lowest index, for determinism.
+  [[nodiscard]] int extreme(const std::vector<std::uint8_t>& bits, std::uint8_t state,
+                            bool most) const {
+    int best = -1;
+    for (int i = 0; i < kTileCells; ++i) {
+      if (bits[i] != state) continue;
+      if (best < 0 || (most ? e[i] > e[best] : e[i] < e[best])) best = i;
+    }
+    return best;
+  }
+};
+
+// Ranks 0..255 of the 16 × 16 blue-noise tile.
+std::vector<int> void_and_cluster_tile() {
+  // Initial pattern: a tenth of the cells, picked by a fixed linear congruential sequence, then
+  // moved from tightest cluster to largest void until that changes nothing.
+  std::vector<std::uint8_t> bits(kTileCells, 0);
+  Energy en;
+  std::uint64_t state = 0x2545F4914F6CDD1Dull;
+  const int ones = kTileCells / 10;
+  for (int placed = 0; placed < ones;) {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    const int cell = static_cast<int>((state >> 33) % kTileCells);
+    if (bits[cell] == 0) bits[cell] = 1, en.add(cell, 1.0f), ++placed;
+  }
+  for (int guard = 0; guard < 10 * kTileCells; ++guard) {
+    const int cluster = en.extreme(bits, 1, true);
+    bits[cluster] = 0, en.add(cluster, -1.0f);
+    const int vacancy = en.extreme(bits, 0, false);
+    bits[vacancy] = 1, en.add(vacancy, 1.0f);
+    if (vacancy == cluster) break;
+  }
+  std::vector<int> rank(kTileCells, -1);
+  {  // Phase 1: rank the initial ones, removing the tightest cluster each time.
+    std::vector<std::uint8_t> b = bits;
+    Energy e1 = en;
+    for (int r = ones - 1; r >= 0; --r) {
+      const int cluster = e1.extreme(b, 1, true);
+      b[cluster] = 0, e1.add(cluster, -1.0f);
+      rank[cluster] = r;
+    }
+  }
+  for (int r = ones; r < kTileCells; ++r) {  // Phases 2 and 3: fill the largest voids in turn.
+    const int vacancy = en.extreme(bits, 0, false);
+    bits[vacancy] = 1, en.add(vacancy, 1.0f);
+    rank[vacancy] = r;
+  }
+  return rank;
+}
+
+// The 64 × 64 mask: the 16 × 16 tile's rank, refined by a 4 × 4 ordered (Bayer) offset across
+// the tiles so that all 4096 values differ. Every 16 × 16 window then holds each of the tile's 256
+// levels once, so a patch's mean is exact to 1/256 of the step between two codes.
+std::array<float, kCells> make_mask() {
+  static constexpr int kBayer4[4][4] = {
+      {0, 8, 2, 10}, {12, 4, 14, 6}, {3, 11, 1, 9}, {15, 7, 13, 5}};
+  const std::vector<int> tile = void_and_cluster_tile();
+  std::array<float, kCells> mask{};
+  for (int y = 0; y < kN; ++y) {
+    for (int x = 0; x < kN; ++x) {
+      const int level = tile[(y % kTile) * kTile + x % kTile];
+      const int fine = kBayer4[(y / kTile) % 4][(x / kTile) % 4];
+      mask[y * kN + x] = (static_cast<float>(level * 16 + fine) + 0.5f) / kCells;
+    }
+  }
+  return mask;
+}
+
+}  // namespace
+
+const std::array<float, kCells>& blue_noise_mask() {
+  static const std::array<float, kCells> mask = make_mask();
+  return mask;
+}
+
+float dither_threshold(int x, int y, std::uint64_t frame) {
+  const std::array<float, kCells>& m = blue_noise_mask();
+  const int cell = (y & (kN - 1)) * kN + (x & (kN - 1));
+  // Golden-ratio steps in time: any run of frames spreads each pixel's thresholds evenly.
+  const double t =
+      static_cast<double>(m[cell]) + static_cast<double>(frame % 1000003ull) * 0.6180339887498949;
+  return static_cast<float>(t - std::floor(t));
+}
+
+std::size_t dither_to_8bit(std::span<const float> luminance, int width, int height,
+                           const Eotf& eotf, std::uint64_t frame, std::span<std::uint8_t> out) {
+  if (width <= 0 || height <= 0 ||
+      luminance.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) ||
+      out.size() != luminance.size()) {
+    throw std::invalid_argument("dither: frame and output must both be width × height");
+  }
+  // The light of every code, once.
+  std::array<float, 256> code_light{};
+  for (int c = 0; c < 256; ++c) {
+    code_light[c] = static_cast<float>(eotf.luminance(c / 255.0).value());
+  }
+  std::size_t out_of_range = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * width + x;
+      const float l = luminance[i];
+      if (!(l > code_light[0])) {  // black, NaN or negative
+        if (!(l >= 0.0f)) ++out_of_range;
+        out[i] = 0;
+        continue;
+      }
+      if (l >= code_light[255]) {
+        if (l > code_light[255]) ++out_of_range;
+        out[i] = 255;
+        continue;
+      }
+      // The code just below: from the inverse EOTF, then nudged onto the table.
+      int lo = static_cast<int>(eotf.drive(CandelaPerM2(l)) * 255.0);
+      lo = std::clamp(lo, 0, 254);
+      while (lo > 0 && code_light[lo] > l) --lo;
+      while (lo < 254 && code_light[lo + 1] <= l) ++lo;
+      const float p = (l - code_light[lo]) / (code_light[lo + 1] - code_light[lo]);
+      out[i] = static_cast<std::uint8_t>(lo + (dither_threshold(x, y, frame) < p ? 1 : 0));
+    }
+  }
+  return out_of_range;
+}
+
+}  // namespace caligo::raster

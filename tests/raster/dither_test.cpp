@@ -1,0 +1,115 @@
+#include "caligo/raster/dither.hpp"
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace caligo::raster {
+namespace {
+
+TEST(BlueNoise, EveryThresholdOnceAndEvenOverEachPatch) {
+  const auto& m = blue_noise_mask();
+  std::set<int> ranks;
+  for (float v : m) ranks.insert(static_cast<int>(v * 4096));
+  EXPECT_EQ(ranks.size(), 4096u);
+  for (double p : {0.05, 0.25, 0.5, 0.77, 0.95}) {
+    for (int py = 0; py < 4; ++py) {
+      for (int px = 0; px < 4; ++px) {
+        int below = 0;
+        for (int y = 0; y < 16; ++y) {
+          for (int x = 0; x < 16; ++x) below += m[(py * 16 + y) * 64 + px * 16 + x] < p;
+        }
+        EXPECT_NEAR(below, 256 * p, 1.0) << p;  // each of the 256 levels once per window
+      }
+    }
+  }
+}
+
+std::vector<std::uint8_t> dither_uniform(const Eotf& eotf, double luminance, std::uint64_t frame,
+                                         int w = 64, int h = 64) {
+  std::vector<float> frame_l(static_cast<std::size_t>(w * h), static_cast<float>(luminance));
+  std::vector<std::uint8_t> out(frame_l.size());
+  dither_to_8bit(frame_l, w, h, eotf, frame, out);
+  return out;
+}
+
+TEST(Dither, PatchMeanEqualsTheFloatCode) {
+  const Eotf eotf = default_display().eotf;
+  for (double code : {40.3, 100.5, 180.77, 250.1}) {
+    const auto out = dither_uniform(eotf, eotf.luminance(code / 255.0).value(), 7);
+    for (int py = 0; py < 4; ++py) {
+      for (int px = 0; px < 4; ++px) {
+        double sum = 0.0;
+        for (int y = 0; y < 16; ++y) {
+          for (int x = 0; x < 16; ++x) sum += out[(py * 16 + y) * 64 + px * 16 + x];
+        }
+        EXPECT_NEAR(sum / 256.0, code, 0.02) << code;
+      }
+    }
+  }
+}
+
+TEST(Dither, UnbiasedInLinearLightAtTheDarkestCodes) {
+  // A display with a true black, where the darkest codes differ most in light.
+  const Eotf eotf = Eotf::gamma(2.2, CandelaPerM2(0.0), CandelaPerM2(20.0));
+  for (int lo = 0; lo < 3; ++lo) {
+    const double l_lo = eotf.luminance(lo / 255.0).value();
+    const double l_hi = eotf.luminance((lo + 1) / 255.0).value();
+    const double target = l_lo + 0.4 * (l_hi - l_lo);
+    double light = 0.0;
+    for (std::uint64_t frame = 0; frame < 64; ++frame) {
+      const auto out = dither_uniform(eotf, target, frame, 16, 16);
+      for (std::uint8_t c : out) light += eotf.luminance(c / 255.0).value();
+    }
+    EXPECT_NEAR(light / (64.0 * 256.0) / target, 1.0, 0.01) << "code " << lo;
+  }
+}
+
+TEST(Dither, NoBandingOnASlowRamp) {
+  const Eotf eotf = default_display().eotf;
+  const int w = 1024, h = 64;
+  std::vector<float> ramp(static_cast<std::size_t>(w * h));
+  std::vector<double> code(w);
+  for (int x = 0; x < w; ++x) {
+    code[x] = 20.0 + 4.0 * x / (w - 1);
+    for (int y = 0; y < h; ++y)
+      ramp[y * w + x] = static_cast<float>(eotf.luminance(code[x] / 255.0).value());
+  }
+  std::vector<std::uint8_t> out(ramp.size());
+  dither_to_8bit(ramp, w, h, eotf, 3, out);
+  // Every band of 16 columns follows the ramp: no step of a whole code anywhere.
+  for (int band = 0; band < w / 16; ++band) {
+    double sum = 0.0, want = 0.0;
+    for (int x = band * 16; x < band * 16 + 16; ++x) {
+      want += code[x] * h;
+      for (int y = 0; y < h; ++y) sum += out[y * w + x];
+    }
+    EXPECT_NEAR(sum / (16.0 * h), want / (16.0 * h), 0.05) << "band " << band;
+  }
+}
+
+TEST(Dither, DeterministicByFrameAndMovingBetweenFrames) {
+  const Eotf eotf = default_display().eotf;
+  const double l = eotf.luminance(100.5 / 255.0).value();
+  EXPECT_EQ(dither_uniform(eotf, l, 5), dither_uniform(eotf, l, 5));
+  EXPECT_NE(dither_uniform(eotf, l, 5), dither_uniform(eotf, l, 6));
+}
+
+TEST(Dither, BadLuminanceIsCountedAndShownSafely) {
+  const Eotf eotf = default_display().eotf;
+  const std::vector<float> in{NAN, -1.0f, 1e9f, 0.0f, 10.0f, INFINITY};
+  std::vector<std::uint8_t> out(in.size());
+  EXPECT_EQ(dither_to_8bit(in, 6, 1, eotf, 0, out), 4u);  // NaN, negative, two above peak
+  EXPECT_EQ(out[0], 0);
+  EXPECT_EQ(out[1], 0);
+  EXPECT_EQ(out[2], 255);
+  EXPECT_EQ(out[3], 0);
+  EXPECT_EQ(out[5], 255);
+  std::vector<std::uint8_t> small(2);
+  EXPECT_THROW(dither_to_8bit(in, 6, 1, eotf, 0, small), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace caligo::raster
