@@ -7,3 +7,7 @@ target_link_libraries(caligo_core_bench PRIVATE caligo::core benchmark::benchmar
 add_executable(caligo_scheduler_bench scheduler_bench.cpp)
 target_link_libraries(caligo_scheduler_bench PRIVATE caligo::core benchmark::benchmark
                                                      caligo::warnings)
+
+add_executable(caligo_raster_bench raster_bench.cpp)
+target_link_libraries(caligo_raster_bench PRIVATE caligo::raster benchmark::benchmark
+                                                  caligo::warnings)

@@ -134,8 +134,12 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
   for (int c = 0; c < 256; ++c) {
     code_light[c] = static_cast<float>(eotf.luminance(c / 255.0).value());
   }
+  // This frame's thresholds, once.
+  std::array<float, kCells> threshold{};
+  for (int c = 0; c < kCells; ++c) threshold[c] = dither_threshold(c % kN, c / kN, frame);
   std::size_t out_of_range = 0;
   for (int y = 0; y < height; ++y) {
+    const float* row_threshold = &threshold[static_cast<std::size_t>(y & (kN - 1)) * kN];
     for (int x = 0; x < width; ++x) {
       const std::size_t i = static_cast<std::size_t>(y) * width + x;
       const float l = luminance[i];
@@ -149,13 +153,12 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
         out[i] = 255;
         continue;
       }
-      // The code just below: from the inverse EOTF, then nudged onto the table.
-      int lo = static_cast<int>(eotf.drive(CandelaPerM2(l)) * 255.0);
-      lo = std::clamp(lo, 0, 254);
-      while (lo > 0 && code_light[lo] > l) --lo;
-      while (lo < 254 && code_light[lo + 1] <= l) ++lo;
+      // The code just below, code_light[lo] <= l < code_light[lo + 1]: a fixed eight-step
+      // bisection without branches (l < code_light[255] here, so lo stays below 255).
+      int lo = 0;
+      for (int step = 128; step > 0; step >>= 1) lo += code_light[lo + step] <= l ? step : 0;
       const float p = (l - code_light[lo]) / (code_light[lo + 1] - code_light[lo]);
-      out[i] = static_cast<std::uint8_t>(lo + (dither_threshold(x, y, frame) < p ? 1 : 0));
+      out[i] = static_cast<std::uint8_t>(lo + (row_threshold[x & (kN - 1)] < p ? 1 : 0));
     }
   }
   return out_of_range;
