@@ -1,6 +1,7 @@
 #include "caligo/raster/dither.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -134,6 +135,18 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
   for (int c = 0; c < 256; ++c) {
     code_light[c] = static_cast<float>(eotf.luminance(c / 255.0).value());
   }
+  // Where to start looking for a luminance's code: the code below the smallest float of each
+  // bucket of the float's exponent and top six mantissa bits (buckets 1.1 % wide; positive floats
+  // order like their bits). From there at most a step or two reaches the code.
+  constexpr int kShift = 17;
+  const std::uint32_t key0 = std::bit_cast<std::uint32_t>(code_light[0]) >> kShift;
+  const std::uint32_t key1 = std::bit_cast<std::uint32_t>(code_light[255]) >> kShift;
+  std::vector<std::uint8_t> start(key1 - key0 + 1);
+  for (std::uint32_t key = key0, lo = 0; key <= key1; ++key) {
+    const float smallest = std::bit_cast<float>(key << kShift);
+    while (lo < 254 && code_light[lo + 1] <= smallest) ++lo;
+    start[key - key0] = static_cast<std::uint8_t>(lo);
+  }
   // This frame's thresholds, once.
   std::array<float, kCells> threshold{};
   for (int c = 0; c < kCells; ++c) threshold[c] = dither_threshold(c % kN, c / kN, frame);
@@ -153,10 +166,10 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
         out[i] = 255;
         continue;
       }
-      // The code just below, code_light[lo] <= l < code_light[lo + 1]: a fixed eight-step
-      // bisection without branches (l < code_light[255] here, so lo stays below 255).
-      int lo = 0;
-      for (int step = 128; step > 0; step >>= 1) lo += code_light[lo + step] <= l ? step : 0;
+      // The code just below, code_light[lo] <= l < code_light[lo + 1] (l < code_light[255]
+      // here, so lo stays below 255).
+      int lo = start[(std::bit_cast<std::uint32_t>(l) >> kShift) - key0];
+      while (code_light[lo + 1] <= l) ++lo;
       const float p = (l - code_light[lo]) / (code_light[lo + 1] - code_light[lo]);
       out[i] = static_cast<std::uint8_t>(lo + (row_threshold[x & (kN - 1)] < p ? 1 : 0));
     }
