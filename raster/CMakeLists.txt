@@ -2,6 +2,7 @@ add_library(caligo_raster
   src/display.cpp
   src/dither.cpp
   src/framebuffer.cpp
+  src/light_target.cpp
 )
 add_library(caligo::raster ALIAS caligo_raster)
 target_include_directories(caligo_raster PUBLIC

@@ -1,0 +1,31 @@
+// What a raster lightpoint must deliver: the shared display mapping V_d = g(V) against the
+// displayed background at the light's pixel, with the raster ceiling of its profile.
+#pragma once
+
+#include "caligo/core/display_mapping.hpp"
+#include "caligo/core/threshold.hpp"
+#include "caligo/raster/display.hpp"
+#include "caligo/raster/framebuffer.hpp"
+
+namespace caligo::raster {
+
+struct RasterLightTarget {
+  const PointSpreadProfile* profile = nullptr;
+  Lux display_threshold{0.0};  // E_t at the displayed background
+  double ceiling = 0.0;        // the most this profile can deliver here, in thresholds
+  double visibility = 0.0;     // V_d = g(V) delivered
+  Lux illuminance{0.0};        // V_d E_t: what the splat must deliver at the eye
+  bool clipped = false;        // the real-world V exceeded what the raster path can show
+};
+
+// For a light of real-world visibility `v` and angular size `size`, drawn at the centre of a pixel
+// whose displayed background is `background` (cd/m², what the display shows there): the profile
+// nearest its size, the raster ceiling — the illuminance at which that profile's brightest pixel
+// reaches the display's peak — and the target. `threshold` is the model the display is
+// calibrated to (the custom site curve in practice).
+RasterLightTarget raster_light_target(double v, Radians size, CandelaPerM2 background,
+                                      const ThresholdModel& threshold, const ProfileSet& profiles,
+                                      const HdrFrame& frame, const Eotf& eotf,
+                                      double knee = kDefaultVisibilityKnee);
+
+}  // namespace caligo::raster
