@@ -398,11 +398,9 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     }
     defs[d].omni = ld.beam.omnidirectional;
   }
-  std::vector<ViewBasis> views;
   std::vector<ChannelFrame> chans;
   for (const Channel& c : channels_) {
     const ViewBasis v = channel_basis(f.eye, c);
-    views.push_back(v);
     chans.push_back({static_cast<float>(v.right[0]), static_cast<float>(v.right[1]),
                      static_cast<float>(v.right[2]), static_cast<float>(v.up[0]),
                      static_cast<float>(v.up[1]), static_cast<float>(v.up[2]),
@@ -456,12 +454,12 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
   // With one thread and one channel the calligraphic candidates are gathered as the lights are
   // made, saving a pass over the list.
   const bool gather_candidates = channels_.size() == 1 && channels_[0].calligraphic;
-  // Pass 1 over a block (vectorised), then pass 2 over its results while they are in cache.
   std::vector<float> half_width, half_height;  // pixels, per channel
   for (const Channel& c : channels_) {
     half_width.push_back(0.5f * static_cast<float>(c.width_px));
     half_height.push_back(0.5f * static_cast<float>(c.height_px));
   }
+  // Pass 1 over a block (vectorised), then pass 2 over its results while they are in cache.
   const auto evaluate_run = [&](const Run& run, BlockResults& block, Part& part) {
     const LightDefinition& ld = definitions_[run.definition];
     const double arcmin_per_rad = 180.0 * 60.0 / kPi;
