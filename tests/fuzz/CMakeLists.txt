@@ -1,14 +1,19 @@
 # Fuzz targets for every parser. With CALIGO_FUZZ (clang) each becomes a libFuzzer binary;
 # in every other build the same entry point replays the corpus in tests/fuzz/corpus/<target>/
-# as a regression test, so a crash once found stays fixed.
+# as a regression test, so a crash once found stays fixed. The corpora are kept minimal with
+# `<target> -merge=1 NEW_DIR tests/fuzz/corpus/<target>` (see tests/fuzz/README.md).
 set(CALIGO_FUZZ_TARGETS fuzz_units fuzz_threshold_calibration fuzz_time fuzz_scene fuzz_display)
 
 foreach(target IN LISTS CALIGO_FUZZ_TARGETS)
   if(CALIGO_FUZZ)
     add_executable(${target} ${target}.cpp)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    # New inputs go to a scratch corpus in the build tree (libFuzzer writes into its first
+    # directory); the corpus in the source tree is read only.
+    set(scratch ${CMAKE_CURRENT_BINARY_DIR}/corpus/${target})
+    file(MAKE_DIRECTORY ${scratch})
     add_test(NAME fuzz.${target}.short
-             COMMAND ${target} -runs=200000 -max_len=4096
+             COMMAND ${target} -runs=200000 -max_len=4096 ${scratch}
                      ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   else()
     add_executable(${target} ${target}.cpp replay_main.cpp)
