@@ -47,7 +47,7 @@ void add_display_command(CLI::App& app) {
     const Radians diameter = arc_minutes(size);
     const Lux et = model->threshold(b, diameter);
     const Steradians omega = disc_solid_angle(diameter);
-    const CandelaPerM2 at_threshold(et.value() / omega.value() + b.value());
+    const CandelaPerM2 at_threshold = threshold_luminance(*model, b, diameter);
     const raster::Eotf& eotf = display.eotf;
     Json out;
     out["display"] = display.name;

@@ -81,7 +81,7 @@ void add_threshold(CLI::App& rvr) {
       out["size_arcmin"] = size_arcmin;
       out["solid_angle_sr"] = omega.value();
       // The luminance a disc of that size must have to be just visible: E_t / Ω above B.
-      out["threshold_luminance_cd_m2"] = et.value() / omega.value() + b.value();
+      out["threshold_luminance_cd_m2"] = threshold_luminance(*model, b, *size).value();
     }
     print_result(out, args->json);
   });

@@ -377,7 +377,7 @@ LightDefinition read_definition(const Reader& in, const toml::table& t) {
   if (const auto mode = in.optional_string(t, "mode")) {
     try {
       d.mode = parse_display_mode(*mode);
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::invalid_argument&) {
       in.fail(*t.get("mode"), "mode", "must be raster, calligraphic or either");
     }
   }

@@ -201,6 +201,13 @@ Lux BlackwellThreshold::threshold(CandelaPerM2 background,
   return Lux(field_factor_ * b * a * c);
 }
 
+CandelaPerM2 threshold_luminance(const ThresholdModel& model, CandelaPerM2 background,
+                                 Radians diameter) {
+  const Steradians omega = disc_solid_angle(diameter);
+  return CandelaPerM2(model.threshold(background, diameter).value() / omega.value() +
+                      background.value());
+}
+
 // --- factory ------------------------------------------------------------------------------------
 
 std::unique_ptr<ThresholdModel> make_threshold_model(std::string_view name,

@@ -90,43 +90,73 @@ const PointSpreadProfile& ProfileSet::select(Radians angular_size) const {
   return *best;
 }
 
-Lux splat(HdrFrame& frame, double x_px, double y_px, Lux illuminance,
-          const PointSpreadProfile& profile) {
-  if (!std::isfinite(x_px) || !std::isfinite(y_px) || !std::isfinite(illuminance.value()) ||
-      illuminance.value() < 0.0) {
-    throw std::invalid_argument("splat: position and illuminance must be finite, illuminance >= 0");
+namespace {
+
+// A profile's footprint at a sub-pixel position: the Gaussian integrated over each pixel column
+// and row (separable, exact at any offset), and the normalisation Σ w Ω over the whole footprint,
+// outside the frame included, so that a splat loses only what falls outside.
+struct Footprint {
+  int x0, y0, n;
+  std::vector<double> wx, wy;
+  double norm = 0.0;
+};
+
+Footprint footprint(const HdrFrame& frame, double x_px, double y_px,
+                    const PointSpreadProfile& profile) {
+  if (!std::isfinite(x_px) || !std::isfinite(y_px)) {
+    throw std::invalid_argument("splat: position must be finite");
   }
   if (!(profile.sigma_px > 0.0) || profile.radius_px < 1 || profile.radius_px > 256) {
     throw std::invalid_argument("splat: bad profile");
   }
   const int r = profile.radius_px;
-  const int x0 = static_cast<int>(std::floor(x_px)) - r,
-            y0 = static_cast<int>(std::floor(y_px)) - r;
-  const int n = 2 * r + 1;
-  // The Gaussian integrated over each pixel column and row (separable, exact at any offset).
-  std::vector<double> wx(n), wy(n);
-  for (int i = 0; i < n; ++i) {
-    wx[i] = phi((x0 + i + 1 - x_px) / profile.sigma_px) - phi((x0 + i - x_px) / profile.sigma_px);
-    wy[i] = phi((y0 + i + 1 - y_px) / profile.sigma_px) - phi((y0 + i - y_px) / profile.sigma_px);
+  Footprint fp{static_cast<int>(std::floor(x_px)) - r,
+               static_cast<int>(std::floor(y_px)) - r,
+               2 * r + 1,
+               {},
+               {},
+               0.0};
+  fp.wx.resize(fp.n), fp.wy.resize(fp.n);
+  for (int i = 0; i < fp.n; ++i) {
+    fp.wx[i] =
+        phi((fp.x0 + i + 1 - x_px) / profile.sigma_px) - phi((fp.x0 + i - x_px) / profile.sigma_px);
+    fp.wy[i] =
+        phi((fp.y0 + i + 1 - y_px) / profile.sigma_px) - phi((fp.y0 + i - y_px) / profile.sigma_px);
   }
-  // Normalise over the whole footprint, outside the frame included, so that only what falls
-  // outside is lost: ΔL = A w, Σ A w Ω = E.
-  double norm = 0.0;
-  for (int j = 0; j < n; ++j) {
-    for (int i = 0; i < n; ++i) {
-      norm += wx[i] * wy[j] * frame.pixel_solid_angle(x0 + i, y0 + j).value();
+  for (int j = 0; j < fp.n; ++j) {
+    for (int i = 0; i < fp.n; ++i) {
+      fp.norm += fp.wx[i] * fp.wy[j] * frame.pixel_solid_angle(fp.x0 + i, fp.y0 + j).value();
     }
   }
-  if (!(norm > 0.0)) return Lux(0.0);
-  const double a = illuminance.value() / norm;
+  return fp;
+}
+
+}  // namespace
+
+double peak_luminance_per_lux(const HdrFrame& frame, double x_px, double y_px,
+                              const PointSpreadProfile& profile) {
+  const Footprint fp = footprint(frame, x_px, y_px, profile);
+  if (!(fp.norm > 0.0)) return 0.0;
+  return *std::max_element(fp.wx.begin(), fp.wx.end()) *
+         *std::max_element(fp.wy.begin(), fp.wy.end()) / fp.norm;
+}
+
+Lux splat(HdrFrame& frame, double x_px, double y_px, Lux illuminance,
+          const PointSpreadProfile& profile) {
+  if (!std::isfinite(illuminance.value()) || illuminance.value() < 0.0) {
+    throw std::invalid_argument("splat: position and illuminance must be finite, illuminance >= 0");
+  }
+  const Footprint fp = footprint(frame, x_px, y_px, profile);
+  if (!(fp.norm > 0.0)) return Lux(0.0);
+  const double a = illuminance.value() / fp.norm;  // ΔL = A w, Σ A w Ω = E
   double inside = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const int y = y0 + j;
+  for (int j = 0; j < fp.n; ++j) {
+    const int y = fp.y0 + j;
     if (y < 0 || y >= frame.height()) continue;
-    for (int i = 0; i < n; ++i) {
-      const int x = x0 + i;
+    for (int i = 0; i < fp.n; ++i) {
+      const int x = fp.x0 + i;
       if (x < 0 || x >= frame.width()) continue;
-      const double dl = a * wx[i] * wy[j];
+      const double dl = a * fp.wx[i] * fp.wy[j];
       frame.at(x, y) += static_cast<float>(dl);
       inside += dl * frame.pixel_solid_angle(x, y).value();
     }

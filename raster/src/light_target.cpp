@@ -17,22 +17,9 @@ RasterLightTarget raster_light_target(double v, Radians size, CandelaPerM2 backg
   RasterLightTarget t;
   t.profile = &profiles.select(size);
   t.display_threshold = threshold.threshold(background, size);
-  // The brightest pixel of a unit-illuminance splat centred on a pixel at the frame centre.
-  const int cx = frame.width() / 2, cy = frame.height() / 2;
-  const double s = t.profile->sigma_px;
-  const double w_centre = std::pow(std::erf(0.5 / (s * std::sqrt(2.0))), 2.0);
-  double norm = 0.0;
-  const int r = t.profile->radius_px;
-  for (int j = -r; j <= r; ++j) {
-    const double wy = 0.5 * (std::erf((j + 0.5) / (s * std::sqrt(2.0))) -
-                             std::erf((j - 0.5) / (s * std::sqrt(2.0))));
-    for (int i = -r; i <= r; ++i) {
-      const double wx = 0.5 * (std::erf((i + 0.5) / (s * std::sqrt(2.0))) -
-                               std::erf((i - 0.5) / (s * std::sqrt(2.0))));
-      norm += wx * wy * frame.pixel_solid_angle(cx + i, cy + j).value();
-    }
-  }
-  const double peak_per_lux = w_centre / norm;  // cd/m² at the brightest pixel per lx
+  // The brightest pixel of a unit-illuminance splat centred on the frame's central pixel.
+  const double peak_per_lux =
+      peak_luminance_per_lux(frame, frame.width() / 2 + 0.5, frame.height() / 2 + 0.5, *t.profile);
   const double room = std::max(0.0, eotf.peak().value() - background.value());
   t.ceiling = room / peak_per_lux / t.display_threshold.value();
   t.visibility = t.ceiling > 0.0 ? threshold_keeping_map(v, t.ceiling, knee) : 0.0;

@@ -126,6 +126,11 @@ class BlackwellThreshold final : public ThresholdModel {
   double field_factor_;
 };
 
+// The luminance a disc of angular diameter d must have against background B to be just visible:
+// E_t(B, d)/Ω + B with Ω = π/4 d² (the paper's "brightness at the visual threshold").
+CandelaPerM2 threshold_luminance(const ThresholdModel& model, CandelaPerM2 background,
+                                 Radians diameter);
+
 struct ThresholdOptions {
   std::string calibration_path;                 // required for "custom"
   double field_factor = 1.0;                    // "blackwell" only

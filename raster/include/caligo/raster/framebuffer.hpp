@@ -70,4 +70,9 @@ class ProfileSet {
 Lux splat(HdrFrame& frame, double x_px, double y_px, Lux illuminance,
           const PointSpreadProfile& profile);
 
+// The luminance (cd/m²) that a splat of 1 lx at (x_px, y_px) adds to its brightest pixel: with
+// the display's headroom above the background, the raster ceiling of that profile there.
+double peak_luminance_per_lux(const HdrFrame& frame, double x_px, double y_px,
+                              const PointSpreadProfile& profile);
+
 }  // namespace caligo::raster
