@@ -1,14 +1,16 @@
-// Raster video stage, against a plain float → 8-bit conversion of the same 1920 × 1200 frame
-// measured in the same run (issue 5 asks: tone map + calibration + dither <= 2× that floor;
-// the tone map is still to come, so this measures calibration + dither).
+// Raster stages on a 1920 × 1200 frame, each against a floor measured in the same run.
+// Video: tone map + calibration + dither against a plain float → 8-bit conversion (issue 5 asks
+// <= 2×). Lightpoints: 10 000 splats (issue 5 asks <= 1 ms) against the memory traffic alone.
 // Run: build/release/bench/caligo_raster_bench --benchmark_min_time=0.3
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "caligo/raster/dither.hpp"
+#include "caligo/raster/framebuffer.hpp"
 
 namespace {
 
@@ -56,6 +58,70 @@ void BM_CalibrationAndDither(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CalibrationAndDither)->Unit(benchmark::kMillisecond);
+
+// 10 000 lightpoints into a 1920 × 1200, 60° channel (issue 5: <= 1 ms), at random sub-pixel
+// positions over the whole frame (the worst case for the caches), with profiles drawn evenly
+// from the channel's set (1 pixel up to 5′). The floor adds a constant to the same footprints:
+// the memory traffic alone.
+struct SplatLights {
+  raster::HdrFrame frame{
+      Frame::kW, Frame::kH, 60.0,
+      2.0 * std::atan(std::tan(kPi / 6.0) * Frame::kH / Frame::kW) * 180.0 / kPi};
+  raster::ProfileSet profiles{frame};
+  struct Light {
+    double x, y;
+    const raster::PointSpreadProfile* p;
+  };
+  std::vector<Light> lights;
+  SplatLights() {
+    std::uint64_t s = 12345;
+    const auto next = [&s] {  // splitmix64 → [0, 1)
+      s += 0x9e3779b97f4a7c15ull;
+      std::uint64_t z = s;
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+      return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+    };
+    const auto count = static_cast<double>(profiles.profiles().size());
+    for (int i = 0; i < 10000; ++i) {
+      const auto k = static_cast<std::size_t>(next() * count);
+      lights.push_back({next() * Frame::kW, next() * Frame::kH, &profiles.profiles()[k]});
+    }
+  }
+};
+SplatLights& splat_lights() {
+  static SplatLights s;
+  return s;
+}
+
+void BM_Splat10000Lights_Floor(benchmark::State& state) {
+  SplatLights& s = splat_lights();
+  const std::span<float> l = s.frame.luminance();
+  for (auto _ : state) {
+    for (const SplatLights::Light& light : s.lights) {
+      const int r = light.p->radius_px();
+      const int x0 = std::clamp(static_cast<int>(light.x) - r, 0, Frame::kW);
+      const int x1 = std::clamp(static_cast<int>(light.x) + r + 1, 0, Frame::kW);
+      const int y0 = std::clamp(static_cast<int>(light.y) - r, 0, Frame::kH);
+      const int y1 = std::clamp(static_cast<int>(light.y) + r + 1, 0, Frame::kH);
+      for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) l[static_cast<std::size_t>(y) * Frame::kW + x] += 1e-3f;
+      }
+    }
+    benchmark::DoNotOptimize(l.data());
+  }
+}
+BENCHMARK(BM_Splat10000Lights_Floor)->Unit(benchmark::kMillisecond);
+
+void BM_Splat10000Lights(benchmark::State& state) {
+  SplatLights& s = splat_lights();
+  for (auto _ : state) {
+    for (const SplatLights::Light& l : s.lights) raster::splat(s.frame, l.x, l.y, Lux(1e-6), *l.p);
+    benchmark::DoNotOptimize(s.frame.luminance().data());
+  }
+  state.counters["profiles"] = static_cast<double>(s.profiles.profiles().size());
+}
+BENCHMARK(BM_Splat10000Lights)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

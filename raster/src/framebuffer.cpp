@@ -1,6 +1,7 @@
 #include "caligo/raster/framebuffer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -49,11 +50,24 @@ Radians HdrFrame::pixel_angle() const {
 }
 
 Lux HdrFrame::excess_illuminance(CandelaPerM2 background) const {
+  // Each pixel's solid angle from the corner function on the (W + 1) × (H + 1) grid of pixel
+  // corners, a row at a time: one atan per corner rather than four per pixel.
+  const double du = 2.0 * tan_half_h_ / width_, dv = 2.0 * tan_half_v_ / height_;
+  std::vector<double> above(width_ + 1), below(width_ + 1);
+  const auto corner_row = [&](int y, std::vector<double>& row) {
+    const double v = tan_half_v_ - y * dv;
+    for (int x = 0; x <= width_; ++x) row[x] = corner(-tan_half_h_ + x * du, v);
+  };
+  corner_row(0, above);
   double sum = 0.0;
   for (int y = 0; y < height_; ++y) {
+    corner_row(y + 1, below);
+    const float* l = &luminance_[static_cast<std::size_t>(y) * width_];
     for (int x = 0; x < width_; ++x) {
-      sum += (at(x, y) - background.value()) * pixel_solid_angle(x, y).value();
+      const double omega = above[x + 1] - above[x] - below[x + 1] + below[x];
+      sum += (l[x] - background.value()) * omega;
     }
+    std::swap(above, below);
   }
   return Lux(sum);
 }
@@ -62,8 +76,29 @@ void HdrFrame::fill(CandelaPerM2 l) {
   std::fill(luminance_.begin(), luminance_.end(), static_cast<float>(l.value()));
 }
 
-ProfileSet::ProfileSet(Radians pixel_angle, Radians largest)
-    : pixel_angle_rad_(pixel_angle.value()) {
+PointSpreadProfile::PointSpreadProfile(double sigma_px, int radius_px)
+    : sigma_(sigma_px), radius_(radius_px) {
+  if (!std::isfinite(sigma_px) || !(sigma_px > 0.0) || radius_px < 1 || radius_px > 256) {
+    throw std::invalid_argument("profile: sigma must be finite and > 0, radius in 1..256 pixels");
+  }
+  const int n = footprint_px();
+  table_.resize(static_cast<std::size_t>(kPhases + 1) * stride());
+  for (int k = 0; k <= kPhases; ++k) {
+    double* row = &table_[static_cast<std::size_t>(k) * stride()];
+    // The first column's left edge, in pixels from the light.
+    const double c = -radius_px - static_cast<double>(k) / kPhases;
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double w = phi((c + i + 1) / sigma_px) - phi((c + i) / sigma_px);
+      row[i] = w;
+      s0 += w, s1 += w * i, s2 += w * i * i;
+    }
+    row[n] = s0, row[n + 1] = s1, row[n + 2] = s2;
+  }
+}
+
+ProfileSet::ProfileSet(const HdrFrame& frame, Radians largest)
+    : pixel_angle_rad_(frame.pixel_angle().value()) {
   if (!(pixel_angle_rad_ > 0.0) || !std::isfinite(pixel_angle_rad_) || !(largest.value() > 0.0)) {
     throw std::invalid_argument("profiles: pixel angle and largest size must be > 0");
   }
@@ -71,8 +106,19 @@ ProfileSet::ProfileSet(Radians pixel_angle, Radians largest)
   const double limit_px = largest.value() / pixel_angle_rad_;
   for (double fwhm = 1.0; profiles_.empty() || fwhm <= limit_px + 1e-9; fwhm *= std::sqrt(2.0)) {
     const double sigma = fwhm / 2.3548200450309493;
-    profiles_.push_back({sigma, static_cast<int>(std::ceil(4.0 * sigma)) + 1});
+    profiles_.emplace_back(sigma, static_cast<int>(std::ceil(4.0 * sigma)) + 1);
   }
+  for (const PointSpreadProfile& p : profiles_) {
+    centre_peak_per_lux_.push_back(
+        peak_luminance_per_lux(frame, frame.width() / 2 + 0.5, frame.height() / 2 + 0.5, p));
+  }
+}
+
+double ProfileSet::centre_peak_luminance_per_lux(const PointSpreadProfile& p) const {
+  for (std::size_t k = 0; k < profiles_.size(); ++k) {
+    if (&profiles_[k] == &p) return centre_peak_per_lux_[k];
+  }
+  throw std::invalid_argument("profiles: not a profile of this set");
 }
 
 Radians ProfileSet::size(const PointSpreadProfile& p) const {
@@ -92,53 +138,153 @@ const PointSpreadProfile& ProfileSet::select(Radians angular_size) const {
 
 namespace {
 
-// A profile's footprint at a sub-pixel position: the Gaussian integrated over each pixel column
-// and row (separable, exact at any offset), and the normalisation Σ w Ω over the whole footprint,
-// outside the frame included, so that a splat loses only what falls outside.
-struct Footprint {
-  int x0, y0, n;
-  std::vector<double> wx, wy;
-  double norm = 0.0;
-};
-
-Footprint footprint(const HdrFrame& frame, double x_px, double y_px,
-                    const PointSpreadProfile& profile) {
-  if (!std::isfinite(x_px) || !std::isfinite(y_px)) {
-    throw std::invalid_argument("splat: position must be finite");
+// dst[j · stride + i] += wy[j] ax[i] for `rows` rows and `cols` columns. Single multiplies and
+// adds (no fused multiply-add), so every clone gives the same bits.
+[[gnu::target_clones("avx2", "default")]] void add_rows(float* dst, int stride, const float* ax,
+                                                        const double* wy, int cols, int rows) {
+  for (int j = 0; j < rows; ++j) {
+    const auto w = static_cast<float>(wy[j]);
+    float* row = dst + static_cast<std::ptrdiff_t>(j) * stride;
+    for (int i = 0; i < cols; ++i) row[i] += w * ax[i];
   }
-  if (!(profile.sigma_px > 0.0) || profile.radius_px < 1 || profile.radius_px > 256) {
-    throw std::invalid_argument("splat: bad profile");
-  }
-  const int r = profile.radius_px;
-  Footprint fp{static_cast<int>(std::floor(x_px)) - r,
-               static_cast<int>(std::floor(y_px)) - r,
-               2 * r + 1,
-               {},
-               {},
-               0.0};
-  fp.wx.resize(fp.n), fp.wy.resize(fp.n);
-  for (int i = 0; i < fp.n; ++i) {
-    fp.wx[i] =
-        phi((fp.x0 + i + 1 - x_px) / profile.sigma_px) - phi((fp.x0 + i - x_px) / profile.sigma_px);
-    fp.wy[i] =
-        phi((fp.y0 + i + 1 - y_px) / profile.sigma_px) - phi((fp.y0 + i - y_px) / profile.sigma_px);
-  }
-  for (int j = 0; j < fp.n; ++j) {
-    for (int i = 0; i < fp.n; ++i) {
-      fp.norm += fp.wx[i] * fp.wy[j] * frame.pixel_solid_angle(fp.x0 + i, fp.y0 + j).value();
-    }
-  }
-  return fp;
 }
+
+// A profile's footprint at a sub-pixel position: the Gaussian integrated over each pixel column
+// and row (separable, exact at any offset), and the normalisation N = Σ w Ω over the whole
+// footprint, outside the frame included, so that a splat loses only what falls outside.
+//
+// N without a pass over the pixels: a pixel's solid angle is the integral over it of the density
+// f(u, v) = (1 + u² + v²)^(-3/2) of the image plane at unit distance. Expanding f to second
+// order about the light's position, Σ w Ω splits into the products of per-axis moments of the
+// weights (Σ w ∫Δu^k du over each column, likewise for rows), k = 0, 1, 2. The third-order
+// remainder is below 1e-6 relative for any footprint under 1° (r Δu < 0.02 rad): far inside the
+// 0.5 % the energy must hold, and the same formula restricted to the pixels inside the frame
+// gives the illuminance that landed.
+class Footprint {
+ public:
+  Footprint(const HdrFrame& frame, double x_px, double y_px, const PointSpreadProfile& profile) {
+    if (!std::isfinite(x_px) || !std::isfinite(y_px)) {
+      throw std::invalid_argument("splat: position must be finite");
+    }
+    // Positions beyond any frame would overflow the pixel indices: nothing of them lands.
+    if (std::fabs(x_px) > 1e6 || std::fabs(y_px) > 1e6) return;
+    const int r = profile.radius_px();
+    n_ = profile.footprint_px();
+    const double fx = std::floor(x_px), fy = std::floor(y_px);
+    x0_ = static_cast<int>(fx) - r;
+    y0_ = static_cast<int>(fy) - r;
+    if (n_ > kSmall) heap_.resize(2 * static_cast<std::size_t>(n_));
+    wx_ = n_ > kSmall ? heap_.data() : small_.data();
+    wy_ = wx_ + n_;
+    interpolate(profile, x_px - fx, wx_, sx_);
+    interpolate(profile, y_px - fy, wy_, sy_);
+    // Columns and rows of the footprint inside the frame.
+    i0_ = std::clamp(-x0_, 0, n_), i1_ = std::clamp(frame.width() - x0_, i0_, n_);
+    j0_ = std::clamp(-y0_, 0, n_), j1_ = std::clamp(frame.height() - y0_, j0_, n_);
+
+    // The image plane: u to the right, v up, one pixel du × dv.
+    du_ = 2.0 * frame.tan_half_horizontal() / frame.width();
+    dv_ = 2.0 * frame.tan_half_vertical() / frame.height();
+    const double u = -frame.tan_half_horizontal() + x_px * du_;
+    const double v = frame.tan_half_vertical() - y_px * dv_;
+    const double s = 1.0 + u * u + v * v;
+    const double rs = 1.0 / std::sqrt(s), inv_s = rs * rs;  // one sqrt and one divide
+    const double f = inv_s * rs, f5 = f * inv_s, f7 = f5 * inv_s;
+    f_ = f;
+    fu_ = -3.0 * u * f5, fv_ = -3.0 * v * f5;
+    fuu_ = -3.0 * f5 + 15.0 * u * u * f7;
+    fvv_ = -3.0 * f5 + 15.0 * v * v * f7;
+    fuv_ = 15.0 * u * v * f7;
+    x_px_ = x_px, y_px_ = y_px;
+    norm_ = weighted_solid_angle(0, n_, 0, n_);
+  }
+  Footprint(const Footprint&) = delete;
+  Footprint& operator=(const Footprint&) = delete;
+
+  [[nodiscard]] double norm() const { return norm_; }
+  [[nodiscard]] double peak_weight() const {
+    if (n_ == 0) return 0.0;
+    return *std::max_element(wx_, wx_ + n_) * *std::max_element(wy_, wy_ + n_);
+  }
+
+  // Adds a · w to every pixel inside; returns Σ a w Ω over them. The increments are formed in
+  // single precision, the frame's own: a · wx once per column, times wy per row.
+  double add(HdrFrame& frame, double a) const {
+    const std::span<float> l = frame.luminance();
+    std::array<float, kSmall> small;
+    std::vector<float> heap;
+    float* ax = small.data();
+    if (n_ > kSmall) heap.resize(n_), ax = heap.data();
+    for (int i = i0_; i < i1_; ++i) ax[i] = static_cast<float>(a * wx_[i]);
+    if (i0_ < i1_ && j0_ < j1_) {
+      const std::size_t first = static_cast<std::size_t>(y0_ + j0_) * frame.width() + (x0_ + i0_);
+      add_rows(&l[first], frame.width(), ax + i0_, wy_ + j0_, i1_ - i0_, j1_ - j0_);
+    }
+    if (i0_ == 0 && i1_ == n_ && j0_ == 0 && j1_ == n_) return a * norm_;
+    return a * weighted_solid_angle(i0_, i1_, j0_, j1_);
+  }
+
+ private:
+  static constexpr int kSmall = 64;
+
+  // The weights and their sums Σ w i^k at sub-pixel phase `f` in [0, 1), between table phases.
+  static void interpolate(const PointSpreadProfile& p, double f, double* w, double* sums) {
+    const double t = f * PointSpreadProfile::kPhases;
+    const int k = std::min(static_cast<int>(t), PointSpreadProfile::kPhases - 1);
+    const double b = t - k, a = 1.0 - b;
+    const double* lo = p.phase(k);
+    const double* hi = lo + p.stride();
+    const int n = p.footprint_px();
+    for (int i = 0; i < n; ++i) w[i] = a * lo[i] + b * hi[i];
+    for (int m = 0; m < 3; ++m) sums[m] = a * lo[n + m] + b * hi[n + m];
+  }
+
+  // Σ w Ω over columns [i0, i1) and rows [j0, j1), from the second-order expansion of f.
+  [[nodiscard]] double weighted_solid_angle(int i0, int i1, int j0, int j1) const {
+    if (i0 >= i1 || j0 >= j1) return 0.0;
+    // Per axis, in pixels from the light: Σ w ∫ t^k dt over each cell, k = 0, 1, 2.
+    // With the cell [c + k, c + k + 1], c the first edge: ∫t dt = c + k + 1/2 and
+    // ∫t² dt = (c + k)² + (c + k) + 1/3, so the moments follow from S_m = Σ w k^m.
+    const auto moments = [this](const double* w, const double* all, int k0, int k1, double c,
+                                double* m) {
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+      if (k0 == 0 && k1 == n_) {
+        s0 = all[0], s1 = all[1], s2 = all[2];
+      } else {
+        for (int k = k0; k < k1; ++k) s0 += w[k], s1 += w[k] * k, s2 += w[k] * k * k;
+      }
+      m[0] = s0;
+      m[1] = (c + 0.5) * s0 + s1;
+      m[2] = (c * c + c + 1.0 / 3.0) * s0 + (2.0 * c + 1.0) * s1 + s2;
+    };
+    double mx[3], my[3];
+    moments(wx_, sx_, i0, i1, x0_ - x_px_, mx);
+    moments(wy_, sy_, j0, j1, y0_ - y_px_, my);
+    // To the image plane: Δu = t du; Δv = -t dv (rows count downward).
+    const double ux[3] = {mx[0] * du_, mx[1] * du_ * du_, mx[2] * du_ * du_ * du_};
+    const double vy[3] = {my[0] * dv_, -my[1] * dv_ * dv_, my[2] * dv_ * dv_ * dv_};
+    return f_ * ux[0] * vy[0] + fu_ * ux[1] * vy[0] + fv_ * ux[0] * vy[1] +
+           0.5 * fuu_ * ux[2] * vy[0] + fuv_ * ux[1] * vy[1] + 0.5 * fvv_ * ux[0] * vy[2];
+  }
+
+  int n_ = 0, x0_ = 0, y0_ = 0, i0_ = 0, i1_ = 0, j0_ = 0, j1_ = 0;
+  double x_px_ = 0.0, y_px_ = 0.0, du_ = 0.0, dv_ = 0.0;
+  double f_ = 0.0, fu_ = 0.0, fv_ = 0.0, fuu_ = 0.0, fvv_ = 0.0, fuv_ = 0.0;
+  double norm_ = 0.0;
+  double sx_[3] = {0, 0, 0}, sy_[3] = {0, 0, 0};
+  double* wx_ = nullptr;
+  double* wy_ = nullptr;
+  std::array<double, 2 * kSmall> small_;
+  std::vector<double> heap_;
+};
 
 }  // namespace
 
 double peak_luminance_per_lux(const HdrFrame& frame, double x_px, double y_px,
                               const PointSpreadProfile& profile) {
-  const Footprint fp = footprint(frame, x_px, y_px, profile);
-  if (!(fp.norm > 0.0)) return 0.0;
-  return *std::max_element(fp.wx.begin(), fp.wx.end()) *
-         *std::max_element(fp.wy.begin(), fp.wy.end()) / fp.norm;
+  const Footprint fp(frame, x_px, y_px, profile);
+  if (!(fp.norm() > 0.0)) return 0.0;
+  return fp.peak_weight() / fp.norm();
 }
 
 Lux splat(HdrFrame& frame, double x_px, double y_px, Lux illuminance,
@@ -146,22 +292,9 @@ Lux splat(HdrFrame& frame, double x_px, double y_px, Lux illuminance,
   if (!std::isfinite(illuminance.value()) || illuminance.value() < 0.0) {
     throw std::invalid_argument("splat: position and illuminance must be finite, illuminance >= 0");
   }
-  const Footprint fp = footprint(frame, x_px, y_px, profile);
-  if (!(fp.norm > 0.0)) return Lux(0.0);
-  const double a = illuminance.value() / fp.norm;  // ΔL = A w, Σ A w Ω = E
-  double inside = 0.0;
-  for (int j = 0; j < fp.n; ++j) {
-    const int y = fp.y0 + j;
-    if (y < 0 || y >= frame.height()) continue;
-    for (int i = 0; i < fp.n; ++i) {
-      const int x = fp.x0 + i;
-      if (x < 0 || x >= frame.width()) continue;
-      const double dl = a * fp.wx[i] * fp.wy[j];
-      frame.at(x, y) += static_cast<float>(dl);
-      inside += dl * frame.pixel_solid_angle(x, y).value();
-    }
-  }
-  return Lux(inside);
+  const Footprint fp(frame, x_px, y_px, profile);
+  if (!(fp.norm() > 0.0)) return Lux(0.0);
+  return Lux(fp.add(frame, illuminance.value() / fp.norm()));  // ΔL = A w, Σ A w Ω = E
 }
 
 }  // namespace caligo::raster

@@ -10,7 +10,7 @@ namespace caligo::raster {
 
 RasterLightTarget raster_light_target(double v, Radians size, CandelaPerM2 background,
                                       const ThresholdModel& threshold, const ProfileSet& profiles,
-                                      const HdrFrame& frame, const Eotf& eotf, double knee) {
+                                      const Eotf& eotf, double knee, double peak_scale) {
   if (!std::isfinite(v) || v < 0.0) {
     throw std::invalid_argument("raster light: visibility ratio must be finite and >= 0");
   }
@@ -18,8 +18,10 @@ RasterLightTarget raster_light_target(double v, Radians size, CandelaPerM2 backg
   t.profile = &profiles.select(size);
   t.display_threshold = threshold.threshold(background, size);
   // The brightest pixel of a unit-illuminance splat centred on the frame's central pixel.
-  const double peak_per_lux =
-      peak_luminance_per_lux(frame, frame.width() / 2 + 0.5, frame.height() / 2 + 0.5, *t.profile);
+  if (!std::isfinite(peak_scale) || !(peak_scale > 0.0)) {
+    throw std::invalid_argument("raster light: peak scale must be finite and > 0");
+  }
+  const double peak_per_lux = profiles.centre_peak_luminance_per_lux(*t.profile) * peak_scale;
   const double room = std::max(0.0, eotf.peak().value() - background.value());
   t.ceiling = room / peak_per_lux / t.display_threshold.value();
   t.visibility = t.ceiling > 0.0 ? threshold_keeping_map(v, t.ceiling, knee) : 0.0;

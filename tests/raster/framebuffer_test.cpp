@@ -27,7 +27,7 @@ TEST(HdrFrame, PixelSolidAnglesAddUpToTheFrustum) {
 
 TEST(Profiles, FromOnePixelUpToFiveArcMinutes) {
   const HdrFrame f(1920, 1080, 60.0, 35.98);
-  const ProfileSet set(f.pixel_angle());
+  const ProfileSet set(f);
   ASSERT_GE(set.profiles().size(), 2u);
   for (const PointSpreadProfile& p : set.profiles()) {
     EXPECT_LE(to_arc_minutes(set.size(p)), 5.0 + 1e-9);
@@ -42,7 +42,7 @@ TEST(Profiles, FromOnePixelUpToFiveArcMinutes) {
 
 TEST(Splat, EveryProfileDeliversItsIlluminanceAtAnySubPixelOffset) {
   HdrFrame f(256, 256, 20.0, 20.0);
-  const ProfileSet set(f.pixel_angle(), arc_minutes(30.0));
+  const ProfileSet set(f, arc_minutes(30.0));
   std::mt19937 rng(4);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (const PointSpreadProfile& p : set.profiles()) {
@@ -53,14 +53,14 @@ TEST(Splat, EveryProfileDeliversItsIlluminanceAtAnySubPixelOffset) {
       const Lux inside = splat(f, x, y, e, p);
       EXPECT_NEAR(inside.value() / e.value(), 1.0, 1e-9);
       EXPECT_NEAR(f.excess_illuminance(CandelaPerM2(0.0)).value() / e.value(), 1.0, 5e-3)
-          << "sigma " << p.sigma_px << " at " << x << ", " << y;
+          << "sigma " << p.sigma_px() << " at " << x << ", " << y;
     }
   }
 }
 
 TEST(Splat, AtTheFrameEdgeOnlyWhatFallsOutsideIsLost) {
   HdrFrame f(128, 128, 20.0, 20.0);
-  const PointSpreadProfile p{2.0, 9};
+  const PointSpreadProfile p(2.0, 9);
   const Lux e(1e-5);
   // Centred on the left edge: half the light falls outside.
   const Lux inside = splat(f, 0.0, 64.5, e, p);
@@ -74,11 +74,12 @@ TEST(Splat, AtTheFrameEdgeOnlyWhatFallsOutsideIsLost) {
 
 TEST(Splat, RefusesBadInput) {
   HdrFrame f(16, 16, 10.0, 10.0);
-  const PointSpreadProfile p{1.0, 5};
+  const PointSpreadProfile p(1.0, 5);
   EXPECT_THROW((void)splat(f, NAN, 1.0, Lux(1.0), p), std::invalid_argument);
   EXPECT_THROW((void)splat(f, 1.0, 1.0, Lux(-1.0), p), std::invalid_argument);
-  EXPECT_THROW((void)splat(f, 1.0, 1.0, Lux(1.0), PointSpreadProfile{0.0, 5}),
-               std::invalid_argument);
+  EXPECT_THROW(PointSpreadProfile(0.0, 5), std::invalid_argument);
+  EXPECT_THROW(PointSpreadProfile(1.0, 0), std::invalid_argument);
+  EXPECT_THROW(PointSpreadProfile(NAN, 5), std::invalid_argument);
   EXPECT_THROW(HdrFrame(0, 16, 10.0, 10.0), std::invalid_argument);
 }
 

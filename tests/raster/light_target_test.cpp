@@ -14,12 +14,12 @@ void expect_threshold_retained(const DisplayProfile& display) {
   const IcaoThreshold icao;
   HdrFrame frame(display.width_px, display.height_px, display.horizontal_fov_deg,
                  display.vertical_fov_deg());
-  const ProfileSet profiles(frame.pixel_angle());
+  const ProfileSet profiles(frame);
   const double black = display.eotf.black().value(), peak = display.eotf.peak().value();
   for (double b = std::max(black, 1e-3); b <= 0.6 * peak; b *= 1.7) {
     for (double size_arcmin : {2.0, 3.5, 5.0}) {
       const RasterLightTarget t = raster_light_target(
-          1.0, arc_minutes(size_arcmin), CandelaPerM2(b), icao, profiles, frame, display.eotf);
+          1.0, arc_minutes(size_arcmin), CandelaPerM2(b), icao, profiles, display.eotf);
       ASSERT_GE(t.ceiling, 1.0) << "B " << b;
       EXPECT_EQ(t.visibility, 1.0);
       frame.fill(CandelaPerM2(b));
@@ -27,7 +27,7 @@ void expect_threshold_retained(const DisplayProfile& display) {
       splat(frame, cx, cy, t.illuminance, *t.profile);
       // Only the footprint: the rest of the frame is exactly B.
       double excess = 0.0;
-      const int r = t.profile->radius_px;
+      const int r = t.profile->radius_px();
       for (int y = frame.height() / 2 - r - 1; y <= frame.height() / 2 + r + 1; ++y) {
         for (int x = frame.width() / 2 - r - 1; x <= frame.width() / 2 + r + 1; ++x) {
           excess += (frame.at(x, y) - b) * frame.pixel_solid_angle(x, y).value();
@@ -59,14 +59,14 @@ TEST(RasterLight, BrightLightsAreCompressedUnderTheCeilingAndCounted) {
   const IcaoThreshold icao;
   const DisplayProfile d = default_display();
   const HdrFrame frame(d.width_px, d.height_px, d.horizontal_fov_deg, d.vertical_fov_deg());
-  const ProfileSet profiles(frame.pixel_angle());
+  const ProfileSet profiles(frame);
   const RasterLightTarget t =
-      raster_light_target(1e7, arc_minutes(5.0), CandelaPerM2(8.0), icao, profiles, frame, d.eotf);
+      raster_light_target(1e7, arc_minutes(5.0), CandelaPerM2(8.0), icao, profiles, d.eotf);
   EXPECT_TRUE(t.clipped);
   EXPECT_LE(t.visibility, t.ceiling);
   EXPECT_GT(t.visibility, 1.0);
   const RasterLightTarget dim =
-      raster_light_target(2.0, arc_minutes(5.0), CandelaPerM2(8.0), icao, profiles, frame, d.eotf);
+      raster_light_target(2.0, arc_minutes(5.0), CandelaPerM2(8.0), icao, profiles, d.eotf);
   EXPECT_FALSE(dim.clipped);
   EXPECT_EQ(dim.visibility, 2.0);
 }

@@ -26,11 +26,15 @@ class HdrFrame {
     return luminance_[static_cast<std::size_t>(y) * width_ + x];
   }
   // Exact solid angle of pixel (x, y): the rectangle's corners in the image plane at unit
-  // distance, through Ω = Σ ± atan(uv / sqrt(1 + u² + v²)).
+  // distance, through Ω = Σ ± atan(uv / sqrt(1 + u² + v²)). Any (x, y), outside the frame too.
   [[nodiscard]] Steradians pixel_solid_angle(int x, int y) const;
+  // Half the image plane's width and height at unit distance: tan(fov / 2).
+  [[nodiscard]] double tan_half_horizontal() const { return tan_half_h_; }
+  [[nodiscard]] double tan_half_vertical() const { return tan_half_v_; }
   // Angular size of one pixel at the centre of the frame (radians per pixel, horizontally).
   [[nodiscard]] Radians pixel_angle() const;
-  // Illuminance at the eye from everything above `background` in the frame: Σ (L - B) Ω.
+  // Illuminance at the eye from everything above `background` in the frame: Σ (L - B) Ω, with
+  // every pixel's exact solid angle.
   [[nodiscard]] Lux excess_illuminance(CandelaPerM2 background) const;
   void fill(CandelaPerM2 l);
 
@@ -42,25 +46,53 @@ class HdrFrame {
 
 // A point-spread profile: a circular Gaussian of standard deviation `sigma_px` pixels, truncated
 // at `radius_px`. Its size is its full width at half maximum as an angle.
-struct PointSpreadProfile {
-  double sigma_px;
-  int radius_px;
-  [[nodiscard]] double fwhm_px() const { return 2.3548200450309493 * sigma_px; }
+//
+// Its initialisation integrates the Gaussian over every pixel column of the footprint (exactly,
+// through erfc) at 65 sub-pixel phases 0, 1/64, ..., 1, with the weights' moments; a splat
+// interpolates linearly between the two phases around its own position (weights within 2e-4 of
+// the exact integral; energy exact regardless, since a splat is normalised over its weights).
+class PointSpreadProfile {
+ public:
+  static constexpr int kPhases = 64;
+  // sigma_px > 0 finite, radius_px in 1..256; std::invalid_argument otherwise.
+  PointSpreadProfile(double sigma_px, int radius_px);
+
+  [[nodiscard]] double sigma_px() const { return sigma_; }
+  [[nodiscard]] int radius_px() const { return radius_; }
+  [[nodiscard]] int footprint_px() const { return 2 * radius_ + 1; }
+  [[nodiscard]] double fwhm_px() const { return 2.3548200450309493 * sigma_; }
+  // Phase k (0..kPhases): the footprint_px() column weights of a light at pixel offset k/kPhases
+  // from the left edge of its pixel (the first column r pixels left of it), then Σ w, Σ w i and
+  // Σ w i² over columns i = 0.. of the footprint.
+  [[nodiscard]] const double* phase(int k) const {
+    return &table_[static_cast<std::size_t>(k) * stride()];
+  }
+  [[nodiscard]] int stride() const { return footprint_px() + 3; }
+
+ private:
+  double sigma_;
+  int radius_;
+  std::vector<double> table_;
 };
 
 // The profiles available to a channel, from the smallest that still covers a pixel to the
-// largest that stays within the raster limit of 5 arc-minutes (FAA Part 60).
+// largest that stays within the raster limit of 5 arc-minutes (FAA Part 60). The initialisation
+// measures each profile on the frame: its size, and the luminance its brightest pixel reaches per
+// lux delivered at the frame's centre (the raster ceiling's scale).
 class ProfileSet {
  public:
-  explicit ProfileSet(Radians pixel_angle, Radians largest = arc_minutes(5.0));
+  explicit ProfileSet(const HdrFrame& frame, Radians largest = arc_minutes(5.0));
   [[nodiscard]] const std::vector<PointSpreadProfile>& profiles() const { return profiles_; }
   // The profile whose size is nearest the light's angular size (never above the largest).
   [[nodiscard]] const PointSpreadProfile& select(Radians angular_size) const;
   [[nodiscard]] Radians size(const PointSpreadProfile& p) const;
+  // cd/m² at the brightest pixel per lux, for a splat of `p` centred on the frame's centre pixel.
+  [[nodiscard]] double centre_peak_luminance_per_lux(const PointSpreadProfile& p) const;
 
  private:
   double pixel_angle_rad_;
   std::vector<PointSpreadProfile> profiles_;
+  std::vector<double> centre_peak_per_lux_;
 };
 
 // Adds a light at sub-pixel position (x_px, y_px) (pixel centres at integer + 0.5) that must

@@ -22,10 +22,12 @@ struct RasterLightTarget {
 // whose displayed background is `background` (cd/m², what the display shows there): the profile
 // nearest its size, the raster ceiling — the illuminance at which that profile's brightest pixel
 // reaches the display's peak — and the target. `threshold` is the model the display is
-// calibrated to (the custom site curve in practice).
+// calibrated to (the custom site curve in practice). `peak_scale` is Ω(centre pixel) / Ω(the
+// light's pixel): off the centre of a flat image plane pixels subtend less (cos³), so the same
+// illuminance needs a brighter peak there and the ceiling is lower.
 RasterLightTarget raster_light_target(double v, Radians size, CandelaPerM2 background,
                                       const ThresholdModel& threshold, const ProfileSet& profiles,
-                                      const HdrFrame& frame, const Eotf& eotf,
-                                      double knee = kDefaultVisibilityKnee);
+                                      const Eotf& eotf, double knee = kDefaultVisibilityKnee,
+                                      double peak_scale = 1.0);
 
 }  // namespace caligo::raster
