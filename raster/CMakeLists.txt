@@ -2,11 +2,16 @@ add_library(caligo_raster
   src/display.cpp
   src/dither.cpp
   src/framebuffer.cpp
+  src/image_io.cpp
   src/light_target.cpp
+  src/renderer.cpp
+  src/surfaces.cpp
 )
 add_library(caligo::raster ALIAS caligo_raster)
 target_include_directories(caligo_raster PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+find_package(PNG REQUIRED)
+find_package(OpenEXR 3 CONFIG REQUIRED)
 target_link_libraries(caligo_raster
   PUBLIC caligo::core
-  PRIVATE caligo::warnings)
+  PRIVATE caligo::warnings PNG::PNG OpenEXR::OpenEXR)

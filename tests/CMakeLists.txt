@@ -26,6 +26,9 @@ add_executable(caligo_raster_tests
   raster/dither_test.cpp
   raster/framebuffer_test.cpp
   raster/light_target_test.cpp
+  raster/surfaces_test.cpp
+  raster/renderer_test.cpp
+  raster/image_io_test.cpp
 )
 target_link_libraries(caligo_raster_tests PRIVATE caligo::raster GTest::gtest_main caligo::warnings)
 gtest_discover_tests(caligo_raster_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,82 @@
+// One raster channel's frame, end to end: surfaces in fog, the scheduler's raster lights as
+// energy-conserving splats, the display mapping, and the dither to 8-bit video.
+//
+// Two frames come out, both in cd/m²:
+//   scene-referred: what the pilot would see in the real world — surfaces lit by the real ambient
+//     illuminance E, the real horizon luminance B, each light at its real illuminance at the eye;
+//   display: what the display must show — surfaces shaded with T_E(E) and the sky scaled by the
+//     same factor s = T_E(E) / E (Koschmieder contrast is invariant under a common scale), the toe
+//     of a raised black, and each light at V_d E_t(B_d) = g(V) E_t(B_d) against the displayed
+//     background B_d at its pixel, with the raster ceiling there.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "caligo/core/display_mapping.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/core/scheduler.hpp"
+#include "caligo/core/threshold.hpp"
+#include "caligo/core/view.hpp"
+#include "caligo/raster/display.hpp"
+#include "caligo/raster/framebuffer.hpp"
+#include "caligo/raster/surfaces.hpp"
+
+namespace caligo::raster {
+
+// The real-world state a frame shows (scene-referred).
+struct RasterConditions {
+  Lux ambient{0.0};               // horizontal illuminance E
+  CandelaPerM2 background{1e-3};  // horizon luminance B (> 0)
+  PerMetre sigma{0.0};
+  void validate() const;  // std::invalid_argument
+};
+
+// The illuminance tone map for a display. Its top is the paper's design point: the brightest
+// overcast horizon (B = 3E / (7π)) lands at 40 % of the display's peak, so that fog there leaves
+// room for lights above it; its knee is 100 lx or half the top, whichever is lower (identity
+// below: night and NVG scenes stay physically exact).
+IlluminanceToneMap display_tone_map(const DisplayProfile& display);
+
+// The toe of a display with a raised black: L + b exp(-L / b). Monotone, b at L = 0 and within
+// b e^-L/b of L above, so every luminance maps onto something the display can show.
+double display_toe(double luminance_cd_m2, double black_cd_m2);
+
+struct ChannelFrame {
+  HdrFrame scene;
+  HdrFrame display;
+  std::vector<std::uint8_t> video;       // 8-bit drive codes, row-major, the display's resolution
+  int raster_lights = 0;                 // lights splatted
+  int clipped_lights = 0;                // of those, whose V exceeded the raster ceiling
+  std::size_t video_out_of_range = 0;    // pixels the dither clamped (NaN, below black, above peak)
+  CandelaPerM2 display_background{0.0};  // the displayed horizon
+  double surfaces_s = 0.0, lights_s = 0.0, video_s = 0.0;  // time per stage
+};
+
+class RasterRenderer {
+ public:
+  // `threshold` is the model the display is calibrated to; it must outlive the renderer.
+  RasterRenderer(const Scene& scene, DisplayProfile display, const ThresholdModel& threshold,
+                 SurfaceMaterials materials = {}, std::vector<VerificationTarget> targets = {},
+                 int samples = 1);
+
+  // The channel must have the display's resolution and fields of view. `lights` are the raster
+  // lights of this channel from the scheduler; `frame` numbers the dither's temporal step.
+  [[nodiscard]] ChannelFrame render(const Channel& channel, const EyePoint& eye,
+                                    const RasterConditions& conditions,
+                                    std::span<const ScheduledLight> lights,
+                                    std::uint64_t frame) const;
+
+  [[nodiscard]] const DisplayProfile& display() const { return display_; }
+  [[nodiscard]] const IlluminanceToneMap& tone_map() const { return tone_map_; }
+
+ private:
+  SurfaceRenderer surfaces_;
+  DisplayProfile display_;
+  const ThresholdModel& threshold_;
+  IlluminanceToneMap tone_map_;
+  int samples_;
+};
+
+}  // namespace caligo::raster

@@ -1,0 +1,142 @@
+#include "caligo/raster/renderer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "caligo/raster/dither.hpp"
+#include "caligo/raster/light_target.hpp"
+
+namespace caligo::raster {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The smallest background a threshold model is asked about: a display whose black is 0 still
+// has some stray light; 1e-6 cd/m² is far below any visual threshold curve's domain of interest.
+constexpr double kLeastBackground = 1e-6;
+
+}  // namespace
+
+void RasterConditions::validate() const {
+  if (!std::isfinite(ambient.value()) || ambient.value() < 0.0 ||
+      !std::isfinite(background.value()) || !(background.value() > 0.0) ||
+      !std::isfinite(sigma.value()) || sigma.value() < 0.0) {
+    throw std::invalid_argument(
+        "raster: ambient illuminance >= 0, background > 0 and extinction >= 0, all finite");
+  }
+}
+
+IlluminanceToneMap display_tone_map(const DisplayProfile& display) {
+  IlluminanceToneMap t;
+  // B = 3E / (7π) at 40 % of the peak.
+  const double top = 0.4 * display.eotf.peak().value() * 7.0 * kPi / 3.0;
+  t.display_top = Lux(std::min(top, t.maximum.value()));
+  t.knee = Lux(std::min(100.0, t.display_top.value() / 2.0));
+  t.validate();
+  return t;
+}
+
+double display_toe(double l, double b) {
+  if (!(b > 0.0)) return l;
+  return l + b * std::exp(-l / b);
+}
+
+RasterRenderer::RasterRenderer(const Scene& scene, DisplayProfile display,
+                               const ThresholdModel& threshold, SurfaceMaterials materials,
+                               std::vector<VerificationTarget> targets, int samples)
+    : surfaces_(scene, materials, std::move(targets)),
+      display_(std::move(display)),
+      threshold_(threshold),
+      tone_map_(display_tone_map(display_)),
+      samples_(samples) {
+  if (samples < 1 || samples > 8) {
+    throw std::invalid_argument("raster: samples per axis must lie in 1..8");
+  }
+}
+
+ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
+                                    const RasterConditions& conditions,
+                                    std::span<const ScheduledLight> lights,
+                                    std::uint64_t frame_number) const {
+  conditions.validate();
+  channel.validate();
+  if (channel.width_px != display_.width_px || channel.height_px != display_.height_px ||
+      std::fabs(channel.horizontal_fov_deg - display_.horizontal_fov_deg) > 1e-9) {
+    throw std::invalid_argument("raster: channel '" + channel.name +
+                                "' does not have the display's resolution and field of view");
+  }
+  ChannelFrame out{HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
+                            channel.vertical_fov_deg),
+                   HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
+                            channel.vertical_fov_deg),
+                   {}};
+
+  // Surfaces and fog, scene-referred; the display frame is the same scaled by s (both E and L_h
+  // scale, so L = ρ E/π e^-σd + L_h (1 - e^-σd) scales), then the toe.
+  auto t0 = std::chrono::steady_clock::now();
+  const double e = conditions.ambient.value();
+  const double s = e > 0.0 ? tone_map_(conditions.ambient).value() / e : 1.0;
+  surfaces_.render(out.scene, channel_basis(eye, channel), eye,
+                   {conditions.ambient, conditions.background, conditions.sigma}, samples_);
+  const double black = display_.eotf.black().value();
+  {
+    const std::span<const float> src = out.scene.luminance();
+    const std::span<float> dst = out.display.luminance();
+    for (std::size_t i = 0; i < src.size(); ++i) {
+      dst[i] = static_cast<float>(display_toe(s * src[i], black));
+    }
+  }
+  out.display_background = CandelaPerM2(display_toe(s * conditions.background.value(), black));
+  out.surfaces_s = seconds_since(t0);
+
+  // Lights: every target against the surfaces-only display frame first, then the splats, so that
+  // no light's background includes another light.
+  t0 = std::chrono::steady_clock::now();
+  const ProfileSet profiles(out.display);
+  const int cx = out.display.width() / 2, cy = out.display.height() / 2;
+  const double centre_omega = out.display.pixel_solid_angle(cx, cy).value();
+  struct Pending {
+    double x, y;
+    const PointSpreadProfile* profile;
+    Lux display_e, scene_e;
+  };
+  std::vector<Pending> pending;
+  pending.reserve(lights.size());
+  for (const ScheduledLight& l : lights) {
+    const double x = l.screen_x_px, y = l.screen_y_px;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(l.visibility_ratio) ||
+        l.visibility_ratio < 0.0f || !std::isfinite(l.illuminance_lx) || l.illuminance_lx < 0.0f) {
+      throw std::invalid_argument("raster: light " + std::to_string(l.id) +
+                                  " has a non-finite position, visibility or illuminance");
+    }
+    const int ix = std::clamp(static_cast<int>(std::floor(x)), 0, out.display.width() - 1);
+    const int iy = std::clamp(static_cast<int>(std::floor(y)), 0, out.display.height() - 1);
+    const double b_d = std::max(static_cast<double>(out.display.at(ix, iy)), kLeastBackground);
+    const double peak_scale = centre_omega / out.display.pixel_solid_angle(ix, iy).value();
+    const RasterLightTarget t = raster_light_target(
+        l.visibility_ratio, arc_minutes(l.angular_size_arcmin), CandelaPerM2(b_d), threshold_,
+        profiles, display_.eotf, kDefaultVisibilityKnee, peak_scale);
+    pending.push_back({x, y, t.profile, t.illuminance, Lux(l.illuminance_lx)});
+    ++out.raster_lights;
+    if (t.clipped) ++out.clipped_lights;
+  }
+  for (const Pending& p : pending) {
+    splat(out.display, p.x, p.y, p.display_e, *p.profile);
+    splat(out.scene, p.x, p.y, p.scene_e, *p.profile);
+  }
+  out.lights_s = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  out.video.resize(out.display.luminance().size());
+  out.video_out_of_range =
+      dither_to_8bit(out.display.luminance(), out.display.width(), out.display.height(),
+                     display_.eotf, frame_number, out.video);
+  out.video_s = seconds_since(t0);
+  return out;
+}
+
+}  // namespace caligo::raster

@@ -1,0 +1,135 @@
+#include "caligo/raster/renderer.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "caligo/core/atmosphere.hpp"
+
+namespace caligo::raster {
+namespace {
+
+Channel channel_of(const DisplayProfile& d) {
+  Channel c;
+  c.width_px = d.width_px, c.height_px = d.height_px;
+  c.horizontal_fov_deg = d.horizontal_fov_deg, c.vertical_fov_deg = d.vertical_fov_deg();
+  return c;
+}
+
+DisplayProfile small_display() {
+  DisplayProfile d = default_display();
+  d.width_px = 320, d.height_px = 200;
+  return d;
+}
+
+ScheduledLight light_at(float x, float y, float v, float e_lx) {
+  ScheduledLight l{};
+  l.id = 7;
+  l.screen_x_px = x, l.screen_y_px = y;
+  l.visibility_ratio = v;
+  l.illuminance_lx = e_lx;
+  l.angular_size_arcmin = 1.0f;
+  return l;
+}
+
+// Σ (L - L_without) Ω over the frame: what the lights added.
+double added_illuminance(const HdrFrame& with, const HdrFrame& without) {
+  double sum = 0.0;
+  for (int y = 0; y < with.height(); ++y) {
+    for (int x = 0; x < with.width(); ++x) {
+      sum += (static_cast<double>(with.at(x, y)) - without.at(x, y)) *
+             with.pixel_solid_angle(x, y).value();
+    }
+  }
+  return sum;
+}
+
+TEST(DisplayToneMap, PaperDesignPointAndIdentityAtNight) {
+  const IlluminanceToneMap t = display_tone_map(default_display());
+  // 20 cd/m² peak: the brightest overcast horizon lands at 8 cd/m², 40 % of the peak.
+  EXPECT_NEAR(3.0 * t(t.maximum).value() / (7.0 * kPi), 8.0, 1e-9);
+  EXPECT_EQ(t(Lux(1.0)).value(), 1.0);
+  EXPECT_LE(t.knee.value(), 100.0);
+}
+
+TEST(DisplayToe, MonotoneFromTheBlackAndIdentityAboveIt) {
+  EXPECT_EQ(display_toe(0.0, 0.5), 0.5);
+  EXPECT_NEAR(display_toe(20.0, 0.5), 20.0, 1e-15 + 0.5 * std::exp(-40.0));
+  double prev = display_toe(0.0, 0.5);
+  for (double l = 1e-4; l < 10.0; l *= 1.3) {
+    const double t = display_toe(l, 0.5);
+    EXPECT_GT(t, prev);
+    prev = t;
+  }
+}
+
+// Threshold retention through the whole channel: a light at V = 1 on a fog background shows at
+// display threshold against the displayed background at its pixel, within 2 %; in the
+// scene-referred frame it delivers exactly its real illuminance.
+TEST(RasterRenderer, LightAtThresholdIsAtDisplayThreshold) {
+  const DisplayProfile d = small_display();
+  const IcaoThreshold icao;
+  const Scene empty;
+  const RasterRenderer r(empty, d, icao);
+  const Channel ch = channel_of(d);
+  EyePoint eye;
+  eye.up_m = 5.0;
+  for (double b : {1e-3, 0.5, 40.0, 3000.0}) {
+    const RasterConditions cond{Lux(7.0 * kPi * b / 3.0), CandelaPerM2(b), PerMetre(0.01)};
+    const ScheduledLight l = light_at(160.3f, 60.7f, 1.0f, 2e-6f);  // above the horizon: fog sky
+    const ChannelFrame dark = r.render(ch, eye, cond, {}, 0);
+    const ChannelFrame lit = r.render(ch, eye, cond, {&l, 1}, 0);
+    EXPECT_EQ(lit.raster_lights, 1);
+    EXPECT_EQ(lit.clipped_lights, 0);
+    const double b_d = dark.display.at(160, 60);
+    EXPECT_NEAR(b_d, lit.display_background.value(), 1e-6 * b_d);
+    const double e_t = icao.threshold(CandelaPerM2(b_d)).value();
+    EXPECT_NEAR(added_illuminance(lit.display, dark.display) / e_t, 1.0, 0.02) << "B " << b;
+    EXPECT_NEAR(added_illuminance(lit.scene, dark.scene) / 2e-6, 1.0, 0.005) << "B " << b;
+  }
+}
+
+// Koschmieder contrast survives the tone map: a black target at the RVR has contrast 0.05 in the
+// display frame too, on a bright day where the display scales the scene down.
+TEST(RasterRenderer, SurfaceContrastKeptOnTheDisplay) {
+  const DisplayProfile d = small_display();
+  const FaaThreshold faa;
+  const double rvr = 400.0;
+  const VerificationTarget target{0.0, rvr, 180.0, 80.0, 60.0, 0.0};
+  const RasterRenderer r(Scene{}, d, faa, {}, {target});
+  EyePoint eye;
+  eye.up_m = 5.0;
+  const RasterConditions cond{Lux(20000.0), CandelaPerM2(3.0 * 20000.0 / (7.0 * kPi)),
+                              koschmieder_extinction(Metres(rvr))};
+  const ChannelFrame f = r.render(channel_of(d), eye, cond, {}, 0);
+  const double sky = f.display.at(160, 5), tgt = f.display.at(160, 100);
+  EXPECT_LT(sky, d.eotf.peak().value());  // the tone map brought the day onto the display
+  EXPECT_NEAR((sky - tgt) / sky / 0.05, 1.0, 0.01);
+  const double sky_w = f.scene.at(160, 5), tgt_w = f.scene.at(160, 100);
+  EXPECT_NEAR((sky_w - tgt_w) / sky_w / 0.05, 1.0, 0.01);
+}
+
+TEST(RasterRenderer, DeterministicAndRefusesAMismatchedChannel) {
+  const DisplayProfile d = small_display();
+  const FaaThreshold faa;
+  const RasterRenderer r(default_scene(), d, faa, {}, {}, 2);
+  const EyePoint eye = eye_on_approach(default_scene().runway_ends.front(), Metres(600.0));
+  const RasterConditions cond{Lux(3.0), CandelaPerM2(0.3), PerMetre(0.008)};
+  const std::vector<ScheduledLight> lights{light_at(100.5f, 150.2f, 3.0f, 1e-5f),
+                                           light_at(0.2f, 199.9f, 1e6f, 1.0f)};
+  const ChannelFrame a = r.render(channel_of(d), eye, cond, lights, 5);
+  const ChannelFrame b = r.render(channel_of(d), eye, cond, lights, 5);
+  EXPECT_EQ(a.video, b.video);
+  EXPECT_EQ(a.clipped_lights, 1);  // V = 10⁶ is beyond any raster ceiling
+  Channel wrong = channel_of(d);
+  wrong.width_px = 640;
+  EXPECT_THROW((void)r.render(wrong, eye, cond, lights, 0), std::invalid_argument);
+  const ScheduledLight bad = light_at(NAN, 1.0f, 1.0f, 1e-6f);
+  EXPECT_THROW((void)r.render(channel_of(d), eye, cond, {&bad, 1}, 0), std::invalid_argument);
+  EXPECT_THROW(
+      (void)r.render(channel_of(d), eye, {Lux(1.0), CandelaPerM2(0.0), PerMetre(0.0)}, {}, 0),
+      std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace caligo::raster
