@@ -3,6 +3,7 @@ add_executable(caligo
   caligo/cli_support.cpp
   caligo/condition_args.cpp
   caligo/display_command.cpp
+  caligo/render_command.cpp
   caligo/rvr_command.cpp
   caligo/schedule_command.cpp
   caligo/sky_args.cpp

@@ -1,7 +1,11 @@
 // Raster stages on a 1920 × 1200 frame, each against a floor measured in the same run.
-// Video: tone map + calibration + dither against a plain float → 8-bit conversion (issue 5 asks
-// <= 2×). Lightpoints: 10 000 splats (issue 5 asks <= 1 ms) against the memory traffic alone.
-// Run: build/release/bench/caligo_raster_bench --benchmark_min_time=0.3
+// Video: tone map + calibration + dither against a plain, vectorised float → 8-bit conversion of
+// the same frame (issue 5 asks <= 2×), on a synthetic steep gradient and on a rendered frame of the
+// default airport in day fog. Lightpoints: 10 000 splats (issue 5 asks <= 1 ms) against the
+// memory traffic of the same footprints.
+// Run (random interleaving evens out the machine's drift between benchmarks):
+//   build/release/bench/caligo_raster_bench --benchmark_min_time=0.2 --benchmark_repetitions=6 \
+//     --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -11,6 +15,8 @@
 
 #include "caligo/raster/dither.hpp"
 #include "caligo/raster/framebuffer.hpp"
+#include "caligo/raster/renderer.hpp"
+#include "caligo/raster/surfaces.hpp"
 
 namespace {
 
@@ -36,14 +42,77 @@ Frame& frame() {
   return f;
 }
 
+// A real frame: the default airport's surfaces in day fog (RVR 550 m), 300 m before the
+// threshold, through the display's tone map — smooth fog and sky, runway markings and ground.
+struct RenderedFrame {
+  std::vector<float> scene = std::vector<float>(Frame::kW * Frame::kH);
+  std::vector<float> display = std::vector<float>(Frame::kW * Frame::kH);
+  double scale = 0.0;
+  RenderedFrame() {
+    const Scene airport = default_scene();
+    const raster::SurfaceRenderer surfaces(airport);
+    Channel ch;
+    ch.width_px = Frame::kW, ch.height_px = Frame::kH;
+    ch.vertical_fov_deg = vertical_fov_deg();
+    raster::HdrFrame f(Frame::kW, Frame::kH, 60.0, ch.vertical_fov_deg);
+    const EyePoint eye = eye_on_approach(airport.runway_ends.front(), Metres(300.0));
+    const Lux e(2000.0);
+    const raster::DisplayProfile d = raster::default_display();
+    surfaces.render(f, channel_basis(eye, ch), eye,
+                    {e, CandelaPerM2(3.0 * e.value() / (7.0 * kPi)), PerMetre(3.0 / 550.0)});
+    std::copy(f.luminance().begin(), f.luminance().end(), scene.begin());
+    scale = raster::display_tone_map(d)(e).value() / e.value();
+    raster::scene_to_display(scene, scale, d.eotf.black().value(), display);
+  }
+  static double vertical_fov_deg() {
+    return 2.0 * std::atan(std::tan(kPi / 6.0) * Frame::kH / Frame::kW) * 180.0 / kPi;
+  }
+};
+RenderedFrame& rendered() {
+  static RenderedFrame f;
+  return f;
+}
+
+void BM_CalibrationAndDither_Rendered(benchmark::State& state) {
+  Frame& f = frame();
+  const RenderedFrame& r = rendered();
+  const raster::Eotf eotf = raster::default_display().eotf;
+  std::uint64_t n = 0;
+  for (auto _ : state) {
+    raster::dither_to_8bit(r.display, Frame::kW, Frame::kH, eotf, n++, f.out);
+    benchmark::DoNotOptimize(f.out.data());
+  }
+}
+BENCHMARK(BM_CalibrationAndDither_Rendered)->Unit(benchmark::kMillisecond);
+
+void BM_ToneMapCalibrationAndDither_Rendered(benchmark::State& state) {
+  Frame& f = frame();
+  const RenderedFrame& r = rendered();
+  const raster::DisplayProfile d = raster::default_display();
+  std::vector<float> shown(r.scene.size());
+  std::uint64_t n = 0;
+  for (auto _ : state) {
+    raster::scene_to_display(r.scene, r.scale, d.eotf.black().value(), shown);
+    raster::dither_to_8bit(shown, Frame::kW, Frame::kH, d.eotf, n++, f.out);
+    benchmark::DoNotOptimize(f.out.data());
+  }
+}
+BENCHMARK(BM_ToneMapCalibrationAndDither_Rendered)->Unit(benchmark::kMillisecond);
+
 void BM_PlainFloatTo8bit_Floor(benchmark::State& state) {
   Frame& f = frame();
+  // Local pointers: the byte stores cannot alias the vectors' own pointers, so the compiler
+  // vectorises the loop as it would any careful plain conversion.
+  const float* __restrict in = f.luminance.data();
+  std::uint8_t* __restrict out = f.out.data();
+  const std::size_t n = f.luminance.size();
   for (auto _ : state) {
-    for (std::size_t i = 0; i < f.luminance.size(); ++i) {
-      const float v = f.luminance[i] * (255.0f / 20.0f) + 0.5f;
-      f.out[i] = static_cast<std::uint8_t>(v > 255.0f ? 255.0f : v);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float v = in[i] * (255.0f / 20.0f) + 0.5f;
+      out[i] = static_cast<std::uint8_t>(v > 255.0f ? 255.0f : v);
     }
-    benchmark::DoNotOptimize(f.out.data());
+    benchmark::DoNotOptimize(out);
+    benchmark::ClobberMemory();
   }
 }
 BENCHMARK(BM_PlainFloatTo8bit_Floor)->Unit(benchmark::kMillisecond);
@@ -58,6 +127,21 @@ void BM_CalibrationAndDither(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CalibrationAndDither)->Unit(benchmark::kMillisecond);
+
+// The whole video stage of the raster path: the tone map's scale with the display's toe, then
+// calibration and dither (what RasterRenderer runs after the surfaces and lights).
+void BM_ToneMapCalibrationAndDither(benchmark::State& state) {
+  Frame& f = frame();
+  const raster::DisplayProfile d = raster::default_display();
+  std::vector<float> shown(f.luminance.size());
+  std::uint64_t n = 0;
+  for (auto _ : state) {
+    raster::scene_to_display(f.luminance, 0.8, d.eotf.black().value(), shown);
+    raster::dither_to_8bit(shown, Frame::kW, Frame::kH, d.eotf, n++, f.out);
+    benchmark::DoNotOptimize(f.out.data());
+  }
+}
+BENCHMARK(BM_ToneMapCalibrationAndDither)->Unit(benchmark::kMillisecond);
 
 // 10 000 lightpoints into a 1920 × 1200, 60° channel (issue 5: <= 1 ms), at random sub-pixel
 // positions over the whole frame (the worst case for the caches), with profiles drawn evenly

@@ -9,6 +9,14 @@
 
 namespace caligo::cli {
 
+raster::DisplayProfile display_from_option(const std::string& value) {
+  try {
+    return value == "default" ? raster::default_display() : raster::load_display(value);
+  } catch (const raster::DisplayError& e) {
+    throw UsageError(std::string("--display: ") + e.what());
+  }
+}
+
 void add_display_command(CLI::App& app) {
   struct Args {
     std::string display = "default";
@@ -34,13 +42,7 @@ void add_display_command(CLI::App& app) {
   args->threshold.add(*cmd, "--threshold", false);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
-    raster::DisplayProfile display;
-    try {
-      display = args->display == "default" ? raster::default_display()
-                                           : raster::load_display(args->display);
-    } catch (const raster::DisplayError& e) {
-      throw UsageError(std::string("--display: ") + e.what());
-    }
+    const raster::DisplayProfile display = display_from_option(args->display);
     const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
     const double size = parse_positive_number("--size-arcmin", args->size_arcmin);
     const auto model = args->threshold.build();

@@ -1,8 +1,15 @@
 #pragma once
 
+#include <string>
+
 #include <CLI/CLI.hpp>
 
+#include "caligo/raster/display.hpp"
+
 namespace caligo::cli {
+
+// The profile a --display option names: a TOML file or "default"; errors become UsageError.
+raster::DisplayProfile display_from_option(const std::string& option_value);
 
 // Registers `caligo display-threshold`: the display luminance at threshold on a display profile.
 void add_display_command(CLI::App& app);

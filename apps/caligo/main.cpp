@@ -8,6 +8,7 @@
 
 #include "cli_support.hpp"
 #include "display_command.hpp"
+#include "render_command.hpp"
 #include "rvr_command.hpp"
 #include "schedule_command.hpp"
 #include "sky_command.hpp"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   add_sky_command(app);
   add_schedule_command(app);
   add_display_command(app);
+  add_render_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -123,6 +125,74 @@ float dither_threshold(int x, int y, std::uint64_t frame) {
   return static_cast<float>(t - std::floor(t));
 }
 
+namespace {
+
+// Bucket keys of the code search: a positive float's bits above this many (exponent and the top
+// nine mantissa bits).
+constexpr int kShiftBits = 14;
+
+struct RowTables {
+  const float* light;  // L(c), c = 0..255
+  const float* next;   // L(c + 1), +∞ for c = 255
+  const float* step;   // L(c + 1) - L(c), 0 for c = 255
+  const std::int32_t* start;
+  std::uint32_t key0;
+  float bottom, top;
+};
+
+// One pixel: the code just below l (from `lo`, at most `steps` codes up), then up one with
+// probability p = (l - L(lo)) / (L(hi) - L(lo)) against the threshold — threshold < p, without
+// dividing; never at the top code (its step is 0) or at black (l - L(0) = 0). NaN and negative
+// light show as black, above-peak as the top code; `counted` is set for both.
+inline std::uint8_t dither_pixel(float raw, float threshold, const RowTables& t, int& counted) {
+  counted = !(raw >= 0.0f) || raw > t.top;
+  const float l = raw > t.bottom ? (raw < t.top ? raw : t.top) : t.bottom;
+  int lo = t.start[(std::bit_cast<std::uint32_t>(l) >> kShiftBits) - t.key0];
+  while (t.next[lo] <= l) ++lo;
+  const bool up = threshold * t.step[lo] < l - t.light[lo];
+  return static_cast<std::uint8_t>(lo + (up ? 1 : 0));
+}
+
+// A row where one step from the bucket's code always reaches the code: branch-free, so that it
+// vectorises (AVX2 gathers; AVX-512 gathers measured slower on this machine, and deciding groups
+// of 16 pixels from one lookup measured slower still). Single-precision compares and one
+// multiply: every clone gives the same bits.
+[[gnu::target_clones("avx2", "default")]] std::size_t dither_row_one_step(
+    const float* __restrict in, std::uint8_t* __restrict out, int width,
+    const float* __restrict threshold, const RowTables& tables) {
+  // Locals, so that the byte stores to `out` cannot be taken to change the tables.
+  const float* __restrict light = tables.light;
+  const float* __restrict next = tables.next;
+  const float* __restrict step = tables.step;
+  const std::int32_t* __restrict start = tables.start;
+  const std::uint32_t key0 = tables.key0;
+  const float bottom = tables.bottom, top = tables.top;
+  std::uint32_t count = 0;
+  for (int x = 0; x < width; ++x) {
+    const float raw = in[x];
+    count += (!(raw >= 0.0f) || raw > top) ? 1u : 0u;
+    const float l = raw > bottom ? (raw < top ? raw : top) : bottom;
+    int lo = start[(std::bit_cast<std::uint32_t>(l) >> kShiftBits) - key0];
+    lo += next[lo] <= l ? 1 : 0;
+    const bool up = threshold[x & (kN - 1)] * step[lo] < l - light[lo];
+    out[x] = static_cast<std::uint8_t>(lo + (up ? 1 : 0));
+  }
+  return count;
+}
+
+std::size_t dither_row(const float* in, std::uint8_t* out, int width, const float* threshold,
+                       const RowTables& t) {
+  std::size_t count = 0;
+  for (int x = 0; x < width; ++x) {
+    int counted = 0;
+    out[x] = dither_pixel(in[x], threshold[x & (kN - 1)], t, counted);
+    count += static_cast<std::size_t>(counted);
+  }
+  return count;
+}
+
+}  // namespace
+
 std::size_t dither_to_8bit(std::span<const float> luminance, int width, int height,
                            const Eotf& eotf, std::uint64_t frame, std::span<std::uint8_t> out) {
   if (width <= 0 || height <= 0 ||
@@ -130,49 +200,45 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
       out.size() != luminance.size()) {
     throw std::invalid_argument("dither: frame and output must both be width × height");
   }
-  // The light of every code, once.
-  std::array<float, 256> code_light{};
+  // The light of every code, once, and the step to the next (0 above the top code).
+  std::array<float, 256> code_light{}, code_step{}, code_next{};
   for (int c = 0; c < 256; ++c) {
     code_light[c] = static_cast<float>(eotf.luminance(c / 255.0).value());
   }
-  // Where to start looking for a luminance's code: the code below the smallest float of each
-  // bucket of the float's exponent and top six mantissa bits (buckets 1.1 % wide; positive floats
-  // order like their bits). From there at most a step or two reaches the code.
-  constexpr int kShift = 17;
-  const std::uint32_t key0 = std::bit_cast<std::uint32_t>(code_light[0]) >> kShift;
-  const std::uint32_t key1 = std::bit_cast<std::uint32_t>(code_light[255]) >> kShift;
-  std::vector<std::uint8_t> start(key1 - key0 + 1);
+  for (int c = 0; c < 255; ++c) code_step[c] = code_light[c + 1] - code_light[c];
+  // The light of the next code up, +∞ above the top: "has l reached the next code" never passes
+  // the top.
+  for (int c = 0; c < 255; ++c) code_next[c] = code_light[c + 1];
+  code_next[255] = std::numeric_limits<float>::infinity();
+  const float bottom = code_light[0], top = code_light[255];
+  // Where a luminance's code is: the code at or below the smallest float of each bucket of the
+  // float's exponent and top nine mantissa bits (buckets 0.2 % wide; positive floats order like
+  // their bits). A gamma display's codes are at least 0.5 % apart, so one step from there
+  // reaches the code; `one_step` checks it for this EOTF (a measured table may crowd codes).
+  constexpr int kShift = kShiftBits;
+  const std::uint32_t key0 = std::bit_cast<std::uint32_t>(bottom) >> kShift;
+  const std::uint32_t key1 = std::bit_cast<std::uint32_t>(top) >> kShift;
+  std::vector<std::int32_t> start(key1 - key0 + 1);
+  bool one_step = true;
   for (std::uint32_t key = key0, lo = 0; key <= key1; ++key) {
     const float smallest = std::bit_cast<float>(key << kShift);
     while (lo < 254 && code_light[lo + 1] <= smallest) ++lo;
-    start[key - key0] = static_cast<std::uint8_t>(lo);
+    start[key - key0] = static_cast<std::int32_t>(lo);
+    const float largest = std::bit_cast<float>(((key + 1) << kShift) - 1);
+    if (lo + 2 <= 255 && code_light[lo + 2] <= largest) one_step = false;
   }
   // This frame's thresholds, once.
   std::array<float, kCells> threshold{};
   for (int c = 0; c < kCells; ++c) threshold[c] = dither_threshold(c % kN, c / kN, frame);
+  const RowTables tables{
+      code_light.data(), code_next.data(), code_step.data(), start.data(), key0, bottom, top};
   std::size_t out_of_range = 0;
   for (int y = 0; y < height; ++y) {
     const float* row_threshold = &threshold[static_cast<std::size_t>(y & (kN - 1)) * kN];
-    for (int x = 0; x < width; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * width + x;
-      const float l = luminance[i];
-      if (!(l > code_light[0])) {  // black, NaN or negative
-        if (!(l >= 0.0f)) ++out_of_range;
-        out[i] = 0;
-        continue;
-      }
-      if (l >= code_light[255]) {
-        if (l > code_light[255]) ++out_of_range;
-        out[i] = 255;
-        continue;
-      }
-      // The code just below, code_light[lo] <= l < code_light[lo + 1] (l < code_light[255]
-      // here, so lo stays below 255).
-      int lo = start[(std::bit_cast<std::uint32_t>(l) >> kShift) - key0];
-      while (code_light[lo + 1] <= l) ++lo;
-      const float p = (l - code_light[lo]) / (code_light[lo + 1] - code_light[lo]);
-      out[i] = static_cast<std::uint8_t>(lo + (row_threshold[x & (kN - 1)] < p ? 1 : 0));
-    }
+    const float* in = &luminance[static_cast<std::size_t>(y) * width];
+    std::uint8_t* row_out = &out[static_cast<std::size_t>(y) * width];
+    out_of_range += one_step ? dither_row_one_step(in, row_out, width, row_threshold, tables)
+                             : dither_row(in, row_out, width, row_threshold, tables);
   }
   return out_of_range;
 }

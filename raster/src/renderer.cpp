@@ -41,8 +41,33 @@ IlluminanceToneMap display_tone_map(const DisplayProfile& display) {
 }
 
 double display_toe(double l, double b) {
-  if (!(b > 0.0)) return l;
-  return l + b * std::exp(-l / b);
+  return std::sqrt(l * l + b * b);
+}
+
+namespace {
+
+// Single precision, the frames' own; multiplies, an add and a correctly rounded square root (no
+// fused multiply-add), so every clone and the loop's vector and scalar forms give the same bits.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void toe_scaled(const float* __restrict src,
+                                                                     float* __restrict dst,
+                                                                     std::size_t n, float s,
+                                                                     float b2) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const float l = s * src[i];
+    dst[i] = std::sqrt(l * l + b2);
+  }
+}
+
+}  // namespace
+
+void scene_to_display(std::span<const float> src, double scale, double black,
+                      std::span<float> dst) {
+  if (src.size() != dst.size()) throw std::invalid_argument("raster: frame sizes differ");
+  if (!std::isfinite(scale) || !(scale > 0.0) || !std::isfinite(black) || black < 0.0) {
+    throw std::invalid_argument("raster: tone-map scale must be > 0 and black >= 0, finite");
+  }
+  toe_scaled(src.data(), dst.data(), src.size(), static_cast<float>(scale),
+             static_cast<float>(black * black));
 }
 
 RasterRenderer::RasterRenderer(const Scene& scene, DisplayProfile display,
@@ -83,13 +108,7 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
   surfaces_.render(out.scene, channel_basis(eye, channel), eye,
                    {conditions.ambient, conditions.background, conditions.sigma}, samples_);
   const double black = display_.eotf.black().value();
-  {
-    const std::span<const float> src = out.scene.luminance();
-    const std::span<float> dst = out.display.luminance();
-    for (std::size_t i = 0; i < src.size(); ++i) {
-      dst[i] = static_cast<float>(display_toe(s * src[i], black));
-    }
-  }
+  scene_to_display(out.scene.luminance(), s, black, out.display.luminance());
   out.display_background = CandelaPerM2(display_toe(s * conditions.background.value(), black));
   out.surfaces_s = seconds_since(t0);
 

@@ -54,7 +54,7 @@ TEST(DisplayToneMap, PaperDesignPointAndIdentityAtNight) {
 
 TEST(DisplayToe, MonotoneFromTheBlackAndIdentityAboveIt) {
   EXPECT_EQ(display_toe(0.0, 0.5), 0.5);
-  EXPECT_NEAR(display_toe(20.0, 0.5), 20.0, 1e-15 + 0.5 * std::exp(-40.0));
+  EXPECT_NEAR(display_toe(20.0, 0.5), 20.0, 0.5 * 0.5 / (2 * 20.0));
   double prev = display_toe(0.0, 0.5);
   for (double l = 1e-4; l < 10.0; l *= 1.3) {
     const double t = display_toe(l, 0.5);

@@ -39,9 +39,15 @@ struct RasterConditions {
 // below: night and NVG scenes stay physically exact).
 IlluminanceToneMap display_tone_map(const DisplayProfile& display);
 
-// The toe of a display with a raised black: L + b exp(-L / b). Monotone, b at L = 0 and within
-// b e^-L/b of L above, so every luminance maps onto something the display can show.
+// The toe of a display with a raised black b: √(L² + b²). Monotone, b at L = 0 and within
+// b² / (2L) of L above, so every luminance maps onto something the display can show while the
+// contrast of everything well above the black is kept.
 double display_toe(double luminance_cd_m2, double black_cd_m2);
+
+// The display frame's surfaces from the scene-referred ones: dst = toe(s · src, black), s the
+// tone map's scale T_E(E) / E for this frame's ambient illuminance.
+void scene_to_display(std::span<const float> scene_cd_m2, double scale, double black_cd_m2,
+                      std::span<float> display_cd_m2);
 
 struct ChannelFrame {
   HdrFrame scene;

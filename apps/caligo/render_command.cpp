@@ -1,0 +1,178 @@
+// `caligo render`: one frame of the raster HDR path, every channel side by side.
+#include "render_command.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+
+#include "caligo/core/scheduler.hpp"
+#include "caligo/raster/image_io.hpp"
+#include "caligo/raster/renderer.hpp"
+#include "condition_args.hpp"
+#include "display_command.hpp"
+
+namespace caligo::cli {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Copies a channel's rows into its place in the side-by-side image.
+template <class T>
+void blit(std::span<const T> src, int w, int h, std::vector<T>& dst, int dst_w, int x0) {
+  for (int y = 0; y < h; ++y) {
+    std::copy_n(src.begin() + static_cast<std::ptrdiff_t>(y) * w, w,
+                dst.begin() + static_cast<std::ptrdiff_t>(y) * dst_w + x0);
+  }
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app) {
+  struct Args {
+    ConditionArgs conditions;
+    std::string display = "default";
+    std::uint64_t frame = 0;
+    int samples = 1;
+    bool all_raster = false;
+    std::string out, exr;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "render",
+      "one frame of the raster HDR path: surfaces in fog and the scheduled raster lights, "
+      "tone-mapped, calibrated and dithered to 8-bit video for a display profile");
+  args->conditions.add(*cmd);
+  cmd->add_option("--display", args->display,
+                  "display profile of every channel (TOML, docs/display-format.md) or 'default'")
+      ->capture_default_str();
+  cmd->add_option("--frame", args->frame, "frame number: the dither's temporal step")
+      ->capture_default_str();
+  cmd->add_option("--samples", args->samples, "surface rays per pixel per axis (1..8)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 8));
+  cmd->add_flag("--all-raster", args->all_raster,
+                "draw every light on the raster path (no calligraphic projector)");
+  cmd->add_option("--out", args->out, "8-bit video, greyscale PNG (docs/image-formats.md)")
+      ->required();
+  cmd->add_option("--exr", args->exr,
+                  "also write the scene-referred and display luminance (OpenEXR, cd/m2)");
+  cmd->add_flag("--json", args->json, "print JSON");
+  cmd->callback([args] {
+    PipelineSetup setup = args->conditions.resolve();
+    const raster::DisplayProfile display = display_from_option(args->display);
+    // Every channel is a display of this profile, side by side.
+    setup.channels = side_by_side_channels(args->conditions.channels, display.horizontal_fov_deg);
+    for (Channel& c : setup.channels) {
+      c.width_px = display.width_px, c.height_px = display.height_px;
+      c.vertical_fov_deg = display.vertical_fov_deg();
+      if (args->all_raster) c.calligraphic = false;
+    }
+
+    auto t0 = std::chrono::steady_clock::now();
+    const LightpointScheduler scheduler(setup.scene, setup.channels);
+    const FrameSchedule schedule = scheduler.schedule(setup.conditions.frame(setup.eye));
+    const double schedule_s = seconds_since(t0);
+
+    const Conditions& c = setup.conditions;
+    raster::RasterConditions rc;
+    rc.background = c.background;
+    rc.sigma = c.extinction.sigma;
+    // Without a sky, the ambient illuminance that an overcast horizon of B implies: E = 7πB / 3.
+    rc.ambient = c.sky ? c.sky->ambient_illuminance : Lux(7.0 * kPi * c.background.value() / 3.0);
+    const raster::RasterRenderer renderer(setup.scene, display, *setup.threshold, {}, {},
+                                          args->samples);
+
+    const int w = display.width_px, h = display.height_px;
+    const auto n = static_cast<int>(setup.channels.size());
+    const int total_w = w * n;
+    std::vector<std::uint8_t> video(static_cast<std::size_t>(total_w) * h);
+    std::vector<float> scene_y, display_y;
+    if (!args->exr.empty()) scene_y.resize(video.size()), display_y.resize(video.size());
+    int raster_lights = 0, clipped = 0;
+    std::size_t out_of_range = 0;
+    double surfaces_s = 0.0, lights_s = 0.0, video_s = 0.0;
+    double peak = 0.0;
+    CandelaPerM2 shown_background{0.0};
+    Json channels = Json::array();
+    for (int k = 0; k < n; ++k) {
+      const std::vector<ScheduledLight>& lights = schedule.channels[k].raster;
+      const raster::ChannelFrame f =
+          renderer.render(setup.channels[k], setup.eye, rc, lights, args->frame);
+      raster_lights += f.raster_lights, clipped += f.clipped_lights;
+      out_of_range += f.video_out_of_range;
+      surfaces_s += f.surfaces_s, lights_s += f.lights_s, video_s += f.video_s;
+      shown_background = f.display_background;
+      const auto lum = f.display.luminance();
+      const double channel_peak = *std::max_element(lum.begin(), lum.end());
+      peak = std::max(peak, channel_peak);
+      blit<std::uint8_t>(f.video, w, h, video, total_w, k * w);
+      if (!args->exr.empty()) {
+        blit<float>(f.scene.luminance(), w, h, scene_y, total_w, k * w);
+        blit<float>(f.display.luminance(), w, h, display_y, total_w, k * w);
+      }
+      channels.push_back({{"name", setup.channels[k].name},
+                          {"raster_lights", f.raster_lights},
+                          {"clipped_lights", f.clipped_lights},
+                          {"calligraphic_lights", schedule.channels[k].calligraphic.size()},
+                          {"peak_cd_m2", channel_peak}});
+    }
+
+    t0 = std::chrono::steady_clock::now();
+    try {
+      raster::write_png_gray8(args->out, total_w, h, video);
+      if (!args->exr.empty()) {
+        const raster::ExrLayer layers[] = {{"scene.Y", scene_y}, {"display.Y", display_y}};
+        std::vector<raster::ExrNamedAttribute> attrs{
+            {"caligo.scene", setup.scene.name},
+            {"caligo.rvr_m", setup.rvr_m},
+            {"caligo.sigma_per_m", c.extinction.sigma.value()},
+            {"caligo.mor_m", c.extinction.mor.value()},
+            {"caligo.governing", std::string(to_string(c.extinction.governing))},
+            {"caligo.background_cd_m2", c.background.value()},
+            {"caligo.ambient_lx", rc.ambient.value()},
+            {"caligo.threshold_model", std::string(setup.threshold->name())},
+            {"caligo.light_step", static_cast<double>(c.light_step)},
+            {"caligo.time", c.sky ? format_iso8601(c.sky->time) : std::string("none")},
+            {"caligo.display", display.name},
+            {"caligo.display_peak_cd_m2", display.eotf.peak().value()},
+            {"caligo.display_black_cd_m2", display.eotf.black().value()},
+            {"caligo.display_background_cd_m2", shown_background.value()},
+            {"caligo.frame", static_cast<double>(args->frame)},
+            {"caligo.channels", static_cast<double>(n)}};
+        raster::write_exr(args->exr, total_w, h, layers, attrs);
+      }
+    } catch (const raster::ImageError& e) {
+      throw UsageError(e.what());
+    }
+    const double write_s = seconds_since(t0);
+
+    Json out;
+    out["width"] = total_w;
+    out["height"] = h;
+    out["channel_count"] = n;
+    out["display"] = display.name;
+    out["display_peak_cd_m2"] = display.eotf.peak().value();
+    out["peak_cd_m2"] = peak;
+    out["background_cd_m2"] = shown_background.value();
+    out["raster_lights"] = raster_lights;
+    out["clipped_lights"] = clipped;
+    out["calligraphic_lights"] = schedule.counts.calligraphic;
+    out["video_out_of_range_px"] = out_of_range;
+    out["frame"] = args->frame;
+    out["out"] = args->out;
+    if (!args->exr.empty()) out["exr"] = args->exr;
+    out["stage_s"] = {{"schedule", schedule_s},
+                      {"surfaces", surfaces_s},
+                      {"lights", lights_s},
+                      {"video", video_s},
+                      {"write", write_s}};
+    out["channels"] = channels;
+    out["conditions"] = conditions_json(setup);
+    print_result(out, args->json);
+  });
+}
+
+}  // namespace caligo::cli
