@@ -4,8 +4,9 @@
 // default airport in day fog. Lightpoints: 10 000 splats (issue 5 asks <= 1 ms) against the
 // memory traffic of the same footprints.
 // Run (random interleaving evens out the machine's drift between benchmarks):
-//   build/release/bench/caligo_raster_bench --benchmark_min_time=0.2 --benchmark_repetitions=6 \
-//     --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+//   build/release/bench/caligo_raster_bench --benchmark_min_time=0.2
+//     --benchmark_repetitions=6 --benchmark_enable_random_interleaving=true
+//     --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
