@@ -171,3 +171,22 @@ caligo_cli_test(display_missing_file 2 "--display: /nonexistent.toml: cannot ope
   display-threshold --display /nonexistent.toml --background 8cd/m2)
 caligo_cli_test(display_no_background 2 "--background is required"
   display-threshold)
+
+# caligo render: one frame of the raster path, channels side by side.
+set(RENDER_OUT ${CMAKE_CURRENT_BINARY_DIR}/render)
+file(MAKE_DIRECTORY ${RENDER_OUT})
+caligo_cli_test(render_summary 0 "width +960\nheight +200\n.*raster_lights +[1-9][0-9]*\nclipped_lights +[0-9]+\n"
+  render --display ${DATA}/small_display.toml --all-raster --eye-distance 300m --rvr 550m
+  --out ${RENDER_OUT}/summary.png)
+caligo_cli_test(render_json_keys 0 "\"width\": 320,.*\"peak_cd_m2\": .*\"background_cd_m2\": .*\"raster_lights\": .*\"clipped_lights\": .*\"stage_s\": \\{.*\"surfaces\": .*\"lights\": .*\"video\""
+  render --display ${DATA}/small_display.toml --channels 1 --background 300cd/m2 --json
+  --out ${RENDER_OUT}/day.png --exr ${RENDER_OUT}/day.exr)
+add_test(NAME cli.render_deterministic COMMAND ${EXPECT} 0 "identical" -- bash -c "$<TARGET_FILE:caligo> render --display ${DATA}/small_display.toml --all-raster --frame 3 --out ${RENDER_OUT}/a.png >/dev/null && $<TARGET_FILE:caligo> render --display ${DATA}/small_display.toml --all-raster --frame 3 --out ${RENDER_OUT}/b.png >/dev/null && cmp ${RENDER_OUT}/a.png ${RENDER_OUT}/b.png && echo identical")
+caligo_cli_test(render_needs_out 2 "--out is required"
+  render --display ${DATA}/small_display.toml)
+caligo_cli_test(render_unwritable 2 "PNG /nonexistent-dir/f\\.png: cannot write"
+  render --display ${DATA}/small_display.toml --channels 1 --out /nonexistent-dir/f.png)
+caligo_cli_test(render_bad_display 2 "--display: /nonexistent\\.toml"
+  render --display /nonexistent.toml --out ${RENDER_OUT}/x.png)
+caligo_cli_test(render_bad_samples 2 "--samples"
+  render --samples 9 --out ${RENDER_OUT}/x.png)
