@@ -11,6 +11,8 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <cstring>
 #include <exception>
+#include <fstream>
+#include <iterator>
 
 namespace caligo::raster {
 namespace {
@@ -57,9 +59,20 @@ void write_png_gray8(const std::string& path, int width, int height,
 }
 
 Gray8Image read_png_gray8(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) throw ImageError("PNG " + path + ": cannot open the file");
+  const std::vector<char> bytes((std::istreambuf_iterator<char>(file)),
+                                std::istreambuf_iterator<char>());
+  if (file.bad()) throw ImageError("PNG " + path + ": read failed");
+  return decode_png_gray8(
+      std::span(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()), path);
+}
+
+Gray8Image decode_png_gray8(std::span<const std::uint8_t> bytes, const std::string& path) {
   PngImage png;
-  if (!png_image_begin_read_from_file(&png.image, path.c_str())) {
-    throw ImageError("PNG " + path + ": cannot read: " + png.message());
+  if (bytes.empty() || !png_image_begin_read_from_memory(&png.image, bytes.data(), bytes.size())) {
+    throw ImageError("PNG " + path + ": cannot read: " +
+                     (bytes.empty() ? std::string("empty file") : png.message()));
   }
   check_size("PNG " + path, png.image.width, png.image.height);
   png.image.format = PNG_FORMAT_GRAY;

@@ -2,7 +2,8 @@
 # in every other build the same entry point replays the corpus in tests/fuzz/corpus/<target>/
 # as a regression test, so a crash once found stays fixed. The corpora are kept minimal with
 # `<target> -merge=1 NEW_DIR tests/fuzz/corpus/<target>` (see tests/fuzz/README.md).
-set(CALIGO_FUZZ_TARGETS fuzz_units fuzz_threshold_calibration fuzz_time fuzz_scene fuzz_display)
+set(CALIGO_FUZZ_TARGETS fuzz_units fuzz_threshold_calibration fuzz_time fuzz_scene fuzz_display
+    fuzz_png)
 
 foreach(target IN LISTS CALIGO_FUZZ_TARGETS)
   if(CALIGO_FUZZ)

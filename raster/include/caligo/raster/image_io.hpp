@@ -30,6 +30,8 @@ void write_png_gray8(const std::string& path, int width, int height,
 // Any PNG, converted to 8-bit greyscale by libpng (colour as its luminance), at most 16384 pixels
 // a side.
 Gray8Image read_png_gray8(const std::string& path);
+// The same from the file's bytes; `name` is what errors call it.
+Gray8Image decode_png_gray8(std::span<const std::uint8_t> bytes, const std::string& name);
 
 using ExrAttribute = std::variant<double, std::string>;
 struct ExrNamedAttribute {
