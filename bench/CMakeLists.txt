@@ -11,3 +11,7 @@ target_link_libraries(caligo_scheduler_bench PRIVATE caligo::core benchmark::ben
 add_executable(caligo_raster_bench raster_bench.cpp)
 target_link_libraries(caligo_raster_bench PRIVATE caligo::raster benchmark::benchmark
                                                   caligo::warnings)
+
+add_executable(caligo_calligraphic_bench calligraphic_bench.cpp)
+target_link_libraries(caligo_calligraphic_bench PRIVATE caligo::calligraphic benchmark::benchmark
+                                                caligo::warnings)

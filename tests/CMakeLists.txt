@@ -33,6 +33,17 @@ add_executable(caligo_raster_tests
 target_link_libraries(caligo_raster_tests PRIVATE caligo::raster GTest::gtest_main caligo::warnings)
 gtest_discover_tests(caligo_raster_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(caligo_calligraphic_tests
+  calligraphic/encoding_test.cpp
+  calligraphic/projector_test.cpp
+  calligraphic/ordering_test.cpp
+)
+target_link_libraries(caligo_calligraphic_tests PRIVATE caligo::calligraphic caligo::raster
+                      GTest::gtest_main caligo::warnings)
+target_compile_definitions(caligo_calligraphic_tests PRIVATE
+  CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(caligo_calligraphic_tests DISCOVERY_TIMEOUT 60)
+
 add_subdirectory(cli)
 add_subdirectory(fuzz)
 

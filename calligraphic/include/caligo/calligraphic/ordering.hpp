@@ -1,0 +1,55 @@
+// Beam ordering: the order in which the beam visits a field's points, to cut slew time.
+//
+// The tour starts and ends at the park position (deflection 0, 0), where the beam waits between
+// fields. Cost of a move: the projector's slew time for its deflection distance (settle and dwell
+// are the same whatever the order). Construction: the points along a Hilbert curve (one sort;
+// as good a start for the improver as nearest neighbour, which stays as the baseline). Local
+// improvement: 2-opt and Or-opt (segments of 1 to 3 points, either way round) over each point's
+// 8 nearest neighbours, with don't-look bits, to convergence. A previous field's order can seed
+// the improver instead, which then has little left to do when the lights have moved a little.
+//
+// An orderer keeps its working arrays from field to field (a frame loop then allocates nothing
+// once they have grown): use one orderer per thread.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "caligo/calligraphic/projector.hpp"
+
+namespace caligo::calligraphic {
+
+struct OrderingResult {
+  std::vector<std::uint32_t> order;  // indices into the points, in beam order
+  double slew_s = 0.0;               // park → points → park
+  int improving_moves = 0;
+};
+
+class BeamOrderer {
+ public:
+  // The projector must outlive the orderer.
+  explicit BeamOrderer(const CalligraphicProjector& projector);
+  ~BeamOrderer();
+  BeamOrderer(BeamOrderer&&) noexcept;
+  BeamOrderer& operator=(BeamOrderer&&) = delete;
+
+  // Nearest neighbour then the improver. `seed`, when not empty, is an order of all the points
+  // (a permutation of 0..n-1) to improve instead of the nearest-neighbour tour.
+  [[nodiscard]] OrderingResult order(std::span<const Deflection> points,
+                                     std::span<const std::uint32_t> seed = {}) const;
+  // Plain nearest neighbour, not improved: the baseline.
+  [[nodiscard]] OrderingResult nearest_neighbour(std::span<const Deflection> points) const;
+  // Slew time of park → order → park.
+  [[nodiscard]] double tour_slew_s(std::span<const Deflection> points,
+                                   std::span<const std::uint32_t> order) const;
+
+  struct Scratch;
+
+ private:
+  const CalligraphicProjector& projector_;
+  std::unique_ptr<Scratch> scratch_;  // working arrays, reused (not part of the value)
+};
+
+}  // namespace caligo::calligraphic
