@@ -1,5 +1,6 @@
 add_executable(caligo
   caligo/main.cpp
+  caligo/calligraphic_command.cpp
   caligo/cli_support.cpp
   caligo/condition_args.cpp
   caligo/display_command.cpp
@@ -9,5 +10,5 @@ add_executable(caligo
   caligo/sky_args.cpp
   caligo/sky_command.cpp
 )
-target_link_libraries(caligo PRIVATE caligo::core caligo::raster CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic CLI11::CLI11 nlohmann_json::nlohmann_json
                                      caligo::warnings)

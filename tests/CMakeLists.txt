@@ -37,6 +37,8 @@ add_executable(caligo_calligraphic_tests
   calligraphic/encoding_test.cpp
   calligraphic/projector_test.cpp
   calligraphic/ordering_test.cpp
+  calligraphic/display_list_test.cpp
+  calligraphic/ilda_test.cpp
 )
 target_link_libraries(caligo_calligraphic_tests PRIVATE caligo::calligraphic caligo::raster
                       GTest::gtest_main caligo::warnings)

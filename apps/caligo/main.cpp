@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "calligraphic_command.hpp"
 #include "cli_support.hpp"
 #include "display_command.hpp"
 #include "render_command.hpp"
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
   add_schedule_command(app);
   add_display_command(app);
   add_render_command(app);
+  add_calligraphic_command(app);
+  add_ilda_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

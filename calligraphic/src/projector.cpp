@@ -77,6 +77,11 @@ void CalligraphicProjector::validate() const {
     throw ProjectorError(
         "projector: need 0 < dwell_quantum_s <= dwell_min_s <= dwell_max_s, at most 1e7 quanta");
   }
+  if (std::ceil(dwell_min_s / dwell_quantum_s - 1e-9) >
+      std::floor(dwell_max_s / dwell_quantum_s + 1e-9)) {
+    throw ProjectorError(
+        "projector: no whole number of dwell quanta lies between dwell_min_s and dwell_max_s");
+  }
   if (current_levels.empty() || current_levels.size() > 256) {
     throw ProjectorError("projector: current_levels must hold 1..256 levels");
   }

@@ -66,6 +66,8 @@ TEST(Projector, FileErrorsNameTheKey) {
   EXPECT_THROW((void)parse("slew = [[0.0, 0.0], [0.5, -1.0]]\n"), ProjectorError);
   EXPECT_THROW((void)parse("dwell_min_s = 1e-9\ndwell_quantum_s = 1e-8\n"), ProjectorError);
   EXPECT_THROW((void)parse("colour = 3\n"), ProjectorError);
+  // No whole number of 11 ns quanta between 20 µs and 20 µs (found by fuzz_projector).
+  EXPECT_THROW((void)parse("dwell_quantum_s = 11e-9\ndwell_min_s = 20e-6\n"), ProjectorError);
   EXPECT_THROW((void)parse("deflection = { scale = [1.0] }\n"), ProjectorError);
 }
 

@@ -190,3 +190,19 @@ caligo_cli_test(render_bad_display 2 "--display: /nonexistent\\.toml"
   render --display /nonexistent.toml --out ${RENDER_OUT}/x.png)
 caligo_cli_test(render_bad_samples 2 "--samples"
   render --samples 9 --out ${RENDER_OUT}/x.png)
+
+# caligo calligraphic and caligo ilda.
+caligo_cli_test(calligraphic_summary 0 "points +[1-9][0-9]*\nshed_to_raster +[0-9]+\n.*budget_s +0\\.0025\nused_s +0\\.000[0-9]+\nslew_s .*dwell_s .*settle_s .*max_code +[0-9]+\nmin_code +[0-9]+"
+  calligraphic)
+caligo_cli_test(calligraphic_json_ilda 0 "\"points\": [1-9][0-9]*,.*\"ilda\": "
+  calligraphic --eye-distance 1km --json --ilda ${RENDER_OUT}/field.ild)
+caligo_cli_test(ilda_info_pattern 0 "frames +1\npoints +1191\nblanked +467\nformat +0"
+  ilda info ${DATA}/ILDA12K.ild)
+caligo_cli_test(ilda_info_json 0 "\"points\": 1191,\n +\"blanked\": 467"
+  ilda info ${DATA}/ILDA12K.ild --json)
+caligo_cli_test(ilda_info_missing 2 "/nonexistent\\.ild: cannot open the ILDA file"
+  ilda info /nonexistent.ild)
+caligo_cli_test(ilda_info_not_ilda 2 "not an ILDA section"
+  ilda info ${DATA}/small_display.toml)
+caligo_cli_test(calligraphic_no_table 2 "--display: .*small_display\\.toml has no \\[calligraphic\\] table"
+  calligraphic --display ${DATA}/small_display.toml)
