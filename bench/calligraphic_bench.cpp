@@ -1,6 +1,7 @@
-// Beam ordering of one field (issue 6: 2000 points ordered in <= 0.5 ms, one thread), against
-// plain nearest neighbour on the same points in the same run, and the warm start from the
-// previous field's order when the lights have moved a little.
+// Beam ordering of one field (issue 6: 2000 points ordered in <= 0.5 ms, one thread): from
+// scratch, seeded by the previous field's order, and in a frame loop's steady state (seeded, the
+// neighbour lists kept by id, the lights moving a little each field) — against plain nearest
+// neighbour on the same points in the same run.
 // Run: build/release/bench/caligo_calligraphic_bench --benchmark_min_time=0.3
 #include <benchmark/benchmark.h>
 
@@ -66,6 +67,37 @@ void BM_OrderFieldSeeded(benchmark::State& state) {
   state.counters["slew_ms"] = slew * 1e3;
 }
 BENCHMARK(BM_OrderFieldSeeded)->Arg(2000)->Unit(benchmark::kMicrosecond);
+
+// The steady state of a frame loop: each field seeded by the last one's order, the neighbour
+// lists kept while the same lights come in (found afresh every kNeighbourListFields fields, so
+// their cost is averaged in), the lights moving a little every field.
+void BM_OrderFieldSteadyState(benchmark::State& state) {
+  const CalligraphicProjector proj = default_projector();
+  const BeamOrderer orderer(proj);
+  const auto n = static_cast<std::size_t>(state.range(0));
+  auto pts = random_points(static_cast<int>(n), 11);
+  std::vector<std::uint32_t> ids(n);
+  for (std::size_t i = 0; i < n; ++i) ids[i] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> order = orderer.order(pts, {}, ids).order;
+  std::mt19937 rng(9);
+  std::normal_distribution<double> jitter(0.0, 0.0005);  // per field
+  std::vector<std::vector<Deflection>> fields(64, pts);
+  for (std::size_t f = 1; f < fields.size(); ++f) {
+    fields[f] = fields[f - 1];
+    for (Deflection& d : fields[f]) d.x += jitter(rng), d.y += jitter(rng);
+  }
+  std::size_t f = 0;
+  double slew = 0.0;
+  for (auto _ : state) {
+    const OrderingResult r = orderer.order(fields[f], order, ids);
+    order = r.order;
+    slew = r.slew_s;
+    f = (f + 1) % fields.size();
+    benchmark::DoNotOptimize(order.data());
+  }
+  state.counters["slew_ms"] = slew * 1e3;
+}
+BENCHMARK(BM_OrderFieldSteadyState)->Arg(2000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -95,7 +95,9 @@ Field DisplayListBuilder::build(const Channel& channel, std::span<const Schedule
       if (!used[i]) seed.push_back(static_cast<std::uint32_t>(i));
     }
   }
-  const OrderingResult ord = orderer_.order(where, seed);
+  std::vector<std::uint32_t> ids(cand.size());
+  for (std::size_t i = 0; i < cand.size(); ++i) ids[i] = cand[i].light_id;
+  const OrderingResult ord = orderer_.order(where, seed, ids);
   field.improving_moves = ord.improving_moves;
 
   // Timing, park to park, as a linked list so that shedding is a local update.

@@ -20,8 +20,11 @@ struct BeamOrderer::Scratch {
   std::vector<double> x, y;
   // Grid.
   std::vector<int> cell_start, cell_count, items, slot, cell_of;
-  // Neighbour lists, nearest first, and their costs.
+  // Neighbour lists, nearest first, and their costs; the ids they were found for, and for how
+  // many calls they have served (0: not to be reused).
   std::vector<std::array<int, kNeighbours>> nb;
+  std::vector<std::uint32_t> list_ids;
+  int lists_age = 0;
   std::vector<std::array<double, kNeighbours>> nb_cost;
   // Tour.
   std::vector<int> at, pos;
@@ -510,7 +513,8 @@ OrderingResult BeamOrderer::nearest_neighbour(std::span<const Deflection> points
 }
 
 OrderingResult BeamOrderer::order(std::span<const Deflection> points,
-                                  std::span<const std::uint32_t> seed) const {
+                                  std::span<const std::uint32_t> seed,
+                                  std::span<const std::uint32_t> ids) const {
   Scratch& s = *scratch_;
   load_points(s, points);
   const SlewCost cost(projector_, s);
@@ -533,9 +537,21 @@ OrderingResult BeamOrderer::order(std::span<const Deflection> points,
   }
   Tour t(s, cost);
   int moves = 0;
+  if (!ids.empty() && ids.size() != points.size()) {
+    throw std::invalid_argument("beam ordering: one id per point");
+  }
   if (n >= 5) {
-    const Grid grid(s);
-    neighbour_lists(s, grid, std::min(kNeighbours, n - 1));
+    const bool same_lights =
+        !ids.empty() && s.lists_age > 0 && s.lists_age < kNeighbourListFields &&
+        std::equal(ids.begin(), ids.end(), s.list_ids.begin(), s.list_ids.end());
+    if (same_lights) {
+      ++s.lists_age;
+    } else {
+      const Grid grid(s);
+      neighbour_lists(s, grid, std::min(kNeighbours, n - 1));
+      s.list_ids.assign(ids.begin(), ids.end());
+      s.lists_age = ids.empty() ? 0 : 1;
+    }
     Improver improver(s, t, cost);
     moves = improver.run();
   }

@@ -337,12 +337,18 @@ LightpointScheduler::LightpointScheduler(const Scene& scene, std::vector<Channel
 }
 
 double LightpointScheduler::read_all_light_arrays() const {
-  float sum = 0.0f;
+  // Integer arithmetic on the values' bits: associative, so the loop vectorises and the figure is
+  // the memory's — a float sum would be a chain of dependent adds, slower than the memory and so
+  // a floor that flatters whatever is measured against it.
+  const auto b = [](const std::vector<float>& v, std::size_t k) {
+    return std::bit_cast<std::uint32_t>(v[k]);
+  };
+  std::uint32_t acc = 0;
   for (std::size_t k = 0; k < id_.size(); ++k) {
-    sum += x_[k] + y_[k] + z_[k] + fx_[k] + fy_[k] + fz_[k] + rx_[k] + ry_[k] + ux_[k] + uy_[k] +
-           uz_[k] + flash_phase_[k];
+    acc += b(x_, k) ^ b(y_, k) ^ b(z_, k) ^ b(fx_, k) ^ b(fy_, k) ^ b(fz_, k) ^ b(rx_, k) ^
+           b(ry_, k) ^ b(ux_, k) ^ b(uy_, k) ^ b(uz_, k) ^ b(flash_phase_, k);
   }
-  return sum;
+  return acc;
 }
 
 double LightpointScheduler::cull_radius_m(const FrameConditions& f) const {

@@ -67,6 +67,35 @@ TEST(BeamOrdering, LastFieldsOrderSeedsTheNext) {
   EXPECT_LE(seeded.slew_s, 1.02 * fresh.slew_s);
 }
 
+// A frame loop: each field seeded by the last, the neighbour lists kept by id while the same
+// lights come in; the order stays as good as a fresh one, and a changed light set or a mismatched
+// id list is handled.
+TEST(BeamOrdering, FrameLoopKeepsItsNeighbourLists) {
+  const CalligraphicProjector proj = default_projector();
+  const BeamOrderer orderer(proj);
+  std::vector<Deflection> pts = random_points(800, 21);
+  std::vector<std::uint32_t> ids(pts.size());
+  std::iota(ids.begin(), ids.end(), 100u);
+  std::vector<std::uint32_t> order = orderer.order(pts, {}, ids).order;
+  std::mt19937 rng(2);
+  std::normal_distribution<double> jitter(0.0, 0.001);
+  for (int field = 0; field < 2 * BeamOrderer::kNeighbourListFields + 3; ++field) {
+    for (Deflection& d : pts) d.x += jitter(rng), d.y += jitter(rng);
+    const OrderingResult r = orderer.order(pts, order, ids);
+    ASSERT_TRUE(is_permutation_of(r.order, pts.size()));
+    order = r.order;
+    if (field % 20 == 0) {
+      const BeamOrderer fresh(proj);
+      EXPECT_LE(r.slew_s, 1.03 * fresh.order(pts).slew_s) << "field " << field;
+    }
+  }
+  // Another light set: the lists are found afresh (a stale list would index out of range).
+  const std::vector<Deflection> fewer(pts.begin(), pts.begin() + 500);
+  std::vector<std::uint32_t> fewer_ids(ids.begin(), ids.begin() + 500);
+  EXPECT_TRUE(is_permutation_of(orderer.order(fewer, {}, fewer_ids).order, fewer.size()));
+  EXPECT_THROW((void)orderer.order(fewer, {}, ids), std::invalid_argument);
+}
+
 TEST(BeamOrdering, SmallFieldsAndBadSeeds) {
   const CalligraphicProjector proj = default_projector();
   const BeamOrderer orderer(proj);

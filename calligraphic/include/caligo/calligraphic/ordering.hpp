@@ -35,10 +35,15 @@ class BeamOrderer {
   BeamOrderer(BeamOrderer&&) noexcept;
   BeamOrderer& operator=(BeamOrderer&&) = delete;
 
-  // Nearest neighbour then the improver. `seed`, when not empty, is an order of all the points
-  // (a permutation of 0..n-1) to improve instead of the nearest-neighbour tour.
+  // The Hilbert construction then the improver. `seed`, when not empty, is an order of all the
+  // points (a permutation of 0..n-1) to improve instead. `ids`, when given (one per point), lets
+  // the orderer keep its neighbour lists from the previous call while the same lights come in the
+  // same order — the lights of consecutive fields move a little, and the lists stay good — for
+  // up to kNeighbourListFields fields, after which they are found afresh.
   [[nodiscard]] OrderingResult order(std::span<const Deflection> points,
-                                     std::span<const std::uint32_t> seed = {}) const;
+                                     std::span<const std::uint32_t> seed = {},
+                                     std::span<const std::uint32_t> ids = {}) const;
+  static constexpr int kNeighbourListFields = 30;
   // Plain nearest neighbour, not improved: the baseline.
   [[nodiscard]] OrderingResult nearest_neighbour(std::span<const Deflection> points) const;
   // Slew time of park → order → park.
