@@ -40,6 +40,7 @@ find_package(CLI11 REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(raster)
+add_subdirectory(protocol)
 add_subdirectory(calligraphic)
 add_subdirectory(apps)
 

@@ -15,3 +15,7 @@ target_link_libraries(caligo_raster_bench PRIVATE caligo::raster benchmark::benc
 add_executable(caligo_calligraphic_bench calligraphic_bench.cpp)
 target_link_libraries(caligo_calligraphic_bench PRIVATE caligo::calligraphic benchmark::benchmark
                                                 caligo::warnings)
+
+add_executable(caligo_protocol_bench protocol_bench.cpp)
+target_link_libraries(caligo_protocol_bench PRIVATE caligo::protocol benchmark::benchmark
+                                            caligo::warnings)

@@ -46,6 +46,13 @@ target_compile_definitions(caligo_calligraphic_tests PRIVATE
   CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(caligo_calligraphic_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(caligo_protocol_tests
+  protocol/codec_test.cpp
+)
+target_link_libraries(caligo_protocol_tests PRIVATE caligo::protocol GTest::gtest_main
+                      caligo::warnings)
+gtest_discover_tests(caligo_protocol_tests DISCOVERY_TIMEOUT 60)
+
 add_subdirectory(cli)
 add_subdirectory(fuzz)
 

@@ -1,0 +1,8 @@
+add_library(caligo_protocol
+  src/codec.cpp
+  src/crc32c.cpp
+)
+add_library(caligo::protocol ALIAS caligo_protocol)
+target_include_directories(caligo_protocol PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(caligo_protocol PRIVATE caligo::warnings)
