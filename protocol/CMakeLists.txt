@@ -1,4 +1,6 @@
 add_library(caligo_protocol
+  src/can.cpp
+  src/can_socket.cpp
   src/codec.cpp
   src/crc32c.cpp
 )

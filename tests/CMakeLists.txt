@@ -48,10 +48,22 @@ gtest_discover_tests(caligo_calligraphic_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(caligo_protocol_tests
   protocol/codec_test.cpp
+  protocol/can_test.cpp
 )
 target_link_libraries(caligo_protocol_tests PRIVATE caligo::protocol GTest::gtest_main
                       caligo::warnings)
 gtest_discover_tests(caligo_protocol_tests DISCOVERY_TIMEOUT 60)
+
+# The DBC file against a real DBC reader (Debian's python3-canmatrix, for the system Python).
+add_executable(caligo_can_vectors protocol/can_vectors.cpp)
+target_link_libraries(caligo_can_vectors PRIVATE caligo::protocol caligo::warnings)
+find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SYSTEM_PYTHON3)
+  add_test(NAME protocol.dbc_canmatrix
+           COMMAND ${SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/protocol/dbc_check.py
+                   ${PROJECT_SOURCE_DIR}/protocol/caligo.dbc $<TARGET_FILE:caligo_can_vectors>)
+  set_tests_properties(protocol.dbc_canmatrix PROPERTIES SKIP_RETURN_CODE 77)
+endif()
 
 add_subdirectory(cli)
 add_subdirectory(fuzz)
