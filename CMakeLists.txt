@@ -42,6 +42,7 @@ add_subdirectory(core)
 add_subdirectory(raster)
 add_subdirectory(protocol)
 add_subdirectory(calligraphic)
+add_subdirectory(firmware_stubs)
 add_subdirectory(apps)
 
 if(CALIGO_BUILD_TESTS)

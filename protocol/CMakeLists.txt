@@ -3,6 +3,7 @@ add_library(caligo_protocol
   src/can_socket.cpp
   src/codec.cpp
   src/crc32c.cpp
+  src/transport.cpp
 )
 add_library(caligo::protocol ALIAS caligo_protocol)
 target_include_directories(caligo_protocol PUBLIC

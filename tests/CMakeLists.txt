@@ -54,6 +54,15 @@ target_link_libraries(caligo_protocol_tests PRIVATE caligo::protocol GTest::gtes
                       caligo::warnings)
 gtest_discover_tests(caligo_protocol_tests DISCOVERY_TIMEOUT 60)
 
+add_executable(caligo_firmware_tests firmware/firmware_test.cpp)
+# The test replaces the global operator new with a counting one over malloc (and delete over
+# free), which GCC's pairing check cannot see through.
+set_source_files_properties(firmware/firmware_test.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>")
+target_link_libraries(caligo_firmware_tests PRIVATE caligo::firmware GTest::gtest_main
+                      caligo::warnings)
+gtest_discover_tests(caligo_firmware_tests DISCOVERY_TIMEOUT 60)
+
 # The DBC file against a real DBC reader (Debian's python3-canmatrix, for the system Python).
 add_executable(caligo_can_vectors protocol/can_vectors.cpp)
 target_link_libraries(caligo_can_vectors PRIVATE caligo::protocol caligo::warnings)

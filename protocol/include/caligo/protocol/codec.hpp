@@ -35,7 +35,8 @@ std::vector<std::uint8_t> encode_frame(const Message& m, std::uint32_t sequence,
 enum class DecodeStatus {
   frame,      // a valid frame: header, message and size are set
   need_more,  // the bytes so far are a valid beginning; `size` is the least the frame needs
-  bad,        // rejected: reason and detail as a NAK would carry them; `size` bytes to skip
+  bad,        // rejected: reason and detail as a NAK would carry them; `size` bytes to skip (to
+              // the next magic when the frame's own length cannot be trusted)
 };
 
 struct Decoded {

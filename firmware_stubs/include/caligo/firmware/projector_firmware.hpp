@@ -1,0 +1,90 @@
+// The projector side of the protocol as firmware would run it (protocol/SPEC.md): the protocol
+// state machine, reassembly of display lists from chunks, a committed list swapped in at the
+// vertical sync of its field, status and fault counters, and a watchdog that blanks the beam
+// when the host falls silent. All memory is taken when it is made: nothing is allocated after
+// start-up (a test proves it), and nothing on its paths throws.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "caligo/protocol/codec.hpp"
+#include "caligo/protocol/messages.hpp"
+
+namespace caligo::firmware {
+
+struct FirmwareConfig {
+  std::uint32_t max_points = 4000;
+  std::uint32_t max_chunk_payload = 16 + 4096 * 8;
+  std::uint32_t field_period_ns = 16666667;  // 60 Hz
+  std::uint32_t field_budget_ns = 2500000;
+  std::uint32_t watchdog_timeout_ms = 100;
+  std::uint16_t firmware_version = 0x0100;
+};
+
+class ProjectorFirmware {
+ public:
+  explicit ProjectorFirmware(const FirmwareConfig& config = {});
+
+  // A frame the reader decoded, received at `now_ns` (any monotonic clock).
+  void handle(const protocol::Decoded& frame, std::uint64_t now_ns) noexcept;
+  // A frame the reader rejected: counted and NAKed with its reason.
+  void reject(const protocol::Decoded& bad) noexcept;
+  // The vertical sync that starts the next field: a committed list whose field has come becomes
+  // the one drawn; the watchdog looks at the host's silence.
+  void vsync(std::uint64_t now_ns) noexcept;
+  // The watchdog between syncs.
+  void tick(std::uint64_t now_ns) noexcept;
+
+  // Reply frames produced since the last clear (ACK, NAK, CAPABILITIES, STATUS, PARAM_VALUE).
+  [[nodiscard]] std::span<const std::uint8_t> replies() const {
+    return {replies_.data(), reply_end_};
+  }
+  void clear_replies() noexcept { reply_end_ = 0; }
+
+  // The list being drawn: empty when there is none or the beam is blanked.
+  [[nodiscard]] std::span<const protocol::WirePoint> executing() const noexcept;
+  [[nodiscard]] std::uint32_t executing_list_id() const noexcept { return list_id_[exec_]; }
+  [[nodiscard]] bool blanked() const noexcept { return watchdog_blanked_ || host_blank_; }
+  [[nodiscard]] protocol::Status status() const noexcept;
+  [[nodiscard]] std::uint32_t field() const noexcept { return field_; }
+  [[nodiscard]] int intensity_step() const noexcept { return intensity_step_; }
+
+ private:
+  void reply(const protocol::Message& m) noexcept;
+  void ack(const protocol::Decoded& f) noexcept;
+  void nak(std::uint32_t sequence, protocol::NakReason r, std::uint16_t detail) noexcept;
+  void on_chunk(const protocol::Decoded& f, const protocol::ListChunk& c) noexcept;
+  void on_commit(const protocol::Decoded& f, const protocol::Commit& c) noexcept;
+  void on_param(const protocol::Decoded& f, protocol::Parameter p, std::int32_t value,
+                bool set) noexcept;
+  void start_assembly(std::uint32_t list_id, std::uint16_t chunks, std::uint32_t total) noexcept;
+
+  FirmwareConfig config_;
+  // Three list buffers: drawn, committed (waiting for its field), assembling.
+  std::vector<protocol::WirePoint> points_[3];
+  std::uint32_t list_id_[3] = {0, 0, 0};
+  std::uint32_t list_size_[3] = {0, 0, 0};
+  int exec_ = 0, committed_ = 1, assembling_ = 2;
+  bool have_committed_ = false;
+  std::uint32_t commit_field_ = 0;
+  // Reassembly of the list in `assembling_`.
+  std::uint16_t asm_chunks_ = 0;
+  std::uint32_t asm_chunks_seen_ = 0, asm_points_seen_ = 0;
+  std::vector<std::uint8_t> chunk_seen_;  // by chunk index
+  std::vector<std::uint8_t> point_seen_;  // by point index
+  // State.
+  std::uint32_t field_ = 0;
+  std::uint64_t fields_drawn_ = 0;
+  std::uint64_t last_valid_ns_ = 0;
+  bool heard_ = false;
+  bool watchdog_blanked_ = false, host_blank_ = false;
+  int mode_ = 1, intensity_step_ = 5;
+  std::uint32_t frames_rejected_ = 0, lists_lost_ = 0, watchdog_blanks_ = 0;
+  std::uint32_t sequence_ = 0;
+  std::vector<std::uint8_t> replies_;
+  std::size_t reply_end_ = 0;
+};
+
+}  // namespace caligo::firmware

@@ -1,0 +1,391 @@
+#include "caligo/firmware/projector_firmware.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <map>
+#include <new>
+#include <random>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "caligo/protocol/transport.hpp"
+
+// Counts heap allocations while `g_counting` is set: the proof that the firmware allocates
+// nothing after start-up.
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+namespace caligo::firmware {
+namespace {
+
+using namespace caligo::protocol;
+
+constexpr std::uint64_t kMs = 1000000;
+
+// The host side of a session, as a test drives it.
+struct Host {
+  std::uint32_t sequence = 1;
+  std::vector<std::uint8_t> frames;  // what it sends, concatenated
+  void send(const Message& m, bool want_ack = true) {
+    const auto f = encode_frame(m, sequence++, want_ack ? kFlagAckRequested : 0);
+    frames.insert(frames.end(), f.begin(), f.end());
+  }
+  void send_list(std::uint32_t id, std::span<const WirePoint> pts, int chunks,
+                 std::uint32_t field) {
+    const std::size_t per = (pts.size() + chunks - 1) / chunks;
+    for (int k = 0; k < chunks; ++k) {
+      const std::size_t first = std::min(pts.size(), k * per);
+      const std::size_t n = std::min(per, pts.size() - first);
+      ListChunk c;
+      c.list_id = id, c.chunk_index = static_cast<std::uint16_t>(k);
+      c.chunk_count = static_cast<std::uint16_t>(chunks);
+      c.total_points = static_cast<std::uint32_t>(pts.size());
+      c.first_point = static_cast<std::uint32_t>(first);
+      c.points = PointsView::of(pts.subspan(first, n));
+      send(c);
+    }
+    send(Commit{id, static_cast<std::uint32_t>(pts.size()), points_crc(pts), field});
+  }
+};
+
+// Delivers bytes to the firmware through a frame reader, as a transport would.
+void deliver(ProjectorFirmware& fw, FrameReader& reader, std::span<const std::uint8_t> bytes,
+             std::uint64_t now) {
+  reader.feed(bytes);
+  const std::size_t before = reader.rejected();
+  while (auto d = reader.next()) fw.handle(*d, now);
+  if (reader.rejected() != before) fw.reject(reader.last_rejection());
+}
+
+std::vector<Decoded> replies_of(ProjectorFirmware& fw, std::vector<std::uint8_t>& keep) {
+  keep.assign(fw.replies().begin(), fw.replies().end());
+  fw.clear_replies();
+  std::vector<Decoded> out;
+  std::span<const std::uint8_t> rest(keep);
+  while (!rest.empty()) {
+    const Decoded d = decode_frame(rest);
+    EXPECT_EQ(d.status, DecodeStatus::frame);
+    if (d.status != DecodeStatus::frame) break;
+    out.push_back(d);
+    rest = rest.subspan(d.size);
+  }
+  return out;
+}
+
+std::vector<WirePoint> list_points(std::size_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> c(-32767, 32767);
+  std::vector<WirePoint> p(n);
+  for (WirePoint& q : p) {
+    q = {static_cast<std::int16_t>(c(rng)), static_cast<std::int16_t>(c(rng)),
+         static_cast<std::uint16_t>(c(rng) + 32767), c(rng) % 7 == 0};
+  }
+  return p;
+}
+
+TEST(Firmware, SessionCommitAndSwapAtTheField) {
+  ProjectorFirmware fw;
+  FrameReader reader;
+  Host host;
+  host.send(Hello{1, 1}, false);
+  const auto pts = list_points(1000, 1);
+  host.send_list(7, pts, 3, 2);  // current at field 2
+  deliver(fw, reader, host.frames, 0);
+  std::vector<std::uint8_t> keep;
+  const auto r = replies_of(fw, keep);
+  ASSERT_EQ(r.size(), 5u);  // capabilities, three chunk ACKs, the commit ACK
+  EXPECT_EQ(std::get<Capabilities>(r[0].message).max_points, 4000u);
+  for (std::size_t i = 1; i < r.size(); ++i) EXPECT_EQ(type_of(r[i].message), MessageType::ack);
+  EXPECT_TRUE(fw.executing().empty());
+  fw.vsync(1 * kMs);  // field 1: not yet
+  EXPECT_TRUE(fw.executing().empty());
+  EXPECT_EQ(fw.status().pending_list, 7u);
+  fw.vsync(2 * kMs);  // field 2: swapped in
+  ASSERT_EQ(fw.executing().size(), pts.size());
+  EXPECT_TRUE(std::equal(pts.begin(), pts.end(), fw.executing().begin()));
+  EXPECT_EQ(fw.status().current_list, 7u);
+  EXPECT_EQ(fw.status().fields_drawn, 1u);
+}
+
+TEST(Firmware, BadListsAreRefusedAndThePreviousListHeld) {
+  ProjectorFirmware fw;
+  FrameReader reader;
+  Host host;
+  const auto a = list_points(100, 2), b = list_points(100, 3);
+  host.send_list(1, a, 2, 1);
+  deliver(fw, reader, host.frames, 0);
+  fw.vsync(1 * kMs);
+  ASSERT_EQ(fw.executing_list_id(), 1u);
+  std::vector<std::uint8_t> keep;
+  (void)replies_of(fw, keep);
+  // List 2 with its second chunk missing: the commit is refused, list 1 stays.
+  host.frames.clear();
+  ListChunk c;
+  c.list_id = 2, c.chunk_count = 2, c.total_points = 100;
+  c.points = PointsView::of(std::span(b).first(50));
+  host.send(c);
+  host.send(Commit{2, 100, points_crc(b), 2});
+  deliver(fw, reader, host.frames, 2 * kMs);
+  auto r = replies_of(fw, keep);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(std::get<Nak>(r[1].message).reason, NakReason::incomplete_list);
+  EXPECT_EQ(std::get<Nak>(r[1].message).detail, 1);
+  fw.vsync(3 * kMs);
+  EXPECT_EQ(fw.executing_list_id(), 1u);
+  EXPECT_EQ(fw.status().lists_lost, 1u);
+  // The rest arrives, but the commit's CRC is wrong: refused again.
+  host.frames.clear();
+  c.chunk_index = 1, c.first_point = 50;
+  c.points = PointsView::of(std::span(b).subspan(50));
+  host.send(c);
+  host.send(Commit{2, 100, points_crc(b) ^ 1, 4});
+  // A chunk that overlaps another: a conflict.
+  ListChunk overlap = c;
+  overlap.chunk_index = 0, overlap.first_point = 40;
+  overlap.points = PointsView::of(std::span(a).subspan(40, 20));
+  host.send(overlap);
+  deliver(fw, reader, host.frames, 4 * kMs);
+  r = replies_of(fw, keep);
+  ASSERT_EQ(r.size(), 3u);
+  EXPECT_EQ(std::get<Nak>(r[1].message).reason, NakReason::list_crc_mismatch);
+  EXPECT_EQ(std::get<Nak>(r[2].message).reason, NakReason::chunk_conflict);
+  fw.vsync(5 * kMs);
+  EXPECT_EQ(fw.executing_list_id(), 1u);
+  // A corrupted frame: NAKed with bad CRC, counted.
+  auto bad = encode_frame(Heartbeat{1}, 99, kFlagAckRequested);
+  bad[18] ^= 0xff;
+  deliver(fw, reader, bad, 6 * kMs);
+  r = replies_of(fw, keep);
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(std::get<Nak>(r[0].message).reason, NakReason::bad_crc);
+  EXPECT_GE(fw.status().frames_rejected, 4u);
+  // Parameters: set, read back, refused out of range or unknown.
+  host.frames.clear();
+  host.send(ParamSet{Parameter::intensity_step, 3});
+  host.send(ParamSet{Parameter::intensity_step, 9});
+  host.send(ParamGet{static_cast<Parameter>(77)});
+  deliver(fw, reader, host.frames, 7 * kMs);
+  r = replies_of(fw, keep);
+  EXPECT_EQ(fw.intensity_step(), 3);
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_EQ(std::get<ParamValue>(r[1].message).value, 3);
+  EXPECT_EQ(std::get<Nak>(r[2].message).reason, NakReason::bad_field);
+  EXPECT_EQ(std::get<Nak>(r[3].message).reason, NakReason::unknown_parameter);
+}
+
+// The watchdog: heartbeats every 20 ms keep the beam on; when they stop it blanks within
+// 100 ms, and the next valid commit brings it back.
+TEST(Firmware, WatchdogBlanksWithin100msOfSilenceAndRecovers) {
+  ProjectorFirmware fw;
+  FrameReader reader;
+  Host host;
+  const auto pts = list_points(50, 4);
+  host.send_list(1, pts, 1, 1);
+  deliver(fw, reader, host.frames, 0);
+  fw.vsync(1 * kMs);
+  std::uint64_t t = 1 * kMs, last_heard = 0;
+  for (; t < 500 * kMs; t += kMs) {
+    if (t % (20 * kMs) == 0) {
+      host.frames.clear();
+      host.send(Heartbeat{t}, false);
+      deliver(fw, reader, host.frames, t);
+      last_heard = t;
+    }
+    fw.tick(t);
+    ASSERT_FALSE(fw.blanked()) << t;
+  }
+  for (; !fw.blanked(); t += kMs) {
+    fw.tick(t);
+    ASSERT_LE(t, last_heard + 100 * kMs + kMs) << "not blanked in time";
+  }
+  EXPECT_LE(t - kMs - last_heard, 100 * kMs);
+  EXPECT_TRUE(fw.executing().empty());
+  EXPECT_EQ(fw.status().faults & 0x8u, 0x8u);
+  EXPECT_EQ(fw.status().watchdog_blanks, 1u);
+  host.frames.clear();
+  host.send_list(2, pts, 1, fw.field() + 1);
+  deliver(fw, reader, host.frames, t);
+  fw.vsync(t + kMs);
+  EXPECT_FALSE(fw.blanked());
+  EXPECT_EQ(fw.executing_list_id(), 2u);
+}
+
+TEST(Firmware, NoHeapAllocationAfterStartUp) {
+  ProjectorFirmware fw;
+  FrameReader reader;
+  std::vector<std::vector<std::uint8_t>> frames;
+  for (std::uint32_t k = 1; k <= 200; ++k) {
+    Host host;
+    host.sequence = k * 10;
+    host.send(Hello{1, 1});
+    host.send_list(k, list_points(500 + k, k), 3, k);
+    host.send(StatusRequest{});
+    host.send(ParamSet{Parameter::mode, 1});
+    auto bad = encode_frame(Heartbeat{k}, 1);
+    bad[17] ^= 1;
+    host.frames.insert(host.frames.end(), bad.begin(), bad.end());
+    frames.push_back(host.frames);
+  }
+  g_allocations = 0;
+  g_counting = true;
+  for (std::uint32_t k = 0; k < frames.size(); ++k) {
+    reader.feed(frames[k]);
+    while (auto d = reader.next()) fw.handle(*d, k * kMs);
+    fw.vsync(k * kMs + kMs / 2);
+    fw.tick(k * kMs + kMs / 2);
+    fw.clear_replies();
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(fw.executing_list_id(), 200u);
+}
+
+// The fault test of issue 7: over a link that drops, corrupts, duplicates and reorders 5 % of
+// frames each way, 10 000 fields. No list is ever drawn unless byte-identical to one the host
+// committed; every committed list is drawn or reported lost (its commit NAKed or never
+// acknowledged), and then the previous list is held.
+TEST(Firmware, FaultyLinkNeverDrawsAWrongList) {
+  ProjectorFirmware fw;
+  FrameReader fw_reader, host_reader;
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  // One direction of the faulty link: frames in, bytes out.
+  const auto carry = [&](const std::vector<std::vector<std::uint8_t>>& in) {
+    std::vector<std::vector<std::uint8_t>> out;
+    for (const auto& f : in) {
+      if (u(rng) < 0.05) continue;  // dropped
+      std::vector<std::uint8_t> g = f;
+      if (u(rng) < 0.05) {  // corrupted
+        g[static_cast<std::size_t>(u(rng) * static_cast<double>(g.size()))] ^= 0x5a;
+      }
+      out.push_back(g);
+      if (u(rng) < 0.05) out.push_back(g);  // duplicated
+    }
+    for (std::size_t i = 0; i + 1 < out.size(); ++i) {
+      if (u(rng) < 0.05) std::swap(out[i], out[i + 1]);  // reordered
+    }
+    std::vector<std::uint8_t> bytes;
+    for (const auto& f : out) bytes.insert(bytes.end(), f.begin(), f.end());
+    return bytes;
+  };
+  std::map<std::uint32_t, std::vector<WirePoint>> committed;
+  std::map<std::uint32_t, std::uint32_t> commit_sequence;  // list → its commit frame's sequence
+  std::set<std::uint32_t> acked, nacked, drawn;
+  std::uint32_t seq = 1;
+  std::uint32_t previous_drawn = 0;
+  const int kFields = 10000;
+  for (int k = 1; k <= kFields; ++k) {
+    const std::uint64_t now = static_cast<std::uint64_t>(k) * 16 * kMs;
+    const auto id = static_cast<std::uint32_t>(k);
+    const auto pts = list_points(8 + k % 40, static_cast<unsigned>(k));
+    committed[id] = pts;
+    std::vector<std::vector<std::uint8_t>> frames;
+    const int chunks = 1 + k % 3;
+    const std::size_t per = (pts.size() + chunks - 1) / chunks;
+    for (int c = 0; c < chunks; ++c) {
+      ListChunk ch;
+      ch.list_id = id, ch.chunk_index = static_cast<std::uint16_t>(c);
+      ch.chunk_count = static_cast<std::uint16_t>(chunks);
+      ch.total_points = static_cast<std::uint32_t>(pts.size());
+      ch.first_point = static_cast<std::uint32_t>(c * per);
+      ch.points =
+          PointsView::of(std::span(pts).subspan(c * per, std::min(per, pts.size() - c * per)));
+      frames.push_back(encode_frame(ch, seq++, kFlagAckRequested));
+    }
+    commit_sequence[id] = seq;
+    frames.push_back(encode_frame(
+        Commit{id, static_cast<std::uint32_t>(pts.size()), points_crc(pts), fw.field() + 1}, seq++,
+        kFlagAckRequested));
+    frames.push_back(encode_frame(Heartbeat{now}, seq++));
+    const std::vector<std::uint8_t> to_fw = carry(frames);
+    fw_reader.feed(to_fw);
+    std::size_t rejected = fw_reader.rejected();
+    while (auto d = fw_reader.next()) {
+      fw.handle(*d, now);
+      if (fw_reader.rejected() != rejected) fw.reject(fw_reader.last_rejection());
+      rejected = fw_reader.rejected();
+    }
+    if (fw_reader.rejected() != rejected) fw.reject(fw_reader.last_rejection());
+    // The link is quiet until the next field: a frame still incomplete was cut or lied about its
+    // length.
+    if (fw_reader.drop_partial()) {
+      fw.reject(fw_reader.last_rejection());
+      while (auto d = fw_reader.next()) fw.handle(*d, now);
+      while (fw_reader.drop_partial()) {
+        while (auto d = fw_reader.next()) fw.handle(*d, now);
+      }
+    }
+    // Replies back over the faulty link.
+    std::vector<std::vector<std::uint8_t>> reply_frames;
+    std::span<const std::uint8_t> rest = fw.replies();
+    while (!rest.empty()) {
+      const Decoded d = decode_frame(rest);
+      reply_frames.emplace_back(rest.begin(), rest.begin() + static_cast<std::ptrdiff_t>(d.size));
+      rest = rest.subspan(d.size);
+    }
+    fw.clear_replies();
+    host_reader.feed(carry(reply_frames));
+    for (int pass = 0; pass < 2; ++pass) {
+      if (pass == 1 && !host_reader.drop_partial()) break;
+      while (auto d = host_reader.next()) {
+        if (const auto* a = std::get_if<Ack>(&d->message)) {
+          for (const auto& [list, s] : commit_sequence) {
+            if (s == a->sequence) acked.insert(list);
+          }
+        } else if (const auto* n = std::get_if<Nak>(&d->message)) {
+          for (const auto& [list, s] : commit_sequence) {
+            if (s == n->sequence) nacked.insert(list);
+          }
+        }
+      }
+    }
+    while (host_reader.drop_partial()) {
+    }
+    fw.vsync(now + 8 * kMs);
+    // What is drawn is byte-identical to a committed list, or (when its commit was lost) the
+    // previous one.
+    const std::uint32_t now_drawn = fw.executing_list_id();
+    if (now_drawn != 0) {
+      ASSERT_TRUE(committed.count(now_drawn)) << "field " << k;
+      const auto& want = committed[now_drawn];
+      ASSERT_EQ(fw.executing().size(), want.size()) << "field " << k;
+      ASSERT_TRUE(std::equal(want.begin(), want.end(), fw.executing().begin())) << "field " << k;
+      drawn.insert(now_drawn);
+    }
+    if (now_drawn != id) {
+      ASSERT_EQ(now_drawn, previous_drawn) << "field " << k;
+    }
+    previous_drawn = now_drawn;
+  }
+  int lost_reported = 0, acked_not_drawn = 0;
+  for (const auto& [list, pts] : committed) {
+    const bool was_drawn = drawn.count(list) != 0;
+    const bool reported_lost = nacked.count(list) != 0 || acked.count(list) == 0;
+    EXPECT_TRUE(was_drawn || reported_lost) << "list " << list;
+    if (!was_drawn) ++lost_reported;
+    if (acked.count(list) && !was_drawn) ++acked_not_drawn;
+  }
+  EXPECT_EQ(acked_not_drawn, 0);
+  EXPECT_GT(drawn.size(), kFields * 7 / 10u);  // most lists make it through
+  std::printf(
+      "10000 fields over a 5 %% drop/corrupt/duplicate/reorder link: %zu drawn, %d lost "
+      "(all reported), %u frames rejected by the projector\n",
+      drawn.size(), lost_reported, fw.status().frames_rejected);
+}
+
+}  // namespace
+}  // namespace caligo::firmware
