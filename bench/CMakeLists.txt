@@ -17,5 +17,5 @@ target_link_libraries(caligo_calligraphic_bench PRIVATE caligo::calligraphic ben
                                                 caligo::warnings)
 
 add_executable(caligo_protocol_bench protocol_bench.cpp)
-target_link_libraries(caligo_protocol_bench PRIVATE caligo::protocol benchmark::benchmark
+target_link_libraries(caligo_protocol_bench PRIVATE caligo::protocol caligo::firmware benchmark::benchmark
                                             caligo::warnings)

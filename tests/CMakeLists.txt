@@ -49,6 +49,7 @@ gtest_discover_tests(caligo_calligraphic_tests DISCOVERY_TIMEOUT 60)
 add_executable(caligo_protocol_tests
   protocol/codec_test.cpp
   protocol/can_test.cpp
+  protocol/transport_test.cpp
 )
 target_link_libraries(caligo_protocol_tests PRIVATE caligo::protocol GTest::gtest_main
                       caligo::warnings)
