@@ -4,11 +4,12 @@ add_executable(caligo
   caligo/cli_support.cpp
   caligo/condition_args.cpp
   caligo/display_command.cpp
+  caligo/projector_commands.cpp
   caligo/render_command.cpp
   caligo/rvr_command.cpp
   caligo/schedule_command.cpp
   caligo/sky_args.cpp
   caligo/sky_command.cpp
 )
-target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware CLI11::CLI11 nlohmann_json::nlohmann_json
                                      caligo::warnings)

@@ -9,6 +9,7 @@
 #include "calligraphic_command.hpp"
 #include "cli_support.hpp"
 #include "display_command.hpp"
+#include "projector_commands.hpp"
 #include "render_command.hpp"
 #include "rvr_command.hpp"
 #include "schedule_command.hpp"
@@ -28,6 +29,8 @@ int main(int argc, char** argv) {
   add_render_command(app);
   add_calligraphic_command(app);
   add_ilda_command(app);
+  add_projectord_command(app);
+  add_send_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -206,3 +206,15 @@ caligo_cli_test(ilda_info_not_ilda 2 "not an ILDA section"
   ilda info ${DATA}/small_display.toml)
 caligo_cli_test(calligraphic_no_table 2 "--display: .*small_display\\.toml has no \\[calligraphic\\] table"
   calligraphic --display ${DATA}/small_display.toml)
+
+# caligo projectord and caligo send, over loopback TCP.
+add_test(NAME cli.projector_session
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/projector_session.sh $<TARGET_FILE:caligo>
+                 ${CMAKE_CURRENT_BINARY_DIR}/projector_session)
+set_tests_properties(cli.projector_session PROPERTIES TIMEOUT 60)
+caligo_cli_test(send_bad_projector 2 "--projector: give tcp://HOST:PORT"
+  send --projector usb://1234:5678)
+caligo_cli_test(send_nobody_listening 2 "--projector: TCP 127\\.0\\.0\\.1:1: connect:"
+  send --projector tcp://127.0.0.1:1)
+caligo_cli_test(projectord_not_loopback 2 "--listen: 0\\.0\\.0\\.0 is not loopback"
+  projectord --listen 0.0.0.0:7700)

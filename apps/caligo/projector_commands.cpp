@@ -1,0 +1,335 @@
+// `caligo projectord`: the emulated projector (firmware stub) behind a TCP listener.
+// `caligo send`: drives a projector with the calligraphic fields of the scheduler.
+#include "projector_commands.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <thread>
+
+#include "caligo/calligraphic/display_list.hpp"
+#include "caligo/core/scheduler.hpp"
+#include "caligo/firmware/projector_firmware.hpp"
+#include "caligo/protocol/transport.hpp"
+#include "condition_args.hpp"
+#include "display_command.hpp"
+
+namespace caligo::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop = true;
+}
+
+std::uint64_t now_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+          .count());
+}
+
+// "HOST:PORT" (listen) with the port allowed to be 0.
+std::pair<std::string, int> host_port(const std::string& option, const std::string& text) {
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0) {
+    throw UsageError(option + ": give HOST:PORT, e.g. 127.0.0.1:7700");
+  }
+  int port = -1;
+  try {
+    std::size_t used = 0;
+    port = std::stoi(text.substr(colon + 1), &used);
+    if (used != text.size() - colon - 1) port = -1;
+  } catch (const std::exception&) {
+    port = -1;
+  }
+  if (port < 0 || port > 65535) throw UsageError(option + ": port must lie in 0..65535");
+  return {text.substr(0, colon), port};
+}
+
+}  // namespace
+
+void add_projectord_command(CLI::App& app) {
+  struct Args {
+    std::string listen = "127.0.0.1:7700";
+    bool allow_remote = false;
+    bool once = false;
+    std::string port_file, log;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "projectord",
+      "the emulated projector: the firmware stub behind a TCP listener, drawing at 60 fields/s");
+  cmd->add_option("--listen", args->listen, "HOST:PORT to listen on (port 0: any free port)")
+      ->capture_default_str();
+  cmd->add_flag("--allow-remote", args->allow_remote,
+                "listen on an address other than loopback (127.0.0.1)");
+  cmd->add_flag("--once", args->once, "exit when the first host disconnects");
+  cmd->add_option("--port-file", args->port_file, "write the port listened on to this file");
+  cmd->add_option("--log", args->log, "log every frame received and every field to this file");
+  cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
+  cmd->callback([args] {
+    const auto [host, port] = host_port("--listen", args->listen);
+    if (host != "127.0.0.1" && !args->allow_remote) {
+      throw UsageError("--listen: " + host + " is not loopback; add --allow-remote to serve it");
+    }
+    protocol::StreamListener listener = [&] {
+      try {
+        return protocol::StreamListener::tcp(host, port);
+      } catch (const protocol::TransportError& e) {
+        throw UsageError(std::string("--listen: ") + e.what());
+      }
+    }();
+    if (!args->port_file.empty()) {
+      std::ofstream f(args->port_file);
+      f << listener.port() << "\n";
+      if (!f) throw UsageError("--port-file: cannot write " + args->port_file);
+    }
+    std::ofstream log;
+    if (!args->log.empty()) {
+      log.open(args->log);
+      if (!log) throw UsageError("--log: cannot write " + args->log);
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    firmware::ProjectorFirmware fw;
+    const auto period = std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns);
+    int hosts = 0;
+    std::vector<std::uint8_t> buf(64 * 1024);
+    while (!g_stop) {
+      std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
+      if (!link) continue;
+      ++hosts;
+      if (log) log << "host " << link->name() << " connected\n";
+      protocol::FrameReader reader;
+      auto next_sync = Clock::now() + period;
+      try {
+        while (!g_stop) {
+          const auto wait =
+              std::chrono::duration_cast<std::chrono::milliseconds>(next_sync - Clock::now());
+          const std::size_t n = link->receive(buf, std::max(wait, 0ms));
+          if (n > 0) {
+            reader.feed(std::span(buf.data(), n));
+            std::size_t rejected = reader.rejected();
+            while (auto d = reader.next()) {
+              if (reader.rejected() != rejected) fw.reject(reader.last_rejection());
+              rejected = reader.rejected();
+              fw.handle(*d, now_ns());
+              if (log) {
+                log << "frame " << protocol::to_string(d->header.type) << " seq "
+                    << d->header.sequence << "\n";
+              }
+            }
+            if (reader.rejected() != rejected) fw.reject(reader.last_rejection());
+          }
+          if (Clock::now() >= next_sync) {
+            fw.vsync(now_ns());
+            next_sync += period;
+            if (log) log << "field " << fw.field() << " list " << fw.executing_list_id() << "\n";
+          }
+          if (!fw.replies().empty()) {
+            link->send(fw.replies());
+            fw.clear_replies();
+          }
+        }
+      } catch (const protocol::TransportError& e) {
+        if (log) log << "host gone: " << e.what() << "\n";
+      }
+      if (args->once) break;
+    }
+    const protocol::Status s = fw.status();
+    Json out;
+    out["port"] = listener.port();
+    out["hosts"] = hosts;
+    out["fields"] = s.field;
+    out["fields_drawn"] = s.fields_drawn;
+    out["current_list"] = s.current_list;
+    out["frames_rejected"] = s.frames_rejected;
+    out["lists_lost"] = s.lists_lost;
+    out["watchdog_blanks"] = s.watchdog_blanks;
+    print_result(out, args->json);
+  });
+}
+
+void add_send_command(CLI::App& app) {
+  struct Args {
+    ConditionArgs conditions;
+    std::string projector;
+    std::string display = "default";
+    int frames = 60;
+    int channel = -1;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "send",
+      "drive a projector: each frame's calligraphic field as a display list over the protocol, "
+      "committed for the next field, at 60 fields/s");
+  args->conditions.add(*cmd);
+  cmd->add_option("--projector", args->projector, "tcp://HOST:PORT of the projector")->required();
+  cmd->add_option("--display", args->display, "display file or 'default' (as calligraphic)")
+      ->capture_default_str();
+  cmd->add_option("--frames", args->frames, "fields to send")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--channel", args->channel, "channel index (default: the centre one)");
+  cmd->add_flag("--json", args->json, "print JSON");
+  cmd->callback([args] {
+    const std::string prefix = "tcp://";
+    if (args->projector.rfind(prefix, 0) != 0) {
+      throw UsageError("--projector: give tcp://HOST:PORT (the only transport so far)");
+    }
+    const auto [host, port] = host_port("--projector", args->projector.substr(prefix.size()));
+    if (port == 0) throw UsageError("--projector: port must lie in 1..65535");
+
+    // The field: the scheduler's calligraphic lights of one channel, as the calligraphic command
+    // builds them (backgrounds: the displayed horizon).
+    PipelineSetup setup = args->conditions.resolve();
+    const raster::DisplayProfile display = display_from_option(args->display);
+    const calligraphic::CalligraphicProjector projector = calligraphic::default_projector();
+    setup.channels = side_by_side_channels(args->conditions.channels, display.horizontal_fov_deg);
+    for (Channel& c : setup.channels) {
+      c.width_px = display.width_px, c.height_px = display.height_px;
+      c.vertical_fov_deg = display.vertical_fov_deg();
+    }
+    const int ch = args->channel < 0 ? static_cast<int>(setup.channels.size()) / 2 : args->channel;
+    if (ch >= static_cast<int>(setup.channels.size())) {
+      throw UsageError("--channel: there are " + std::to_string(setup.channels.size()) +
+                       " channels (0.." + std::to_string(setup.channels.size() - 1) + ")");
+    }
+    const LightpointScheduler scheduler(setup.scene, setup.channels);
+    const FrameSchedule schedule = scheduler.schedule(setup.conditions.frame(setup.eye));
+    const auto& lights = schedule.channels[ch].calligraphic;
+    const std::vector<double> background(lights.size(), setup.conditions.background.value());
+    const calligraphic::DisplayListBuilder builder(projector, *setup.threshold);
+    const calligraphic::Field field = builder.build(setup.channels[ch], lights, background);
+    std::vector<protocol::WirePoint> points;
+    for (const calligraphic::FieldPoint& p : field.points) {
+      points.push_back({p.dac_x, p.dac_y, p.code, false});
+    }
+    if (points.empty()) points.push_back({0, 0, 0, true});  // an empty field: the beam parked
+
+    std::unique_ptr<protocol::StreamTransport> link;
+    try {
+      link = protocol::StreamTransport::connect_tcp(host, port);
+    } catch (const protocol::TransportError& e) {
+      throw UsageError(std::string("--projector: ") + e.what());
+    }
+    protocol::FrameReader reader;
+    std::vector<std::uint8_t> buf(64 * 1024);
+    std::uint32_t seq = 1;
+    std::map<std::uint32_t, Clock::time_point> commit_sent;  // commit sequence → when
+    std::map<std::uint32_t, std::uint32_t> commit_list;      // commit sequence → list id
+    std::vector<double> latency;
+    int acked = 0, lost = 0;
+    std::optional<protocol::Status> last_status;
+    std::set<std::uint32_t> executed;  // list ids the projector's STATUS showed being drawn
+    std::optional<protocol::Capabilities> caps;
+    const auto pump = [&](std::chrono::milliseconds timeout) {
+      const std::size_t n = link->receive(buf, timeout);
+      if (n == 0) return;
+      reader.feed(std::span(buf.data(), n));
+      while (auto d = reader.next()) {
+        if (const auto* a = std::get_if<protocol::Ack>(&d->message)) {
+          const auto it = commit_sent.find(a->sequence);
+          if (it != commit_sent.end()) {
+            latency.push_back(std::chrono::duration<double>(Clock::now() - it->second).count());
+            commit_sent.erase(it);
+            ++acked;
+          }
+        } else if (const auto* k = std::get_if<protocol::Nak>(&d->message)) {
+          if (commit_sent.erase(k->sequence)) ++lost;
+        } else if (const auto* s = std::get_if<protocol::Status>(&d->message)) {
+          last_status = *s;
+          if (s->current_list != 0) executed.insert(s->current_list);
+        } else if (const auto* c = std::get_if<protocol::Capabilities>(&d->message)) {
+          caps = *c;
+        }
+      }
+    };
+    link->send(protocol::encode_frame(protocol::Hello{1, 1}, seq++));
+    for (int i = 0; i < 100 && !caps; ++i) pump(10ms);
+    if (!caps || caps->version != 1) {
+      throw UsageError("--projector: no CAPABILITIES answer for protocol version 1");
+    }
+    if (points.size() > caps->max_points) {
+      throw UsageError("the field has " + std::to_string(points.size()) +
+                       " points, the projector takes at most " + std::to_string(caps->max_points));
+    }
+    const std::size_t per_chunk = std::max<std::size_t>(
+        1, (std::min<std::size_t>(caps->max_chunk_payload, protocol::kMaxPayload) -
+            protocol::kChunkHeadSize) /
+               protocol::kPointSize);
+    const std::uint32_t crc = protocol::points_crc(points);
+    const auto start = Clock::now();
+    auto tick = start;
+    for (int k = 1; k <= args->frames; ++k) {
+      const auto id = static_cast<std::uint32_t>(k);
+      const auto chunks = static_cast<std::uint16_t>((points.size() + per_chunk - 1) / per_chunk);
+      std::vector<std::uint8_t> out;
+      for (std::uint16_t c = 0; c < chunks; ++c) {
+        protocol::ListChunk chunk;
+        chunk.list_id = id, chunk.chunk_index = c, chunk.chunk_count = chunks;
+        chunk.total_points = static_cast<std::uint32_t>(points.size());
+        chunk.first_point = static_cast<std::uint32_t>(c * per_chunk);
+        chunk.points = protocol::PointsView::of(std::span(points).subspan(
+            c * per_chunk, std::min(per_chunk, points.size() - c * per_chunk)));
+        const auto f = protocol::encode_frame(chunk, seq++);
+        out.insert(out.end(), f.begin(), f.end());
+      }
+      const std::uint32_t field_now = last_status ? last_status->field : 0;
+      commit_sent[seq] = Clock::now();
+      commit_list[seq] = id;
+      const auto f = protocol::encode_frame(
+          protocol::Commit{id, static_cast<std::uint32_t>(points.size()), crc, field_now + 1},
+          seq++, protocol::kFlagAckRequested);
+      out.insert(out.end(), f.begin(), f.end());
+      const auto s = protocol::encode_frame(protocol::StatusRequest{}, seq++);
+      out.insert(out.end(), s.begin(), s.end());
+      link->send(out);
+      tick += std::chrono::microseconds(16667);
+      while (Clock::now() < tick) {
+        pump(std::chrono::duration_cast<std::chrono::milliseconds>(tick - Clock::now()) + 1ms);
+      }
+    }
+    // The last answers, and the projector's own count.
+    const auto until = Clock::now() + 200ms;
+    while (Clock::now() < until && !commit_sent.empty()) pump(10ms);
+    link->send(protocol::encode_frame(protocol::StatusRequest{}, seq++));
+    const auto status_until = Clock::now() + 100ms;
+    while (Clock::now() < status_until) pump(10ms);
+    lost += static_cast<int>(commit_sent.size());  // never answered
+    std::sort(latency.begin(), latency.end());
+    const auto at = [&](double q) {
+      return latency.empty()
+                 ? 0.0
+                 : latency[static_cast<std::size_t>(q * static_cast<double>(latency.size() - 1))];
+    };
+    Json out;
+    out["projector"] = args->projector;
+    out["points_per_list"] = points.size();
+    out["frames_sent"] = args->frames;
+    out["frames_acked"] = acked;
+    out["frames_executed"] = executed.size();
+    out["projector_fields_drawn"] = last_status ? last_status->fields_drawn : 0;
+    out["retransmits"] = 0;
+    out["lost"] = lost;
+    out["latency_p50_s"] = at(0.5);
+    out["latency_p99_s"] = at(0.99);
+    out["projector_lists_lost"] = last_status ? last_status->lists_lost : 0;
+    out["projector_frames_rejected"] = last_status ? last_status->frames_rejected : 0;
+    out["elapsed_s"] = std::chrono::duration<double>(Clock::now() - start).count();
+    out["conditions"] = conditions_json(setup);
+    print_result(out, args->json);
+  });
+}
+
+}  // namespace caligo::cli

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# caligo send against caligo projectord over loopback TCP: every frame acknowledged and drawn.
+#   projector_session.sh CALIGO WORKDIR
+set -u
+caligo=$1; work=$2
+mkdir -p "$work"
+rm -f "$work/port"
+"$caligo" projectord --listen 127.0.0.1:0 --once --port-file "$work/port" --log "$work/projectord.log" --json > "$work/projectord.json" 2>&1 &
+daemon=$!
+for _ in $(seq 100); do [ -s "$work/port" ] && break; sleep 0.05; done
+if [ ! -s "$work/port" ]; then echo "projectord did not start"; kill $daemon 2>/dev/null; exit 1; fi
+out=$("$caligo" send --projector "tcp://127.0.0.1:$(cat "$work/port")" --frames 40 --eye-distance 1km --json)
+code=$?
+wait $daemon
+printf '%s\n' "$out"
+cat "$work/projectord.json"
+[ $code -eq 0 ] || { echo "send exited $code"; exit 1; }
+for want in '"frames_sent": 40' '"frames_acked": 40' '"frames_executed": 40' '"lost": 0'; do
+  [[ "$out" == *"$want"* ]] || { echo "missing $want"; exit 1; }
+done
+grep -q '"lists_lost": 0' "$work/projectord.json" || { echo "projector lost lists"; exit 1; }
+grep -q '^frame commit seq' "$work/projectord.log" || { echo "no commits in the log"; exit 1; }
+echo ok
