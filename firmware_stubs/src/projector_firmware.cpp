@@ -13,6 +13,7 @@ constexpr std::size_t kReplyBuffer = 64 * 1024;
 }
 
 ProjectorFirmware::ProjectorFirmware(const FirmwareConfig& config) : config_(config) {
+  if (config.can_node < 1 || config.can_node > 15) config_.can_node = 1;
   for (auto& p : points_) p.resize(config.max_points);
   chunk_seen_.resize(65536);
   point_seen_.resize(config.max_points);
@@ -218,6 +219,39 @@ void ProjectorFirmware::tick(std::uint64_t now_ns) noexcept {
     watchdog_blanked_ = true;
     ++watchdog_blanks_;
   }
+}
+
+bool ProjectorFirmware::handle_can(const can_frame& f, std::uint64_t now_ns) noexcept {
+  if ((f.can_id & CAN_SFF_MASK & 0x7fu) != static_cast<canid_t>(config_.can_node)) return false;
+  DecodedCan d;
+  if (decode_can(f, d) != nullptr) {
+    ++frames_rejected_;
+    return false;
+  }
+  if (d.kind == CanMessage::status) return false;  // another projector's kind of frame
+  last_valid_ns_ = now_ns;
+  heard_ = true;
+  if (d.kind == CanMessage::control) {
+    mode_ = d.control.mode;
+    host_blank_ = d.control.blank;
+    intensity_step_ = d.control.intensity_step;
+    config_.watchdog_timeout_ms = static_cast<std::uint32_t>(d.control.watchdog_timeout_ms);
+  } else {
+    heartbeat_echo_ = d.heartbeat.counter;
+  }
+  return true;
+}
+
+can_frame ProjectorFirmware::status_can() const noexcept {
+  StatusSignals s;
+  s.state = watchdog_blanked_ || host_blank_ ? ProjectorState::blanked
+            : executing().empty()            ? ProjectorState::idle
+                                             : ProjectorState::drawing;
+  s.watchdog_blanked = watchdog_blanked_;
+  s.deflection_temp_centi_c = 3500, s.supply_temp_centi_c = 4000;
+  s.fields_drawn = static_cast<std::uint16_t>(fields_drawn_);
+  s.heartbeat_echo = heartbeat_echo_;
+  return encode_status(config_.can_node, s);  // node and state are in range by construction
 }
 
 void ProjectorFirmware::vsync(std::uint64_t now_ns) noexcept {

@@ -66,40 +66,43 @@ can_frame encode_status(int node, const StatusSignals& s) {
   return f;
 }
 
-DecodedCan decode_can(const can_frame& f) {
-  check((f.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) == 0,
-        "not a standard data frame (extended, remote or error frame)");
+const char* decode_can(const can_frame& f, DecodedCan& d) noexcept {
+  if ((f.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) != 0) {
+    return "not a standard data frame (extended, remote or error frame)";
+  }
   const canid_t id = f.can_id & CAN_SFF_MASK;
   const canid_t base = id & ~0x7fu;
-  DecodedCan d{};
+  d = DecodedCan{};
   d.node = static_cast<int>(id & 0x7f);
-  check(d.node >= 1 && d.node <= 15, "node id outside 1..15");
+  if (d.node < 1 || d.node > 15) return "node id outside 1..15";
   if (base == kControlBase) {
-    check(f.can_dlc == 4, "PROJ_CONTROL must carry 4 bytes");
+    if (f.can_dlc != 4) return "PROJ_CONTROL must carry 4 bytes";
     d.kind = CanMessage::control;
     d.control.mode = f.data[0] & 3;
     d.control.blank = (f.data[0] >> 2) & 1;
     d.control.intensity_step = (f.data[0] >> 3) & 7;
-    check((f.data[0] >> 6) == 0, "PROJ_CONTROL: unused bits set");
+    if ((f.data[0] >> 6) != 0) return "PROJ_CONTROL: unused bits set";
     d.control.sequence = f.data[1];
     d.control.watchdog_timeout_ms = get16(f.data + 2);
-    check(d.control.mode <= 2, "Mode outside 0..2");
-    check(d.control.intensity_step >= 1 && d.control.intensity_step <= 5,
-          "IntensityStep outside 1..5");
-    check(d.control.watchdog_timeout_ms >= 10 && d.control.watchdog_timeout_ms <= 10000,
-          "WatchdogTimeout outside 10..10000 ms");
+    if (d.control.mode > 2) return "Mode outside 0..2";
+    if (d.control.intensity_step < 1 || d.control.intensity_step > 5) {
+      return "IntensityStep outside 1..5";
+    }
+    if (d.control.watchdog_timeout_ms < 10 || d.control.watchdog_timeout_ms > 10000) {
+      return "WatchdogTimeout outside 10..10000 ms";
+    }
   } else if (base == kHeartbeatBase) {
-    check(f.can_dlc == 4, "PROJ_HEARTBEAT must carry 4 bytes");
+    if (f.can_dlc != 4) return "PROJ_HEARTBEAT must carry 4 bytes";
     d.kind = CanMessage::heartbeat;
     d.heartbeat.counter = f.data[0];
     d.heartbeat.host_time_ms =
         static_cast<std::uint32_t>(f.data[1] | (f.data[2] << 8) | (f.data[3] << 16));
   } else if (base == kStatusBase) {
-    check(f.can_dlc == 8, "PROJ_STATUS must carry 8 bytes");
+    if (f.can_dlc != 8) return "PROJ_STATUS must carry 8 bytes";
     d.kind = CanMessage::status;
     const int state = f.data[0] & 7;
-    check(state <= 4, "State outside 0..4");
-    check((f.data[0] >> 7) == 0, "PROJ_STATUS: unused bit set");
+    if (state > 4) return "State outside 0..4";
+    if ((f.data[0] >> 7) != 0) return "PROJ_STATUS: unused bit set";
     d.status.state = static_cast<ProjectorState>(state);
     d.status.fault_over_temperature = (f.data[0] >> 3) & 1;
     d.status.fault_deflection = (f.data[0] >> 4) & 1;
@@ -110,7 +113,15 @@ DecodedCan decode_can(const can_frame& f) {
     d.status.fields_drawn = get16(f.data + 5);
     d.status.heartbeat_echo = f.data[7];
   } else {
-    throw CanError("CAN: identifier " + std::to_string(id) + " is not part of the control plane");
+    return "identifier not part of the control plane";
+  }
+  return nullptr;
+}
+
+DecodedCan decode_can(const can_frame& f) {
+  DecodedCan d;
+  if (const char* why = decode_can(f, d)) {
+    throw CanError("CAN: identifier " + std::to_string(f.can_id & CAN_SFF_MASK) + ": " + why);
   }
   return d;
 }

@@ -389,3 +389,52 @@ TEST(Firmware, FaultyLinkNeverDrawsAWrongList) {
 
 }  // namespace
 }  // namespace caligo::firmware
+
+#include <sys/socket.h>
+
+#include "caligo/protocol/can_socket.hpp"
+
+namespace caligo::firmware {
+namespace {
+
+// The firmware behind a CAN socketpair: the host's control and heartbeat frames set its mode,
+// blank and step and feed its watchdog; it answers with PROJ_STATUS.
+TEST(FirmwareCan, ControlPlaneOverASocketpair) {
+  int fds[2];
+  ASSERT_EQ(::socketpair(AF_UNIX, SOCK_SEQPACKET, 0, fds), 0);
+  protocol::CanSocket host = protocol::CanSocket::adopt(fds[0], "can0");
+  protocol::CanSocket node = protocol::CanSocket::adopt(fds[1], "can0");
+  FirmwareConfig cfg;
+  cfg.can_node = 3;
+  ProjectorFirmware fw(cfg);
+  host.send(protocol::encode_control(3, {1, true, 2, 1, 250}));
+  host.send(protocol::encode_control(4, {0, false, 5, 2, 100}));  // another projector's
+  host.send(protocol::encode_heartbeat(3, {42, 1000}));
+  can_frame bad = protocol::encode_heartbeat(3, {1, 2});
+  bad.can_dlc = 2;
+  host.send(bad);
+  int taken = 0;
+  while (auto f = node.receive(std::chrono::milliseconds(50))) taken += fw.handle_can(*f, 5 * kMs);
+  EXPECT_EQ(taken, 2);
+  EXPECT_TRUE(fw.blanked());
+  EXPECT_EQ(fw.intensity_step(), 2);
+  EXPECT_EQ(fw.status().frames_rejected, 1u);
+  node.send(fw.status_can());
+  const auto reply = host.receive(std::chrono::milliseconds(50));
+  ASSERT_TRUE(reply);
+  const protocol::DecodedCan d = protocol::decode_can(*reply);
+  EXPECT_EQ(d.kind, protocol::CanMessage::status);
+  EXPECT_EQ(d.node, 3);
+  EXPECT_EQ(d.status.state, protocol::ProjectorState::blanked);
+  EXPECT_EQ(d.status.heartbeat_echo, 42);
+  // The watchdog follows the control plane's timeout (250 ms): heartbeats keep it up.
+  host.send(protocol::encode_control(3, {1, false, 2, 2, 250}));
+  while (auto f = node.receive(std::chrono::milliseconds(10))) fw.handle_can(*f, 10 * kMs);
+  fw.tick(200 * kMs);
+  EXPECT_FALSE(fw.blanked());
+  fw.tick(261 * kMs);
+  EXPECT_TRUE(fw.blanked());
+}
+
+}  // namespace
+}  // namespace caligo::firmware

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "caligo/protocol/can.hpp"
 #include "caligo/protocol/codec.hpp"
 #include "caligo/protocol/messages.hpp"
 
@@ -21,6 +22,7 @@ struct FirmwareConfig {
   std::uint32_t field_budget_ns = 2500000;
   std::uint32_t watchdog_timeout_ms = 100;
   std::uint16_t firmware_version = 0x0100;
+  int can_node = 1;  // 1..15
 };
 
 class ProjectorFirmware {
@@ -36,6 +38,15 @@ class ProjectorFirmware {
   void vsync(std::uint64_t now_ns) noexcept;
   // The watchdog between syncs.
   void tick(std::uint64_t now_ns) noexcept;
+
+  // The CAN control plane (protocol/caligo.dbc), for this projector's node id: PROJ_CONTROL sets
+  // mode, blank, intensity step and watchdog timeout; PROJ_HEARTBEAT feeds the watchdog. Frames
+  // for other nodes are ignored; frames that do not decode are counted as rejected. Returns
+  // whether the frame was taken.
+  bool handle_can(const can_frame& f, std::uint64_t now_ns) noexcept;
+  // PROJ_STATUS as this projector would send it now.
+  [[nodiscard]] can_frame status_can() const noexcept;
+  [[nodiscard]] int mode() const noexcept { return mode_; }
 
   // Reply frames produced since the last clear (ACK, NAK, CAPABILITIES, STATUS, PARAM_VALUE).
   [[nodiscard]] std::span<const std::uint8_t> replies() const {
@@ -83,6 +94,7 @@ class ProjectorFirmware {
   int mode_ = 1, intensity_step_ = 5;
   std::uint32_t frames_rejected_ = 0, lists_lost_ = 0, watchdog_blanks_ = 0;
   std::uint32_t sequence_ = 0;
+  std::uint8_t heartbeat_echo_ = 0;
   std::vector<std::uint8_t> replies_;
   std::size_t reply_end_ = 0;
 };

@@ -71,6 +71,9 @@ struct DecodedCan {
   StatusSignals status;
 };
 DecodedCan decode_can(const can_frame& f);
+// The same without exceptions or allocation (for firmware): nullptr when decoded into `out`,
+// else what is wrong.
+const char* decode_can(const can_frame& f, DecodedCan& out) noexcept;
 
 // candump's log format, one frame a line: "(seconds.micros) interface id#data" — what can-utils'
 // log2long, canplayer and log2asc read.
