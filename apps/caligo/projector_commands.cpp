@@ -273,6 +273,17 @@ void add_send_command(CLI::App& app) {
     auto tick = start;
     for (int k = 1; k <= args->frames; ++k) {
       const auto id = static_cast<std::uint32_t>(k);
+      // Follow the projector's field clock: while the last list still waits for its field,
+      // a new commit would supersede it (the host is not genlocked to the projector).
+      const auto give_up = Clock::now() + 50ms;
+      auto ask = Clock::now();
+      while (last_status && last_status->pending_list != 0 && Clock::now() < give_up) {
+        if (Clock::now() >= ask) {
+          link->send(protocol::encode_frame(protocol::StatusRequest{}, seq++));
+          ask = Clock::now() + 2ms;
+        }
+        pump(1ms);
+      }
       const auto chunks = static_cast<std::uint16_t>((points.size() + per_chunk - 1) / per_chunk);
       std::vector<std::uint8_t> out;
       for (std::uint16_t c = 0; c < chunks; ++c) {
