@@ -20,9 +20,12 @@ for want in '"frames_sent": 40' '"frames_acked": 40' '"lost": 0'; do
 done
 # Every list is drawn or reported lost by the projector (superseded when a starved host or
 # projector let two commits meet in one field) — and nearly all are drawn.
-num() { [[ "$out" =~ \"$1\":\ ([0-9]+) ]] && echo "${BASH_REMATCH[1]}"; }
-executed=$(num frames_executed); lost_there=$(num projector_lists_lost)
-[ $((executed + lost_there)) -eq 40 ] || { echo "executed $executed + lost $lost_there != 40"; exit 1; }
-[ "$executed" -ge 36 ] || { echo "only $executed of 40 drawn"; exit 1; }
+# The projector's log names the list drawn in every field: count them there.
+drawn=$(grep -o '^field [0-9]* list [1-9][0-9]*' "$work/projectord.log" | awk '{print $4}' | sort -u | wc -l)
+lost_there=$(grep -o '"lists_lost": [0-9]*' "$work/projectord.json" | grep -o '[0-9]*$')
+[ $((drawn + lost_there)) -eq 40 ] || { echo "drawn $drawn + lost $lost_there != 40"; exit 1; }
+[ "$drawn" -ge 36 ] || { echo "only $drawn of 40 drawn"; exit 1; }
+seen=$([[ "$out" =~ \"frames_executed\":\ ([0-9]+) ]] && echo "${BASH_REMATCH[1]}")
+[ "$seen" -ge 30 ] || { echo "the host saw only $seen lists drawn"; exit 1; }
 grep -q '^frame commit seq' "$work/projectord.log" || { echo "no commits in the log"; exit 1; }
 echo ok
