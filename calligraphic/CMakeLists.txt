@@ -1,6 +1,5 @@
 add_library(caligo_calligraphic
   src/display_list.cpp
-  src/encoding.cpp
   src/ilda.cpp
   src/ordering.cpp
   src/projector.cpp
@@ -9,5 +8,5 @@ add_library(caligo::calligraphic ALIAS caligo_calligraphic)
 target_include_directories(caligo_calligraphic PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(caligo_calligraphic
-  PUBLIC caligo::core
+  PUBLIC caligo::core caligo::protocol
   PRIVATE caligo::warnings)

@@ -1,4 +1,5 @@
 add_library(caligo_firmware
+  src/beam_sequencer.cpp
   src/projector_firmware.cpp
 )
 add_library(caligo::firmware ALIAS caligo_firmware)

@@ -3,6 +3,7 @@ add_library(caligo_protocol
   src/can_socket.cpp
   src/codec.cpp
   src/crc32c.cpp
+  src/intensity_code.cpp
   src/transport.cpp
 )
 add_library(caligo::protocol ALIAS caligo_protocol)

@@ -34,13 +34,12 @@ target_link_libraries(caligo_raster_tests PRIVATE caligo::raster GTest::gtest_ma
 gtest_discover_tests(caligo_raster_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(caligo_calligraphic_tests
-  calligraphic/encoding_test.cpp
   calligraphic/projector_test.cpp
   calligraphic/ordering_test.cpp
   calligraphic/display_list_test.cpp
   calligraphic/ilda_test.cpp
 )
-target_link_libraries(caligo_calligraphic_tests PRIVATE caligo::calligraphic caligo::raster
+target_link_libraries(caligo_calligraphic_tests PRIVATE caligo::calligraphic caligo::raster caligo::firmware
                       GTest::gtest_main caligo::warnings)
 target_compile_definitions(caligo_calligraphic_tests PRIVATE
   CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -48,6 +47,7 @@ gtest_discover_tests(caligo_calligraphic_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(caligo_protocol_tests
   protocol/codec_test.cpp
+  protocol/intensity_code_test.cpp
   protocol/can_test.cpp
   protocol/transport_test.cpp
 )

@@ -139,22 +139,11 @@ double CalligraphicProjector::max_energy() const {
 }
 
 BeamSetting CalligraphicProjector::realize(double e) const {
-  const double q_min = std::ceil(dwell_min_s / dwell_quantum_s - 1e-9);
-  const double q_max = std::floor(dwell_max_s / dwell_quantum_s + 1e-9);
-  const double target = std::clamp(std::isfinite(e) ? e : 0.0, min_energy(), max_energy());
-  BeamSetting best, nearest;
-  double best_q = std::numeric_limits<double>::infinity();
-  double nearest_err = std::numeric_limits<double>::infinity();
-  for (std::size_t j = 0; j < current_levels.size(); ++j) {
-    const double per_quantum =
-        illuminance_lx_per_current_second * current_levels[j] * dwell_quantum_s;
-    const double q = std::clamp(std::round(target / per_quantum), q_min, q_max);
-    const double err = std::fabs(q * per_quantum - target) / target;
-    const BeamSetting s{static_cast<std::uint8_t>(j), static_cast<std::uint32_t>(q)};
-    if (err <= 0.0025 && q < best_q) best = s, best_q = q;
-    if (err < nearest_err) nearest = s, nearest_err = err;
-  }
-  return std::isfinite(best_q) ? best : nearest;
+  const auto q_min = static_cast<std::uint32_t>(std::ceil(dwell_min_s / dwell_quantum_s - 1e-9));
+  const auto q_max = static_cast<std::uint32_t>(std::floor(dwell_max_s / dwell_quantum_s + 1e-9));
+  const protocol::DwellSetting s = protocol::realize_energy(
+      e, current_levels, illuminance_lx_per_current_second, dwell_quantum_s, q_min, q_max);
+  return {s.current_level, s.quanta};
 }
 
 std::optional<CalligraphicProjector> parse_projector(std::string_view text,

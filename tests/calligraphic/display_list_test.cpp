@@ -153,3 +153,45 @@ TEST(DisplayList, CalligraphicEnergyEqualsTheRasterSplat) {
 
 }  // namespace
 }  // namespace caligo::calligraphic
+
+#include "caligo/firmware/beam_sequencer.hpp"
+
+namespace caligo::calligraphic {
+namespace {
+
+// What the firmware's beam sequencer runs for a field is what the host planned: the same energy
+// per point (the protocol's realisation rule on the same levels and quanta), the same slew,
+// settle and dwell, the same field time (to the nanosecond rounding of each command).
+TEST(DisplayList, FirmwareRunsTheFieldTheHostPlanned) {
+  const CalligraphicProjector proj = default_projector();
+  const IcaoThreshold icao;
+  const DisplayListBuilder builder(proj, icao);
+  const auto lights = random_lights(300, 77);
+  const std::vector<double> bg(lights.size(), 0.05);
+  const Field f = builder.build(small_channel(), lights, bg);
+  ASSERT_GT(f.points.size(), 100u);
+  std::vector<protocol::WirePoint> wire;
+  for (const FieldPoint& p : f.points) wire.push_back({p.dac_x, p.dac_y, p.code, false});
+  firmware::BeamSequencer seq(firmware::BeamModel{}, 4000);
+  const auto cmds = seq.sequence(wire, static_cast<std::uint32_t>(proj.field_budget_s * 1e9));
+  ASSERT_EQ(cmds.size(), f.points.size() + 1);  // and the return to park
+  EXPECT_FALSE(seq.overrun());
+  for (std::size_t i = 0; i < f.points.size(); ++i) {
+    EXPECT_TRUE(cmds[i].lit);
+    EXPECT_EQ(cmds[i].current_level, f.points[i].beam.current_level) << i;
+    EXPECT_NEAR(cmds[i].energy_lx / f.points[i].delivered_lx, 1.0, 1e-12) << i;
+    // The DAC rounding moves a point by at most half a code: slew within a nanosecond or two.
+    EXPECT_NEAR(cmds[i].slew_ns * 1e-9, f.points[i].slew_s, 3e-9) << i;
+  }
+  EXPECT_NEAR(seq.used_ns() * 1e-9, f.used_s, 2e-9 * static_cast<double>(cmds.size()));
+  // A list longer than the budget is cut, and the cut is reported.
+  std::vector<protocol::WirePoint> many(3000, protocol::WirePoint{30000, -30000, 60000, false});
+  for (std::size_t i = 0; i < many.size(); i += 2) many[i].x = -30000;
+  const auto cut = seq.sequence(many, 2500000);
+  EXPECT_TRUE(seq.overrun());
+  EXPECT_LE(seq.used_ns(), 2500000u);
+  EXPECT_EQ(cut.size() - 1 + seq.not_run(), many.size());
+}
+
+}  // namespace
+}  // namespace caligo::calligraphic

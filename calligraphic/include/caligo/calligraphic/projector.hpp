@@ -17,9 +17,13 @@
 #include <utility>
 #include <vector>
 
-#include "caligo/calligraphic/encoding.hpp"
+#include "caligo/protocol/intensity_code.hpp"
 
 namespace caligo::calligraphic {
+
+// The intensity code is the protocol's (format 1).
+using protocol::IntensityEncoding;
+using protocol::kMaxCode;
 
 class ProjectorError : public std::runtime_error {
  public:

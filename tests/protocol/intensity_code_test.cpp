@@ -1,11 +1,11 @@
-#include "caligo/calligraphic/encoding.hpp"
+#include "caligo/protocol/intensity_code.hpp"
 
 #include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
 
-namespace caligo::calligraphic {
+namespace caligo::protocol {
 namespace {
 
 // The claims of the code, over every one of its 65536 values.
@@ -44,4 +44,4 @@ TEST(IntensityEncoding, NearestCodeAndClamps) {
 }
 
 }  // namespace
-}  // namespace caligo::calligraphic
+}  // namespace caligo::protocol
