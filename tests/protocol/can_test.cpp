@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -129,10 +128,15 @@ TEST(CanSocket, FramesOverASocketpairAndTheLogPassesLog2long) {
   while (std::fgets(buf, sizeof buf, p)) out += buf;
   EXPECT_EQ(::pclose(p), 0);
   std::filesystem::remove(path);
-  // log2long's long form: time, interface, identifier, [length], the bytes, the ASCII.
-  EXPECT_TRUE(std::regex_search(out, std::regex(R"(can0 +101 +\[4\] +21 01 64 00)"))) << out;
-  EXPECT_TRUE(std::regex_search(out, std::regex(R"(can0 +181 +\[4\] +01 39 30 00)"))) << out;
-  EXPECT_TRUE(std::regex_search(out, std::regex(R"(can0 +201 +\[8\] +01( 00){7})"))) << out;
+  // log2long's long form: time, interface, identifier, [length], the bytes, the ASCII — compared
+  // with runs of spaces taken as one (no std::regex: GCC 12 warns inside it under ASan).
+  std::string flat;
+  for (char ch : out) {
+    if (ch != ' ' || flat.empty() || flat.back() != ' ') flat += ch;
+  }
+  EXPECT_NE(flat.find("can0 101 [4] 21 01 64 00"), std::string::npos) << out;
+  EXPECT_NE(flat.find("can0 181 [4] 01 39 30 00"), std::string::npos) << out;
+  EXPECT_NE(flat.find("can0 201 [8] 01 00 00 00 00 00 00 00"), std::string::npos) << out;
 }
 
 // On a kernel without CAN (these machines) opening a real interface fails with a clear message;
