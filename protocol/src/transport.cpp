@@ -205,6 +205,7 @@ std::pair<std::unique_ptr<Transport>, std::unique_ptr<Transport>> in_process_pai
 FrameReader::FrameReader() : buf_(2 * (kHeaderSize + kMaxPayload + kTrailerSize)) {}
 
 void FrameReader::feed(std::span<const std::uint8_t> bytes) {
+  if (bytes.empty()) return;  // (an empty span's data() may be null: no memcpy from it)
   if (begin_ > 0 && end_ + bytes.size() > buf_.size()) {  // move what is left to the front
     std::memmove(buf_.data(), buf_.data() + begin_, end_ - begin_);
     end_ -= begin_, begin_ = 0;
