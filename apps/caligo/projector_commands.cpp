@@ -77,7 +77,10 @@ void add_projectord_command(CLI::App& app) {
   cmd->add_option("--log", args->log, "log every frame received and every field to this file");
   cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
   cmd->callback([args] {
-    const auto [host, port] = host_port("--listen", args->listen);
+    // (Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.)
+    const std::pair<std::string, int> where = host_port("--listen", args->listen);
+    const std::string host = where.first;
+    const int port = where.second;
     if (host != "127.0.0.1" && !args->allow_remote) {
       throw UsageError("--listen: " + host + " is not loopback; add --allow-remote to serve it");
     }
@@ -187,7 +190,10 @@ void add_send_command(CLI::App& app) {
     if (args->projector.rfind(prefix, 0) != 0) {
       throw UsageError("--projector: give tcp://HOST:PORT (the only transport so far)");
     }
-    const auto [host, port] = host_port("--projector", args->projector.substr(prefix.size()));
+    const std::pair<std::string, int> where =
+        host_port("--projector", args->projector.substr(prefix.size()));
+    const std::string host = where.first;
+    const int port = where.second;
     if (port == 0) throw UsageError("--projector: port must lie in 1..65535");
 
     // The field: the scheduler's calligraphic lights of one channel, as the calligraphic command
