@@ -94,12 +94,8 @@ void add_calligraphic_command(CLI::App& app) {
     PipelineSetup setup = args->conditions.resolve();
     const raster::DisplayProfile display = display_from_option(args->display);
     const calligraphic::CalligraphicProjector projector = projector_from_option(args->display);
-    setup.channels = side_by_side_channels(args->conditions.channels, display.horizontal_fov_deg);
-    for (Channel& c : setup.channels) {
-      c.width_px = display.width_px, c.height_px = display.height_px;
-      c.vertical_fov_deg = display.vertical_fov_deg();
-      c.calligraphic_budget_s = projector.field_budget_s;
-    }
+    setup.channels = channels_of_display(display, args->conditions.channels);
+    for (Channel& c : setup.channels) c.calligraphic_budget_s = projector.field_budget_s;
     const LightpointScheduler scheduler(setup.scene, setup.channels);
     const FrameSchedule schedule = scheduler.schedule(setup.conditions.frame(setup.eye));
 

@@ -17,6 +17,15 @@ raster::DisplayProfile display_from_option(const std::string& value) {
   }
 }
 
+std::vector<Channel> channels_of_display(const raster::DisplayProfile& display, int count) {
+  std::vector<Channel> channels = side_by_side_channels(count, display.horizontal_fov_deg);
+  for (Channel& c : channels) {
+    c.width_px = display.width_px, c.height_px = display.height_px;
+    c.vertical_fov_deg = display.vertical_fov_deg();
+  }
+  return channels;
+}
+
 void add_display_command(CLI::App& app) {
   struct Args {
     std::string display = "default";

@@ -201,11 +201,7 @@ void add_send_command(CLI::App& app) {
     PipelineSetup setup = args->conditions.resolve();
     const raster::DisplayProfile display = display_from_option(args->display);
     const calligraphic::CalligraphicProjector projector = calligraphic::default_projector();
-    setup.channels = side_by_side_channels(args->conditions.channels, display.horizontal_fov_deg);
-    for (Channel& c : setup.channels) {
-      c.width_px = display.width_px, c.height_px = display.height_px;
-      c.vertical_fov_deg = display.vertical_fov_deg();
-    }
+    setup.channels = channels_of_display(display, args->conditions.channels);
     const int ch = args->channel < 0 ? static_cast<int>(setup.channels.size()) / 2 : args->channel;
     if (ch >= static_cast<int>(setup.channels.size())) {
       throw UsageError("--channel: there are " + std::to_string(setup.channels.size()) +

@@ -64,12 +64,8 @@ void add_render_command(CLI::App& app) {
     PipelineSetup setup = args->conditions.resolve();
     const raster::DisplayProfile display = display_from_option(args->display);
     // Every channel is a display of this profile, side by side.
-    setup.channels = side_by_side_channels(args->conditions.channels, display.horizontal_fov_deg);
-    for (Channel& c : setup.channels) {
-      c.width_px = display.width_px, c.height_px = display.height_px;
-      c.vertical_fov_deg = display.vertical_fov_deg();
-      if (args->all_raster) c.calligraphic = false;
-    }
+    setup.channels = channels_of_display(display, args->conditions.channels);
+    for (Channel& c : setup.channels) c.calligraphic = !args->all_raster;
 
     auto t0 = std::chrono::steady_clock::now();
     const LightpointScheduler scheduler(setup.scene, setup.channels);
