@@ -19,8 +19,8 @@ for pass in "${passes[@]}"; do
   cmake --preset "$pass"
   cmake --build --preset "$pass" -j "$jobs"
   if [ "$pass" = fuzz ]; then
-    ctest --preset "$pass" -R '^fuzz\.' -j "$jobs"
+    ctest --preset "$pass" -R '^fuzz\.' -j "$jobs" --output-on-failure
   else
-    ctest --preset "$pass" -j "$jobs"
+    ctest --preset "$pass" -j "$jobs" --output-on-failure
   fi
 done

@@ -316,9 +316,14 @@ void add_send_command(CLI::App& app) {
     // The last answers, and the projector's own count.
     const auto until = Clock::now() + 200ms;
     while (Clock::now() < until && !commit_sent.empty()) pump(10ms);
-    link->send(protocol::encode_frame(protocol::StatusRequest{}, seq++));
-    const auto status_until = Clock::now() + 100ms;
-    while (Clock::now() < status_until) pump(10ms);
+    // Until the projector shows the last list drawn (or a few fields have passed).
+    const auto last_id = static_cast<std::uint32_t>(args->frames);
+    const auto status_until = Clock::now() + 300ms;
+    while (Clock::now() < status_until && !(last_status && last_status->current_list == last_id &&
+                                            last_status->pending_list == 0)) {
+      link->send(protocol::encode_frame(protocol::StatusRequest{}, seq++));
+      pump(5ms);
+    }
     lost += static_cast<int>(commit_sent.size());  // never answered
     std::sort(latency.begin(), latency.end());
     const auto at = [&](double q) {
