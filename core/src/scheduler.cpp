@@ -614,8 +614,20 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     const auto fit =
         static_cast<std::size_t>(std::floor(channels_[c].calligraphic_budget_s / cost + 1e-9));
     if (candidates.size() > fit) {
-      std::nth_element(candidates.begin(), candidates.begin() + static_cast<std::ptrdiff_t>(fit),
-                       candidates.end(), before);
+      // The `fit` first in that order, kept in a heap over the front of the array with the
+      // weakest on top: most candidates cost one comparison with it (cheaper than nth_element
+      // over them all when the budget is small); the same set, since the order is total.
+      const auto heap_end = candidates.begin() + static_cast<std::ptrdiff_t>(fit);
+      if (fit > 0) {
+        std::make_heap(candidates.begin(), heap_end, before);
+        for (auto it = heap_end; it != candidates.end(); ++it) {
+          if (before(*it, candidates.front())) {
+            std::pop_heap(candidates.begin(), heap_end, before);
+            *(heap_end - 1) = *it;
+            std::push_heap(candidates.begin(), heap_end, before);
+          }
+        }
+      }
       lists.shed_to_raster = static_cast<int>(candidates.size() - fit);
       candidates.resize(fit);
     }
