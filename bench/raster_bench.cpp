@@ -62,7 +62,7 @@ struct RenderedFrame {
     surfaces.render(f, channel_basis(eye, ch), eye,
                     {e, CandelaPerM2(3.0 * e.value() / (7.0 * kPi)), PerMetre(3.0 / 550.0)});
     std::copy(f.luminance().begin(), f.luminance().end(), scene.begin());
-    scale = raster::display_tone_map(d)(e).value() / e.value();
+    scale = raster::tone_map_scale(raster::display_tone_map(d), e);
     raster::scene_to_display(scene, scale, d.eotf.black().value(), display);
   }
   static double vertical_fov_deg() {

@@ -102,11 +102,8 @@ void add_calligraphic_command(CLI::App& app) {
     // The displayed background at each light: the raster channel's surfaces and fog, through the
     // display's tone map and toe (what the calligraphic lights are drawn over).
     const Conditions& c = setup.conditions;
-    const Lux ambient =
-        c.sky ? c.sky->ambient_illuminance : Lux(7.0 * kPi * c.background.value() / 3.0);
-    const double scale = ambient.value() > 0.0
-                             ? raster::display_tone_map(display)(ambient).value() / ambient.value()
-                             : 1.0;
+    const Lux ambient = c.ambient_illuminance();
+    const double scale = raster::tone_map_scale(raster::display_tone_map(display), ambient);
     const raster::SurfaceRenderer surfaces(setup.scene);
     const calligraphic::DisplayListBuilder builder(projector, *setup.threshold);
 

@@ -76,8 +76,7 @@ void add_render_command(CLI::App& app) {
     raster::RasterConditions rc;
     rc.background = c.background;
     rc.sigma = c.extinction.sigma;
-    // Without a sky, the ambient illuminance that an overcast horizon of B implies: E = 7πB / 3.
-    rc.ambient = c.sky ? c.sky->ambient_illuminance : Lux(7.0 * kPi * c.background.value() / 3.0);
+    rc.ambient = c.ambient_illuminance();
     const raster::RasterRenderer renderer(setup.scene, display, *setup.threshold, {}, {},
                                           args->samples);
 

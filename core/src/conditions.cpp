@@ -4,6 +4,10 @@
 
 namespace caligo {
 
+Lux Conditions::ambient_illuminance() const {
+  return sky ? sky->ambient_illuminance : OvercastHorizonBackground::ambient_for(background);
+}
+
 FrameConditions Conditions::frame(const EyePoint& eye, const LightStepTable& table) const {
   FrameConditions f;
   f.sigma = extinction.sigma;

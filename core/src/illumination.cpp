@@ -93,6 +93,10 @@ CandelaPerM2 OvercastHorizonBackground::background(Lux e) const {
   return CandelaPerM2(3.0 * e.value() / (7.0 * kPi));
 }
 
+Lux OvercastHorizonBackground::ambient_for(CandelaPerM2 b) {
+  return Lux(7.0 * kPi * b.value() / 3.0);
+}
+
 SkyState evaluate_sky(UtcTime t, const Observer& observer, const SkyOptions& options,
                       const BackgroundModel& background) {
   if (!(options.sky.divisor >= 1.0) || !std::isfinite(options.sky.divisor)) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "caligo/core/illumination.hpp"
 #include "caligo/raster/dither.hpp"
 #include "caligo/raster/light_target.hpp"
 
@@ -32,12 +33,19 @@ void RasterConditions::validate() const {
 
 IlluminanceToneMap display_tone_map(const DisplayProfile& display) {
   IlluminanceToneMap t;
-  // B = 3E / (7π) at 40 % of the peak.
-  const double top = 0.4 * display.eotf.peak().value() * 7.0 * kPi / 3.0;
+  // The overcast horizon at 40 % of the peak.
+  const double top =
+      OvercastHorizonBackground::ambient_for(CandelaPerM2(0.4 * display.eotf.peak().value()))
+          .value();
   t.display_top = Lux(std::min(top, t.maximum.value()));
   t.knee = Lux(std::min(100.0, t.display_top.value() / 2.0));
   t.validate();
   return t;
+}
+
+double tone_map_scale(const IlluminanceToneMap& t, Lux ambient) {
+  const double e = ambient.value();
+  return e > 0.0 ? t(ambient).value() / e : 1.0;
 }
 
 double display_toe(double l, double b) {
@@ -103,8 +111,7 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
   // Surfaces and fog, scene-referred; the display frame is the same scaled by s (both E and L_h
   // scale, so L = ρ E/π e^-σd + L_h (1 - e^-σd) scales), then the toe.
   auto t0 = std::chrono::steady_clock::now();
-  const double e = conditions.ambient.value();
-  const double s = e > 0.0 ? tone_map_(conditions.ambient).value() / e : 1.0;
+  const double s = tone_map_scale(tone_map_, conditions.ambient);
   surfaces_.render(out.scene, channel_basis(eye, channel), eye,
                    {conditions.ambient, conditions.background, conditions.sigma}, samples_);
   const double black = display_.eotf.black().value();

@@ -36,6 +36,9 @@ struct Conditions {
   int light_step = 5;
   double time_s = 0.0;  // frame clock: the Unix time of `time`, else 0
 
+  // The horizontal illuminance on the ground: the sky's, or without a sky the overcast horizon's
+  // that shows `background` (E = 7πB / 3).
+  [[nodiscard]] Lux ambient_illuminance() const;
   // A frame at `eye` under these conditions.
   [[nodiscard]] FrameConditions frame(const EyePoint& eye, const LightStepTable& table = {}) const;
 };

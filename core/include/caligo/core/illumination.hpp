@@ -58,6 +58,8 @@ class OvercastHorizonBackground final : public BackgroundModel {
  public:
   [[nodiscard]] std::string_view name() const override { return "overcast-horizon"; }
   [[nodiscard]] CandelaPerM2 background(Lux ambient_horizontal) const override;
+  // The inverse: the horizontal illuminance under which the horizon shows `background`.
+  [[nodiscard]] static Lux ambient_for(CandelaPerM2 background);
 };
 
 struct SkyOptions {

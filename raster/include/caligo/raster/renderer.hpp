@@ -39,6 +39,10 @@ struct RasterConditions {
 // below: night and NVG scenes stay physically exact).
 IlluminanceToneMap display_tone_map(const DisplayProfile& display);
 
+// The tone map's common scale for a frame: s = T_E(E) / E (1 at E = 0), applied to surfaces and
+// sky alike.
+double tone_map_scale(const IlluminanceToneMap& tone_map, Lux ambient);
+
 // The toe of a display with a raised black b: √(L² + b²). Monotone, b at L = 0 and within
 // b² / (2L) of L above, so every luminance maps onto something the display can show while the
 // contrast of everything well above the black is kept.
