@@ -43,6 +43,7 @@ add_subdirectory(raster)
 add_subdirectory(protocol)
 add_subdirectory(calligraphic)
 add_subdirectory(firmware_stubs)
+add_subdirectory(emulator)
 add_subdirectory(apps)
 
 if(CALIGO_BUILD_TESTS)

@@ -86,3 +86,10 @@ if(CLANG_FORMAT)
                    bash ${CMAKE_CURRENT_SOURCE_DIR}/check_format.sh
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+add_executable(caligo_emulator_tests
+  emulator/display_emulation_test.cpp
+  emulator/verifier_test.cpp
+)
+target_link_libraries(caligo_emulator_tests PRIVATE caligo::emulator GTest::gtest_main caligo::warnings)
+gtest_discover_tests(caligo_emulator_tests DISCOVERY_TIMEOUT 60)

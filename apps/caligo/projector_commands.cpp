@@ -270,7 +270,6 @@ void add_send_command(CLI::App& app) {
         1, (std::min<std::size_t>(caps->max_chunk_payload, protocol::kMaxPayload) -
             protocol::kChunkHeadSize) /
                protocol::kPointSize);
-    const std::uint32_t crc = protocol::points_crc(points);
     const auto start = Clock::now();
     auto tick = start;
     for (int k = 1; k <= args->frames; ++k) {
@@ -286,25 +285,12 @@ void add_send_command(CLI::App& app) {
         }
         pump(1ms);
       }
-      const auto chunks = static_cast<std::uint16_t>((points.size() + per_chunk - 1) / per_chunk);
-      std::vector<std::uint8_t> out;
-      for (std::uint16_t c = 0; c < chunks; ++c) {
-        protocol::ListChunk chunk;
-        chunk.list_id = id, chunk.chunk_index = c, chunk.chunk_count = chunks;
-        chunk.total_points = static_cast<std::uint32_t>(points.size());
-        chunk.first_point = static_cast<std::uint32_t>(c * per_chunk);
-        chunk.points = protocol::PointsView::of(std::span(points).subspan(
-            c * per_chunk, std::min(per_chunk, points.size() - c * per_chunk)));
-        const auto f = protocol::encode_frame(chunk, seq++);
-        out.insert(out.end(), f.begin(), f.end());
-      }
       const std::uint32_t field_now = last_status ? last_status->field : 0;
-      commit_sent[seq] = Clock::now();
-      commit_list[seq] = id;
-      const auto f = protocol::encode_frame(
-          protocol::Commit{id, static_cast<std::uint32_t>(points.size()), crc, field_now + 1},
-          seq++, protocol::kFlagAckRequested);
-      out.insert(out.end(), f.begin(), f.end());
+      std::uint32_t commit_seq = 0;
+      std::vector<std::uint8_t> out =
+          protocol::encode_display_list(points, id, field_now + 1, per_chunk, seq, &commit_seq);
+      commit_sent[commit_seq] = Clock::now();
+      commit_list[commit_seq] = id;
       const auto s = protocol::encode_frame(protocol::StatusRequest{}, seq++);
       out.insert(out.end(), s.begin(), s.end());
       link->send(out);

@@ -1,6 +1,7 @@
 #include "caligo/protocol/codec.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "caligo/protocol/crc32c.hpp"
 
@@ -396,6 +397,42 @@ std::uint32_t points_crc(std::span<const WirePoint> points) {
     i += n;
   }
   return crc;
+}
+
+std::vector<std::uint8_t> encode_display_list(std::span<const WirePoint> points,
+                                              std::uint32_t list_id, std::uint32_t field,
+                                              std::size_t per_chunk, std::uint32_t& sequence,
+                                              std::uint32_t* commit_sequence) {
+  constexpr std::size_t kMostPerChunk = (kMaxPayload - kChunkHeadSize) / kPointSize;
+  if (points.empty() || list_id == 0 || per_chunk == 0 || per_chunk > kMostPerChunk) {
+    throw std::invalid_argument("protocol: a display list needs points, a list id > 0 and 1.." +
+                                std::to_string(kMostPerChunk) + " points a chunk");
+  }
+  const std::size_t chunks = (points.size() + per_chunk - 1) / per_chunk;
+  if (chunks > 0xffff) throw std::invalid_argument("protocol: a list takes at most 65535 chunks");
+  std::vector<std::uint8_t> out;
+  out.reserve(chunks * (kHeaderSize + kChunkHeadSize + kTrailerSize) + points.size() * kPointSize +
+              frame_size(Commit{}));
+  for (std::size_t c = 0; c < chunks; ++c) {
+    ListChunk chunk;
+    chunk.list_id = list_id;
+    chunk.chunk_index = static_cast<std::uint16_t>(c);
+    chunk.chunk_count = static_cast<std::uint16_t>(chunks);
+    chunk.total_points = static_cast<std::uint32_t>(points.size());
+    chunk.first_point = static_cast<std::uint32_t>(c * per_chunk);
+    chunk.points = PointsView::of(
+        points.subspan(c * per_chunk, std::min(per_chunk, points.size() - c * per_chunk)));
+    const std::size_t at = out.size();
+    out.resize(at + frame_size(chunk));
+    encode_frame(chunk, sequence++, 0, std::span(out).subspan(at));
+  }
+  const Commit commit{list_id, static_cast<std::uint32_t>(points.size()), points_crc(points),
+                      field};
+  if (commit_sequence != nullptr) *commit_sequence = sequence;
+  const std::size_t at = out.size();
+  out.resize(at + frame_size(commit));
+  encode_frame(commit, sequence++, kFlagAckRequested, std::span(out).subspan(at));
+  return out;
 }
 
 }  // namespace caligo::protocol

@@ -10,7 +10,8 @@ namespace caligo::raster {
 
 RasterLightTarget raster_light_target(double v, Radians size, CandelaPerM2 background,
                                       const ThresholdModel& threshold, const ProfileSet& profiles,
-                                      const Eotf& eotf, double knee, double peak_scale) {
+                                      const Eotf& eotf, double knee, double peak_scale,
+                                      std::optional<Lux> compression_top) {
   if (!std::isfinite(v) || v < 0.0) {
     throw std::invalid_argument("raster light: visibility ratio must be finite and >= 0");
   }
@@ -24,8 +25,18 @@ RasterLightTarget raster_light_target(double v, Radians size, CandelaPerM2 backg
   const double peak_per_lux = profiles.centre_peak_luminance_per_lux(*t.profile) * peak_scale;
   const double room = std::max(0.0, eotf.peak().value() - background.value());
   t.ceiling = room / peak_per_lux / t.display_threshold.value();
-  t.visibility = t.ceiling > 0.0 ? threshold_keeping_map(v, t.ceiling, knee) : 0.0;
-  t.clipped = t.ceiling < v;
+  if (compression_top) {
+    if (!std::isfinite(compression_top->value()) || !(compression_top->value() > 0.0)) {
+      throw std::invalid_argument("raster light: the compression top must be finite and > 0 lx");
+    }
+    const double top = std::max(compression_top->value() / t.display_threshold.value(), t.ceiling);
+    const double g = threshold_keeping_map(v, top, knee);
+    t.visibility = std::min(g, t.ceiling);
+    t.clipped = g > t.ceiling;
+  } else {
+    t.visibility = t.ceiling > 0.0 ? threshold_keeping_map(v, t.ceiling, knee) : 0.0;
+    t.clipped = t.ceiling < v;
+  }
   t.illuminance = t.display_threshold * t.visibility;
   return t;
 }

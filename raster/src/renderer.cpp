@@ -94,7 +94,8 @@ RasterRenderer::RasterRenderer(const Scene& scene, DisplayProfile display,
 ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
                                     const RasterConditions& conditions,
                                     std::span<const ScheduledLight> lights,
-                                    std::uint64_t frame_number) const {
+                                    std::uint64_t frame_number,
+                                    std::span<const ScheduledLight> overlay) const {
   conditions.validate();
   channel.validate();
   if (channel.width_px != display_.width_px || channel.height_px != display_.height_px ||
@@ -106,6 +107,8 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
                             channel.vertical_fov_deg),
                    HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
                             channel.vertical_fov_deg),
+                   {},
+                   {},
                    {}};
 
   // Surfaces and fog, scene-referred; the display frame is the same scaled by s (both E and L_h
@@ -132,6 +135,7 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
   };
   std::vector<Pending> pending;
   pending.reserve(lights.size());
+  out.splats.reserve(lights.size());
   for (const ScheduledLight& l : lights) {
     const double x = l.screen_x_px, y = l.screen_y_px;
     if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(l.visibility_ratio) ||
@@ -145,10 +149,25 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
     const double peak_scale = centre_omega / out.display.pixel_solid_angle(ix, iy).value();
     const RasterLightTarget t = raster_light_target(
         l.visibility_ratio, arc_minutes(l.angular_size_arcmin), CandelaPerM2(b_d), threshold_,
-        profiles, display_.eotf, kDefaultVisibilityKnee, peak_scale);
+        profiles, display_.eotf, kDefaultVisibilityKnee, peak_scale, compression_top_);
     pending.push_back({x, y, t.profile, t.illuminance, Lux(l.illuminance_lx)});
+    out.splats.push_back({l.id, x, y, t.profile->sigma_px(), t.profile->radius_px(), b_d,
+                          t.illuminance.value(), t.clipped});
     ++out.raster_lights;
     if (t.clipped) ++out.clipped_lights;
+  }
+  out.overlay_background_cd_m2.reserve(overlay.size());
+  for (const ScheduledLight& l : overlay) {
+    if (!std::isfinite(l.screen_x_px) || !std::isfinite(l.screen_y_px)) {
+      throw std::invalid_argument("raster: overlay light " + std::to_string(l.id) +
+                                  " has a non-finite position");
+    }
+    const int ix =
+        std::clamp(static_cast<int>(std::floor(l.screen_x_px)), 0, out.display.width() - 1);
+    const int iy =
+        std::clamp(static_cast<int>(std::floor(l.screen_y_px)), 0, out.display.height() - 1);
+    out.overlay_background_cd_m2.push_back(
+        std::max(static_cast<double>(out.display.at(ix, iy)), kLeastBackground));
   }
   for (const Pending& p : pending) {
     splat(out.display, p.x, p.y, p.display_e, *p.profile);

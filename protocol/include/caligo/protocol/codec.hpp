@@ -58,4 +58,14 @@ std::size_t resync_offset(std::span<const std::uint8_t> bytes);
 // The CRC-32C of a list's points as COMMIT carries it: the 8-byte point records in order.
 std::uint32_t points_crc(std::span<const WirePoint> points);
 
+// The frames that carry one display list, back to back: its LIST_CHUNKs of at most
+// `points_per_chunk` points each, then the COMMIT for `field` (with ACK requested). `sequence` is
+// the next sequence number to use and is advanced past the frames written. The commit's sequence
+// number is returned through `commit_sequence` when given. std::invalid_argument for an empty
+// list, a list id of 0 or points_per_chunk outside 1..(kMaxPayload - kChunkHeadSize) / kPointSize.
+std::vector<std::uint8_t> encode_display_list(std::span<const WirePoint> points,
+                                              std::uint32_t list_id, std::uint32_t field,
+                                              std::size_t points_per_chunk, std::uint32_t& sequence,
+                                              std::uint32_t* commit_sequence = nullptr);
+
 }  // namespace caligo::protocol

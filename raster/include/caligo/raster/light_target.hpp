@@ -2,6 +2,8 @@
 // displayed background at the light's pixel, with the raster ceiling of its profile.
 #pragma once
 
+#include <optional>
+
 #include "caligo/core/display_mapping.hpp"
 #include "caligo/core/threshold.hpp"
 #include "caligo/raster/display.hpp"
@@ -25,9 +27,15 @@ struct RasterLightTarget {
 // calibrated to (the custom site curve in practice). `peak_scale` is Ω(centre pixel) / Ω(the
 // light's pixel): off the centre of a flat image plane pixels subtend less (cos³), so the same
 // illuminance needs a brighter peak there and the ceiling is lower.
+//
+// `compression_top`: on a hybrid display, the illuminance g compresses toward — the calligraphic
+// projector's brightest dwell — so that both paths map a light through the same g, the raster
+// path clamping at its own ceiling (and counting the light clipped) where the beam keeps rising.
+// Absent (a raster-only display), g compresses toward the raster ceiling itself.
 RasterLightTarget raster_light_target(double v, Radians size, CandelaPerM2 background,
                                       const ThresholdModel& threshold, const ProfileSet& profiles,
                                       const Eotf& eotf, double knee = kDefaultVisibilityKnee,
-                                      double peak_scale = 1.0);
+                                      double peak_scale = 1.0,
+                                      std::optional<Lux> compression_top = {});
 
 }  // namespace caligo::raster

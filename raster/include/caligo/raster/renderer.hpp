@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -53,10 +54,26 @@ double display_toe(double luminance_cd_m2, double black_cd_m2);
 void scene_to_display(std::span<const float> scene_cd_m2, double scale, double black_cd_m2,
                       std::span<float> display_cd_m2);
 
+// Where a raster light was drawn: its position and its profile (a truncated Gaussian, sigma and
+// radius in pixels), so that a photometer reading the displayed frame knows where to look.
+struct RasterSplat {
+  std::uint32_t id = 0;
+  double x_px = 0.0, y_px = 0.0;
+  double sigma_px = 0.0;
+  int radius_px = 0;
+  double background_cd_m2 = 0.0;  // B_d: the surfaces-only display frame at its pixel
+  double target_lx = 0.0;         // V_d E_t(B_d), the illuminance the splat delivers
+  bool clipped = false;
+};
+
 struct ChannelFrame {
   HdrFrame scene;
   HdrFrame display;
-  std::vector<std::uint8_t> video;       // 8-bit drive codes, row-major, the display's resolution
+  std::vector<std::uint8_t> video;  // 8-bit drive codes, row-major, the display's resolution
+  std::vector<RasterSplat> splats;  // one per raster light, in the lights' order
+  // The displayed background B_d at each overlay light (render's `overlay`): what the
+  // calligraphic path draws those lights over.
+  std::vector<double> overlay_background_cd_m2;
   int raster_lights = 0;                 // lights splatted
   int clipped_lights = 0;                // of those, whose V exceeded the raster ceiling
   std::size_t video_out_of_range = 0;    // pixels the dither clamped (NaN, below black, above peak)
@@ -71,12 +88,17 @@ class RasterRenderer {
                  SurfaceMaterials materials = {}, std::vector<VerificationTarget> targets = {},
                  int samples = 1);
 
+  // On a hybrid display: the illuminance g compresses toward on both paths (light_target.hpp).
+  void set_compression_top(std::optional<Lux> top) { compression_top_ = top; }
+
   // The channel must have the display's resolution and fields of view. `lights` are the raster
   // lights of this channel from the scheduler; `frame` numbers the dither's temporal step.
+  // `overlay`: lights another path draws over this frame (the calligraphic ones), whose displayed
+  // background the frame reports.
   [[nodiscard]] ChannelFrame render(const Channel& channel, const EyePoint& eye,
                                     const RasterConditions& conditions,
-                                    std::span<const ScheduledLight> lights,
-                                    std::uint64_t frame) const;
+                                    std::span<const ScheduledLight> lights, std::uint64_t frame,
+                                    std::span<const ScheduledLight> overlay = {}) const;
 
   [[nodiscard]] const DisplayProfile& display() const { return display_; }
   [[nodiscard]] const IlluminanceToneMap& tone_map() const { return tone_map_; }
@@ -87,6 +109,7 @@ class RasterRenderer {
   const ThresholdModel& threshold_;
   IlluminanceToneMap tone_map_;
   int samples_;
+  std::optional<Lux> compression_top_;
 };
 
 }  // namespace caligo::raster

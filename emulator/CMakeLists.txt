@@ -1,0 +1,11 @@
+add_library(caligo_emulator
+  src/display_emulation.cpp
+  src/emulator.cpp
+  src/verifier.cpp
+)
+add_library(caligo::emulator ALIAS caligo_emulator)
+target_include_directories(caligo_emulator PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(caligo_emulator
+  PUBLIC caligo::core caligo::raster caligo::calligraphic caligo::firmware
+  PRIVATE caligo::warnings)

@@ -1,0 +1,83 @@
+// The two halves of the emulated hybrid display, each turning what its projector is sent into
+// the luminance (cd/m²) the pilot's eye receives:
+//   raster: 8-bit video through the display profile's EOTF and black level (grey drive, R = G = B:
+//     the primaries set the colour, the EOTF the luminance Y);
+//   calligraphic: the beam commands the firmware's sequencer emits for a field — blanked moves,
+//     then a dwell at a beam current — each dwell's time-averaged illuminance E = k I t spread
+//     over the spot of its current (a Gaussian of the projector's FWHM by current), landing where
+//     the deflection amplifiers put the beam (the inverse of the projector's geometry).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "caligo/calligraphic/projector.hpp"
+#include "caligo/firmware/beam_sequencer.hpp"
+#include "caligo/raster/display.hpp"
+#include "caligo/raster/framebuffer.hpp"
+
+namespace caligo::emulator {
+
+// 8-bit codes to cd/m²: code c shows L(c / 255), the light the dither aimed with.
+class VideoDecoder {
+ public:
+  explicit VideoDecoder(const raster::Eotf& eotf);
+  [[nodiscard]] float luminance(std::uint8_t code) const { return table_[code]; }
+  // `out` must have the video's size (std::invalid_argument). Rows are split between `threads`
+  // (1..64); every pixel is a table look-up, so the result does not depend on the count.
+  void decode(std::span<const std::uint8_t> video, std::span<float> out, int threads = 1) const;
+  // Adds the decoded video to `sum` (the same size), for averages over fields.
+  void accumulate(std::span<const std::uint8_t> video, std::span<float> sum, int threads = 1) const;
+
+ private:
+  std::array<float, 256> table_{};
+};
+
+// The projector as its firmware holds it, from the host's description of the same projector.
+// ProjectorError when it does not fit the firmware's tables (at most 16 slew points, 64 levels).
+firmware::BeamModel beam_model_of(const calligraphic::CalligraphicProjector& projector);
+
+// What a field's beam executed.
+struct BeamFieldReport {
+  double budget_s = 0.0;
+  double used_s = 0.0;      // park to park, as the sequencer ran it
+  std::size_t points = 0;   // lit dwells drawn
+  std::size_t not_run = 0;  // commands cut at the budget
+  bool overrun = false;     // the list did not fit its budget
+  double energy_lx = 0.0;   // Σ k I t of the dwells drawn
+  double landed_lx = 0.0;   // of that, what fell inside the frame
+};
+
+struct Landing {
+  double x_px = 0.0, y_px = 0.0;  // from the channel's top-left corner, pixel centres at +0.5
+};
+
+class BeamEmulator {
+ public:
+  // The channel's frame geometry (size and fields of view) fixes the spots' size in pixels.
+  BeamEmulator(const calligraphic::CalligraphicProjector& projector, int width_px, int height_px,
+               double horizontal_fov_deg, double vertical_fov_deg);
+
+  // Where the beam lands for DAC codes (x, y): the projector's deflection map inverted — the
+  // radial polynomial by Newton's method, exact to 1e-12 of the deflection range.
+  [[nodiscard]] Landing landing(std::int16_t dac_x, std::int16_t dac_y) const;
+  // The spot of a current level, as a profile in pixels (truncated at 4 sigma, at least 1 px).
+  [[nodiscard]] const raster::PointSpreadProfile& spot(std::uint8_t current_level) const;
+
+  // Adds a field's dwells to `frame` (cd/m², the channel's geometry): each lit command's
+  // energy over its spot at its landing, Σ ΔL Ω = E exactly except what falls off the frame.
+  // One thread, in command order: the same bits every run.
+  BeamFieldReport accumulate(std::span<const firmware::BeamCommand> commands,
+                             const firmware::BeamSequencer& sequencer, double budget_s,
+                             raster::HdrFrame& frame) const;
+
+ private:
+  calligraphic::CalligraphicProjector projector_;
+  int width_, height_;
+  std::vector<raster::PointSpreadProfile> spots_;  // by current level
+};
+
+}  // namespace caligo::emulator

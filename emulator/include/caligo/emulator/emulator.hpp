@@ -1,0 +1,123 @@
+// The hybrid display emulator: one frame of the whole visual system, from the scheduler to the
+// luminance at the pilot's eye, on every channel.
+//
+// Per channel: the scheduler's raster lights go through the raster HDR path to 8-bit video; its
+// calligraphic lights become a display list (calligraphic/display_list.hpp) against the displayed
+// background at each light, travel as protocol frames into the projector's firmware, which swaps
+// the committed list in at the vertical sync and sequences the beam; the video comes back to
+// cd/m² through the display's EOTF and the beam's dwells are added to it (display_emulation.hpp).
+// The composite is what the eye receives; a second frame with every light off (the same video
+// otherwise, dither included) is the photometer's background for the verifier.
+//
+// Modes: `raster` draws every light raster (no projector), `calligraphic` every light
+// calligraphic (the projector draws the whole field, as a calligraphic-only display would),
+// `mixed` what the scheduler assigns with the projector's own field budget, every light of odd
+// id held to the raster path so that both paths draw side by side.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "caligo/calligraphic/projector.hpp"
+#include "caligo/core/conditions.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/core/scheduler.hpp"
+#include "caligo/core/threshold.hpp"
+#include "caligo/core/view.hpp"
+#include "caligo/emulator/display_emulation.hpp"
+#include "caligo/raster/display.hpp"
+#include "caligo/raster/framebuffer.hpp"
+
+namespace caligo::emulator {
+
+enum class DrawMode : std::uint8_t { raster, calligraphic, mixed };
+inline constexpr DrawMode kDrawModes[] = {DrawMode::raster, DrawMode::calligraphic,
+                                          DrawMode::mixed};
+std::string_view to_string(DrawMode m);
+DrawMode parse_draw_mode(std::string_view text);  // std::invalid_argument naming the choices
+
+// A light as it was drawn: where, how wide its footprint is (both paths draw a truncated
+// Gaussian), and — for reports only, never read by the verifier's measurement — what its path
+// meant to deliver.
+struct DrawnLight {
+  std::uint32_t id = 0;
+  LightKind kind = LightKind::other;
+  DisplayPath path = DisplayPath::raster;
+  std::uint16_t channel = 0;
+  double range_m = 0.0;
+  double visibility = 0.0;  // real-world V = E / E_t(B)
+  double x_px = 0.0, y_px = 0.0;
+  double sigma_px = 0.0;
+  int radius_px = 0;
+  double background_cd_m2 = 0.0;  // the displayed background its path drew it against
+  double target_lx = 0.0;         // raster: the splat's; calligraphic: the beam setting's
+  bool clipped = false;           // V beyond its path's ceiling
+};
+
+struct ChannelEmulation {
+  raster::HdrFrame composite;  // cd/m² at the eye: video through the EOTF + the beam
+  raster::HdrFrame dark;       // the same with every light off (when asked for)
+  std::vector<std::uint8_t> video;
+  std::vector<DrawnLight> lights;  // raster first, then calligraphic in beam order
+  BeamFieldReport beam;
+  int raster_lights = 0, calligraphic_lights = 0;
+  int shed_to_raster = 0;      // by the display list's exact budget (after the scheduler's)
+  int outside_deflection = 0;  // of those, lights the beam cannot reach
+  int clipped_raster = 0, clipped_calligraphic = 0;
+  std::uint32_t firmware_list = 0;  // the list id the firmware drew (0: none)
+  double raster_s = 0.0, field_s = 0.0, firmware_s = 0.0, emulate_s = 0.0;
+};
+
+struct EmulatedFrame {
+  DrawMode mode = DrawMode::mixed;
+  std::vector<ChannelEmulation> channels;
+  FrameCounts counts;
+  double schedule_s = 0.0;
+};
+
+struct EmulatorOptions {
+  // Lights down to this fraction of threshold are drawn, so that the display — not the
+  // scheduler's cull — decides which are seen.
+  double draw_visibility_ratio = 0.25;
+  // The eye integrates light over about 0.1 s (Bloch's law): the composite is the mean of this
+  // many fields of video, the dither's mask moving every field, with the same list on the beam.
+  int integration_fields = 8;
+  int threads = 2;         // for the video's decoding (results do not depend on it)
+  bool dark_frame = true;  // also emulate the lights-off frame
+};
+
+class HybridEmulator {
+ public:
+  // Every channel is a display of `display` (its resolution and fields of view) with the
+  // projector `projector`; `threshold` is the model the display is calibrated to and must
+  // outlive the emulator.
+  HybridEmulator(const Scene& scene, std::vector<Channel> channels, raster::DisplayProfile display,
+                 calligraphic::CalligraphicProjector projector, const ThresholdModel& threshold,
+                 EmulatorOptions options = {});
+  ~HybridEmulator();
+  HybridEmulator(const HybridEmulator&) = delete;
+  HybridEmulator& operator=(const HybridEmulator&) = delete;
+
+  [[nodiscard]] EmulatedFrame emulate(const Conditions& conditions, const EyePoint& eye,
+                                      DrawMode mode, std::uint64_t frame_number = 0) const;
+
+  [[nodiscard]] const std::vector<Channel>& channels() const { return channels_; }
+  [[nodiscard]] const raster::DisplayProfile& display() const { return display_; }
+  [[nodiscard]] const calligraphic::CalligraphicProjector& projector() const { return projector_; }
+  [[nodiscard]] const ThresholdModel& threshold() const { return threshold_; }
+  // The projector as a mode runs it (calligraphic: the whole field as its budget).
+  [[nodiscard]] const calligraphic::CalligraphicProjector& projector(DrawMode mode) const;
+
+ private:
+  struct ModeState;
+  std::vector<Channel> channels_;
+  raster::DisplayProfile display_;
+  calligraphic::CalligraphicProjector projector_;
+  const ThresholdModel& threshold_;
+  EmulatorOptions options_;
+  std::unique_ptr<ModeState> modes_[3];  // by DrawMode
+};
+
+}  // namespace caligo::emulator

@@ -1,0 +1,109 @@
+// The verifier: what the emulated display delivers, measured from its luminance alone, and
+// whether all-raster, all-calligraphic and mixed drawing show the same thing.
+//
+// Measurement, as a photometer on the display would make it: the display once with the lights
+// and once with them off (the same frame otherwise), and the knowledge of where each light was
+// put and how wide its footprint is (a truncated Gaussian on both paths). The difference
+// ΔL = L_on − L_off, times each pixel's solid angle, is fitted by least squares as a sum of the
+// lights' footprints; a light's fitted amplitude is the illuminance it delivers at the eye.
+// Lights whose footprints overlap are fitted together; a light whose amplitude the fit cannot
+// separate from its neighbours' (variance inflation above 4: the noise on it doubled) is
+// reported unresolved and left out of visibility decisions. Its background B_d is the lights-off
+// display averaged over its footprint; its delivered visibility V_d = ΔE / E_t(B_d) with the
+// threshold model the display is calibrated to; it is seen when V_d ≥ 1.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "caligo/core/lightpoint.hpp"
+#include "caligo/core/threshold.hpp"
+#include "caligo/emulator/emulator.hpp"
+
+namespace caligo::emulator {
+
+struct LightMeasurement {
+  std::uint32_t id = 0;
+  LightKind kind = LightKind::other;
+  DisplayPath path = DisplayPath::raster;
+  std::uint16_t channel = 0;
+  double range_m = 0.0;
+  double visibility = 0.0;            // real-world V (from the scheduler, for comparison)
+  double delivered_lx = 0.0;          // measured ΔE at the eye
+  double background_cd_m2 = 0.0;      // measured B_d
+  double display_threshold_lx = 0.0;  // E_t(B_d)
+  double display_visibility = 0.0;    // V_d = ΔE / E_t(B_d)
+  double target_lx = 0.0;             // what its path meant to deliver (report only)
+  bool clipped = false;               // beyond its path's ceiling
+  bool resolved = false;
+  bool seen = false;
+  int group = 0;  // lights fitted together share a group number
+};
+
+// Measures every drawn light of one channel. `lit` and `dark` are the display with and without
+// the lights (the same size); std::invalid_argument when they differ or hold NaN/Inf where a
+// light is.
+std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
+                                             const raster::HdrFrame& dark,
+                                             std::span<const DrawnLight> lights,
+                                             const ThresholdModel& threshold);
+
+struct ModeVerification {
+  DrawMode mode = DrawMode::mixed;
+  std::vector<LightMeasurement> lights;  // every channel's, by channel then drawing order
+  std::array<double, kLightKindCount> farthest_seen_m{};  // 0 where none is seen
+  int lights_drawn = 0, lights_seen = 0, lights_unresolved = 0;
+  int raster_lights = 0, calligraphic_lights = 0, shed_to_raster = 0;
+  double beam_used_s = 0.0, beam_budget_s = 0.0;  // the busiest channel's
+  bool beam_overrun = false;
+  // The RVR the display shows: the farthest seen light of the instrument's kind (edge).
+  double rvr_seen_m = 0.0;
+};
+
+// One light in two modes.
+struct LightComparison {
+  std::uint32_t id = 0;
+  LightKind kind = LightKind::other;
+  double range_m = 0.0;
+  double visibility = 0.0;
+  double raster_lx = 0.0, calligraphic_lx = 0.0;
+  double relative_error = 0.0;  // |calligraphic − raster| / raster
+  bool raster_clipped = false, calligraphic_clipped = false;
+  bool compared = false;  // resolved in both, V >= 1, within both ceilings
+};
+
+struct VerificationLimits {
+  double energy_tolerance = 0.02;  // all-raster vs all-calligraphic, lights within both ceilings
+  // The RVR check: the farthest seen edge light within this many edge-light spacings of the RVR.
+  double rvr_spacings = 1.0;
+};
+
+struct Verification {
+  double rvr_set_m = 0.0;
+  bool lights_govern = true;  // Allard's law sets the RVR (else the light check is not made)
+  double edge_spacing_m = 60.0;
+  std::vector<ModeVerification> modes;       // raster, calligraphic, mixed
+  std::vector<LightComparison> comparisons;  // raster vs calligraphic, by light id
+  int compared = 0;
+  double max_energy_error = 0.0;        // over the compared lights
+  double mixed_max_energy_error = 0.0;  // mixed vs the single-path mode of each light's path
+  // Lights beyond the raster ceiling but within the beam's: the beam must deliver more.
+  int above_raster_ceiling = 0;
+  bool beam_keeps_rising = true;
+  bool energy_pass = false;
+  std::array<bool, 3> rvr_pass{};  // by mode
+  bool pass = false;
+};
+
+// Runs the three modes at these conditions and compares them.
+Verification verify(const HybridEmulator& emulator, const Conditions& conditions,
+                    const EyePoint& eye, double rvr_set_m, std::uint64_t frame_number = 0,
+                    VerificationLimits limits = {});
+
+// The same from frames already emulated (one per mode, each with its dark frame).
+ModeVerification verify_mode(const EmulatedFrame& frame, const ThresholdModel& threshold);
+
+}  // namespace caligo::emulator

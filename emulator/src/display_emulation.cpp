@@ -1,0 +1,156 @@
+#include "caligo/emulator/display_emulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace caligo::emulator {
+
+VideoDecoder::VideoDecoder(const raster::Eotf& eotf) {
+  // The dither's own table (raster/src/dither.cpp): code c is the light of drive c / 255.
+  for (int c = 0; c < 256; ++c) {
+    table_[static_cast<std::size_t>(c)] = static_cast<float>(eotf.luminance(c / 255.0).value());
+  }
+}
+
+namespace {
+
+// Splits [0, n) into `threads` contiguous parts, the first run here; each index is touched by
+// one thread only, so the result does not depend on the count.
+template <class F>
+void split_rows(std::size_t n, int threads, const F& run) {
+  if (threads < 1 || threads > 64) throw std::invalid_argument("emulator: threads in 1..64");
+  if (threads == 1 || n < 65536) {
+    run(std::size_t{0}, n);
+    return;
+  }
+  const auto t = static_cast<std::size_t>(threads);
+  const std::size_t per = (n + t - 1) / t;
+  std::vector<std::jthread> workers;
+  workers.reserve(t - 1);
+  for (std::size_t k = 1; k < t; ++k) {
+    const std::size_t b = std::min(n, per * k);
+    workers.emplace_back(run, b, std::min(n, b + per));
+  }
+  run(std::size_t{0}, std::min(n, per));
+}
+
+}  // namespace
+
+void VideoDecoder::decode(std::span<const std::uint8_t> video, std::span<float> out,
+                          int threads) const {
+  if (video.size() != out.size()) {
+    throw std::invalid_argument("emulator: the video and the luminance frame differ in size");
+  }
+  split_rows(video.size(), threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) out[i] = table_[video[i]];
+  });
+}
+
+void VideoDecoder::accumulate(std::span<const std::uint8_t> video, std::span<float> sum,
+                              int threads) const {
+  if (video.size() != sum.size()) {
+    throw std::invalid_argument("emulator: the video and the luminance frame differ in size");
+  }
+  split_rows(video.size(), threads, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) sum[i] += table_[video[i]];
+  });
+}
+
+firmware::BeamModel beam_model_of(const calligraphic::CalligraphicProjector& p) {
+  p.validate();
+  firmware::BeamModel m;
+  if (p.slew.size() > static_cast<std::size_t>(firmware::BeamModel::kMaxSlewPoints) ||
+      p.current_levels.size() > static_cast<std::size_t>(firmware::BeamModel::kMaxLevels)) {
+    throw calligraphic::ProjectorError(
+        "projector: the firmware holds at most 16 slew points and 64 current levels");
+  }
+  m.slew_points = static_cast<int>(p.slew.size());
+  for (std::size_t i = 0; i < p.slew.size(); ++i) {
+    m.slew_distance[i] = p.slew[i].first;
+    m.slew_s[i] = p.slew[i].second;
+  }
+  m.settle_s = p.settle_s;
+  m.dwell_quantum_s = p.dwell_quantum_s;
+  // The same whole quanta the host's model allows (projector.cpp: min_energy, max_energy).
+  m.dwell_min_quanta =
+      static_cast<std::uint32_t>(std::ceil(p.dwell_min_s / p.dwell_quantum_s - 1e-9));
+  m.dwell_max_quanta =
+      static_cast<std::uint32_t>(std::floor(p.dwell_max_s / p.dwell_quantum_s + 1e-9));
+  m.levels = static_cast<int>(p.current_levels.size());
+  for (std::size_t i = 0; i < p.current_levels.size(); ++i)
+    m.current_levels[i] = p.current_levels[i];
+  m.illuminance_lx_per_current_second = p.illuminance_lx_per_current_second;
+  return m;
+}
+
+BeamEmulator::BeamEmulator(const calligraphic::CalligraphicProjector& projector, int width_px,
+                           int height_px, double horizontal_fov_deg, double vertical_fov_deg)
+    : projector_(projector), width_(width_px), height_(height_px) {
+  projector_.validate();
+  const raster::HdrFrame geometry(width_px, height_px, horizontal_fov_deg, vertical_fov_deg);
+  const double rad_per_px = geometry.pixel_angle().value();
+  constexpr double kArcminRad = 3.14159265358979323846 / (180.0 * 60.0);
+  spots_.reserve(projector_.current_levels.size());
+  for (const double current : projector_.current_levels) {
+    const double fwhm_px = projector_.spot_fwhm_arcmin(current) * kArcminRad / rad_per_px;
+    const double sigma = fwhm_px / 2.3548200450309493;
+    const int radius = std::clamp(static_cast<int>(std::ceil(4.0 * sigma)), 1, 256);
+    spots_.emplace_back(sigma, radius);
+  }
+}
+
+const raster::PointSpreadProfile& BeamEmulator::spot(std::uint8_t level) const {
+  return spots_.at(std::min<std::size_t>(level, spots_.size() - 1));
+}
+
+Landing BeamEmulator::landing(std::int16_t dac_x, std::int16_t dac_y) const {
+  // d = offset + scale n (1 + k1 r² + k2 r⁴): u = (d - offset) / scale = n f(r), |u| = r f(r).
+  const double ux = (dac_x / 32767.0 - projector_.offset_x) / projector_.scale_x;
+  const double uy = (dac_y / 32767.0 - projector_.offset_y) / projector_.scale_y;
+  const double rho = std::hypot(ux, uy);
+  double nx = ux, ny = uy;
+  if (rho > 0.0 && (projector_.k1 != 0.0 || projector_.k2 != 0.0)) {
+    const double k1 = projector_.k1, k2 = projector_.k2;
+    double r = rho;
+    for (int i = 0; i < 50; ++i) {
+      const double r2 = r * r;
+      const double f = r * (1.0 + k1 * r2 + k2 * r2 * r2) - rho;
+      const double df = 1.0 + 3.0 * k1 * r2 + 5.0 * k2 * r2 * r2;
+      if (!(std::fabs(df) > 1e-12)) break;
+      const double step = f / df;
+      r -= step;
+      if (std::fabs(step) < 1e-15) break;
+    }
+    nx = ux * r / rho;
+    ny = uy * r / rho;
+  }
+  // The host's map from pixels (calligraphic/src/display_list.cpp): n = 2x / W - 1, 1 - 2y / H.
+  return {(nx + 1.0) * 0.5 * width_, (1.0 - ny) * 0.5 * height_};
+}
+
+BeamFieldReport BeamEmulator::accumulate(std::span<const firmware::BeamCommand> commands,
+                                         const firmware::BeamSequencer& sequencer, double budget_s,
+                                         raster::HdrFrame& frame) const {
+  if (frame.width() != width_ || frame.height() != height_) {
+    throw std::invalid_argument("emulator: the beam's frame is not the channel's size");
+  }
+  BeamFieldReport r;
+  r.budget_s = budget_s;
+  r.used_s = sequencer.used_ns() * 1e-9;
+  r.not_run = sequencer.not_run();
+  r.overrun = sequencer.overrun();
+  for (const firmware::BeamCommand& c : commands) {
+    if (!c.lit) continue;
+    ++r.points;
+    r.energy_lx += c.energy_lx;
+    const Landing at = landing(c.x, c.y);
+    r.landed_lx +=
+        raster::splat(frame, at.x_px, at.y_px, Lux(c.energy_lx), spot(c.current_level)).value();
+  }
+  return r;
+}
+
+}  // namespace caligo::emulator

@@ -1,0 +1,315 @@
+#include "caligo/emulator/emulator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+#include "caligo/calligraphic/display_list.hpp"
+#include "caligo/firmware/projector_firmware.hpp"
+#include "caligo/protocol/codec.hpp"
+#include "caligo/raster/dither.hpp"
+#include "caligo/raster/renderer.hpp"
+
+namespace caligo::emulator {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+constexpr double kFieldPeriodS = 1.0 / 60.0;
+
+}  // namespace
+
+std::string_view to_string(DrawMode m) {
+  switch (m) {
+    case DrawMode::raster:
+      return "raster";
+    case DrawMode::calligraphic:
+      return "calligraphic";
+    case DrawMode::mixed:
+      return "mixed";
+  }
+  return "?";
+}
+
+DrawMode parse_draw_mode(std::string_view text) {
+  for (const DrawMode m : kDrawModes) {
+    if (text == to_string(m)) return m;
+  }
+  throw std::invalid_argument("mode '" + std::string(text) +
+                              "': choose raster, calligraphic or mixed");
+}
+
+// What one mode needs, made once: its scene (every light calligraphic in that mode), channels,
+// scheduler, projector, and both paths' builders.
+struct HybridEmulator::ModeState {
+  ModeState(const Scene& s, std::vector<Channel> ch, const raster::DisplayProfile& display,
+            calligraphic::CalligraphicProjector p, const ThresholdModel& threshold,
+            const EmulatorOptions& options)
+      : scene(s),
+        channels(std::move(ch)),
+        scheduler(scene, channels, scheduler_options(options)),
+        projector(std::move(p)),
+        renderer(scene, display, threshold),
+        builder(projector, threshold),
+        beam(projector, display.width_px, display.height_px, display.horizontal_fov_deg,
+             display.vertical_fov_deg()),
+        beam_model(beam_model_of(projector)) {
+    // One g on both paths: compressed toward the beam's brightest dwell (light_target.hpp).
+    renderer.set_compression_top(Lux(projector.max_energy()));
+  }
+
+  static SchedulerOptions scheduler_options(const EmulatorOptions& o) {
+    SchedulerOptions s;
+    s.cull_visibility_ratio = o.draw_visibility_ratio;
+    return s;
+  }
+
+  Scene scene;
+  std::vector<Channel> channels;
+  LightpointScheduler scheduler;
+  calligraphic::CalligraphicProjector projector;
+  raster::RasterRenderer renderer;
+  calligraphic::DisplayListBuilder builder;
+  BeamEmulator beam;
+  firmware::BeamModel beam_model;
+};
+
+HybridEmulator::HybridEmulator(const Scene& scene, std::vector<Channel> channels,
+                               raster::DisplayProfile display,
+                               calligraphic::CalligraphicProjector projector,
+                               const ThresholdModel& threshold, EmulatorOptions options)
+    : channels_(std::move(channels)),
+      display_(std::move(display)),
+      projector_(std::move(projector)),
+      threshold_(threshold),
+      options_(options) {
+  if (channels_.empty()) throw std::invalid_argument("emulator: no channels");
+  if (!(options_.draw_visibility_ratio > 0.0 && options_.draw_visibility_ratio <= 1.0)) {
+    throw std::invalid_argument("emulator: draw_visibility_ratio must lie in (0, 1]");
+  }
+  if (options_.integration_fields < 1 || options_.integration_fields > 64) {
+    throw std::invalid_argument("emulator: integration_fields must lie in 1..64");
+  }
+  if (options_.threads < 1 || options_.threads > 64) {
+    throw std::invalid_argument("emulator: threads must lie in 1..64");
+  }
+  for (const Channel& c : channels_) {
+    if (c.width_px != display_.width_px || c.height_px != display_.height_px ||
+        std::fabs(c.horizontal_fov_deg - display_.horizontal_fov_deg) > 1e-9) {
+      throw std::invalid_argument("emulator: channel '" + c.name +
+                                  "' does not have the display's resolution and field of view");
+    }
+  }
+  projector_.validate();
+  for (const DrawMode m : kDrawModes) {
+    Scene s = scene;
+    std::vector<Channel> ch = channels_;
+    calligraphic::CalligraphicProjector p = projector_;
+    switch (m) {
+      case DrawMode::raster:
+        for (Channel& c : ch) c.calligraphic = false;
+        break;
+      case DrawMode::calligraphic:
+        // A calligraphic-only display: every light on the beam, the whole field its budget.
+        for (LightDefinition& d : s.definitions) d.mode = DisplayMode::calligraphic;
+        p.field_budget_s = kFieldPeriodS;
+        for (Channel& c : ch) c.calligraphic = true, c.calligraphic_budget_s = kFieldPeriodS;
+        break;
+      case DrawMode::mixed: {
+        // The hybrid display as it runs, with every light of odd id held to the raster path
+        // (through a raster-only twin of its definition), so that the two paths draw side by
+        // side in every group of lights whatever the budget leaves to the beam.
+        const std::size_t defs = s.definitions.size();
+        for (std::size_t d = 0; d < defs; ++d) {
+          LightDefinition twin = s.definitions[d];
+          twin.name += " (raster)";
+          twin.mode = DisplayMode::raster;
+          s.definitions.push_back(std::move(twin));
+        }
+        for (LightPoint& l : s.lights) {
+          if (l.id % 2 == 1) l.definition += static_cast<std::uint32_t>(defs);
+        }
+        for (Channel& c : ch) c.calligraphic_budget_s = projector_.field_budget_s;
+        break;
+      }
+    }
+    modes_[static_cast<int>(m)] =
+        std::make_unique<ModeState>(s, std::move(ch), display_, std::move(p), threshold, options_);
+  }
+}
+
+HybridEmulator::~HybridEmulator() = default;
+
+const calligraphic::CalligraphicProjector& HybridEmulator::projector(DrawMode mode) const {
+  return modes_[static_cast<int>(mode)]->projector;
+}
+
+EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoint& eye,
+                                      DrawMode mode, std::uint64_t frame_number) const {
+  const ModeState& m = *modes_[static_cast<int>(mode)];
+  EmulatedFrame out;
+  out.mode = mode;
+  auto t0 = std::chrono::steady_clock::now();
+  const FrameSchedule schedule = m.scheduler.schedule(conditions.frame(eye));
+  out.schedule_s = seconds_since(t0);
+  out.counts = schedule.counts;
+
+  raster::RasterConditions rc;
+  rc.ambient = conditions.ambient_illuminance();
+  rc.background = conditions.background;
+  rc.sigma = conditions.extinction.sigma;
+  const VideoDecoder decoder(display_.eotf);
+  const auto budget_ns = static_cast<std::uint32_t>(std::llround(m.projector.field_budget_s * 1e9));
+
+  out.channels.reserve(m.channels.size());
+  for (std::size_t k = 0; k < m.channels.size(); ++k) {
+    const Channel& ch = m.channels[k];
+    std::vector<ScheduledLight> raster_lights = schedule.channels[k].raster;
+    std::vector<ScheduledLight> beam_lights = schedule.channels[k].calligraphic;
+    std::unordered_map<std::uint32_t, const ScheduledLight*> by_id;
+    for (const ScheduledLight& l : schedule.channels[k].raster) by_id[l.id] = &l;
+    for (const ScheduledLight& l : schedule.channels[k].calligraphic) by_id[l.id] = &l;
+
+    // The raster frame with the calligraphic lights' backgrounds, then their field; lights the
+    // field gives back (its exact budget, or beyond the deflection) join the raster frame.
+    t0 = std::chrono::steady_clock::now();
+    raster::ChannelFrame rf =
+        m.renderer.render(ch, eye, rc, raster_lights, frame_number, beam_lights);
+    double raster_s = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    calligraphic::Field field = m.builder.build(ch, beam_lights, rf.overlay_background_cd_m2);
+    double field_s = seconds_since(t0);
+    if (!field.shed_to_raster.empty()) {
+      for (const std::uint32_t id : field.shed_to_raster) raster_lights.push_back(*by_id.at(id));
+      std::erase_if(beam_lights, [&](const ScheduledLight& l) {
+        return std::find(field.shed_to_raster.begin(), field.shed_to_raster.end(), l.id) !=
+               field.shed_to_raster.end();
+      });
+      t0 = std::chrono::steady_clock::now();
+      rf = m.renderer.render(ch, eye, rc, raster_lights, frame_number, beam_lights);
+      raster_s += seconds_since(t0);
+    }
+
+    ChannelEmulation ce{
+        raster::HdrFrame(ch.width_px, ch.height_px, ch.horizontal_fov_deg, ch.vertical_fov_deg),
+        raster::HdrFrame(1, 1, ch.horizontal_fov_deg, ch.vertical_fov_deg),
+        {},
+        {},
+        {}};
+    ce.raster_s = raster_s;
+    ce.field_s = field_s;
+    ce.raster_lights = rf.raster_lights;
+    ce.clipped_raster = rf.clipped_lights;
+    ce.shed_to_raster = static_cast<int>(field.shed_to_raster.size());
+    ce.outside_deflection = field.outside_deflection;
+    ce.clipped_calligraphic = field.clipped;
+
+    // The list over the wire into the firmware, committed for the next field, and the beam the
+    // firmware sequences for it.
+    t0 = std::chrono::steady_clock::now();
+    firmware::FirmwareConfig fc;
+    fc.max_points = static_cast<std::uint32_t>(m.projector.max_points);
+    fc.field_budget_ns = budget_ns;
+    firmware::ProjectorFirmware fw(fc);
+    firmware::BeamSequencer sequencer(m.beam_model,
+                                      static_cast<std::size_t>(m.projector.max_points));
+    std::span<const firmware::BeamCommand> commands;
+    if (!field.points.empty()) {
+      std::vector<protocol::WirePoint> wire;
+      wire.reserve(field.points.size());
+      for (const calligraphic::FieldPoint& p : field.points) {
+        wire.push_back({p.dac_x, p.dac_y, p.code, false});
+      }
+      std::uint32_t sequence = 1;
+      const std::vector<std::uint8_t> bytes = protocol::encode_display_list(
+          wire, 1, fw.field() + 1,
+          (fc.max_chunk_payload - protocol::kChunkHeadSize) / protocol::kPointSize, sequence);
+      std::size_t at = 0;
+      while (at < bytes.size()) {
+        const protocol::Decoded d = protocol::decode_frame(std::span(bytes).subspan(at));
+        if (d.status != protocol::DecodeStatus::frame) {
+          throw std::logic_error("emulator: the host's own display list did not decode");
+        }
+        fw.handle(d, 0);
+        at += d.size;
+      }
+      fw.vsync(kFieldPeriodS * 1e9 > 0 ? static_cast<std::uint64_t>(kFieldPeriodS * 1e9) : 0);
+      ce.firmware_list = fw.executing_list_id();
+      commands = sequencer.sequence(fw.executing(), budget_ns);
+    }
+    ce.firmware_s = seconds_since(t0);
+
+    // The display: video to cd/m² (averaged over the eye's integration time), the beam added.
+    t0 = std::chrono::steady_clock::now();
+    const auto integrate = [&](const raster::ChannelFrame& f, raster::HdrFrame& into) {
+      if (options_.integration_fields == 1) {
+        decoder.decode(f.video, into.luminance(), options_.threads);
+        return;
+      }
+      std::vector<std::uint8_t> video(f.video.size());
+      std::span<float> sum = into.luminance();
+      std::fill(sum.begin(), sum.end(), 0.0f);
+      for (int field_k = 0; field_k < options_.integration_fields; ++field_k) {
+        raster::dither_to_8bit(f.display.luminance(), f.display.width(), f.display.height(),
+                               display_.eotf, frame_number + static_cast<std::uint64_t>(field_k),
+                               video);
+        decoder.accumulate(video, sum, options_.threads);
+      }
+      const float scale = 1.0f / static_cast<float>(options_.integration_fields);
+      for (float& v : sum) v *= scale;
+    };
+    integrate(rf, ce.composite);
+    ce.beam = m.beam.accumulate(commands, sequencer, m.projector.field_budget_s, ce.composite);
+    ce.beam.budget_s = m.projector.field_budget_s;
+    ce.emulate_s = seconds_since(t0);
+    ce.calligraphic_lights = static_cast<int>(ce.beam.points);
+    ce.video = std::move(rf.video);
+
+    if (options_.dark_frame) {
+      const raster::ChannelFrame dark = m.renderer.render(ch, eye, rc, {}, frame_number);
+      ce.dark =
+          raster::HdrFrame(ch.width_px, ch.height_px, ch.horizontal_fov_deg, ch.vertical_fov_deg);
+      integrate(dark, ce.dark);
+    }
+
+    // Where every light was drawn.
+    ce.lights.reserve(rf.splats.size() + field.points.size());
+    const auto base = [&](std::uint32_t id, DisplayPath path) {
+      const ScheduledLight& l = *by_id.at(id);
+      DrawnLight d;
+      d.id = id, d.kind = l.kind, d.path = path, d.channel = static_cast<std::uint16_t>(k);
+      d.range_m = l.range_m, d.visibility = l.visibility_ratio;
+      return d;
+    };
+    for (const raster::RasterSplat& s : rf.splats) {
+      DrawnLight d = base(s.id, DisplayPath::raster);
+      d.x_px = s.x_px, d.y_px = s.y_px, d.sigma_px = s.sigma_px, d.radius_px = s.radius_px;
+      d.background_cd_m2 = s.background_cd_m2, d.target_lx = s.target_lx, d.clipped = s.clipped;
+      ce.lights.push_back(d);
+    }
+    std::unordered_map<std::uint32_t, double> background_of;
+    for (std::size_t i = 0; i < beam_lights.size(); ++i) {
+      background_of[beam_lights[i].id] = rf.overlay_background_cd_m2[i];
+    }
+    for (std::size_t i = 0; i < field.points.size() && i < ce.beam.points; ++i) {
+      const calligraphic::FieldPoint& p = field.points[i];
+      DrawnLight d = base(p.light_id, DisplayPath::calligraphic);
+      const Landing at = m.beam.landing(p.dac_x, p.dac_y);
+      const raster::PointSpreadProfile& spot = m.beam.spot(p.beam.current_level);
+      d.x_px = at.x_px, d.y_px = at.y_px, d.sigma_px = spot.sigma_px(),
+      d.radius_px = spot.radius_px();
+      d.background_cd_m2 = background_of.at(p.light_id);
+      d.target_lx = p.delivered_lx, d.clipped = p.clipped;
+      ce.lights.push_back(d);
+    }
+    out.channels.push_back(std::move(ce));
+  }
+  return out;
+}
+
+}  // namespace caligo::emulator

@@ -1,0 +1,206 @@
+// The emulated display's two halves, and the photometer that reads it.
+#include "caligo/emulator/display_emulation.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "caligo/core/conditions.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/core/threshold.hpp"
+#include "caligo/emulator/emulator.hpp"
+#include "caligo/emulator/verifier.hpp"
+#include "caligo/raster/dither.hpp"
+#include "emulator_test_support.hpp"
+
+namespace caligo::emulator {
+namespace {
+
+// Every code decodes to the light the dither aimed with: the EOTF at c / 255.
+TEST(VideoDecoder, EveryCodeIsTheEotfsLight) {
+  const raster::Eotf eotf = raster::Eotf::gamma(2.4, CandelaPerM2(0.5), CandelaPerM2(48.0));
+  const VideoDecoder dec(eotf);
+  for (int c = 0; c < 256; ++c) {
+    EXPECT_EQ(dec.luminance(static_cast<std::uint8_t>(c)),
+              static_cast<float>(eotf.luminance(c / 255.0).value()));
+  }
+  EXPECT_FLOAT_EQ(dec.luminance(0), 0.5f);
+  EXPECT_FLOAT_EQ(dec.luminance(255), 48.0f);
+}
+
+// Video dithered from a float frame decodes, averaged over 16 × 16 patches, back to the float
+// frame's light; and the decoding does not depend on the thread count.
+TEST(VideoDecoder, DitheredVideoDecodesToItsLightWhateverTheThreads) {
+  const raster::Eotf eotf = raster::default_display().eotf;
+  const int w = 512, h = 256;
+  std::vector<float> lum(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x)
+      lum[static_cast<std::size_t>(y) * w + x] = 0.02f + 0.03f * static_cast<float>(x / 16);
+  }
+  std::vector<std::uint8_t> video(lum.size());
+  raster::dither_to_8bit(lum, w, h, eotf, 3, video);
+  const VideoDecoder dec(eotf);
+  std::vector<float> one(lum.size()), two(lum.size()), five(lum.size());
+  dec.decode(video, one, 1);
+  dec.decode(video, two, 2);
+  dec.decode(video, five, 5);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, five);
+  for (int px = 0; px < w; px += 16) {
+    double sum = 0.0, want = 0.0;
+    for (int y = 0; y < 16; ++y) {
+      for (int x = px; x < px + 16; ++x) {
+        sum += one[static_cast<std::size_t>(y) * w + x];
+        want += lum[static_cast<std::size_t>(y) * w + x];
+      }
+    }
+    EXPECT_NEAR(sum / want, 1.0, 0.01) << "patch at x = " << px;
+  }
+  std::vector<float> wrong(3);
+  EXPECT_THROW(dec.decode(video, wrong), std::invalid_argument);
+  EXPECT_THROW(dec.decode(video, one, 0), std::invalid_argument);
+}
+
+// The beam lands where the host aimed it: landing() inverts the projector's geometry (with a
+// radial correction) to within the DAC's half-code rounding.
+TEST(BeamEmulator, LandingInvertsTheDeflectionMap) {
+  calligraphic::CalligraphicProjector p = calligraphic::default_projector();
+  p.scale_x = 0.9, p.scale_y = 0.85, p.offset_x = 0.02, p.offset_y = -0.03;
+  p.k1 = 0.06, p.k2 = -0.01;
+  const int w = 1920, h = 1200;
+  const BeamEmulator beam(p, w, h, 60.0, 39.0);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> ux(0.0, w), uy(0.0, h);
+  for (int i = 0; i < 2000; ++i) {
+    const double x = ux(rng), y = uy(rng);
+    const auto d = p.deflect(2.0 * x / w - 1.0, 1.0 - 2.0 * y / h);
+    ASSERT_TRUE(d.has_value());
+    const auto dx = static_cast<std::int16_t>(std::lround(d->x * 32767.0));
+    const auto dy = static_cast<std::int16_t>(std::lround(d->y * 32767.0));
+    const Landing at = beam.landing(dx, dy);
+    // Half a DAC code is 1/65534 of the half-range: under 0.02 px here.
+    EXPECT_NEAR(at.x_px, x, 0.03) << i;
+    EXPECT_NEAR(at.y_px, y, 0.03) << i;
+  }
+}
+
+// The beam's energy all reaches the eye: Σ ΔL Ω over the frame is Σ k I t of the dwells, and
+// a dwell beyond the frame's edge loses exactly what falls outside.
+TEST(BeamEmulator, EveryDwellsEnergyReachesTheFrame) {
+  const calligraphic::CalligraphicProjector p = calligraphic::default_projector();
+  const BeamEmulator beam(p, 640, 400, 60.0, 39.0);
+  const firmware::BeamModel model = beam_model_of(p);
+  firmware::BeamSequencer seq(model, 100);
+  std::vector<protocol::WirePoint> list;
+  std::mt19937 rng(9);
+  std::uniform_int_distribution<int> pos(-30000, 30000), code(0, 60000);
+  for (int i = 0; i < 50; ++i) {
+    list.push_back({static_cast<std::int16_t>(pos(rng)), static_cast<std::int16_t>(pos(rng)),
+                    static_cast<std::uint16_t>(code(rng)), false});
+  }
+  const auto cmds = seq.sequence(list, 2500000);
+  raster::HdrFrame frame(640, 400, 60.0, 39.0);
+  frame.fill(CandelaPerM2(0.0));
+  const BeamFieldReport r = beam.accumulate(cmds, seq, 2.5e-3, frame);
+  EXPECT_EQ(r.points, 50u);
+  EXPECT_FALSE(r.overrun);
+  EXPECT_GT(r.energy_lx, 0.0);
+  EXPECT_NEAR(r.landed_lx / r.energy_lx, 1.0, 1e-9);
+  EXPECT_NEAR(frame.excess_illuminance(CandelaPerM2(0.0)).value() / r.energy_lx, 1.0, 1e-5);
+  // A spot centred on the left edge: half of it lands.
+  raster::HdrFrame edge(640, 400, 60.0, 39.0);
+  edge.fill(CandelaPerM2(0.0));
+  firmware::BeamSequencer one(model, 4);
+  const protocol::WirePoint at_edge{-32767, 0, 40000, false};
+  const auto c2 = one.sequence(std::span(&at_edge, 1), 2500000);
+  const BeamFieldReport half = beam.accumulate(c2, one, 2.5e-3, edge);
+  EXPECT_NEAR(half.landed_lx / half.energy_lx, 0.5, 0.01);
+}
+
+// The photometer: known lights splatted onto a background come back with their illuminance;
+// lights two pixels apart are separated by the joint fit; lights on top of one another are
+// reported unresolved rather than split by guess.
+TEST(MeasureLights, KnownLightsComeBackAndBlendsAreFlagged) {
+  const IcaoThreshold icao;
+  raster::HdrFrame dark(400, 200, 30.0, 15.0), lit(400, 200, 30.0, 15.0);
+  for (int y = 0; y < 200; ++y) {
+    for (int x = 0; x < 400; ++x)
+      dark.at(x, y) = lit.at(x, y) = 0.5f + 0.001f * static_cast<float>(y);
+  }
+  const raster::PointSpreadProfile wide(1.1, 4), narrow(0.45, 2);
+  struct Put {
+    double x, y, lx;
+    const raster::PointSpreadProfile* p;
+  };
+  const Put put[] = {{50.3, 40.7, 2e-6, &wide},   {120.9, 80.1, 5e-6, &narrow},
+                     {200.5, 100.5, 1e-6, &wide}, {202.6, 100.9, 3e-6, &narrow},  // 2 px apart
+                     {300.2, 60.2, 2e-6, &wide},  {300.3, 60.25, 2e-6, &wide}};   // on top
+  std::vector<DrawnLight> drawn;
+  for (std::size_t i = 0; i < std::size(put); ++i) {
+    raster::splat(lit, put[i].x, put[i].y, Lux(put[i].lx), *put[i].p);
+    DrawnLight d;
+    d.id = static_cast<std::uint32_t>(i);
+    d.x_px = put[i].x, d.y_px = put[i].y;
+    d.sigma_px = put[i].p->sigma_px(), d.radius_px = put[i].p->radius_px();
+    drawn.push_back(d);
+  }
+  const std::vector<LightMeasurement> m = measure_lights(lit, dark, drawn, icao);
+  ASSERT_EQ(m.size(), drawn.size());
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_TRUE(m[i].resolved) << i;
+    EXPECT_NEAR(m[i].delivered_lx / put[i].lx, 1.0, 2e-3) << i;
+    EXPECT_NEAR(m[i].background_cd_m2, 0.5 + 0.001 * std::floor(put[i].y), 0.003) << i;
+  }
+  EXPECT_EQ(m[2].group, m[3].group);
+  EXPECT_FALSE(m[4].resolved);
+  EXPECT_FALSE(m[5].resolved);
+  EXPECT_FALSE(m[4].seen);
+  EXPECT_NEAR((m[4].delivered_lx + m[5].delivered_lx) / 4e-6, 1.0, 2e-3);
+  // V_d against the measured background.
+  EXPECT_NEAR(m[0].display_visibility,
+              m[0].delivered_lx / icao.threshold(CandelaPerM2(m[0].background_cd_m2)).value(),
+              1e-12);
+  // Bad input: frames of two sizes, NaN under a light, a light with no footprint.
+  raster::HdrFrame other(10, 10, 30.0, 15.0);
+  EXPECT_THROW(measure_lights(lit, other, drawn, icao), std::invalid_argument);
+  raster::HdrFrame nan = lit;
+  nan.at(50, 40) = std::nanf("");
+  EXPECT_THROW(measure_lights(nan, dark, drawn, icao), std::invalid_argument);
+  std::vector<DrawnLight> bad = drawn;
+  bad[0].sigma_px = 0.0;
+  EXPECT_THROW(measure_lights(lit, dark, bad, icao), std::invalid_argument);
+}
+
+// Same inputs, bit-identical frames, whatever the decoding threads.
+TEST(HybridEmulator, DeterministicWhateverTheThreadCount) {
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  const raster::DisplayProfile display = raster::default_display();
+  ConditionInputs in;
+  in.rvr = feet(1200.0);
+  const Conditions c = resolve_conditions(scene, icao, in);
+  const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+  EmulatorOptions one, two;
+  one.threads = 1, two.threads = 2;
+  one.integration_fields = two.integration_fields = 2;
+  const HybridEmulator a(scene, test::channels_for(display, 1), display,
+                         calligraphic::default_projector(), icao, one);
+  const HybridEmulator b(scene, test::channels_for(display, 1), display,
+                         calligraphic::default_projector(), icao, two);
+  const EmulatedFrame fa = a.emulate(c, eye, DrawMode::mixed, 7);
+  const EmulatedFrame fb = b.emulate(c, eye, DrawMode::mixed, 7);
+  ASSERT_EQ(fa.channels.size(), 1u);
+  const auto la = fa.channels[0].composite.luminance(), lb = fb.channels[0].composite.luminance();
+  EXPECT_TRUE(std::equal(la.begin(), la.end(), lb.begin(), lb.end()));
+  EXPECT_EQ(fa.channels[0].video, fb.channels[0].video);
+  EXPECT_GT(fa.channels[0].raster_lights, 0);
+  EXPECT_GT(fa.channels[0].calligraphic_lights, 0);
+  EXPECT_EQ(fa.channels[0].firmware_list, 1u);
+  EXPECT_THROW(parse_draw_mode("vector"), std::invalid_argument);
+  EXPECT_EQ(parse_draw_mode("calligraphic"), DrawMode::calligraphic);
+}
+
+}  // namespace
+}  // namespace caligo::emulator

@@ -1,0 +1,65 @@
+// The verifier's acceptance: on the emulated hybrid display, in all three modes, the farthest
+// seen edge light stands within one light spacing of the RVR set, and each light delivers the
+// same illuminance whichever path drew it.
+#include "caligo/emulator/verifier.hpp"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "caligo/calligraphic/projector.hpp"
+#include "caligo/core/conditions.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/core/threshold.hpp"
+#include "caligo/core/view.hpp"
+#include "caligo/raster/display.hpp"
+#include "emulator_test_support.hpp"
+
+namespace caligo::emulator {
+namespace {
+
+struct Case {
+  double rvr_ft;
+  double background_cd_m2;
+};
+
+class OnTheEmulatedDisplay : public ::testing::TestWithParam<Case> {};
+
+TEST_P(OnTheEmulatedDisplay, EveryModeShowsTheRvrAndTheSameEnergies) {
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  const raster::DisplayProfile display = raster::default_display();
+  const HybridEmulator emu(scene, test::channels_for(display, 3), display,
+                           calligraphic::default_projector(), icao);
+  ConditionInputs in;
+  in.rvr = feet(GetParam().rvr_ft);
+  in.background = CandelaPerM2(GetParam().background_cd_m2);
+  const Conditions c = resolve_conditions(scene, icao, in);
+  ASSERT_EQ(c.extinction.governing, GoverningLaw::allard);
+  const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+  const Verification v = verify(emu, c, eye, in.rvr.value());
+  ASSERT_EQ(v.modes.size(), 3u);
+  for (const ModeVerification& m : v.modes) {
+    SCOPED_TRACE(std::string(to_string(m.mode)));
+    EXPECT_GT(m.lights_seen, 10);
+    EXPECT_LE(std::fabs(m.rvr_seen_m - in.rvr.value()), v.edge_spacing_m);
+    EXPECT_FALSE(m.beam_overrun);
+  }
+  EXPECT_EQ(v.modes[0].calligraphic_lights, 0);
+  EXPECT_EQ(v.modes[1].raster_lights, 0);
+  EXPECT_GT(v.modes[2].raster_lights, 0);
+  EXPECT_GT(v.modes[2].calligraphic_lights, 0);
+  EXPECT_GE(v.compared, 10);
+  EXPECT_LE(v.max_energy_error, 0.02);
+  EXPECT_LE(v.mixed_max_energy_error, 0.02);
+  EXPECT_TRUE(v.beam_keeps_rising);
+  EXPECT_TRUE(v.pass);
+}
+
+INSTANTIATE_TEST_SUITE_P(RvrDayNight, OnTheEmulatedDisplay,
+                         ::testing::Values(Case{700, 1e-3}, Case{1200, 1e-3}, Case{1800, 1e-3},
+                                           Case{2400, 1e-3}, Case{700, 1e3}, Case{1200, 1e3},
+                                           Case{1800, 1e3}, Case{2400, 1e3}));
+
+}  // namespace
+}  // namespace caligo::emulator
