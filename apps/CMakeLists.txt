@@ -4,6 +4,7 @@ add_executable(caligo
   caligo/cli_support.cpp
   caligo/condition_args.cpp
   caligo/display_command.cpp
+  caligo/emulate_commands.cpp
   caligo/projector_commands.cpp
   caligo/render_command.cpp
   caligo/rvr_command.cpp
@@ -11,5 +12,5 @@ add_executable(caligo
   caligo/sky_args.cpp
   caligo/sky_command.cpp
 )
-target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware caligo::emulator CLI11::CLI11 nlohmann_json::nlohmann_json
                                      caligo::warnings)

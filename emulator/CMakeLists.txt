@@ -1,6 +1,7 @@
 add_library(caligo_emulator
   src/display_emulation.cpp
   src/emulator.cpp
+  src/report.cpp
   src/verifier.cpp
 )
 add_library(caligo::emulator ALIAS caligo_emulator)

@@ -16,20 +16,6 @@
 namespace caligo::cli {
 namespace {
 
-calligraphic::CalligraphicProjector projector_from_option(const std::string& value) {
-  if (value == "default") return calligraphic::default_projector();
-  try {
-    const std::string text =
-        toml_support::read_text_file<calligraphic::ProjectorError>(value, "display file");
-    std::optional<calligraphic::CalligraphicProjector> p =
-        calligraphic::parse_projector(text, value);
-    if (!p) throw UsageError("--display: " + value + " has no [calligraphic] table");
-    return *p;
-  } catch (const calligraphic::ProjectorError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-}
-
 void add_info_command(CLI::App& ilda) {
   struct Args {
     std::string file;

@@ -24,6 +24,12 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A check the command made failed (exit code 1); what failed has been printed.
+class CheckFailed : public std::exception {
+ public:
+  [[nodiscard]] const char* what() const noexcept override { return "a check failed"; }
+};
+
 using Json = nlohmann::ordered_json;
 
 // Parse `text`, given for `option`, with one of the core unit parsers; a failure becomes a

@@ -3,6 +3,7 @@
 
 #include <memory>
 
+#include "caligo/core/toml_reader.hpp"
 #include "caligo/raster/display.hpp"
 #include "cli_support.hpp"
 #include "instrument_args.hpp"
@@ -13,6 +14,20 @@ raster::DisplayProfile display_from_option(const std::string& value) {
   try {
     return value == "default" ? raster::default_display() : raster::load_display(value);
   } catch (const raster::DisplayError& e) {
+    throw UsageError(std::string("--display: ") + e.what());
+  }
+}
+
+calligraphic::CalligraphicProjector projector_from_option(const std::string& value) {
+  if (value == "default") return calligraphic::default_projector();
+  try {
+    const std::string text =
+        toml_support::read_text_file<calligraphic::ProjectorError>(value, "display file");
+    std::optional<calligraphic::CalligraphicProjector> p =
+        calligraphic::parse_projector(text, value);
+    if (!p) throw UsageError("--display: " + value + " has no [calligraphic] table");
+    return *p;
+  } catch (const calligraphic::ProjectorError& e) {
     throw UsageError(std::string("--display: ") + e.what());
   }
 }

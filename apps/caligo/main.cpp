@@ -9,6 +9,7 @@
 #include "calligraphic_command.hpp"
 #include "cli_support.hpp"
 #include "display_command.hpp"
+#include "emulate_commands.hpp"
 #include "projector_commands.hpp"
 #include "render_command.hpp"
 #include "rvr_command.hpp"
@@ -31,6 +32,9 @@ int main(int argc, char** argv) {
   add_ilda_command(app);
   add_projectord_command(app);
   add_send_command(app);
+  add_emulate_command(app);
+  add_check_command(app);
+  add_demo_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -42,6 +46,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     app.exit(e);  // prints CLI11's message naming the option
     return kExitBadInput;
+  } catch (const CheckFailed&) {
+    return kExitCheckFailed;
   } catch (const UsageError& e) {
     std::cerr << "caligo: error: " << e.what() << "\n";
     return kExitBadInput;

@@ -29,6 +29,24 @@ void blit(std::span<const T> src, int w, int h, std::vector<T>& dst, int dst_w, 
 
 }  // namespace
 
+std::vector<raster::ExrNamedAttribute> exr_condition_attributes(
+    const PipelineSetup& setup, const raster::DisplayProfile& display) {
+  const Conditions& c = setup.conditions;
+  return {{"caligo.scene", setup.scene.name},
+          {"caligo.rvr_m", setup.rvr_m},
+          {"caligo.sigma_per_m", c.extinction.sigma.value()},
+          {"caligo.mor_m", c.extinction.mor.value()},
+          {"caligo.governing", std::string(to_string(c.extinction.governing))},
+          {"caligo.background_cd_m2", c.background.value()},
+          {"caligo.ambient_lx", c.ambient_illuminance().value()},
+          {"caligo.threshold_model", std::string(setup.threshold->name())},
+          {"caligo.light_step", static_cast<double>(c.light_step)},
+          {"caligo.time", c.sky ? format_iso8601(c.sky->time) : std::string("none")},
+          {"caligo.display", display.name},
+          {"caligo.display_peak_cd_m2", display.eotf.peak().value()},
+          {"caligo.display_black_cd_m2", display.eotf.black().value()}};
+}
+
 void add_render_command(CLI::App& app) {
   struct Args {
     ConditionArgs conditions;
@@ -120,23 +138,10 @@ void add_render_command(CLI::App& app) {
       raster::write_png_gray8(args->out, total_w, h, video);
       if (!args->exr.empty()) {
         const raster::ExrLayer layers[] = {{"scene.Y", scene_y}, {"display.Y", display_y}};
-        std::vector<raster::ExrNamedAttribute> attrs{
-            {"caligo.scene", setup.scene.name},
-            {"caligo.rvr_m", setup.rvr_m},
-            {"caligo.sigma_per_m", c.extinction.sigma.value()},
-            {"caligo.mor_m", c.extinction.mor.value()},
-            {"caligo.governing", std::string(to_string(c.extinction.governing))},
-            {"caligo.background_cd_m2", c.background.value()},
-            {"caligo.ambient_lx", rc.ambient.value()},
-            {"caligo.threshold_model", std::string(setup.threshold->name())},
-            {"caligo.light_step", static_cast<double>(c.light_step)},
-            {"caligo.time", c.sky ? format_iso8601(c.sky->time) : std::string("none")},
-            {"caligo.display", display.name},
-            {"caligo.display_peak_cd_m2", display.eotf.peak().value()},
-            {"caligo.display_black_cd_m2", display.eotf.black().value()},
-            {"caligo.display_background_cd_m2", shown_background.value()},
-            {"caligo.frame", static_cast<double>(args->frame)},
-            {"caligo.channels", static_cast<double>(n)}};
+        std::vector<raster::ExrNamedAttribute> attrs = exr_condition_attributes(setup, display);
+        attrs.push_back({"caligo.display_background_cd_m2", shown_background.value()});
+        attrs.push_back({"caligo.frame", static_cast<double>(args->frame)});
+        attrs.push_back({"caligo.channels", static_cast<double>(n)});
         raster::write_exr(args->exr, total_w, h, layers, attrs);
       }
     } catch (const raster::ImageError& e) {

@@ -200,6 +200,7 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
         raster::HdrFrame(1, 1, ch.horizontal_fov_deg, ch.vertical_fov_deg),
         {},
         {},
+        {},
         {}};
     ce.raster_s = raster_s;
     ce.field_s = field_s;
@@ -307,6 +308,7 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
       d.target_lx = p.delivered_lx, d.clipped = p.clipped;
       ce.lights.push_back(d);
     }
+    ce.field = std::move(field);
     out.channels.push_back(std::move(ce));
   }
   return out;

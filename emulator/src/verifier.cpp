@@ -274,14 +274,25 @@ ModeVerification verify_mode(const EmulatedFrame& frame, const ThresholdModel& t
 Verification verify(const HybridEmulator& emulator, const Conditions& conditions,
                     const EyePoint& eye, double rvr_set_m, std::uint64_t frame_number,
                     VerificationLimits limits) {
+  std::vector<EmulatedFrame> frames;
+  for (const DrawMode m : kDrawModes)
+    frames.push_back(emulator.emulate(conditions, eye, m, frame_number));
+  return verify_frames(frames, emulator.threshold(), conditions, rvr_set_m, limits);
+}
+
+Verification verify_frames(std::span<const EmulatedFrame> frames, const ThresholdModel& threshold,
+                           const Conditions& conditions, double rvr_set_m,
+                           VerificationLimits limits) {
+  if (frames.size() != 3 || frames[0].mode != DrawMode::raster ||
+      frames[1].mode != DrawMode::calligraphic || frames[2].mode != DrawMode::mixed) {
+    throw std::invalid_argument(
+        "verifier: give the raster, calligraphic and mixed frames, in order");
+  }
   Verification out;
   out.rvr_set_m = rvr_set_m;
   out.edge_spacing_m = kEdgeLightSpacingM;
   out.lights_govern = conditions.extinction.governing == GoverningLaw::allard;
-  for (const DrawMode m : kDrawModes) {
-    const EmulatedFrame f = emulator.emulate(conditions, eye, m, frame_number);
-    out.modes.push_back(verify_mode(f, emulator.threshold()));
-  }
+  for (const EmulatedFrame& f : frames) out.modes.push_back(verify_mode(f, threshold));
   // Light by light: all-raster against all-calligraphic.
   const auto index = [](const ModeVerification& v) {
     std::unordered_map<std::uint32_t, const LightMeasurement*> by_id;

@@ -20,6 +20,7 @@
 #include <string_view>
 #include <vector>
 
+#include "caligo/calligraphic/display_list.hpp"
 #include "caligo/calligraphic/projector.hpp"
 #include "caligo/core/conditions.hpp"
 #include "caligo/core/scene.hpp"
@@ -61,6 +62,7 @@ struct ChannelEmulation {
   raster::HdrFrame dark;       // the same with every light off (when asked for)
   std::vector<std::uint8_t> video;
   std::vector<DrawnLight> lights;  // raster first, then calligraphic in beam order
+  calligraphic::Field field;       // the display list the host built (and the firmware drew)
   BeamFieldReport beam;
   int raster_lights = 0, calligraphic_lights = 0;
   int shed_to_raster = 0;      // by the display list's exact budget (after the scheduler's)

@@ -103,7 +103,13 @@ Verification verify(const HybridEmulator& emulator, const Conditions& conditions
                     const EyePoint& eye, double rvr_set_m, std::uint64_t frame_number = 0,
                     VerificationLimits limits = {});
 
-// The same from frames already emulated (one per mode, each with its dark frame).
+// The same from frames already emulated at those conditions: raster, calligraphic and mixed, in
+// that order, each with its dark frame (std::invalid_argument otherwise).
+Verification verify_frames(std::span<const EmulatedFrame> frames, const ThresholdModel& threshold,
+                           const Conditions& conditions, double rvr_set_m,
+                           VerificationLimits limits = {});
+
+// One mode's measurements (the frame with its dark frame).
 ModeVerification verify_mode(const EmulatedFrame& frame, const ThresholdModel& threshold);
 
 }  // namespace caligo::emulator

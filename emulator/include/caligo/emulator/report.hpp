@@ -1,0 +1,36 @@
+// The verifier's report as one self-contained HTML page (no scripts, no external files): tables
+// and SVG plots — threshold functions against background luminance, the delivered visibility of
+// every light against its distance in each mode with the RVR marked, and the per-light energy
+// difference between the two paths.
+//
+// Every plot is an <svg class="plot"> whose data-signature attribute names the colour of the band
+// across its top, so that a test can find each plot in a screenshot of the page.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "caligo/core/threshold.hpp"
+#include "caligo/emulator/verifier.hpp"
+
+namespace caligo::emulator {
+
+struct ReportCase {
+  std::string label;  // e.g. "CAT II by night"
+  Verification verification;
+  double background_cd_m2 = 0.0;  // the real-world horizon
+  double sigma_per_m = 0.0;
+};
+
+struct ReportInput {
+  std::string title = "caligo verification";
+  std::string scene, display, threshold_model;
+  // The curves of the first plot, by label (the models must outlive the call).
+  std::vector<std::pair<std::string, const ThresholdModel*>> thresholds;
+  std::vector<ReportCase> cases;
+};
+
+std::string html_report(const ReportInput& input);
+
+}  // namespace caligo::emulator
