@@ -19,3 +19,7 @@ target_link_libraries(caligo_calligraphic_bench PRIVATE caligo::calligraphic ben
 add_executable(caligo_protocol_bench protocol_bench.cpp)
 target_link_libraries(caligo_protocol_bench PRIVATE caligo::protocol caligo::firmware benchmark::benchmark
                                             caligo::warnings)
+
+add_executable(caligo_emulator_bench emulator_bench.cpp)
+target_link_libraries(caligo_emulator_bench PRIVATE caligo::emulator benchmark::benchmark
+                                            caligo::warnings)

@@ -333,8 +333,8 @@ std::string html_report(const ReportInput& in) {
       pts.emplace_back(cmp.range_m, 100.0 * (cmp.calligraphic_lx - cmp.raster_lx) / cmp.raster_lx);
     }
     err.points(pts, kColours[4], "lights within both ceilings");
-    err.hline(2.0, "#c62828", "±2 % tolerance");
-    err.hline(-2.0, "#c62828", "");
+    err.hline(2.0, "#888888", "±2 % tolerance");
+    err.hline(-2.0, "#888888", "");
     h << err.svg();
   }
   h << "</body></html>\n";

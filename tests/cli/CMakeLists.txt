@@ -218,3 +218,33 @@ caligo_cli_test(send_nobody_listening 2 "--projector: TCP 127\\.0\\.0\\.1:1: con
   send --projector tcp://127.0.0.1:1)
 caligo_cli_test(projectord_not_loopback 2 "--listen: 0\\.0\\.0\\.0 is not loopback"
   projectord --listen 0.0.0.0:7700)
+
+# caligo emulate, check and demo: the emulated hybrid display and its verifier.
+set(EMU_OUT ${CMAKE_CURRENT_BINARY_DIR}/emulate)
+file(MAKE_DIRECTORY ${EMU_OUT})
+caligo_cli_test(emulate_json_keys 0 "\"mode\": \"mixed\",\n +\"raster_lights\": [1-9][0-9]*,\n +\"calligraphic_lights\": [1-9][0-9]*,.*\"beam_used_s\": .*\"stage_s\": \\{.*\"emulate\": .*\"exr\": "
+  emulate --channels 1 --rvr 1200ft --json --exr ${EMU_OUT}/mixed.exr --png ${EMU_OUT}/mixed.png)
+caligo_cli_test(emulate_all_raster 0 "raster_lights +[1-9][0-9]*\ncalligraphic_lights +0\n"
+  emulate --channels 1 --mode raster --exr ${EMU_OUT}/raster.exr)
+caligo_cli_test(emulate_bad_mode 2 "--mode: vector not in"
+  emulate --mode vector --exr ${EMU_OUT}/x.exr)
+caligo_cli_test(emulate_needs_exr 2 "--exr is required" emulate)
+caligo_cli_test(emulate_no_projector 2 "--display: .*small_display\\.toml has no \\[calligraphic\\] table"
+  emulate --display ${DATA}/small_display.toml --exr ${EMU_OUT}/x.exr)
+caligo_cli_test(emulate_unwritable 2 "/nonexistent-dir/x\\.exr"
+  emulate --channels 1 --exr /nonexistent-dir/x.exr)
+caligo_cli_test(check_passes 0 "\"modes\": \\{\n +\"raster\": \\{\n +\"farthest_visible_m\": \\{.*\"lights_seen\": [1-9][0-9]*,.*\"max_energy_error\": 0\\.00[0-9]+.*\"pass\": true\n"
+  check --channels 1 --rvr 1800ft --background 1000cd/m2 --json)
+# The instrument told its edge lights give 30 000 cd when the airport's give 10 000: the display
+# shows the lights fading well short of the RVR, and the check says so.
+caligo_cli_test(check_fails_on_wrong_instrument 1 "\"pass\": false"
+  check --channels 1 --rvr 1200ft --light 30kcd --json)
+caligo_cli_test(check_unwritable_report 2 "--report: cannot write /nonexistent-dir/r\\.html"
+  check --channels 1 --report /nonexistent-dir/r.html)
+add_test(NAME cli.report_in_browser
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/report_in_browser.sh $<TARGET_FILE:caligo>
+                 ${CMAKE_CURRENT_BINARY_DIR}/report_in_browser)
+set_tests_properties(cli.report_in_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+caligo_cli_test(demo_table 0 "CAT I by night +1800 ft .*pass\n.*CAT IIIa by day +700 ft .*pass\n"
+  demo --out ${EMU_OUT}/demo)
+set_tests_properties(cli.demo_table PROPERTIES TIMEOUT 900)
