@@ -89,7 +89,10 @@ endif()
 
 add_executable(caligo_emulator_tests
   emulator/display_emulation_test.cpp
+  emulator/portable_calibration_test.cpp
   emulator/verifier_test.cpp
 )
 target_link_libraries(caligo_emulator_tests PRIVATE caligo::emulator GTest::gtest_main caligo::warnings)
+target_compile_definitions(caligo_emulator_tests PRIVATE
+  CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(caligo_emulator_tests DISCOVERY_TIMEOUT 60)
