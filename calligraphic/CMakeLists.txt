@@ -9,4 +9,4 @@ target_include_directories(caligo_calligraphic PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(caligo_calligraphic
   PUBLIC caligo::core caligo::protocol
-  PRIVATE caligo::warnings)
+  PRIVATE $<BUILD_INTERFACE:caligo::warnings>)

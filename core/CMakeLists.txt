@@ -18,7 +18,7 @@ target_include_directories(caligo_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(caligo_core
   PUBLIC glm::glm tomlplusplus::tomlplusplus  # toml_reader.hpp is public: other modules read TOML
-  PRIVATE caligo::warnings)
+  PRIVATE $<BUILD_INTERFACE:caligo::warnings>)
 target_compile_features(caligo_core PUBLIC cxx_std_20)
 # The scheduler's per-light kernel must vectorise: sqrt without the errno path, and compares
 # and selects that may be if-converted (neither changes a result: caligo reads no errno and traps

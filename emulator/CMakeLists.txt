@@ -9,4 +9,4 @@ target_include_directories(caligo_emulator PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(caligo_emulator
   PUBLIC caligo::core caligo::raster caligo::calligraphic caligo::firmware
-  PRIVATE caligo::warnings)
+  PRIVATE $<BUILD_INTERFACE:caligo::warnings>)

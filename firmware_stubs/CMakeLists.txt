@@ -6,4 +6,4 @@ add_library(caligo::firmware ALIAS caligo_firmware)
 target_include_directories(caligo_firmware PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 # Firmware depends on the protocol only, as real firmware would.
-target_link_libraries(caligo_firmware PUBLIC caligo::protocol PRIVATE caligo::warnings)
+target_link_libraries(caligo_firmware PUBLIC caligo::protocol PRIVATE $<BUILD_INTERFACE:caligo::warnings>)

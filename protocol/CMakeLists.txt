@@ -9,4 +9,4 @@ add_library(caligo_protocol
 add_library(caligo::protocol ALIAS caligo_protocol)
 target_include_directories(caligo_protocol PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(caligo_protocol PRIVATE caligo::warnings)
+target_link_libraries(caligo_protocol PRIVATE $<BUILD_INTERFACE:caligo::warnings>)

@@ -14,7 +14,7 @@ find_package(PNG REQUIRED)
 find_package(OpenEXR 3 CONFIG REQUIRED)
 target_link_libraries(caligo_raster
   PUBLIC caligo::core
-  PRIVATE caligo::warnings PNG::PNG OpenEXR::OpenEXR)
+  PRIVATE $<BUILD_INTERFACE:caligo::warnings> PNG::PNG OpenEXR::OpenEXR)
 # The per-pixel loops (tone map, toe, dither) vectorise only without errno and trap semantics;
 # neither changes a result bit (no fast-math: IEEE operations, no contraction).
 set_source_files_properties(src/renderer.cpp src/dither.cpp PROPERTIES

@@ -96,3 +96,13 @@ target_link_libraries(caligo_emulator_tests PRIVATE caligo::emulator GTest::gtes
 target_compile_definitions(caligo_emulator_tests PRIVATE
   CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(caligo_emulator_tests DISCOVERY_TIMEOUT 60)
+
+# caligo as another project uses it: install, then build and run examples/emulate-in-tests against
+# the installed package (CMake and pkg-config). Sanitized and fuzzing builds install instrumented
+# libraries that a plain consumer cannot link, so it runs in the plain builds only.
+if(NOT CALIGO_SANITIZE AND NOT CALIGO_FUZZ)
+  add_test(NAME install.consumer
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
+  set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
+endif()
