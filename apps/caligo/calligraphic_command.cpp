@@ -58,6 +58,30 @@ void add_info_command(CLI::App& ilda) {
 
 }  // namespace
 
+std::vector<double> displayed_backgrounds(const PipelineSetup& setup,
+                                          const raster::DisplayProfile& display,
+                                          const Channel& channel,
+                                          std::span<const ScheduledLight> lights) {
+  std::vector<double> background;
+  if (lights.empty()) return background;
+  background.reserve(lights.size());
+  const Conditions& c = setup.conditions;
+  const Lux ambient = c.ambient_illuminance();
+  const double scale = raster::tone_map_scale(raster::display_tone_map(display), ambient);
+  const raster::SurfaceRenderer surfaces(setup.scene);
+  raster::HdrFrame frame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
+                         channel.vertical_fov_deg);
+  surfaces.render(frame, channel_basis(setup.eye, channel), setup.eye,
+                  {ambient, c.background, c.extinction.sigma});
+  for (const ScheduledLight& l : lights) {
+    const int x = std::clamp(static_cast<int>(l.screen_x_px), 0, channel.width_px - 1);
+    const int y = std::clamp(static_cast<int>(l.screen_y_px), 0, channel.height_px - 1);
+    const double shown = raster::display_toe(scale * frame.at(x, y), display.eotf.black().value());
+    background.push_back(std::max(shown, 1e-6));
+  }
+  return background;
+}
+
 void add_calligraphic_command(CLI::App& app) {
   struct Args {
     ConditionArgs conditions;
@@ -85,12 +109,6 @@ void add_calligraphic_command(CLI::App& app) {
     const LightpointScheduler scheduler(setup.scene, setup.channels);
     const FrameSchedule schedule = scheduler.schedule(setup.conditions.frame(setup.eye));
 
-    // The displayed background at each light: the raster channel's surfaces and fog, through the
-    // display's tone map and toe (what the calligraphic lights are drawn over).
-    const Conditions& c = setup.conditions;
-    const Lux ambient = c.ambient_illuminance();
-    const double scale = raster::tone_map_scale(raster::display_tone_map(display), ambient);
-    const raster::SurfaceRenderer surfaces(setup.scene);
     const calligraphic::DisplayListBuilder builder(projector, *setup.threshold);
 
     Json channels = Json::array();
@@ -103,21 +121,7 @@ void add_calligraphic_command(CLI::App& app) {
     for (std::size_t k = 0; k < setup.channels.size(); ++k) {
       const Channel& ch = setup.channels[k];
       const std::vector<ScheduledLight>& lights = schedule.channels[k].calligraphic;
-      std::vector<double> background;
-      background.reserve(lights.size());
-      if (!lights.empty()) {
-        raster::HdrFrame frame(ch.width_px, ch.height_px, ch.horizontal_fov_deg,
-                               ch.vertical_fov_deg);
-        surfaces.render(frame, channel_basis(setup.eye, ch), setup.eye,
-                        {ambient, c.background, c.extinction.sigma});
-        for (const ScheduledLight& l : lights) {
-          const int x = std::clamp(static_cast<int>(l.screen_x_px), 0, ch.width_px - 1);
-          const int y = std::clamp(static_cast<int>(l.screen_y_px), 0, ch.height_px - 1);
-          const double shown =
-              raster::display_toe(scale * frame.at(x, y), display.eotf.black().value());
-          background.push_back(std::max(shown, 1e-6));
-        }
-      }
+      const std::vector<double> background = displayed_backgrounds(setup, display, ch, lights);
       fields.push_back(builder.build(ch, lights, background));
       const calligraphic::Field& f = fields.back();
       points += f.points.size(), shed += f.shed_to_raster.size(), clipped += f.clipped;

@@ -16,6 +16,7 @@
 #include "caligo/core/scheduler.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
 #include "caligo/protocol/transport.hpp"
+#include "calligraphic_command.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
 
@@ -197,10 +198,10 @@ void add_send_command(CLI::App& app) {
     if (port == 0) throw UsageError("--projector: port must lie in 1..65535");
 
     // The field: the scheduler's calligraphic lights of one channel, as the calligraphic command
-    // builds them (backgrounds: the displayed horizon).
+    // builds them (over the displayed background at each light).
     PipelineSetup setup = args->conditions.resolve();
     const raster::DisplayProfile display = display_from_option(args->display);
-    const calligraphic::CalligraphicProjector projector = calligraphic::default_projector();
+    const calligraphic::CalligraphicProjector projector = projector_from_option(args->display);
     setup.channels = channels_of_display(display, args->conditions.channels);
     const int ch = args->channel < 0 ? static_cast<int>(setup.channels.size()) / 2 : args->channel;
     if (ch >= static_cast<int>(setup.channels.size())) {
@@ -210,7 +211,8 @@ void add_send_command(CLI::App& app) {
     const LightpointScheduler scheduler(setup.scene, setup.channels);
     const FrameSchedule schedule = scheduler.schedule(setup.conditions.frame(setup.eye));
     const auto& lights = schedule.channels[ch].calligraphic;
-    const std::vector<double> background(lights.size(), setup.conditions.background.value());
+    const std::vector<double> background =
+        displayed_backgrounds(setup, display, setup.channels[ch], lights);
     const calligraphic::DisplayListBuilder builder(projector, *setup.threshold);
     const calligraphic::Field field = builder.build(setup.channels[ch], lights, background);
     std::vector<protocol::WirePoint> points;
