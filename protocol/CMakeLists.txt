@@ -5,8 +5,11 @@ add_library(caligo_protocol
   src/crc32c.cpp
   src/intensity_code.cpp
   src/transport.cpp
+  src/usb_transport.cpp
 )
 add_library(caligo::protocol ALIAS caligo_protocol)
 target_include_directories(caligo_protocol PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(caligo_protocol PRIVATE $<BUILD_INTERFACE:caligo::warnings>)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
+target_link_libraries(caligo_protocol PRIVATE $<BUILD_INTERFACE:caligo::warnings> PkgConfig::LIBUSB)

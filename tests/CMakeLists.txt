@@ -87,6 +87,21 @@ if(CLANG_FORMAT)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
+# The libusb transport against the firmware behind a umockdev-emulated USB device: the whole
+# executable runs under umockdev-wrapper (its LD_PRELOAD routes the device's ioctls to the
+# emulation). ASan must then tolerate a preloaded library ahead of its runtime.
+add_executable(caligo_usb_tests firmware/usb_test.cpp)
+target_link_libraries(caligo_usb_tests PRIVATE caligo::firmware_usb caligo::protocol GTest::gtest_main
+                      caligo::warnings)
+find_program(UMOCKDEV_WRAPPER umockdev-wrapper)
+if(UMOCKDEV_WRAPPER)
+  add_test(NAME firmware.usb_umockdev COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:caligo_usb_tests>)
+  set_tests_properties(firmware.usb_umockdev PROPERTIES TIMEOUT 120
+    ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
+else()
+  add_test(NAME firmware.usb_umockdev COMMAND $<TARGET_FILE:caligo_usb_tests>)
+endif()
+
 add_executable(caligo_emulator_tests
   emulator/display_emulation_test.cpp
   emulator/portable_calibration_test.cpp

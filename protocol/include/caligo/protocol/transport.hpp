@@ -1,6 +1,7 @@
 // The transports that carry protocol frames (protocol/SPEC.md): one small interface — send,
 // receive with a timeout, close — over a byte stream (TCP, Unix socket), an in-process pipe for
-// unit tests, and (to come) USB bulk transfers. FrameReader turns received bytes into frames.
+// unit tests, and USB bulk transfers (usb_transport.hpp). FrameReader turns received bytes into
+// frames.
 #pragma once
 
 #include <chrono>
