@@ -12,5 +12,5 @@ add_executable(caligo
   caligo/sky_args.cpp
   caligo/sky_command.cpp
 )
-target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware caligo::emulator CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware caligo::firmware_usb caligo::emulator CLI11::CLI11 nlohmann_json::nlohmann_json
                                      caligo::warnings)

@@ -15,7 +15,9 @@
 #include "caligo/calligraphic/display_list.hpp"
 #include "caligo/core/scheduler.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
+#include "caligo/firmware/usb_device.hpp"
 #include "caligo/protocol/transport.hpp"
+#include "caligo/protocol/usb_transport.hpp"
 #include "calligraphic_command.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
@@ -57,18 +59,87 @@ std::pair<std::string, int> host_port(const std::string& option, const std::stri
 
 }  // namespace
 
+namespace {
+
+// `projectord --usb-vid/--usb-pid`: the firmware behind a USB device emulated with umockdev, its
+// fields at 60 Hz, until SIGINT/SIGTERM (or, with --once, until the host lets the device go).
+void serve_usb(const std::string& vid, const std::string& pid, const std::string& device_file,
+               const std::string& log_path, bool once, bool json) {
+  if (vid.empty() || pid.empty()) throw UsageError("--usb-vid and --usb-pid go together");
+  protocol::UsbDeviceId id;
+  try {
+    id = protocol::parse_usb_id(vid + ":" + pid);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--usb-vid/--usb-pid: ") + e.what());
+  }
+  if (!firmware::EmulatedUsbProjector::available()) {
+    throw UsageError(
+        "--usb-vid: the emulated USB device needs umockdev: run 'umockdev-wrapper caligo "
+        "projectord ...'");
+  }
+  std::unique_ptr<firmware::EmulatedUsbProjector> device;
+  try {
+    device = std::make_unique<firmware::EmulatedUsbProjector>(id.vendor, id.product);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("--usb-vid: ") + e.what());
+  }
+  if (!device_file.empty()) {
+    std::ofstream f(device_file);
+    f << device->root_dir() << "\n";
+    if (!f) throw UsageError("--device-file: cannot write " + device_file);
+  }
+  std::ofstream log;
+  if (!log_path.empty()) {
+    log.open(log_path);
+    if (!log) throw UsageError("--log: cannot write " + log_path);
+  }
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto period = std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns);
+  auto next_sync = Clock::now() + period;
+  while (!g_stop) {
+    std::this_thread::sleep_until(next_sync);
+    next_sync += period;
+    device->vsync();
+    if (log) {
+      device->with_firmware([&](firmware::ProjectorFirmware& fw) {
+        log << "field " << fw.field() << " list " << fw.executing_list_id() << "\n";
+      });
+    }
+    if (once && device->interface_releases() > 0) break;
+  }
+  protocol::Status s;
+  device->with_firmware([&](firmware::ProjectorFirmware& fw) { s = fw.status(); });
+  Json out;
+  out["usb"] = protocol::to_string(id);
+  out["devnode"] = device->devnode();
+  out["out_bytes"] = device->out_bytes();
+  out["in_bytes"] = device->in_bytes();
+  out["fields"] = s.field;
+  out["fields_drawn"] = s.fields_drawn;
+  out["current_list"] = s.current_list;
+  out["frames_rejected"] = s.frames_rejected;
+  out["lists_lost"] = s.lists_lost;
+  out["watchdog_blanks"] = s.watchdog_blanks;
+  print_result(out, json);
+}
+
+}  // namespace
+
 void add_projectord_command(CLI::App& app) {
   struct Args {
     std::string listen = "127.0.0.1:7700";
     bool allow_remote = false;
     bool once = false;
     std::string port_file, log;
+    std::string usb_vid, usb_pid, device_file;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "projectord",
-      "the emulated projector: the firmware stub behind a TCP listener, drawing at 60 fields/s");
+      "the emulated projector: the firmware stub behind a TCP listener (or an emulated USB "
+      "device), drawing at 60 fields/s");
   cmd->add_option("--listen", args->listen, "HOST:PORT to listen on (port 0: any free port)")
       ->capture_default_str();
   cmd->add_flag("--allow-remote", args->allow_remote,
@@ -76,8 +147,18 @@ void add_projectord_command(CLI::App& app) {
   cmd->add_flag("--once", args->once, "exit when the first host disconnects");
   cmd->add_option("--port-file", args->port_file, "write the port listened on to this file");
   cmd->add_option("--log", args->log, "log every frame received and every field to this file");
+  cmd->add_option("--usb-vid", args->usb_vid,
+                  "serve as a USB device with this vendor id (hex) instead of TCP; needs "
+                  "umockdev-wrapper (docs/command-line.md)");
+  cmd->add_option("--usb-pid", args->usb_pid, "the USB device's product id (hex)");
+  cmd->add_option("--device-file", args->device_file,
+                  "with --usb-vid: write the emulated device's UMOCKDEV_DIR to this file");
   cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
   cmd->callback([args] {
+    if (!args->usb_vid.empty() || !args->usb_pid.empty()) {
+      serve_usb(args->usb_vid, args->usb_pid, args->device_file, args->log, args->once, args->json);
+      return;
+    }
     // (Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.)
     const std::pair<std::string, int> where = host_port("--listen", args->listen);
     const std::string host = where.first;
@@ -187,15 +268,27 @@ void add_send_command(CLI::App& app) {
   cmd->add_option("--channel", args->channel, "channel index (default: the centre one)");
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
-    const std::string prefix = "tcp://";
-    if (args->projector.rfind(prefix, 0) != 0) {
-      throw UsageError("--projector: give tcp://HOST:PORT (the only transport so far)");
+    const std::string tcp = "tcp://", usb = "usb://";
+    const bool over_usb = args->projector.rfind(usb, 0) == 0;
+    if (!over_usb && args->projector.rfind(tcp, 0) != 0) {
+      throw UsageError("--projector: give tcp://HOST:PORT or usb://VVVV:PPPP");
     }
-    const std::pair<std::string, int> where =
-        host_port("--projector", args->projector.substr(prefix.size()));
-    const std::string host = where.first;
-    const int port = where.second;
-    if (port == 0) throw UsageError("--projector: port must lie in 1..65535");
+    std::string host;
+    int port = 0;
+    protocol::UsbDeviceId usb_id;
+    if (over_usb) {
+      try {
+        usb_id = protocol::parse_usb_id(args->projector.substr(usb.size()));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--projector: ") + e.what());
+      }
+    } else {
+      const std::pair<std::string, int> where =
+          host_port("--projector", args->projector.substr(tcp.size()));
+      host = where.first;
+      port = where.second;
+      if (port == 0) throw UsageError("--projector: port must lie in 1..65535");
+    }
 
     // The field: the scheduler's calligraphic lights of one channel, as the calligraphic command
     // builds them (over the displayed background at each light).
@@ -221,9 +314,13 @@ void add_send_command(CLI::App& app) {
     }
     if (points.empty()) points.push_back({0, 0, 0, true});  // an empty field: the beam parked
 
-    std::unique_ptr<protocol::StreamTransport> link;
+    std::unique_ptr<protocol::Transport> link;
     try {
-      link = protocol::StreamTransport::connect_tcp(host, port);
+      if (over_usb) {
+        link = protocol::UsbTransport::open(usb_id);
+      } else {
+        link = protocol::StreamTransport::connect_tcp(host, port);
+      }
     } catch (const protocol::TransportError& e) {
       throw UsageError(std::string("--projector: ") + e.what());
     }

@@ -62,6 +62,7 @@ struct EmulatedUsbProjector::State {
   bool unplugging = false;
   std::optional<std::uint64_t> unplug_at;
   std::uint64_t out_total = 0, in_total = 0;
+  int releases = 0;
 
   std::uint64_t now_ns() const {
     return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -142,8 +143,10 @@ struct EmulatedUsbProjector::State {
             USBDEVFS_CAP_REAP_AFTER_DISCONNECT | USBDEVFS_CAP_ZERO_PACKET;
         umockdev_ioctl_client_complete(client, 0, 0);
         return TRUE;
-      case USBDEVFS_CLAIMINTERFACE:
       case USBDEVFS_RELEASEINTERFACE:
+        ++releases;
+        [[fallthrough]];
+      case USBDEVFS_CLAIMINTERFACE:
       case USBDEVFS_CLEAR_HALT:
       case USBDEVFS_RESETEP:
       case USBDEVFS_SETINTERFACE:
@@ -367,6 +370,10 @@ std::string EmulatedUsbProjector::root_dir() const {
 std::uint64_t EmulatedUsbProjector::out_bytes() const {
   const std::lock_guard lock(state_->mu);
   return state_->out_total;
+}
+int EmulatedUsbProjector::interface_releases() const {
+  const std::lock_guard lock(state_->mu);
+  return state_->releases;
 }
 std::uint64_t EmulatedUsbProjector::in_bytes() const {
   const std::lock_guard lock(state_->mu);

@@ -212,8 +212,21 @@ add_test(NAME cli.projector_session
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/projector_session.sh $<TARGET_FILE:caligo>
                  ${CMAKE_CURRENT_BINARY_DIR}/projector_session)
 set_tests_properties(cli.projector_session PROPERTIES TIMEOUT 60)
-caligo_cli_test(send_bad_projector 2 "--projector: give tcp://HOST:PORT"
-  send --projector usb://1234:5678)
+add_test(NAME cli.projector_usb_session
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/projector_usb_session.sh $<TARGET_FILE:caligo>
+                 ${CMAKE_CURRENT_BINARY_DIR}/projector_usb_session)
+set_tests_properties(cli.projector_usb_session PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
+  ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
+caligo_cli_test(send_bad_projector 2 "--projector: give tcp://HOST:PORT or usb://VVVV:PPPP"
+  send --projector serial:///dev/ttyS0)
+caligo_cli_test(send_bad_usb_ids 2 "--projector: 'zz:1': give the USB ids as VVVV:PPPP"
+  send --projector usb://zz:1)
+caligo_cli_test(send_no_usb_device 2 "--projector: USB 1209:beef: no such device"
+  send --projector usb://1209:beef)
+caligo_cli_test(projectord_usb_needs_umockdev 2 "needs umockdev: run 'umockdev-wrapper caligo projectord"
+  projectord --usb-vid 1209 --usb-pid 0001)
+caligo_cli_test(projectord_usb_half_ids 2 "--usb-vid and --usb-pid go together"
+  projectord --usb-vid 1209)
 caligo_cli_test(send_nobody_listening 2 "--projector: TCP 127\\.0\\.0\\.1:1: connect:"
   send --projector tcp://127.0.0.1:1)
 caligo_cli_test(projectord_not_loopback 2 "--listen: 0\\.0\\.0\\.0 is not loopback"

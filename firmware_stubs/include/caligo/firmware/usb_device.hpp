@@ -50,6 +50,8 @@ class EmulatedUsbProjector {
   [[nodiscard]] std::string root_dir() const;  // the testbed ($UMOCKDEV_DIR for other processes)
   [[nodiscard]] std::uint64_t out_bytes() const;
   [[nodiscard]] std::uint64_t in_bytes() const;
+  // How often a host released interface 0 (closed the device).
+  [[nodiscard]] int interface_releases() const;
 
   struct State;
 
