@@ -133,6 +133,7 @@ void add_projectord_command(CLI::App& app) {
     bool once = false;
     std::string port_file, log;
     std::string usb_vid, usb_pid, device_file;
+    int drop_every = 0;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -153,6 +154,9 @@ void add_projectord_command(CLI::App& app) {
   cmd->add_option("--usb-pid", args->usb_pid, "the USB device's product id (hex)");
   cmd->add_option("--device-file", args->device_file,
                   "with --usb-vid: write the emulated device's UMOCKDEV_DIR to this file");
+  cmd->add_option("--drop-every", args->drop_every,
+                  "a lossy link, for tests: drop every Nth frame received (0: none)")
+      ->check(CLI::Range(0, 1000000));
   cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
   cmd->callback([args] {
     if (!args->usb_vid.empty() || !args->usb_pid.empty()) {
@@ -188,6 +192,7 @@ void add_projectord_command(CLI::App& app) {
     firmware::ProjectorFirmware fw;
     const auto period = std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns);
     int hosts = 0;
+    std::uint64_t received = 0, dropped = 0;
     std::vector<std::uint8_t> buf(64 * 1024);
     while (!g_stop) {
       std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
@@ -207,6 +212,13 @@ void add_projectord_command(CLI::App& app) {
             while (auto d = reader.next()) {
               if (reader.rejected() != rejected) fw.reject(reader.last_rejection());
               rejected = reader.rejected();
+              if (args->drop_every > 0 && ++received % args->drop_every == 0) {
+                if (log)
+                  log << "dropped " << protocol::to_string(d->header.type) << " seq "
+                      << d->header.sequence << "\n";
+                ++dropped;
+                continue;
+              }
               fw.handle(*d, now_ns());
               if (log) {
                 log << "frame " << protocol::to_string(d->header.type) << " seq "
@@ -234,6 +246,7 @@ void add_projectord_command(CLI::App& app) {
     Json out;
     out["port"] = listener.port();
     out["hosts"] = hosts;
+    out["frames_dropped"] = dropped;
     out["fields"] = s.field;
     out["fields_drawn"] = s.fields_drawn;
     out["current_list"] = s.current_list;
@@ -330,7 +343,10 @@ void add_send_command(CLI::App& app) {
     std::map<std::uint32_t, Clock::time_point> commit_sent;  // commit sequence → when
     std::map<std::uint32_t, std::uint32_t> commit_list;      // commit sequence → list id
     std::vector<double> latency;
-    int acked = 0, lost = 0;
+    int retransmits = 0;
+    std::set<std::uint32_t> acked_lists;  // list ids whose commit was acknowledged
+    std::vector<std::uint32_t> refused;   // list ids whose commit was NAKed
+    std::map<std::uint32_t, int> resent;  // list id → times sent again
     std::optional<protocol::Status> last_status;
     std::set<std::uint32_t> executed;  // list ids the projector's STATUS showed being drawn
     std::optional<protocol::Capabilities> caps;
@@ -344,10 +360,13 @@ void add_send_command(CLI::App& app) {
           if (it != commit_sent.end()) {
             latency.push_back(std::chrono::duration<double>(Clock::now() - it->second).count());
             commit_sent.erase(it);
-            ++acked;
+            acked_lists.insert(commit_list[a->sequence]);
           }
         } else if (const auto* k = std::get_if<protocol::Nak>(&d->message)) {
-          if (commit_sent.erase(k->sequence)) ++lost;
+          const auto it = commit_list.find(k->sequence);
+          if (commit_sent.erase(k->sequence) && it != commit_list.end()) {
+            refused.push_back(it->second);
+          }
         } else if (const auto* s = std::get_if<protocol::Status>(&d->message)) {
           last_status = *s;
           if (s->current_list != 0) executed.insert(s->current_list);
@@ -369,6 +388,43 @@ void add_send_command(CLI::App& app) {
         1, (std::min<std::size_t>(caps->max_chunk_payload, protocol::kMaxPayload) -
             protocol::kChunkHeadSize) /
                protocol::kPointSize);
+    // A refused commit (its list arrived incomplete or corrupt, or no answer came) is sent again,
+    // chunks and commit, up to twice while no newer list has been sent; after that, or once a
+    // newer list has gone out, it counts as lost.
+    constexpr int kMostRetransmits = 2;
+    std::uint32_t newest = 0;
+    const auto send_list = [&](std::uint32_t id) {
+      const std::uint32_t field_now = last_status ? last_status->field : 0;
+      std::uint32_t commit_seq = 0;
+      std::vector<std::uint8_t> out =
+          protocol::encode_display_list(points, id, field_now + 1, per_chunk, seq, &commit_seq);
+      commit_sent[commit_seq] = Clock::now();
+      commit_list[commit_seq] = id;
+      const auto s = protocol::encode_frame(protocol::StatusRequest{}, seq++);
+      out.insert(out.end(), s.begin(), s.end());
+      link->send(out);
+    };
+    const auto resend_refused = [&] {
+      // A commit unanswered for 10 ms (it, or its ACK, was lost) is treated as refused.
+      const auto now = Clock::now();
+      for (auto it = commit_sent.begin(); it != commit_sent.end();) {
+        if (now - it->second > 10ms) {
+          refused.push_back(commit_list[it->first]);
+          it = commit_sent.erase(it);
+        } else {
+          ++it;
+        }
+      }
+      while (!refused.empty()) {
+        const std::uint32_t id = refused.back();
+        refused.pop_back();
+        if (id == newest && resent[id] < kMostRetransmits && !acked_lists.count(id)) {
+          ++resent[id];
+          ++retransmits;
+          send_list(id);
+        }
+      }
+    };
     const auto start = Clock::now();
     auto tick = start;
     for (int k = 1; k <= args->frames; ++k) {
@@ -384,23 +440,20 @@ void add_send_command(CLI::App& app) {
         }
         pump(1ms);
       }
-      const std::uint32_t field_now = last_status ? last_status->field : 0;
-      std::uint32_t commit_seq = 0;
-      std::vector<std::uint8_t> out =
-          protocol::encode_display_list(points, id, field_now + 1, per_chunk, seq, &commit_seq);
-      commit_sent[commit_seq] = Clock::now();
-      commit_list[commit_seq] = id;
-      const auto s = protocol::encode_frame(protocol::StatusRequest{}, seq++);
-      out.insert(out.end(), s.begin(), s.end());
-      link->send(out);
+      newest = id;
+      send_list(id);
       tick += std::chrono::microseconds(16667);
       while (Clock::now() < tick) {
         pump(std::chrono::duration_cast<std::chrono::milliseconds>(tick - Clock::now()) + 1ms);
+        resend_refused();
       }
     }
     // The last answers, and the projector's own count.
     const auto until = Clock::now() + 200ms;
-    while (Clock::now() < until && !commit_sent.empty()) pump(10ms);
+    while (Clock::now() < until && (!commit_sent.empty() || !refused.empty())) {
+      pump(10ms);
+      resend_refused();
+    }
     // Until the projector shows the last list drawn (or a few fields have passed).
     const auto last_id = static_cast<std::uint32_t>(args->frames);
     const auto status_until = Clock::now() + 300ms;
@@ -409,7 +462,9 @@ void add_send_command(CLI::App& app) {
       link->send(protocol::encode_frame(protocol::StatusRequest{}, seq++));
       pump(5ms);
     }
-    lost += static_cast<int>(commit_sent.size());  // never answered
+    // Lost: lists never acknowledged, whatever was tried.
+    const int acked = static_cast<int>(acked_lists.size());
+    const int lost = args->frames - acked;
     std::sort(latency.begin(), latency.end());
     const auto at = [&](double q) {
       return latency.empty()
@@ -423,7 +478,7 @@ void add_send_command(CLI::App& app) {
     out["frames_acked"] = acked;
     out["frames_executed"] = executed.size();
     out["projector_fields_drawn"] = last_status ? last_status->fields_drawn : 0;
-    out["retransmits"] = 0;
+    out["retransmits"] = retransmits;
     out["lost"] = lost;
     out["latency_p50_s"] = at(0.5);
     out["latency_p99_s"] = at(0.99);

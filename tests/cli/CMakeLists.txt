@@ -212,6 +212,10 @@ add_test(NAME cli.projector_session
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/projector_session.sh $<TARGET_FILE:caligo>
                  ${CMAKE_CURRENT_BINARY_DIR}/projector_session)
 set_tests_properties(cli.projector_session PROPERTIES TIMEOUT 60)
+add_test(NAME cli.projector_lossy_session
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/projector_lossy_session.sh $<TARGET_FILE:caligo>
+                 ${CMAKE_CURRENT_BINARY_DIR}/projector_lossy_session)
+set_tests_properties(cli.projector_lossy_session PROPERTIES TIMEOUT 60)
 add_test(NAME cli.projector_usb_session
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/projector_usb_session.sh $<TARGET_FILE:caligo>
                  ${CMAKE_CURRENT_BINARY_DIR}/projector_usb_session)

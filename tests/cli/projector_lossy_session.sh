@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# caligo send over a lossy link: projectord drops every 7th frame it receives (chunks, commits,
+# status requests alike). The host sends refused or unanswered lists again; every list is
+# acknowledged or counted lost, and retransmission brings nearly all through.
+#   projector_lossy_session.sh CALIGO WORKDIR
+set -u
+caligo=$1; work=$2
+mkdir -p "$work" && rm -f "$work/port"
+"$caligo" projectord --listen 127.0.0.1:0 --once --port-file "$work/port" --drop-every 7 --json > "$work/projectord.json" 2>&1 &
+daemon=$!
+for _ in $(seq 100); do [ -s "$work/port" ] && break; sleep 0.05; done
+if [ ! -s "$work/port" ]; then echo "projectord did not start"; kill $daemon 2>/dev/null; exit 1; fi
+out=$("$caligo" send --projector "tcp://127.0.0.1:$(cat "$work/port")" --frames 40 --eye-distance 1km --json)
+code=$?
+wait $daemon
+printf '%s\n' "$out"
+cat "$work/projectord.json"
+[ $code -eq 0 ] || { echo "send exited $code"; exit 1; }
+num() { [[ "$out" =~ \"$1\":\ ([0-9]+) ]] && echo "${BASH_REMATCH[1]}"; }
+acked=$(num frames_acked); lost=$(num lost); retransmits=$(num retransmits)
+[ $((acked + lost)) -eq 40 ] || { echo "acked $acked + lost $lost != 40"; exit 1; }
+[ "$retransmits" -ge 1 ] || { echo "no retransmits over a lossy link"; exit 1; }
+[ "$lost" -le 4 ] || { echo "$lost of 40 lists lost despite retransmission"; exit 1; }
+grep -q '"frames_dropped": [1-9]' "$work/projectord.json" || { echo "the link dropped nothing"; exit 1; }
+echo ok
