@@ -84,7 +84,11 @@ TEST_P(PortableCalibration, TwoDisplaysGiveTheSameVerdicts) {
 }
 
 INSTANTIATE_TEST_SUITE_P(NightAndDay, PortableCalibration,
-                         ::testing::Values(Case{1200, 1e-3}, Case{1800, 1e3}));
+                         ::testing::Values(Case{1200, 1e-3}, Case{1800, 1e3}),
+                         [](const ::testing::TestParamInfo<Case>& i) {
+                           return std::to_string(static_cast<int>(i.param.rvr_ft)) + "ft_" +
+                                  (i.param.background_cd_m2 < 1.0 ? "night" : "day");
+                         });
 
 }  // namespace
 }  // namespace caligo::emulator

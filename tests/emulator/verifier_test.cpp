@@ -59,7 +59,11 @@ TEST_P(OnTheEmulatedDisplay, EveryModeShowsTheRvrAndTheSameEnergies) {
 INSTANTIATE_TEST_SUITE_P(RvrDayNight, OnTheEmulatedDisplay,
                          ::testing::Values(Case{700, 1e-3}, Case{1200, 1e-3}, Case{1800, 1e-3},
                                            Case{2400, 1e-3}, Case{700, 1e3}, Case{1200, 1e3},
-                                           Case{1800, 1e3}, Case{2400, 1e3}));
+                                           Case{1800, 1e3}, Case{2400, 1e3}),
+                         [](const ::testing::TestParamInfo<Case>& i) {
+                           return std::to_string(static_cast<int>(i.param.rvr_ft)) + "ft_" +
+                                  (i.param.background_cd_m2 < 1.0 ? "night" : "day");
+                         });
 
 }  // namespace
 }  // namespace caligo::emulator
