@@ -61,6 +61,16 @@ std::pair<std::string, int> host_port(const std::string& option, const std::stri
 
 namespace {
 
+// The projector's own counts at exit, as both kinds of projectord print them.
+void add_status(Json& out, const protocol::Status& s) {
+  out["fields"] = s.field;
+  out["fields_drawn"] = s.fields_drawn;
+  out["current_list"] = s.current_list;
+  out["frames_rejected"] = s.frames_rejected;
+  out["lists_lost"] = s.lists_lost;
+  out["watchdog_blanks"] = s.watchdog_blanks;
+}
+
 // `projectord --usb-vid/--usb-pid`: the firmware behind a USB device emulated with umockdev, its
 // fields at 60 Hz, until SIGINT/SIGTERM (or, with --once, until the host lets the device go).
 void serve_usb(const std::string& vid, const std::string& pid, const std::string& device_file,
@@ -115,12 +125,7 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
   out["devnode"] = device->devnode();
   out["out_bytes"] = device->out_bytes();
   out["in_bytes"] = device->in_bytes();
-  out["fields"] = s.field;
-  out["fields_drawn"] = s.fields_drawn;
-  out["current_list"] = s.current_list;
-  out["frames_rejected"] = s.frames_rejected;
-  out["lists_lost"] = s.lists_lost;
-  out["watchdog_blanks"] = s.watchdog_blanks;
+  add_status(out, s);
   print_result(out, json);
 }
 
@@ -247,12 +252,7 @@ void add_projectord_command(CLI::App& app) {
     out["port"] = listener.port();
     out["hosts"] = hosts;
     out["frames_dropped"] = dropped;
-    out["fields"] = s.field;
-    out["fields_drawn"] = s.fields_drawn;
-    out["current_list"] = s.current_list;
-    out["frames_rejected"] = s.frames_rejected;
-    out["lists_lost"] = s.lists_lost;
-    out["watchdog_blanks"] = s.watchdog_blanks;
+    add_status(out, s);
     print_result(out, args->json);
   });
 }
