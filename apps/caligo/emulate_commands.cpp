@@ -1,6 +1,7 @@
 // `caligo emulate`, `caligo check` and `caligo demo`: the emulated hybrid display and its verifier.
 #include "emulate_commands.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -300,6 +301,7 @@ void add_demo_command(CLI::App& app) {
   struct Args {
     std::string out = "caligo-demo";
     std::string display = "default";
+    std::string threshold = "icao", calibration;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -311,6 +313,13 @@ void add_demo_command(CLI::App& app) {
   cmd->add_option("--out", args->out, "folder for the images, ILDA files and report")
       ->capture_default_str();
   cmd->add_option("--display", args->display, "display file or 'default'")->capture_default_str();
+  cmd->add_option("--threshold", args->threshold,
+                  "visual threshold model of the instrument and the display: faa, icao, custom "
+                  "(needs --calibration; its curve joins the report's plot) or blackwell")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"faa", "icao", "custom", "blackwell"}));
+  cmd->add_option("--calibration", args->calibration,
+                  "TOML calibration of the custom threshold (docs/threshold-calibration.md)");
   cmd->add_flag("--json", args->json, "print the summary as JSON instead of the table");
   cmd->callback([args] {
     struct Case {
@@ -351,9 +360,15 @@ void add_demo_command(CLI::App& app) {
       ConditionArgs ca;
       CLI::App parser;
       ca.add(parser);
-      parser.parse(
-          std::string("--rvr ") + c.rvr + " --background " + c.background + " --eye-distance 0m",
-          false);
+      std::vector<std::string> words{"demo",         "--rvr",       c.rvr,
+                                     "--background", c.background,  "--eye-distance",
+                                     "0m",           "--threshold", args->threshold};
+      if (!args->calibration.empty()) {
+        words.insert(words.end(), {"--calibration", args->calibration});
+      }
+      std::vector<const char*> argv;
+      for (const std::string& w : words) argv.push_back(w.c_str());
+      parser.parse(static_cast<int>(argv.size()), argv.data());
       // Every case's setup is kept: the emulator refers to the first one's threshold model.
       setups.push_back(std::make_unique<PipelineSetup>(ca.resolve()));
       PipelineSetup& setup = *setups.back();

@@ -265,3 +265,6 @@ set_tests_properties(cli.report_in_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CO
 caligo_cli_test(demo_table 0 "CAT I by night +1800 ft .*pass\n.*CAT IIIa by day +700 ft .*pass\n"
   demo --out ${EMU_OUT}/demo)
 set_tests_properties(cli.demo_table PROPERTIES TIMEOUT 900)
+caligo_cli_test(demo_bad_threshold 2 "--threshold: nasa not in" demo --threshold nasa)
+caligo_cli_test(demo_custom_needs_calibration 2 "--calibration: the custom threshold model needs"
+  demo --threshold custom --out ${EMU_OUT}/demo_custom)
