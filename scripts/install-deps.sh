@@ -1,9 +1,15 @@
 #!/usr/bin/env bash
-# Installs every Debian package in scripts/debian-packages.txt. Safe to run any number of times:
-# apt-get skips what is already there. Needs root (or sudo) on Debian 12.
+# Installs the Debian packages in scripts/debian-packages.txt: all of them, or with `main` only
+# those above its "tests only" line (what building and running the main job needs). Safe to run
+# any number of times: apt-get skips what is already there. Needs root (or sudo) on Debian 12.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-mapfile -t packages < <(grep -Ev '^\s*(#|$)' "$here/debian-packages.txt")
+list="$here/debian-packages.txt"
+if [ "${1:-}" = main ]; then
+  mapfile -t packages < <(sed '/^# --- tests only/,$d' "$list" | grep -Ev '^\s*(#|$)')
+else
+  mapfile -t packages < <(grep -Ev '^\s*(#|$)' "$list")
+fi
 as_root=()
 [ "$(id -u)" -eq 0 ] || as_root=(sudo)
 missing=()

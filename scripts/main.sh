@@ -4,7 +4,7 @@
 # the emulated display (images, ILDA fields and the report go to ./caligo-demo).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh main
 cmake --preset release
 cmake --build --preset release --target caligo
 ./build/release/apps/caligo demo "$@"
