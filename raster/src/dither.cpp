@@ -1,5 +1,7 @@
 #include "caligo/raster/dither.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -153,29 +155,96 @@ inline std::uint8_t dither_pixel(float raw, float threshold, const RowTables& t,
   return static_cast<std::uint8_t>(lo + (up ? 1 : 0));
 }
 
-// A row where one step from the bucket's code always reaches the code: branch-free, so that it
-// vectorises (AVX2 gathers; AVX-512 gathers measured slower on this machine, and deciding groups
-// of 16 pixels from one lookup measured slower still). Single-precision compares and one
-// multiply: every clone gives the same bits.
-[[gnu::target_clones("avx2", "default")]] std::size_t dither_row_one_step(
-    const float* __restrict in, std::uint8_t* __restrict out, int width,
-    const float* __restrict threshold, const RowTables& tables) {
-  // Locals, so that the byte stores to `out` cannot be taken to change the tables.
-  const float* __restrict light = tables.light;
-  const float* __restrict next = tables.next;
-  const float* __restrict step = tables.step;
-  const std::int32_t* __restrict start = tables.start;
-  const std::uint32_t key0 = tables.key0;
-  const float bottom = tables.bottom, top = tables.top;
+// What a bucket of the code search holds, packed so that a pixel needs two 64-bit loads: the code
+// at or below the bucket's smallest float, the light of it and of the next two codes (the code
+// above the top code lights as the top code: its step is 0).
+struct alignas(16) Bucket {
+  float l0, l1, l2;
+  std::int32_t lo;
+};
+
+// One pixel of a row where one step from the bucket's code always reaches the code: the code
+// just below l is lo or lo + 1, the step to the next code the difference of their lights (the
+// same single-precision subtraction as the code tables'), then up one against the threshold.
+inline std::uint8_t dither_packed_pixel(float raw, float threshold, const Bucket* buckets,
+                                        std::uint32_t key0, float bottom, float top,
+                                        std::uint32_t& count) {
+  count += (!(raw >= 0.0f) || raw > top) ? 1u : 0u;
+  const float l = raw > bottom ? (raw < top ? raw : top) : bottom;
+  const Bucket& b = buckets[(std::bit_cast<std::uint32_t>(l) >> kShiftBits) - key0];
+  const bool next = b.l1 <= l;
+  const float below = next ? b.l1 : b.l0, above = next ? b.l2 : b.l1;
+  const bool up = threshold * (above - below) < l - below;
+  return static_cast<std::uint8_t>(b.lo + (next ? 1 : 0) + (up ? 1 : 0));
+}
+
+std::size_t dither_row_packed(const float* in, std::uint8_t* out, int width, const float* threshold,
+                              const Bucket* buckets, std::uint32_t key0, float bottom, float top) {
   std::uint32_t count = 0;
   for (int x = 0; x < width; ++x) {
-    const float raw = in[x];
-    count += (!(raw >= 0.0f) || raw > top) ? 1u : 0u;
-    const float l = raw > bottom ? (raw < top ? raw : top) : bottom;
-    int lo = start[(std::bit_cast<std::uint32_t>(l) >> kShiftBits) - key0];
-    lo += next[lo] <= l ? 1 : 0;
-    const bool up = threshold[x & (kN - 1)] * step[lo] < l - light[lo];
-    out[x] = static_cast<std::uint8_t>(lo + (up ? 1 : 0));
+    out[x] = dither_packed_pixel(in[x], threshold[x & (kN - 1)], buckets, key0, bottom, top, count);
+  }
+  return count;
+}
+
+// The same, eight pixels at a time with AVX2: two 64-bit gathers a pixel (the bucket's first
+// and second halves), the same IEEE single-precision operations in the same order, so the bytes
+// are those of the scalar row.
+[[gnu::target("avx2")]] std::size_t dither_row_packed_avx2(const float* in, std::uint8_t* out,
+                                                           int width, const float* threshold,
+                                                           const Bucket* buckets,
+                                                           std::uint32_t key0, float bottom,
+                                                           float top) {
+  const __m256 vbottom = _mm256_set1_ps(bottom), vtop = _mm256_set1_ps(top);
+  const __m256 zero = _mm256_setzero_ps();
+  const __m256i vkey0 = _mm256_set1_epi32(static_cast<int>(key0));
+  const auto* base = reinterpret_cast<const long long*>(buckets);
+  std::uint32_t count = 0;
+  int x = 0;
+  for (; x + 8 <= width; x += 8) {
+    const __m256 raw = _mm256_loadu_ps(in + x);
+    // Out of range: not >= 0 (NaN, negative) or above the top.
+    const __m256 bad =
+        _mm256_or_ps(_mm256_cmp_ps(raw, zero, _CMP_NGE_UQ), _mm256_cmp_ps(raw, vtop, _CMP_GT_OQ));
+    count += static_cast<std::uint32_t>(__builtin_popcount(_mm256_movemask_ps(bad)));
+    // l = raw > bottom ? min(raw, top) : bottom (NaN is not > bottom).
+    const __m256 l = _mm256_blendv_ps(vbottom, _mm256_min_ps(raw, vtop),
+                                      _mm256_cmp_ps(raw, vbottom, _CMP_GT_OQ));
+    const __m256i key =
+        _mm256_sub_epi32(_mm256_srli_epi32(_mm256_castps_si256(l), kShiftBits), vkey0);
+    // Bucket index × 2 in 64-bit units: (l0, l1) at 2k, (l2, lo) at 2k + 1.
+    const __m256i k2 = _mm256_slli_epi32(key, 1);
+    const __m128i k2lo = _mm256_castsi256_si128(k2), k2hi = _mm256_extracti128_si256(k2, 1);
+    const __m256i a0 = _mm256_i32gather_epi64(base, k2lo, 8);
+    const __m256i a1 = _mm256_i32gather_epi64(base, k2hi, 8);
+    const __m256i b0 = _mm256_i32gather_epi64(base + 1, k2lo, 8);
+    const __m256i b1 = _mm256_i32gather_epi64(base + 1, k2hi, 8);
+    // Even floats of the pairs, then odd; shuffle_ps works per 128-bit lane, so the pixels come
+    // out as 0 1 4 5 | 2 3 6 7 and a 64-bit permute puts them in order.
+#define CALIGO_PAIRS(P, Q, IMM)                                                                 \
+  _mm256_castpd_ps(_mm256_permute4x64_pd(                                                       \
+      _mm256_castps_pd(_mm256_shuffle_ps(_mm256_castsi256_ps(P), _mm256_castsi256_ps(Q), IMM)), \
+      0xD8))
+    const __m256 l0 = CALIGO_PAIRS(a0, a1, 0x88), l1 = CALIGO_PAIRS(a0, a1, 0xDD);
+    const __m256 l2 = CALIGO_PAIRS(b0, b1, 0x88);
+    const __m256i lo = _mm256_castps_si256(CALIGO_PAIRS(b0, b1, 0xDD));
+#undef CALIGO_PAIRS
+    const __m256 next = _mm256_cmp_ps(l1, l, _CMP_LE_OQ);
+    const __m256 below = _mm256_blendv_ps(l0, l1, next);
+    const __m256 above = _mm256_blendv_ps(l1, l2, next);
+    const __m256 t = _mm256_loadu_ps(threshold + (x & (kN - 1)));
+    const __m256 up = _mm256_cmp_ps(_mm256_mul_ps(t, _mm256_sub_ps(above, below)),
+                                    _mm256_sub_ps(l, below), _CMP_LT_OQ);
+    // code = lo + next + up (each mask is -1 where set).
+    const __m256i code =
+        _mm256_sub_epi32(_mm256_sub_epi32(lo, _mm256_castps_si256(next)), _mm256_castps_si256(up));
+    const __m128i c16 =
+        _mm_packus_epi32(_mm256_castsi256_si128(code), _mm256_extracti128_si256(code, 1));
+    const __m128i c8 = _mm_packus_epi16(c16, c16);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(out + x), c8);
+  }
+  for (; x < width; ++x) {
+    out[x] = dither_packed_pixel(in[x], threshold[x & (kN - 1)], buckets, key0, bottom, top, count);
   }
   return count;
 }
@@ -232,13 +301,31 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
   for (int c = 0; c < kCells; ++c) threshold[c] = dither_threshold(c % kN, c / kN, frame);
   const RowTables tables{
       code_light.data(), code_next.data(), code_step.data(), start.data(), key0, bottom, top};
+  // The buckets packed for the one-step rows: the code and the light of it and the next two.
+  std::vector<Bucket> buckets;
+  if (one_step) {
+    buckets.resize(start.size());
+    for (std::size_t k = 0; k < start.size(); ++k) {
+      const auto lo = static_cast<std::size_t>(start[k]);
+      buckets[k] = {code_light[lo], code_light[lo + 1],
+                    lo + 2 <= 255 ? code_light[lo + 2] : code_light[255], start[k]};
+    }
+  }
+  static const bool avx2 = __builtin_cpu_supports("avx2");
   std::size_t out_of_range = 0;
   for (int y = 0; y < height; ++y) {
     const float* row_threshold = &threshold[static_cast<std::size_t>(y & (kN - 1)) * kN];
     const float* in = &luminance[static_cast<std::size_t>(y) * width];
     std::uint8_t* row_out = &out[static_cast<std::size_t>(y) * width];
-    out_of_range += one_step ? dither_row_one_step(in, row_out, width, row_threshold, tables)
-                             : dither_row(in, row_out, width, row_threshold, tables);
+    if (!one_step) {
+      out_of_range += dither_row(in, row_out, width, row_threshold, tables);
+    } else if (avx2) {
+      out_of_range += dither_row_packed_avx2(in, row_out, width, row_threshold, buckets.data(),
+                                             key0, bottom, top);
+    } else {
+      out_of_range +=
+          dither_row_packed(in, row_out, width, row_threshold, buckets.data(), key0, bottom, top);
+    }
   }
   return out_of_range;
 }
