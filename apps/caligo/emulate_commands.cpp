@@ -37,23 +37,13 @@ std::unique_ptr<emulator::HybridEmulator> make_emulator(PipelineSetup& setup,
 }
 
 // Channels side by side in one row-major image.
-template <class T, class F>
-std::vector<T> side_by_side(const emulator::EmulatedFrame& f, F&& pixels) {
+template <class F>
+std::vector<float> side_by_side(const emulator::EmulatedFrame& f, F&& pixels) {
   const int w = f.channels.front().composite.width(), h = f.channels.front().composite.height();
   const auto n = static_cast<int>(f.channels.size());
-  std::vector<T> out(static_cast<std::size_t>(w) * n * h);
+  std::vector<float> out(static_cast<std::size_t>(w) * n * h);
   for (int k = 0; k < n; ++k) {
-    const std::span<const float> src = pixels(f.channels[static_cast<std::size_t>(k)]);
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const float v = src[static_cast<std::size_t>(y) * w + x];
-        if constexpr (std::is_same_v<T, float>) {
-          out[static_cast<std::size_t>(y) * w * n + k * w + x] = v;
-        } else {
-          out[static_cast<std::size_t>(y) * w * n + k * w + x] = static_cast<T>(v);
-        }
-      }
-    }
+    blit<float>(pixels(f.channels[static_cast<std::size_t>(k)]), w, h, out, w * n, k * w);
   }
   return out;
 }
@@ -61,8 +51,8 @@ std::vector<T> side_by_side(const emulator::EmulatedFrame& f, F&& pixels) {
 // The preview: the composite through the display's own inverse EOTF, clamped at its peak (the
 // beam's spots, far above the raster peak, show white).
 std::vector<std::uint8_t> preview_of(const emulator::EmulatedFrame& f, const raster::Eotf& eotf) {
-  std::vector<float> lum = side_by_side<float>(
-      f, [](const emulator::ChannelEmulation& c) { return c.composite.luminance(); });
+  std::vector<float> lum =
+      side_by_side(f, [](const emulator::ChannelEmulation& c) { return c.composite.luminance(); });
   std::vector<std::uint8_t> png(lum.size());
   for (std::size_t i = 0; i < lum.size(); ++i) {
     const double l = std::isfinite(lum[i]) ? lum[i] : 0.0;
@@ -78,10 +68,10 @@ void write_emulation(const emulator::EmulatedFrame& f, const PipelineSetup& setu
   const int h = f.channels.front().composite.height();
   try {
     if (!exr.empty()) {
-      const std::vector<float> composite = side_by_side<float>(
+      const std::vector<float> composite = side_by_side(
           f, [](const emulator::ChannelEmulation& c) { return c.composite.luminance(); });
-      const std::vector<float> dark = side_by_side<float>(
-          f, [](const emulator::ChannelEmulation& c) { return c.dark.luminance(); });
+      const std::vector<float> dark =
+          side_by_side(f, [](const emulator::ChannelEmulation& c) { return c.dark.luminance(); });
       const raster::ExrLayer layers[] = {{"composite.Y", composite}, {"dark.Y", dark}};
       std::vector<raster::ExrNamedAttribute> attrs = exr_condition_attributes(setup, display);
       attrs.push_back({"caligo.mode", std::string(emulator::to_string(f.mode))});

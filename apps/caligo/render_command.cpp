@@ -18,15 +18,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Copies a channel's rows into its place in the side-by-side image.
-template <class T>
-void blit(std::span<const T> src, int w, int h, std::vector<T>& dst, int dst_w, int x0) {
-  for (int y = 0; y < h; ++y) {
-    std::copy_n(src.begin() + static_cast<std::ptrdiff_t>(y) * w, w,
-                dst.begin() + static_cast<std::ptrdiff_t>(y) * dst_w + x0);
-  }
-}
-
 }  // namespace
 
 std::vector<raster::ExrNamedAttribute> exr_condition_attributes(

@@ -203,9 +203,10 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
     const std::uint32_t yellow = define(
         s, def(tag + " edge yellow", 0.4 * cd, 0.15, kAviationYellow, kEdgeBeam, 6, kRunwayGroup));
     info.edge_definition = white;
-    const int n = static_cast<int>(std::floor(length / 60.0 + 1e-9));
+    const double spacing = kEdgeLightSpacing.value();
+    const int n = static_cast<int>(std::floor(length / spacing + 1e-9));
     for (int k = 0; k <= n; ++k) {
-      const double x = std::min(k * 60.0, length);
+      const double x = std::min(k * spacing, length);
       const std::uint32_t d = x > length - 600.0 ? yellow : white;
       b.light(d, LightKind::edge, x, half_width + 1.0, 0.35);
       b.light(d, LightKind::edge, x, -(half_width + 1.0), 0.35);

@@ -239,7 +239,7 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
         fw.handle(d, 0);
         at += d.size;
       }
-      fw.vsync(kFieldPeriodS * 1e9 > 0 ? static_cast<std::uint64_t>(kFieldPeriodS * 1e9) : 0);
+      fw.vsync(static_cast<std::uint64_t>(kFieldPeriodS * 1e9));  // the next field's sync
       ce.firmware_list = fw.executing_list_id();
       commands = sequencer.sequence(fw.executing(), budget_ns);
     }

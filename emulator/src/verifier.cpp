@@ -7,11 +7,11 @@
 #include <string>
 #include <unordered_map>
 
+#include "caligo/core/scene.hpp"
+
 namespace caligo::emulator {
 namespace {
 
-// The default airport's edge lights stand every 60 m (core/src/scene.cpp, Annex 14).
-constexpr double kEdgeLightSpacingM = 60.0;
 // A fit whose noise on a light is more than doubled by its neighbours does not resolve it.
 constexpr double kMostVarianceInflation = 4.0;
 // Beyond this many lights in one overlapping group the joint fit is not attempted.
@@ -290,7 +290,7 @@ Verification verify_frames(std::span<const EmulatedFrame> frames, const Threshol
   }
   Verification out;
   out.rvr_set_m = rvr_set_m;
-  out.edge_spacing_m = kEdgeLightSpacingM;
+  out.edge_spacing_m = kEdgeLightSpacing.value();  // the generator's
   out.lights_govern = conditions.extinction.governing == GoverningLaw::allard;
   for (const EmulatedFrame& f : frames) out.modes.push_back(verify_mode(f, threshold));
   // Light by light: all-raster against all-calligraphic.

@@ -5,11 +5,10 @@
 #   projector_lossy_session.sh CALIGO WORKDIR
 set -u
 caligo=$1; work=$2
-mkdir -p "$work" && rm -f "$work/port"
-"$caligo" projectord --listen 127.0.0.1:0 --once --port-file "$work/port" --drop-every 7 --json > "$work/projectord.json" 2>&1 &
-daemon=$!
-for _ in $(seq 100); do [ -s "$work/port" ] && break; sleep 0.05; done
-if [ ! -s "$work/port" ]; then echo "projectord did not start"; kill $daemon 2>/dev/null; exit 1; fi
+mkdir -p "$work"
+. "$(dirname "${BASH_SOURCE[0]}")/session_lib.sh"
+start_daemon "$work/port" "$work/projectord.json" \
+  "$caligo" projectord --listen 127.0.0.1:0 --once --port-file "$work/port" --drop-every 7 --json
 out=$("$caligo" send --projector "tcp://127.0.0.1:$(cat "$work/port")" --frames 40 --eye-distance 1km --json)
 code=$?
 wait $daemon

@@ -58,6 +58,9 @@ struct RunwayEnd {
   std::optional<std::uint32_t> edge_definition;
 };
 
+// The generator's runway edge-light spacing (Annex 14: at most 60 m on instrument runways).
+inline constexpr Metres kEdgeLightSpacing{60.0};
+
 struct Scene {
   std::string name;
   Observer reference;  // airport reference point: origin of the east-north-up frame
