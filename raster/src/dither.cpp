@@ -249,6 +249,107 @@ std::size_t dither_row_packed(const float* in, std::uint8_t* out, int width, con
   return count;
 }
 
+// The window rows (AVX-512): a block of 16 pixels is searched within the 8 codes from just below
+// the lower of its first and last pixels' codes (from the bucket table, no search), so that a
+// pixel's code takes three in-register permutes instead of two gathers. A block with a pixel
+// outside the window (an edge, noise), out of range or not a number goes to the other rows, a
+// pair of blocks at a time; both find the same code (the largest with L(c) <= l) and make the
+// same decision in the same operations, so the bytes do not depend on the path.
+struct WindowTables {
+  const float* light;  // L(c), c = 0..255, then +∞ (a window reads 16 from any base <= 248)
+  const float* next;   // L(c + 1), L(255) at 255 (its step is 0), then +∞
+  const std::int32_t* start;
+  std::uint32_t key0, keys;
+};
+constexpr int kWindowCodes = 8;
+constexpr int kWindowPadding = 16;
+
+// The window's first code for the block at p: the bucket codes of its first and last pixels
+// (any float: a key out of the table reads its last bucket, and the block then fails the check).
+inline int window_base(const float* p, const WindowTables& w) {
+  const auto code = [&w](float v) {
+    return w.start[std::min((std::bit_cast<std::uint32_t>(v) >> kShiftBits) - w.key0, w.keys - 1)];
+  };
+  return std::clamp(std::min(code(p[0]), code(p[15])) - 1, 0, 256 - kWindowCodes);
+}
+
+// The rows a window row hands its blocks to (spans of at most 32 pixels from a multiple of 32,
+// or whole rows).
+struct FallbackRows {
+  std::size_t (*row)(const FallbackRows&, const float*, std::uint8_t*, int, const float*);
+  const RowTables* tables;
+  const Bucket* buckets;
+  std::uint32_t key0;
+  float bottom, top;
+};
+
+// One block: the code by binary search in the window (L(base + 4), then the permuted L at
+// i + 2 and i + 1), then up one against the threshold as in the other rows.
+#define CALIGO_WINDOW_BLOCK(L, BASE, THRESHOLD, OUT)                                               \
+  do {                                                                                             \
+    const __m512 wl = _mm512_loadu_ps(w.light + (BASE)), wn = _mm512_loadu_ps(w.next + (BASE));    \
+    __m512i i = _mm512_maskz_mov_epi32(                                                            \
+        _mm512_cmp_ps_mask(L, _mm512_set1_ps(w.light[(BASE) + 4]), _CMP_GE_OQ), four);             \
+    i = _mm512_mask_add_epi32(                                                                     \
+        i, _mm512_cmp_ps_mask(L, _mm512_permutexvar_ps(_mm512_add_epi32(i, two), wl), _CMP_GE_OQ), \
+        i, two);                                                                                   \
+    i = _mm512_mask_add_epi32(                                                                     \
+        i, _mm512_cmp_ps_mask(L, _mm512_permutexvar_ps(_mm512_add_epi32(i, one), wl), _CMP_GE_OQ), \
+        i, one);                                                                                   \
+    const __m512 below = _mm512_permutexvar_ps(i, wl), above = _mm512_permutexvar_ps(i, wn);       \
+    const __mmask16 up =                                                                           \
+        _mm512_cmp_ps_mask(_mm512_mul_ps(_mm512_loadu_ps(THRESHOLD), _mm512_sub_ps(above, below)), \
+                           _mm512_sub_ps(L, below), _CMP_LT_OQ);                                   \
+    const __m512i code = _mm512_add_epi32(i, _mm512_set1_epi32(BASE));                             \
+    OUT = _mm512_cvtepi32_epi8(_mm512_mask_add_epi32(code, up, code, one));                        \
+  } while (false)
+
+// GCC 12's AVX-512 headers trip its own -Wmaybe-uninitialized (GCC bug 105593: the intrinsics'
+// deliberately undefined "pass-through" operands).
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+// `bases` has room for width / 16 blocks.
+[[gnu::target("avx512f")]] std::size_t dither_row_window_avx512(
+    const float* in, std::uint8_t* out, int width, const float* threshold, const WindowTables& w,
+    std::int32_t* bases, const FallbackRows& fallback, int& pairs_handed_on) {
+  const __m512i four = _mm512_set1_epi32(4), two = _mm512_set1_epi32(2), one = _mm512_set1_epi32(1);
+  const int pairs = width / 32;
+  for (int k = 0; k < 2 * pairs; ++k) bases[k] = window_base(in + 16 * k, w);
+  std::size_t count = 0;
+  for (int p = 0; p < pairs; ++p) {
+    const int x = 32 * p;
+    const __m512 l0 = _mm512_loadu_ps(in + x), l1 = _mm512_loadu_ps(in + x + 16);
+    const int b0 = bases[2 * p], b1 = bases[2 * p + 1];
+    // Inside the window: L(base) <= l < L(base + 8); so also not NaN, >= 0 and below the top.
+    const __mmask16 inside =
+        _mm512_cmp_ps_mask(l0, _mm512_set1_ps(w.light[b0]), _CMP_GE_OQ) &
+        _mm512_cmp_ps_mask(l0, _mm512_set1_ps(w.next[b0 + kWindowCodes - 1]), _CMP_LT_OQ) &
+        _mm512_cmp_ps_mask(l1, _mm512_set1_ps(w.light[b1]), _CMP_GE_OQ) &
+        _mm512_cmp_ps_mask(l1, _mm512_set1_ps(w.next[b1 + kWindowCodes - 1]), _CMP_LT_OQ);
+    const float* t = threshold + (x & (kN - 1));
+    if (inside != 0xFFFF) {
+      count += fallback.row(fallback, in + x, out + x, 32, t);
+      ++pairs_handed_on;
+      continue;
+    }
+    __m128i c0, c1;
+    CALIGO_WINDOW_BLOCK(l0, b0, t, c0);
+    CALIGO_WINDOW_BLOCK(l1, b1, t + 16, c1);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x), c0);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x + 16), c1);
+  }
+  const int x = 32 * pairs;
+  if (x < width)
+    count += fallback.row(fallback, in + x, out + x, width - x, threshold + (x & (kN - 1)));
+  return count;
+}
+#undef CALIGO_WINDOW_BLOCK
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
+
 std::size_t dither_row(const float* in, std::uint8_t* out, int width, const float* threshold,
                        const RowTables& t) {
   std::size_t count = 0;
@@ -262,15 +363,45 @@ std::size_t dither_row(const float* in, std::uint8_t* out, int width, const floa
 
 }  // namespace
 
+bool dither_kernel_available(DitherKernel kernel) {
+  switch (kernel) {
+    case DitherKernel::automatic:
+    case DitherKernel::portable:
+      return true;
+    case DitherKernel::avx2:
+      return __builtin_cpu_supports("avx2");
+    case DitherKernel::avx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx2");
+  }
+  return false;
+}
+
 std::size_t dither_to_8bit(std::span<const float> luminance, int width, int height,
                            const Eotf& eotf, std::uint64_t frame, std::span<std::uint8_t> out) {
+  return dither_to_8bit(luminance, width, height, eotf, frame, out, DitherKernel::automatic);
+}
+
+std::size_t dither_to_8bit(std::span<const float> luminance, int width, int height,
+                           const Eotf& eotf, std::uint64_t frame, std::span<std::uint8_t> out,
+                           DitherKernel kernel) {
   if (width <= 0 || height <= 0 ||
       luminance.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) ||
       out.size() != luminance.size()) {
     throw std::invalid_argument("dither: frame and output must both be width × height");
   }
-  // The light of every code, once, and the step to the next (0 above the top code).
-  std::array<float, 256> code_light{}, code_step{}, code_next{};
+  if (kernel == DitherKernel::automatic) {
+    static const DitherKernel best =
+        dither_kernel_available(DitherKernel::avx512) ? DitherKernel::avx512
+        : dither_kernel_available(DitherKernel::avx2) ? DitherKernel::avx2
+                                                      : DitherKernel::portable;
+    kernel = best;
+  } else if (!dither_kernel_available(kernel)) {
+    throw std::invalid_argument("dither: this CPU lacks the instructions of the kernel asked for");
+  }
+  // The light of every code, once, and the step to the next (0 above the top code); padded for
+  // the window rows, which read 16 codes from any base up to 248.
+  std::array<float, 256 + kWindowPadding> code_light{}, code_next{};
+  std::array<float, 256> code_step{};
   for (int c = 0; c < 256; ++c) {
     code_light[c] = static_cast<float>(eotf.luminance(c / 255.0).value());
   }
@@ -279,6 +410,13 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
   // the top.
   for (int c = 0; c < 255; ++c) code_next[c] = code_light[c + 1];
   code_next[255] = std::numeric_limits<float>::infinity();
+  for (int c = 256; c < 256 + kWindowPadding; ++c) {
+    code_light[c] = code_next[c] = std::numeric_limits<float>::infinity();
+  }
+  // The window rows' next light: the top code's own at the top (a step of 0; a pixel at the top
+  // itself is outside every window and goes to the other rows).
+  std::array<float, 256 + kWindowPadding> window_next = code_next;
+  window_next[255] = code_light[255];
   const float bottom = code_light[0], top = code_light[255];
   // Where a luminance's code is: the code at or below the smallest float of each bucket of the
   // float's exponent and top nine mantissa bits (buckets 0.2 % wide; positive floats order like
@@ -311,15 +449,41 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
                     lo + 2 <= 255 ? code_light[lo + 2] : code_light[255], start[k]};
     }
   }
-  static const bool avx2 = __builtin_cpu_supports("avx2");
+  const bool packed_avx2 = one_step && kernel != DitherKernel::portable;
+  const FallbackRows fallback{[](const FallbackRows& f, const float* in, std::uint8_t* row_out,
+                                 int n, const float* row_threshold) -> std::size_t {
+                                if (f.buckets == nullptr)
+                                  return dither_row(in, row_out, n, row_threshold, *f.tables);
+                                return dither_row_packed_avx2(in, row_out, n, row_threshold,
+                                                              f.buckets, f.key0, f.bottom, f.top);
+                              },
+                              &tables,
+                              packed_avx2 ? buckets.data() : nullptr,
+                              key0,
+                              bottom,
+                              top};
+  const WindowTables window{code_light.data(), window_next.data(), start.data(), key0,
+                            static_cast<std::uint32_t>(start.size())};
+  std::vector<std::int32_t> bases(
+      kernel == DitherKernel::avx512 ? static_cast<std::size_t>(width / 16) + 1 : 0);
   std::size_t out_of_range = 0;
+  bool windows_pay = true;
   for (int y = 0; y < height; ++y) {
     const float* row_threshold = &threshold[static_cast<std::size_t>(y & (kN - 1)) * kN];
     const float* in = &luminance[static_cast<std::size_t>(y) * width];
     std::uint8_t* row_out = &out[static_cast<std::size_t>(y) * width];
-    if (!one_step) {
+    // A row whose blocks mostly left their windows (noise, fine texture) sends the next rows
+    // straight to the other rows, trying the windows again every 8th row.
+    if (kernel == DitherKernel::avx512 && (windows_pay || y % 8 == 0)) {
+      int handed_on = 0;
+      out_of_range += dither_row_window_avx512(in, row_out, width, row_threshold, window,
+                                               bases.data(), fallback, handed_on);
+      windows_pay = 4 * handed_on < width / 32;
+    } else if (kernel == DitherKernel::avx512) {
+      out_of_range += fallback.row(fallback, in, row_out, width, row_threshold);
+    } else if (!one_step) {
       out_of_range += dither_row(in, row_out, width, row_threshold, tables);
-    } else if (avx2) {
+    } else if (packed_avx2) {
       out_of_range += dither_row_packed_avx2(in, row_out, width, row_threshold, buckets.data(),
                                              key0, bottom, top);
     } else {

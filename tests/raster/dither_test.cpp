@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -109,6 +110,75 @@ TEST(Dither, BadLuminanceIsCountedAndShownSafely) {
   EXPECT_EQ(out[5], 255);
   std::vector<std::uint8_t> small(2);
   EXPECT_THROW(dither_to_8bit(in, 6, 1, eotf, 0, small), std::invalid_argument);
+}
+
+// Every kernel against the portable rows, byte for byte and in its count of bad pixels: smooth
+// ramps (the window rows' blocks), noise over and beyond the range with NaN and infinities (their
+// fallback), every code's own light and the exact top and bottom, widths that leave tails, and a
+// measured table whose codes crowd (more than one code to a search bucket).
+class DitherKernels : public ::testing::TestWithParam<DitherKernel> {};
+
+TEST_P(DitherKernels, GiveThePortableBytes) {
+  const DitherKernel kernel = GetParam();
+  if (!dither_kernel_available(kernel)) {
+    GTEST_SKIP() << "this CPU lacks the kernel's instructions";
+  }
+  const std::vector<Eotf> eotfs{default_display().eotf,
+                                Eotf::gamma(2.6, CandelaPerM2(0.5), CandelaPerM2(30.0)),
+                                Eotf::table({{0.0, 0.05}, {0.5, 0.0501}, {0.6, 3.0}, {1.0, 48.0}})};
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  const auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (const Eotf& eotf : eotfs) {
+    const double bottom = eotf.black().value(), top = eotf.peak().value();
+    for (const int w : {1, 7, 31, 32, 33, 64, 200, 1001}) {
+      const int h = 5;
+      std::vector<std::vector<float>> frames(4,
+                                             std::vector<float>(static_cast<std::size_t>(w * h)));
+      for (int i = 0; i < w * h; ++i) {
+        const double f = static_cast<double>(i % w) / w;
+        frames[0][i] = static_cast<float>(bottom + (top - bottom) * f * f);     // smooth ramp
+        frames[1][i] = static_cast<float>(-0.1 * top + 1.3 * top * uniform());  // noise
+        frames[2][i] =
+            static_cast<float>(eotf.luminance(static_cast<double>(i % 256) / 255.0).value());
+        frames[3][i] = static_cast<float>(bottom + (top - bottom) * std::pow(f, 3.0) +
+                                          (i % w > w / 2 ? 0.3 * top : 0.0));  // ramp with an edge
+      }
+      frames[1][0] = NAN, frames[1][w * h - 1] = INFINITY, frames[1][w * h / 2] = -INFINITY;
+      frames[2][0] = static_cast<float>(top), frames[2][w * h - 1] = static_cast<float>(bottom);
+      for (std::size_t k = 0; k < frames.size(); ++k) {
+        std::vector<std::uint8_t> portable(frames[k].size()), other(frames[k].size());
+        for (const std::uint64_t frame : {0ull, 17ull}) {
+          const std::size_t bad_portable =
+              dither_to_8bit(frames[k], w, h, eotf, frame, portable, DitherKernel::portable);
+          const std::size_t bad_other = dither_to_8bit(frames[k], w, h, eotf, frame, other, kernel);
+          EXPECT_EQ(bad_other, bad_portable) << "frame kind " << k << ", width " << w;
+          EXPECT_EQ(other, portable) << "frame kind " << k << ", width " << w;
+        }
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, DitherKernels,
+                         ::testing::Values(DitherKernel::avx2, DitherKernel::avx512),
+                         [](const ::testing::TestParamInfo<DitherKernel>& kernel_info) {
+                           return kernel_info.param == DitherKernel::avx2 ? std::string("avx2")
+                                                                          : std::string("avx512");
+                         });
+
+TEST(Dither, AutomaticIsTheWidestKernelAndGivesItsBytes) {
+  const Eotf eotf = default_display().eotf;
+  std::vector<float> ramp(4096);
+  for (std::size_t i = 0; i < ramp.size(); ++i)
+    ramp[i] = 0.02f + 19.9f * static_cast<float>(i) / 4096.0f;
+  std::vector<std::uint8_t> a(ramp.size()), b(ramp.size());
+  dither_to_8bit(ramp, 64, 64, eotf, 3, a);
+  dither_to_8bit(ramp, 64, 64, eotf, 3, b, DitherKernel::portable);
+  EXPECT_EQ(a, b);
+  EXPECT_TRUE(dither_kernel_available(DitherKernel::portable));
 }
 
 }  // namespace

@@ -35,4 +35,14 @@ float dither_threshold(int x, int y, std::uint64_t frame);
 std::size_t dither_to_8bit(std::span<const float> luminance_cd_m2, int width, int height,
                            const Eotf& eotf, std::uint64_t frame, std::span<std::uint8_t> out);
 
+// The instruction sets the dither has rows for. Every kernel gives the same bytes (the same
+// search result and the same single-precision operations); `automatic` takes the widest this
+// CPU has. The others are for tests and benchmarks: asking for one the CPU lacks throws
+// std::invalid_argument.
+enum class DitherKernel { automatic, portable, avx2, avx512 };
+bool dither_kernel_available(DitherKernel kernel);
+std::size_t dither_to_8bit(std::span<const float> luminance_cd_m2, int width, int height,
+                           const Eotf& eotf, std::uint64_t frame, std::span<std::uint8_t> out,
+                           DitherKernel kernel);
+
 }  // namespace caligo::raster
