@@ -1,5 +1,7 @@
 #include "caligo/core/scheduler.hpp"
 
+#include <immintrin.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -105,33 +107,41 @@ template <int kChannels>
     const float rc = vx * rx[k] + vy * ry[k];
     const float uc = vx * ux[k] + vy * uy[k] + vz * uz[k];
     // Beam, with the expressions of BeamPattern::fraction: from the tangent-plane coordinates
-    // x = r/f and y = u/|(f, r)|, squared (no square roots), and one division for the piece the
-    // direction falls in.
+    // x = r/f and y = u/|(f, r)|, squared (no square roots). The squared elliptical radii against
+    // the three curves are s_k = x² H_k + y² V_k = N_k / D over the common denominator
+    // D = f²(f² + r²), so every comparison with a curve is N_k <= D, and the piece the direction
+    // falls in is one ratio P / Q of products, whose division joins Allard's 1/R²: one division
+    // per light instead of three (a division costs several multiplications' time).
     // Clamped at 89.99° off axis (past any beam's 10 % curve) so that no product below underflows.
     const float fpos = std::max(fc, 1e-4f * r);
-    // x² = r²/f², y² = u²/(f² + r²), over one common denominator: one division.
-    const float f2 = fpos * fpos, horizontal2 = f2 + rc * rc;
-    const float inv_denominator = 1.0f / (f2 * horizontal2);
-    const float x2 = rc * rc * horizontal2 * inv_denominator;
-    const float y2 = uc * uc * f2 * inv_denominator;
-    // Squared elliptical radii s_k = ρ_k² of the direction against the three curves.
-    const float s1 = x2 * (h1 * h1) + y2 * (v1 * v1);
-    const float s2 = x2 * (h2 * h2) + y2 * (v2 * v2);
-    const float s3 = x2 * (h3 * h3) + y2 * (v3 * v3);
-    const bool in2 = s2 <= 1.0f, in3 = s3 <= 1.0f;
+    // A power of two within a factor 2 of 1/R²: scaling by it is exact, and keeps the products
+    // below inside float's range at any distance.
+    const float q =
+        std::bit_cast<float>((254 << 23) - (std::bit_cast<std::int32_t>(r2) & 0x7f800000));
+    const float f2 = fpos * fpos * q, rc2 = rc * rc * q, uc2 = uc * uc * q;
+    const float horizontal2 = f2 + rc2;
+    const float dd = f2 * horizontal2;                  // D
+    const float xh = rc2 * horizontal2, yv = uc2 * f2;  // x² D and y² D
+    const float n1 = xh * (h1 * h1) + yv * (v1 * v1);
+    const float n2 = xh * (h2 * h2) + yv * (v2 * v2);
+    const float n3 = xh * (h3 * h3) + yv * (v3 * v3);
+    const bool in2 = n2 <= dd, in3 = n3 <= dd;
     // Between the main and 50 % curves: 1 - 0.5 s2(s1 - 1)/(s1 - s2); between the 50 % and
-    // 10 % curves: 0.5 - 0.4 s3(s2 - 1)/(s2 - s3); beyond: 0.1 max(2s2 - s3 - s2s3, 0)/(s2 - s3).
+    // 10 % curves: 0.5 - 0.4 s3(s2 - 1)/(s2 - s3); beyond: 0.1 max(2s2 - s3 - s2s3, 0)/(s2 - s3);
+    // each multiplied through by D², as N(N' - D) / (D (N' - N)).
     const float base = in2 ? 1.0f : (in3 ? 0.5f : 0.0f);
     const float scale = in2 ? -0.5f : (in3 ? -0.4f : 0.1f);
-    const float num = in2 ? s2 * (s1 - 1.0f)
-                          : (in3 ? s3 * (s2 - 1.0f) : std::max(2.0f * s2 - s3 - s2 * s3, 0.0f));
-    const float den = std::max(in2 ? s1 - s2 : s2 - s3, 1e-30f);
-    float frac = base + scale * (num / den);
-    frac = s1 <= 1.0f ? 1.0f : frac;
-    frac = fc > 0.0f ? frac : 0.0f;
-    frac = std::max(frac, omni);
-    const float intensity = i0 * frac;
-    const float e = intensity * exp_nonpositive(-sigma * r) / r2;  // Allard
+    const float num =
+        in2 ? n2 * (n1 - dd)
+            : (in3 ? n3 * (n2 - dd) : std::max(2.0f * n2 * dd - n3 * dd - n2 * n3, 0.0f));
+    const float den = std::max(dd * (in2 ? n1 - n2 : n2 - n3), 1e-30f);
+    // Whole values: inside the main curve 1, behind the light 0, an omnidirectional light 1.
+    const bool whole = (n1 <= dd) | !(fc > 0.0f) | (omni > 0.0f);
+    const float whole_fraction = (fc > 0.0f) | (omni > 0.0f) ? 1.0f : 0.0f;
+    const float p = whole ? whole_fraction : std::max(base * den + scale * num, 0.0f);
+    const float inv = 1.0f / ((whole ? 1.0f : den) * r2);
+    const float intensity = whole ? i0 * p : i0 * p * (inv * r2);
+    const float e = i0 * p * exp_nonpositive(-sigma * r) * inv;  // Allard
     // Outputs are indexed from `begin`: the caller's block buffer.
     out_i[k - begin] = intensity;
     out_v[k - begin] = e * inv_threshold;
@@ -206,6 +216,44 @@ CALIGO_KERNEL(2)
 CALIGO_KERNEL(3)
 CALIGO_KERNEL(4)
 #undef CALIGO_KERNEL
+
+// The block's lights to draw (channel != 0), their indices in order. A plain loop carries the
+// count from one light to the next (a store whose address waits on the previous compare); with
+// AVX-512, sixteen lights a step through the compress store.
+std::uint32_t gather_drawn_portable(const std::uint32_t* channel, std::uint32_t n,
+                                    std::uint32_t* drawn) {
+  std::uint32_t n_drawn = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    drawn[n_drawn] = i;
+    n_drawn += channel[i] != 0 ? 1u : 0u;
+  }
+  return n_drawn;
+}
+
+[[gnu::target("avx512f")]] std::uint32_t gather_drawn_avx512(const std::uint32_t* channel,
+                                                             std::uint32_t n,
+                                                             std::uint32_t* drawn) {
+  std::uint32_t n_drawn = 0, i = 0;
+  __m512i index = _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const __m512i sixteen = _mm512_set1_epi32(16);
+  for (; i + 16 <= n; i += 16) {
+    const __mmask16 m =
+        _mm512_test_epi32_mask(_mm512_loadu_si512(channel + i), _mm512_set1_epi32(-1));
+    _mm512_mask_compressstoreu_epi32(drawn + n_drawn, m, index);
+    n_drawn += static_cast<std::uint32_t>(__builtin_popcount(m));
+    index = _mm512_add_epi32(index, sixteen);
+  }
+  for (; i < n; ++i) {
+    drawn[n_drawn] = i;
+    n_drawn += channel[i] != 0 ? 1u : 0u;
+  }
+  return n_drawn;
+}
+
+using GatherDrawn = std::uint32_t (*)(const std::uint32_t*, std::uint32_t, std::uint32_t*);
+GatherDrawn gather_drawn_for_cpu() {
+  return __builtin_cpu_supports("avx512f") ? &gather_drawn_avx512 : &gather_drawn_portable;
+}
 
 using Kernel = void (*)(const KernelArrays&, BlockResults&, const KernelFrame&,
                         const DefinitionFrame&, const ChannelFrame*, int, double, double,
@@ -450,6 +498,7 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
   const float threshold_lx = static_cast<float>(f.threshold.value());
   const int channel_count = static_cast<int>(chans.size());
   const Kernel kernel = kernel_for(channel_count);
+  static const GatherDrawn gather_drawn = gather_drawn_for_cpu();
   // Pass 2: the lights in view, bright enough, and lit this frame become scheduled lights.
   struct Part {
     std::vector<ScheduledLight> lights;
@@ -479,14 +528,16 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     part.counts.evaluated += static_cast<int>(run.end - run.begin);
     for (std::uint32_t b = run.begin; b < run.end; b += kBlock) {
       const std::uint32_t e = std::min(run.end, b + kBlock);
+      // Pass 2 reads the ids and kinds of the drawn lights, a few scattered over most of the
+      // block's cache lines, which pass 1 does not touch: ask for them now, so that they arrive
+      // while the kernel runs (a third of pass 2's time was spent waiting for them).
+      for (std::uint32_t k = b; k < e; k += 64 / sizeof(std::uint32_t)) {
+        __builtin_prefetch(&id_[k]);
+      }
+      for (std::uint32_t k = b; k < e; k += 64) __builtin_prefetch(&kind_[k]);
       kernel(arrays, block, kf, defs[run.definition], chans.data(), channel_count, run.cell_x,
              run.cell_y, b, e);
-      // The block's lights to draw, gathered without branches.
-      std::uint32_t n_drawn = 0;
-      for (std::uint32_t i = 0; i < e - b; ++i) {
-        block.drawn[n_drawn] = i;
-        n_drawn += block.channel[i] != 0 ? 1u : 0u;
-      }
+      const std::uint32_t n_drawn = gather_drawn(block.channel, e - b, block.drawn);
       part.counts.in_view += static_cast<int>(block.in_view);
       for (std::uint32_t j = 0; j < n_drawn; ++j) {
         const std::uint32_t i = block.drawn[j];

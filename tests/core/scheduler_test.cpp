@@ -155,6 +155,13 @@ TEST(Scheduler, KernelAgreesWithTheScalarBeamAndAllard) {
         EXPECT_NEAR(l.visibility_ratio / (e / f.threshold.value()), 1.0, 2e-5);
         EXPECT_NEAR(l.angular_size_arcmin, to_arc_minutes(Radians(d.lens_diameter.value() / range)),
                     1e-4);
+        // Where the light lands: the double-precision projection, to a hundredth of a pixel.
+        const Channel& ch = scheduler.channels()[l.channel];
+        const ScreenPoint sp =
+            project(channel_basis(f.eye, ch), ch, f.eye, p.east_m, p.north_m, p.up_m);
+        EXPECT_TRUE(sp.inside);
+        EXPECT_NEAR(l.screen_x_px, sp.x_px, 0.01);
+        EXPECT_NEAR(l.screen_y_px, sp.y_px, 0.01);
         ++checked;
       }
     }
@@ -187,6 +194,48 @@ TEST(Scheduler, SeenFromBehindItsBeamALightDeliversNothing) {
   EXPECT_EQ(drawn(180.0), 1);  // shining south, toward the eye
   EXPECT_EQ(drawn(0.0), 0);    // shining north, away from it
   EXPECT_EQ(drawn(90.0), 0);   // sideways: 90° off axis
+}
+
+// The beam sampled through every piece of its curve (inside the main curve, between the main and
+// 50 % curves, between the 50 % and 10 % curves, beyond) from eyes 100 m and 5 km away on a
+// circle around one light: the kernel's intensity is the scalar BeamPattern's.
+TEST(Scheduler, KernelBeamMatchesThePatternThroughEveryPiece) {
+  Scene s = one_light(180.0);  // at (0, 100 m), shining south
+  s.definitions[0].beam.elevation_setting_deg = 2.0;
+  const LightDefinition& d = s.definitions[0];
+  const LightpointScheduler scheduler(s, side_by_side_channels(1));
+  int pieces[4] = {0, 0, 0, 0};
+  for (const double distance : {100.0, 5000.0}) {
+    for (double h = -20.0; h <= 20.0; h += 0.25) {
+      for (const double v : {-3.0, 0.5, 2.0, 6.0, 9.0, 11.0}) {
+        FrameConditions f;
+        f.sigma = PerMetre(0.0);
+        f.threshold = Lux(1e-15);
+        // The eye at horizontal angle h and elevation v from the light, looking at it.
+        const double east = distance * std::cos(v * kDeg) * std::sin((180.0 + h) * kDeg);
+        const double north = 100.0 + distance * std::cos(v * kDeg) * std::cos((180.0 + h) * kDeg);
+        const double up = distance * std::sin(v * kDeg);
+        f.eye = EyePoint{east, north, up, std::fmod(h + 360.0, 360.0), -v, 0.0};
+        const FrameSchedule frame = scheduler.schedule(f);
+        const double expected =
+            d.intensity.value() *
+            beam_fraction(d, 180.0, f.eye.east_m, f.eye.north_m - 100.0, f.eye.up_m);
+        const std::vector<ScheduledLight>& lights = frame.channels[0].calligraphic.empty()
+                                                        ? frame.channels[0].raster
+                                                        : frame.channels[0].calligraphic;
+        if (expected <= 0.0) {
+          EXPECT_TRUE(lights.empty() || lights[0].intensity_cd <= 1e-3f) << h << " " << v;
+          continue;
+        }
+        ASSERT_EQ(lights.size(), 1u) << h << " " << v;
+        EXPECT_NEAR(lights[0].intensity_cd, expected, 2e-5 * d.intensity.value())
+            << h << " " << v << " at " << distance << " m";
+        const double fraction = expected / d.intensity.value();
+        ++pieces[fraction >= 1.0 - 1e-12 ? 0 : fraction > 0.5 ? 1 : fraction > 0.1 ? 2 : 3];
+      }
+    }
+  }
+  for (const int n : pieces) EXPECT_GT(n, 10);
 }
 
 Scene airport_with_random_lights(int extra, double min_range_m) {
@@ -253,6 +302,11 @@ TEST(Scheduler, ALightInTheOverlapOfTwoChannelsIsDrawnByExactlyOne) {
       for (const ScheduledLight& l : *list) {
         EXPECT_TRUE(seen.insert(l.id).second) << "light " << l.id << " drawn twice";
         EXPECT_EQ(l.channel, c);
+        const LightPoint& lp = scene.lights[l.id];
+        const ScreenPoint here = project(channel_basis(f.eye, channels[c]), channels[c], f.eye,
+                                         lp.east_m, lp.north_m, lp.up_m);
+        EXPECT_NEAR(l.screen_x_px, here.x_px, 0.01);
+        EXPECT_NEAR(l.screen_y_px, here.y_px, 0.01);
         // In more than one frustum? Then this channel is the one whose centre it is nearest.
         const LightPoint& p = scene.lights[l.id];
         int inside = 0;
