@@ -62,7 +62,7 @@ struct BlockResults {
   float visibility[kBlock], intensity[kBlock], range[kBlock];
   std::uint32_t channel[kBlock];       // drawing channel + 1, 0 = in no frustum
   float ndc_x[kBlock], ndc_y[kBlock];  // in that channel, -1..1 (y up)
-  std::uint32_t drawn[kBlock];         // indices into the block (pass 2)
+  std::uint32_t drawn[kBlock + 16];    // indices into the block (pass 2; room for a vector)
   std::uint32_t in_view;               // lights of the block inside a frustum
 };
 
@@ -96,6 +96,23 @@ template <int kChannels>
   const float eye_y = static_cast<float>(f.eye_y - cell_y);
   const float eye_z = static_cast<float>(f.eye_z);
   const float sigma = f.sigma, inv_threshold = f.inv_threshold;
+  // One channel: its axes toward the light (the light as seen from the eye is -v), the right and
+  // up axes over the tangents of the half fields.
+  ChannelFrame one{};
+  if constexpr (kChannels == 1) {
+    const ChannelFrame& c = channels[0];
+    one = {-c.rx * c.inv_tan_h,
+           -c.ry * c.inv_tan_h,
+           -c.rz * c.inv_tan_h,
+           -c.ux * c.inv_tan_v,
+           -c.uy * c.inv_tan_v,
+           -c.uz * c.inv_tan_v,
+           -c.fx,
+           -c.fy,
+           -c.fz,
+           1.0f,
+           1.0f};
+  }
   for (std::size_t k = begin; k < end; ++k) {
     // From the light to the eye.
     const float vx = eye_x - px[k];
@@ -128,16 +145,19 @@ template <int kChannels>
     const bool in2 = n2 <= dd, in3 = n3 <= dd;
     // Between the main and 50 % curves: 1 - 0.5 s2(s1 - 1)/(s1 - s2); between the 50 % and
     // 10 % curves: 0.5 - 0.4 s3(s2 - 1)/(s2 - s3); beyond: 0.1 max(2s2 - s3 - s2s3, 0)/(s2 - s3);
-    // each multiplied through by D², as N(N' - D) / (D (N' - N)).
+    // each multiplied through by D². With (a, b) the curves the direction lies between, (N2, N1)
+    // inside the 50 % curve and (N3, N2) outside it, the denominator is D (b - a) for all three
+    // and the numerators a (b - D) and, beyond, b (D - a) + D (b - a) (in2 implies in3: the
+    // curves are nested, N3 < N2 < N1).
     const float base = in2 ? 1.0f : (in3 ? 0.5f : 0.0f);
     const float scale = in2 ? -0.5f : (in3 ? -0.4f : 0.1f);
-    const float num =
-        in2 ? n2 * (n1 - dd)
-            : (in3 ? n3 * (n2 - dd) : std::max(2.0f * n2 * dd - n3 * dd - n2 * n3, 0.0f));
-    const float den = std::max(dd * (in2 ? n1 - n2 : n2 - n3), 1e-30f);
+    const float a = in2 ? n2 : n3, b = in2 ? n1 : n2;
+    const float span = dd * (b - a);
+    const float num = in3 ? a * (b - dd) : std::max(b * (dd - a) + span, 0.0f);
+    const float den = std::max(span, 1e-30f);
     // Whole values: inside the main curve 1, behind the light 0, an omnidirectional light 1.
     const bool whole = (n1 <= dd) | !(fc > 0.0f) | (omni > 0.0f);
-    const float whole_fraction = (fc > 0.0f) | (omni > 0.0f) ? 1.0f : 0.0f;
+    const float whole_fraction = ((fc > 0.0f) | (omni > 0.0f)) ? 1.0f : 0.0f;
     const float p = whole ? whole_fraction : std::max(base * den + scale * num, 0.0f);
     const float inv = 1.0f / ((whole ? 1.0f : den) * r2);
     const float intensity = whole ? i0 * p : i0 * p * (inv * r2);
@@ -153,17 +173,20 @@ template <int kChannels>
     std::uint32_t best = 0;  // channel + 1; 0 = in no frustum
     float best_centrality = 3.0e38f, best_nx = 0.0f, best_ny = 0.0f;
     const auto consider = [&](int c) {
-      const ChannelFrame& ch = channels[c];
-      const float zc = -(vx * ch.fx + vy * ch.fy + vz * ch.fz);
-      const float xc = -(vx * ch.rx + vy * ch.ry + vz * ch.rz);
-      const float yc = -(vx * ch.ux + vy * ch.uy + vz * ch.uz);
       if constexpr (kChannels == 1) {
-        // One channel: inside or not, by multiplications; pass 2 finds the screen position.
-        const bool take =
-            (static_cast<int>(zc > 1e-3f) & static_cast<int>(std::fabs(xc) * ch.inv_tan_h <= zc) &
-             static_cast<int>(std::fabs(yc) * ch.inv_tan_v <= zc)) != 0;
+        // One channel: inside or not, by multiplications (the field's tangents folded into the
+        // axes once, before the loop); pass 2 finds the screen position.
+        const float z1 = vx * one.fx + vy * one.fy + vz * one.fz;
+        const float x1 = vx * one.rx + vy * one.ry + vz * one.rz;
+        const float y1 = vx * one.ux + vy * one.uy + vz * one.uz;
+        const bool take = (static_cast<int>(z1 > 1e-3f) & static_cast<int>(std::fabs(x1) <= z1) &
+                           static_cast<int>(std::fabs(y1) <= z1)) != 0;
         best = take ? 1u : 0u;
       } else {
+        const ChannelFrame& ch = channels[c];
+        const float zc = -(vx * ch.fx + vy * ch.fy + vz * ch.fz);
+        const float xc = -(vx * ch.rx + vy * ch.ry + vz * ch.rz);
+        const float yc = -(vx * ch.ux + vy * ch.uy + vz * ch.uz);
         const float inv_z = 1.0f / std::max(zc, 1e-3f);
         const float nx = xc * inv_z * ch.inv_tan_h;
         const float ny = yc * inv_z * ch.inv_tan_v;
@@ -239,7 +262,9 @@ std::uint32_t gather_drawn_portable(const std::uint32_t* channel, std::uint32_t 
   for (; i + 16 <= n; i += 16) {
     const __mmask16 m =
         _mm512_test_epi32_mask(_mm512_loadu_si512(channel + i), _mm512_set1_epi32(-1));
-    _mm512_mask_compressstoreu_epi32(drawn + n_drawn, m, index);
+    // Compressed in a register and stored whole (16 entries of room past the block): a
+    // compress straight to memory is microcoded on some CPUs (AMD Zen 4).
+    _mm512_storeu_si512(drawn + n_drawn, _mm512_maskz_compress_epi32(m, index));
     n_drawn += static_cast<std::uint32_t>(__builtin_popcount(m));
     index = _mm512_add_epi32(index, sixteen);
   }
@@ -563,23 +588,17 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
           part.candidates.push_back(
               {significance, v_ratio, id_[k], static_cast<std::uint32_t>(part.lights.size())});
         }
-        ScheduledLight& l = part.lights.emplace_back();
-        l.id = id_[k];
-        l.definition = run.definition;
-        l.kind = kind_[k];
-        l.path = DisplayPath::raster;
-        l.channel = static_cast<std::uint16_t>(c);
-        l.range_m = block.range[i];
-        l.intensity_cd = block.intensity[i];
-        l.illuminance_lx = v_ratio * threshold_lx;
-        l.visibility_ratio = v_ratio;
-        l.screen_x_px = (nx + 1.0f) * half_width[c];
-        l.screen_y_px = (1.0f - ny) * half_height[c];
-        l.angular_size_arcmin = lens_arcmin / l.range_m;
+        const LightKind kind = kind_[k];
+        const float range = block.range[i];
+        // Made whole in registers and stored once (emplace_back would zero it first).
+        part.lights.push_back({id_[k], run.definition, kind, DisplayPath::raster,
+                               static_cast<std::uint16_t>(c), range, block.intensity[i],
+                               v_ratio * threshold_lx, v_ratio, (nx + 1.0f) * half_width[c],
+                               (1.0f - ny) * half_height[c], lens_arcmin / range});
         if (v_ratio >= 1.0f) {
           ++part.counts.visible;
-          double& far = part.farthest[static_cast<int>(l.kind)];
-          far = std::max(far, static_cast<double>(l.range_m));
+          double& far = part.farthest[static_cast<int>(kind)];
+          far = std::max(far, static_cast<double>(range));
         }
       }
     }
