@@ -2,7 +2,9 @@
 // Video: tone map + calibration + dither against a plain, vectorised float → 8-bit conversion of
 // the same frame (issue 5 asks <= 2×), on a synthetic steep gradient and on a rendered frame of the
 // default airport in day fog. Lightpoints: 10 000 splats (issue 5 asks <= 1 ms) against the
-// memory traffic of the same footprints.
+// memory traffic of the same footprints. Each dither kernel (the same bytes) on the gradient and
+// on white noise, the window rows' worst case. With OpenCV's photo module installed
+// (libopencv-photo-dev), cv::Tonemap on the rendered frame as a peer from outside.
 // Run (random interleaving evens out the machine's drift between benchmarks):
 //   build/release/bench/caligo_raster_bench --benchmark_min_time=0.2
 //     --benchmark_repetitions=6 --benchmark_enable_random_interleaving=true
@@ -18,6 +20,11 @@
 #include "caligo/raster/framebuffer.hpp"
 #include "caligo/raster/renderer.hpp"
 #include "caligo/raster/surfaces.hpp"
+
+#ifdef CALIGO_BENCH_OPENCV
+#include <opencv2/core.hpp>
+#include <opencv2/photo.hpp>
+#endif
 
 namespace {
 
@@ -195,6 +202,27 @@ void BM_ToneMapCalibrationAndDither(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ToneMapCalibrationAndDither)->Unit(benchmark::kMillisecond);
+
+#ifdef CALIGO_BENCH_OPENCV
+// A peer from outside: OpenCV's plain gamma tone map (cv::Tonemap, gamma 2.2: normalise by the
+// frame's maximum, then the power) and its conversion to 8 bits, on the rendered day-fog frame
+// as RGB (the operator takes three channels), one thread. Not the same operation — no threshold
+// keeping, no display calibration, no dither — but the work a general library does for the step.
+void BM_OpenCvTonemapGamma_Rendered(benchmark::State& state) {
+  const RenderedFrame& r = rendered();
+  cv::setNumThreads(1);
+  const cv::Mat grey(Frame::kH, Frame::kW, CV_32FC1, const_cast<float*>(r.scene.data()));
+  cv::Mat hdr, ldr, out;
+  cv::merge(std::vector<cv::Mat>{grey, grey, grey}, hdr);
+  const cv::Ptr<cv::Tonemap> tonemap = cv::createTonemap(2.2f);
+  for (auto _ : state) {
+    tonemap->process(hdr, ldr);
+    ldr.convertTo(out, CV_8UC3, 255.0);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_OpenCvTonemapGamma_Rendered)->Unit(benchmark::kMillisecond);
+#endif
 
 // 10 000 lightpoints into a 1920 × 1200, 60° channel (issue 5: <= 1 ms), at random sub-pixel
 // positions over the whole frame (the worst case for the caches), with profiles drawn evenly
