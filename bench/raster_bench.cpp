@@ -138,54 +138,45 @@ BENCHMARK(BM_CalibrationAndDither)->Unit(benchmark::kMillisecond);
 
 // Each dither kernel on the same gradient (every one gives the same bytes), and the worst case
 // for the window rows: white noise over the display's range, where every block leaves its window.
-void BM_Dither_Kernel(benchmark::State& state) {
-  const auto kernel = static_cast<raster::DitherKernel>(state.range(0));
-  if (!raster::dither_kernel_available(kernel)) {
-    state.SkipWithError("this CPU lacks the kernel's instructions");
-    return;
-  }
-  Frame& f = frame();
-  const raster::Eotf eotf = raster::default_display().eotf;
-  std::uint64_t n = 0;
-  for (auto _ : state) {
-    raster::dither_to_8bit(f.luminance, Frame::kW, Frame::kH, eotf, n++, f.out, kernel);
-    benchmark::DoNotOptimize(f.out.data());
-  }
+const std::vector<float>& gradient() {
+  return frame().luminance;
 }
-BENCHMARK(BM_Dither_Kernel)
-    ->ArgName("portable1_avx2_2_avx512_3")
-    ->Arg(static_cast<int>(raster::DitherKernel::portable))
-    ->Arg(static_cast<int>(raster::DitherKernel::avx2))
-    ->Arg(static_cast<int>(raster::DitherKernel::avx512))
-    ->Unit(benchmark::kMillisecond);
-
-void BM_Dither_Noise_Kernel(benchmark::State& state) {
-  const auto kernel = static_cast<raster::DitherKernel>(state.range(0));
-  if (!raster::dither_kernel_available(kernel)) {
-    state.SkipWithError("this CPU lacks the kernel's instructions");
-    return;
-  }
-  static const std::vector<float> noise = [] {
-    std::vector<float> v(static_cast<std::size_t>(Frame::kW) * Frame::kH);
+const std::vector<float>& noise() {
+  static const std::vector<float> v = [] {
+    std::vector<float> n(static_cast<std::size_t>(Frame::kW) * Frame::kH);
     std::uint64_t s = 1;
-    for (float& x : v) {
+    for (float& x : n) {
       s = s * 6364136223846793005ull + 1442695040888963407ull;
       x = 0.02f + 19.98f * static_cast<float>(s >> 40) * 0x1.0p-24f;
     }
-    return v;
+    return n;
   }();
+  return v;
+}
+void BM_Dither_Kernel(benchmark::State& state, const std::vector<float>& (*image)(),
+                      raster::DitherKernel kernel) {
+  if (!raster::dither_kernel_available(kernel)) {
+    state.SkipWithError("this CPU lacks the kernel's instructions");
+    return;
+  }
+  const std::vector<float>& in = image();
   Frame& f = frame();
   const raster::Eotf eotf = raster::default_display().eotf;
   std::uint64_t n = 0;
   for (auto _ : state) {
-    raster::dither_to_8bit(noise, Frame::kW, Frame::kH, eotf, n++, f.out, kernel);
+    raster::dither_to_8bit(in, Frame::kW, Frame::kH, eotf, n++, f.out, kernel);
     benchmark::DoNotOptimize(f.out.data());
   }
 }
-BENCHMARK(BM_Dither_Noise_Kernel)
-    ->ArgName("avx2_2_avx512_3")
-    ->Arg(static_cast<int>(raster::DitherKernel::avx2))
-    ->Arg(static_cast<int>(raster::DitherKernel::avx512))
+BENCHMARK_CAPTURE(BM_Dither_Kernel, gradient_portable, gradient, raster::DitherKernel::portable)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Dither_Kernel, gradient_avx2, gradient, raster::DitherKernel::avx2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Dither_Kernel, gradient_avx512, gradient, raster::DitherKernel::avx512)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Dither_Kernel, noise_avx2, noise, raster::DitherKernel::avx2)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Dither_Kernel, noise_avx512, noise, raster::DitherKernel::avx512)
     ->Unit(benchmark::kMillisecond);
 
 // The whole video stage of the raster path: the tone map's scale with the display's toe, then

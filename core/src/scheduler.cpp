@@ -88,7 +88,7 @@ template <int kChannels>
   const float i0 = d.intensity_cd;
   const float h1 = d.inv_tan_h[0], h2 = d.inv_tan_h[1], h3 = d.inv_tan_h[2];
   const float v1 = d.inv_tan_v[0], v2 = d.inv_tan_v[1], v3 = d.inv_tan_v[2];
-  const float omni = d.omni ? 1.0f : 0.0f;
+  const bool omni = d.omni;
   const int nch = kChannels > 0 ? kChannels : channel_count;
   // The eye relative to the cell centre: the large coordinates cancel here, once per run, in
   // double; per light only float offsets of at most a cell remain.
@@ -156,8 +156,8 @@ template <int kChannels>
     const float num = in3 ? a * (b - dd) : std::max(b * (dd - a) + span, 0.0f);
     const float den = std::max(span, 1e-30f);
     // Whole values: inside the main curve 1, behind the light 0, an omnidirectional light 1.
-    const bool whole = (n1 <= dd) | !(fc > 0.0f) | (omni > 0.0f);
-    const float whole_fraction = ((fc > 0.0f) | (omni > 0.0f)) ? 1.0f : 0.0f;
+    const bool whole = (n1 <= dd) | !(fc > 0.0f) | omni;
+    const float whole_fraction = ((fc > 0.0f) | omni) ? 1.0f : 0.0f;
     const float p = whole ? whole_fraction : std::max(base * den + scale * num, 0.0f);
     const float inv = 1.0f / ((whole ? 1.0f : den) * r2);
     const float intensity = whole ? i0 * p : i0 * p * (inv * r2);
@@ -240,17 +240,22 @@ CALIGO_KERNEL(3)
 CALIGO_KERNEL(4)
 #undef CALIGO_KERNEL
 
-// The block's lights to draw (channel != 0), their indices in order. A plain loop carries the
-// count from one light to the next (a store whose address waits on the previous compare); with
-// AVX-512, sixteen lights a step through the compress store.
-std::uint32_t gather_drawn_portable(const std::uint32_t* channel, std::uint32_t n,
-                                    std::uint32_t* drawn) {
-  std::uint32_t n_drawn = 0;
-  for (std::uint32_t i = 0; i < n; ++i) {
+// The block's lights to draw (channel != 0), their indices in order, from light `first` on after
+// `n_drawn` already found. A plain loop carries the count from one light to the next (a store
+// whose address waits on the previous compare); with AVX-512, sixteen lights a step through a
+// compress.
+std::uint32_t gather_drawn_from(const std::uint32_t* channel, std::uint32_t first, std::uint32_t n,
+                                std::uint32_t* drawn, std::uint32_t n_drawn) {
+  for (std::uint32_t i = first; i < n; ++i) {
     drawn[n_drawn] = i;
     n_drawn += channel[i] != 0 ? 1u : 0u;
   }
   return n_drawn;
+}
+
+std::uint32_t gather_drawn_portable(const std::uint32_t* channel, std::uint32_t n,
+                                    std::uint32_t* drawn) {
+  return gather_drawn_from(channel, 0, n, drawn, 0);
 }
 
 [[gnu::target("avx512f")]] std::uint32_t gather_drawn_avx512(const std::uint32_t* channel,
@@ -268,11 +273,7 @@ std::uint32_t gather_drawn_portable(const std::uint32_t* channel, std::uint32_t 
     n_drawn += static_cast<std::uint32_t>(__builtin_popcount(m));
     index = _mm512_add_epi32(index, sixteen);
   }
-  for (; i < n; ++i) {
-    drawn[n_drawn] = i;
-    n_drawn += channel[i] != 0 ? 1u : 0u;
-  }
-  return n_drawn;
+  return gather_drawn_from(channel, i, n, drawn, n_drawn);
 }
 
 using GatherDrawn = std::uint32_t (*)(const std::uint32_t*, std::uint32_t, std::uint32_t*);

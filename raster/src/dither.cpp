@@ -273,14 +273,17 @@ inline int window_base(const float* p, const WindowTables& w) {
   return std::clamp(std::min(code(p[0]), code(p[15])) - 1, 0, 256 - kWindowCodes);
 }
 
-// The rows a window row hands its blocks to (spans of at most 32 pixels from a multiple of 32,
-// or whole rows).
-struct FallbackRows {
-  std::size_t (*row)(const FallbackRows&, const float*, std::uint8_t*, int, const float*);
+// The rows of the portable and AVX2 kernels, chosen once a frame: the generic search where a
+// step from the bucket's code may not reach the code, else the packed buckets, scalar or AVX2.
+// The window rows hand them the blocks they cannot take (spans of at most 32 pixels from a
+// multiple of 32); they also take whole rows.
+struct OtherRows {
+  enum class Kind { generic, packed, packed_avx2 } kind;
   const RowTables* tables;
   const Bucket* buckets;
   std::uint32_t key0;
   float bottom, top;
+  std::size_t row(const float* in, std::uint8_t* out, int n, const float* threshold) const;
 };
 
 // One block: the code by binary search in the window (L(base + 4), then the permuted L at
@@ -313,7 +316,7 @@ struct FallbackRows {
 // `bases` has room for width / 16 blocks.
 [[gnu::target("avx512f")]] std::size_t dither_row_window_avx512(
     const float* in, std::uint8_t* out, int width, const float* threshold, const WindowTables& w,
-    std::int32_t* bases, const FallbackRows& fallback, int& pairs_handed_on) {
+    std::int32_t* bases, const OtherRows& fallback, int& pairs_handed_on) {
   const __m512i four = _mm512_set1_epi32(4), two = _mm512_set1_epi32(2), one = _mm512_set1_epi32(1);
   const int pairs = width / 32;
   for (int k = 0; k < 2 * pairs; ++k) bases[k] = window_base(in + 16 * k, w);
@@ -330,7 +333,7 @@ struct FallbackRows {
         _mm512_cmp_ps_mask(l1, _mm512_set1_ps(w.next[b1 + kWindowCodes - 1]), _CMP_LT_OQ);
     const float* t = threshold + (x & (kN - 1));
     if (inside != 0xFFFF) {
-      count += fallback.row(fallback, in + x, out + x, 32, t);
+      count += fallback.row(in + x, out + x, 32, t);
       ++pairs_handed_on;
       continue;
     }
@@ -341,8 +344,7 @@ struct FallbackRows {
     _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x + 16), c1);
   }
   const int x = 32 * pairs;
-  if (x < width)
-    count += fallback.row(fallback, in + x, out + x, width - x, threshold + (x & (kN - 1)));
+  if (x < width) count += fallback.row(in + x, out + x, width - x, threshold + (x & (kN - 1)));
   return count;
 }
 #undef CALIGO_WINDOW_BLOCK
@@ -359,6 +361,19 @@ std::size_t dither_row(const float* in, std::uint8_t* out, int width, const floa
     count += static_cast<std::size_t>(counted);
   }
   return count;
+}
+
+std::size_t OtherRows::row(const float* in, std::uint8_t* out, int n,
+                           const float* threshold) const {
+  switch (kind) {
+    case Kind::generic:
+      return dither_row(in, out, n, threshold, *tables);
+    case Kind::packed:
+      return dither_row_packed(in, out, n, threshold, buckets, key0, bottom, top);
+    case Kind::packed_avx2:
+      return dither_row_packed_avx2(in, out, n, threshold, buckets, key0, bottom, top);
+  }
+  return 0;
 }
 
 }  // namespace
@@ -449,19 +464,14 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
                     lo + 2 <= 255 ? code_light[lo + 2] : code_light[255], start[k]};
     }
   }
-  const bool packed_avx2 = one_step && kernel != DitherKernel::portable;
-  const FallbackRows fallback{[](const FallbackRows& f, const float* in, std::uint8_t* row_out,
-                                 int n, const float* row_threshold) -> std::size_t {
-                                if (f.buckets == nullptr)
-                                  return dither_row(in, row_out, n, row_threshold, *f.tables);
-                                return dither_row_packed_avx2(in, row_out, n, row_threshold,
-                                                              f.buckets, f.key0, f.bottom, f.top);
-                              },
-                              &tables,
-                              packed_avx2 ? buckets.data() : nullptr,
-                              key0,
-                              bottom,
-                              top};
+  const OtherRows rows{!one_step                          ? OtherRows::Kind::generic
+                       : kernel == DitherKernel::portable ? OtherRows::Kind::packed
+                                                          : OtherRows::Kind::packed_avx2,
+                       &tables,
+                       buckets.data(),
+                       key0,
+                       bottom,
+                       top};
   const WindowTables window{code_light.data(), window_next.data(), start.data(), key0,
                             static_cast<std::uint32_t>(start.size())};
   std::vector<std::int32_t> bases(
@@ -477,18 +487,10 @@ std::size_t dither_to_8bit(std::span<const float> luminance, int width, int heig
     if (kernel == DitherKernel::avx512 && (windows_pay || y % 8 == 0)) {
       int handed_on = 0;
       out_of_range += dither_row_window_avx512(in, row_out, width, row_threshold, window,
-                                               bases.data(), fallback, handed_on);
+                                               bases.data(), rows, handed_on);
       windows_pay = 4 * handed_on < width / 32;
-    } else if (kernel == DitherKernel::avx512) {
-      out_of_range += fallback.row(fallback, in, row_out, width, row_threshold);
-    } else if (!one_step) {
-      out_of_range += dither_row(in, row_out, width, row_threshold, tables);
-    } else if (packed_avx2) {
-      out_of_range += dither_row_packed_avx2(in, row_out, width, row_threshold, buckets.data(),
-                                             key0, bottom, top);
     } else {
-      out_of_range +=
-          dither_row_packed(in, row_out, width, row_threshold, buckets.data(), key0, bottom, top);
+      out_of_range += rows.row(in, row_out, width, row_threshold);
     }
   }
   return out_of_range;
