@@ -8,5 +8,5 @@ add_library(caligo::emulator ALIAS caligo_emulator)
 target_include_directories(caligo_emulator PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(caligo_emulator
-  PUBLIC caligo::core caligo::raster caligo::calligraphic caligo::firmware
+  PUBLIC caligo::core caligo::raster caligo::calligraphic caligo::firmware caligo::host
   PRIVATE $<BUILD_INTERFACE:caligo::warnings>)

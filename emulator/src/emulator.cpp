@@ -11,7 +11,6 @@
 #include "caligo/firmware/projector_firmware.hpp"
 #include "caligo/protocol/codec.hpp"
 #include "caligo/raster/dither.hpp"
-#include "caligo/raster/renderer.hpp"
 
 namespace caligo::emulator {
 namespace {
@@ -44,37 +43,26 @@ DrawMode parse_draw_mode(std::string_view text) {
                               "': choose raster, calligraphic or mixed");
 }
 
-// What one mode needs, made once: its scene (every light calligraphic in that mode), channels,
-// scheduler, projector, and both paths' builders.
+// What one mode needs, made once: its scene (every light calligraphic in that mode), its hybrid
+// host (scheduler, both paths), the projector and the beam's emulation.
 struct HybridEmulator::ModeState {
-  ModeState(const Scene& s, std::vector<Channel> ch, const raster::DisplayProfile& display,
-            calligraphic::CalligraphicProjector p, const ThresholdModel& threshold,
-            const EmulatorOptions& options)
-      : scene(s),
-        channels(std::move(ch)),
-        scheduler(scene, channels, scheduler_options(options)),
-        projector(std::move(p)),
-        renderer(scene, display, threshold),
-        builder(projector, threshold),
+  ModeState(const Scene& scene, std::vector<Channel> channels,
+            const raster::DisplayProfile& display, calligraphic::CalligraphicProjector p,
+            const ThresholdModel& threshold, const EmulatorOptions& options)
+      : projector(std::move(p)),
+        host(scene, std::move(channels), display, projector, threshold, host_options(options)),
         beam(projector, display.width_px, display.height_px, display.horizontal_fov_deg,
              display.vertical_fov_deg()),
-        beam_model(beam_model_of(projector)) {
-    // One g on both paths: compressed toward the beam's brightest dwell (light_target.hpp).
-    renderer.set_compression_top(Lux(projector.max_energy()));
+        beam_model(beam_model_of(projector)) {}
+
+  static host::HostOptions host_options(const EmulatorOptions& o) {
+    host::HostOptions h;
+    h.draw_visibility_ratio = o.draw_visibility_ratio;
+    return h;
   }
 
-  static SchedulerOptions scheduler_options(const EmulatorOptions& o) {
-    SchedulerOptions s;
-    s.cull_visibility_ratio = o.draw_visibility_ratio;
-    return s;
-  }
-
-  Scene scene;
-  std::vector<Channel> channels;
-  LightpointScheduler scheduler;
   calligraphic::CalligraphicProjector projector;
-  raster::RasterRenderer renderer;
-  calligraphic::DisplayListBuilder builder;
+  host::HybridHost host;
   BeamEmulator beam;
   firmware::BeamModel beam_model;
 };
@@ -149,51 +137,30 @@ const calligraphic::CalligraphicProjector& HybridEmulator::projector(DrawMode mo
   return modes_[static_cast<int>(mode)]->projector;
 }
 
+const host::HybridHost& HybridEmulator::host(DrawMode mode) const {
+  return modes_[static_cast<int>(mode)]->host;
+}
+
 EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoint& eye,
                                       DrawMode mode, std::uint64_t frame_number) const {
   const ModeState& m = *modes_[static_cast<int>(mode)];
   EmulatedFrame out;
   out.mode = mode;
-  auto t0 = std::chrono::steady_clock::now();
-  const FrameSchedule schedule = m.scheduler.schedule(conditions.frame(eye));
-  out.schedule_s = seconds_since(t0);
-  out.counts = schedule.counts;
+  host::HostFrame hf = m.host.frame(conditions, eye, frame_number);
+  out.schedule_s = hf.stage_s.schedule;
+  out.counts = hf.schedule.counts;
 
-  raster::RasterConditions rc;
-  rc.ambient = conditions.ambient_illuminance();
-  rc.background = conditions.background;
-  rc.sigma = conditions.extinction.sigma;
   const VideoDecoder decoder(display_.eotf);
   const auto budget_ns = static_cast<std::uint32_t>(std::llround(m.projector.field_budget_s * 1e9));
 
-  out.channels.reserve(m.channels.size());
-  for (std::size_t k = 0; k < m.channels.size(); ++k) {
-    const Channel& ch = m.channels[k];
-    std::vector<ScheduledLight> raster_lights = schedule.channels[k].raster;
-    std::vector<ScheduledLight> beam_lights = schedule.channels[k].calligraphic;
+  out.channels.reserve(hf.channels.size());
+  for (std::size_t k = 0; k < hf.channels.size(); ++k) {
+    const Channel& ch = m.host.channels()[k];
+    host::HostChannel& hc = hf.channels[k];
+    raster::ChannelFrame& rf = *hc.raster;
     std::unordered_map<std::uint32_t, const ScheduledLight*> by_id;
-    for (const ScheduledLight& l : schedule.channels[k].raster) by_id[l.id] = &l;
-    for (const ScheduledLight& l : schedule.channels[k].calligraphic) by_id[l.id] = &l;
-
-    // The raster frame with the calligraphic lights' backgrounds, then their field; lights the
-    // field gives back (its exact budget, or beyond the deflection) join the raster frame.
-    t0 = std::chrono::steady_clock::now();
-    raster::ChannelFrame rf =
-        m.renderer.render(ch, eye, rc, raster_lights, frame_number, beam_lights);
-    double raster_s = seconds_since(t0);
-    t0 = std::chrono::steady_clock::now();
-    calligraphic::Field field = m.builder.build(ch, beam_lights, rf.overlay_background_cd_m2);
-    double field_s = seconds_since(t0);
-    if (!field.shed_to_raster.empty()) {
-      for (const std::uint32_t id : field.shed_to_raster) raster_lights.push_back(*by_id.at(id));
-      std::erase_if(beam_lights, [&](const ScheduledLight& l) {
-        return std::find(field.shed_to_raster.begin(), field.shed_to_raster.end(), l.id) !=
-               field.shed_to_raster.end();
-      });
-      t0 = std::chrono::steady_clock::now();
-      rf = m.renderer.render(ch, eye, rc, raster_lights, frame_number, beam_lights);
-      raster_s += seconds_since(t0);
-    }
+    for (const ScheduledLight& l : hc.raster_lights) by_id[l.id] = &l;
+    for (const ScheduledLight& l : hc.calligraphic_lights) by_id[l.id] = &l;
 
     ChannelEmulation ce{
         raster::HdrFrame(ch.width_px, ch.height_px, ch.horizontal_fov_deg, ch.vertical_fov_deg),
@@ -202,17 +169,17 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
         {},
         {},
         {}};
-    ce.raster_s = raster_s;
-    ce.field_s = field_s;
+    ce.raster_s = rf.surfaces_s + rf.lights_s + rf.video_s + hc.background_s;
+    ce.field_s = hc.field_s;
     ce.raster_lights = rf.raster_lights;
     ce.clipped_raster = rf.clipped_lights;
-    ce.shed_to_raster = static_cast<int>(field.shed_to_raster.size());
-    ce.outside_deflection = field.outside_deflection;
-    ce.clipped_calligraphic = field.clipped;
+    ce.shed_to_raster = static_cast<int>(hc.field.shed_to_raster.size());
+    ce.outside_deflection = hc.field.outside_deflection;
+    ce.clipped_calligraphic = hc.field.clipped;
 
     // The list over the wire into the firmware, committed for the next field, and the beam the
     // firmware sequences for it.
-    t0 = std::chrono::steady_clock::now();
+    auto t0 = std::chrono::steady_clock::now();
     firmware::FirmwareConfig fc;
     fc.max_points = static_cast<std::uint32_t>(m.projector.max_points);
     fc.field_budget_ns = budget_ns;
@@ -220,15 +187,10 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
     firmware::BeamSequencer sequencer(m.beam_model,
                                       static_cast<std::size_t>(m.projector.max_points));
     std::span<const firmware::BeamCommand> commands;
-    if (!field.points.empty()) {
-      std::vector<protocol::WirePoint> wire;
-      wire.reserve(field.points.size());
-      for (const calligraphic::FieldPoint& p : field.points) {
-        wire.push_back({p.dac_x, p.dac_y, p.code, false});
-      }
+    if (!hc.display_list.empty()) {
       std::uint32_t sequence = 1;
       const std::vector<std::uint8_t> bytes = protocol::encode_display_list(
-          wire, 1, fw.field() + 1,
+          hc.display_list, 1, fw.field() + 1,
           (fc.max_chunk_payload - protocol::kChunkHeadSize) / protocol::kPointSize, sequence);
       std::size_t at = 0;
       while (at < bytes.size()) {
@@ -244,7 +206,6 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
       commands = sequencer.sequence(fw.executing(), budget_ns);
     }
     ce.firmware_s = seconds_since(t0);
-
     // The display: video to cd/m² (averaged over the eye's integration time), the beam added.
     t0 = std::chrono::steady_clock::now();
     const auto integrate = [&](const raster::ChannelFrame& f, raster::HdrFrame& into) {
@@ -272,13 +233,14 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
     ce.video = std::move(rf.video);
 
     if (options_.dark_frame) {
-      const raster::ChannelFrame dark = m.renderer.render(ch, eye, rc, {}, frame_number);
+      const raster::ChannelFrame dark = m.host.dark_frame(k, conditions, eye, frame_number);
       ce.dark =
           raster::HdrFrame(ch.width_px, ch.height_px, ch.horizontal_fov_deg, ch.vertical_fov_deg);
       integrate(dark, ce.dark);
     }
 
     // Where every light was drawn.
+    const calligraphic::Field& field = hc.field;
     ce.lights.reserve(rf.splats.size() + field.points.size());
     const auto base = [&](std::uint32_t id, DisplayPath path) {
       const ScheduledLight& l = *by_id.at(id);
@@ -294,8 +256,8 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
       ce.lights.push_back(d);
     }
     std::unordered_map<std::uint32_t, double> background_of;
-    for (std::size_t i = 0; i < beam_lights.size(); ++i) {
-      background_of[beam_lights[i].id] = rf.overlay_background_cd_m2[i];
+    for (std::size_t i = 0; i < hc.calligraphic_lights.size(); ++i) {
+      background_of[hc.calligraphic_lights[i].id] = hc.background_cd_m2[i];
     }
     for (std::size_t i = 0; i < field.points.size() && i < ce.beam.points; ++i) {
       const calligraphic::FieldPoint& p = field.points[i];
@@ -308,7 +270,7 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
       d.target_lx = p.delivered_lx, d.clipped = p.clipped;
       ce.lights.push_back(d);
     }
-    ce.field = std::move(field);
+    ce.field = std::move(hc.field);
     out.channels.push_back(std::move(ce));
   }
   return out;

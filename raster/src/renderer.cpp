@@ -56,13 +56,33 @@ namespace {
 
 // Single precision, the frames' own; multiplies, an add and a correctly rounded square root (no
 // fused multiply-add), so every clone and the loop's vector and scalar forms give the same bits.
+inline float toe_scaled_pixel(float src, float s, float b2) {
+  const float l = s * src;
+  return std::sqrt(l * l + b2);
+}
+
 [[gnu::target_clones("avx512f", "avx2", "default")]] void toe_scaled(const float* __restrict src,
                                                                      float* __restrict dst,
                                                                      std::size_t n, float s,
                                                                      float b2) {
-  for (std::size_t i = 0; i < n; ++i) {
-    const float l = s * src[i];
-    dst[i] = std::sqrt(l * l + b2);
+  for (std::size_t i = 0; i < n; ++i) dst[i] = toe_scaled_pixel(src[i], s, b2);
+}
+
+// The pixel a light at (x, y) falls in, clamped to the frame.
+std::pair<int, int> light_pixel(double x, double y, int width, int height) {
+  return {std::clamp(static_cast<int>(std::floor(x)), 0, width - 1),
+          std::clamp(static_cast<int>(std::floor(y)), 0, height - 1)};
+}
+
+// B_d as the threshold is asked about it: the displayed luminance, never below the least.
+double background_of(float displayed) {
+  return std::max(static_cast<double>(displayed), kLeastBackground);
+}
+
+void check_overlay_light(const ScheduledLight& l) {
+  if (!std::isfinite(l.screen_x_px) || !std::isfinite(l.screen_y_px)) {
+    throw std::invalid_argument("raster: overlay light " + std::to_string(l.id) +
+                                " has a non-finite position");
   }
 }
 
@@ -91,18 +111,48 @@ RasterRenderer::RasterRenderer(const Scene& scene, DisplayProfile display,
   }
 }
 
-ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
-                                    const RasterConditions& conditions,
-                                    std::span<const ScheduledLight> lights,
-                                    std::uint64_t frame_number,
-                                    std::span<const ScheduledLight> overlay) const {
-  conditions.validate();
+void RasterRenderer::check_channel(const Channel& channel) const {
   channel.validate();
   if (channel.width_px != display_.width_px || channel.height_px != display_.height_px ||
       std::fabs(channel.horizontal_fov_deg - display_.horizontal_fov_deg) > 1e-9) {
     throw std::invalid_argument("raster: channel '" + channel.name +
                                 "' does not have the display's resolution and field of view");
   }
+}
+
+std::vector<double> RasterRenderer::overlay_backgrounds(
+    const Channel& channel, const EyePoint& eye, const RasterConditions& conditions,
+    std::span<const ScheduledLight> overlay) const {
+  conditions.validate();
+  check_channel(channel);
+  std::vector<double> out;
+  if (overlay.empty()) return out;
+  out.reserve(overlay.size());
+  const HdrFrame geometry(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
+                          channel.vertical_fov_deg);
+  const ViewBasis view = channel_basis(eye, channel);
+  const SurfaceLighting lighting{conditions.ambient, conditions.background, conditions.sigma};
+  lighting.validate();
+  const auto s = static_cast<float>(tone_map_scale(tone_map_, conditions.ambient));
+  const double black = display_.eotf.black().value();
+  const auto b2 = static_cast<float>(black * black);
+  for (const ScheduledLight& l : overlay) {
+    check_overlay_light(l);
+    const auto [ix, iy] =
+        light_pixel(l.screen_x_px, l.screen_y_px, channel.width_px, channel.height_px);
+    const float scene = surfaces_.pixel(geometry, view, eye, lighting, ix, iy, samples_);
+    out.push_back(background_of(toe_scaled_pixel(scene, s, b2)));
+  }
+  return out;
+}
+
+ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
+                                    const RasterConditions& conditions,
+                                    std::span<const ScheduledLight> lights,
+                                    std::uint64_t frame_number,
+                                    std::span<const ScheduledLight> overlay) const {
+  conditions.validate();
+  check_channel(channel);
   ChannelFrame out{HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
                             channel.vertical_fov_deg),
                    HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
@@ -143,9 +193,8 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
       throw std::invalid_argument("raster: light " + std::to_string(l.id) +
                                   " has a non-finite position, visibility or illuminance");
     }
-    const int ix = std::clamp(static_cast<int>(std::floor(x)), 0, out.display.width() - 1);
-    const int iy = std::clamp(static_cast<int>(std::floor(y)), 0, out.display.height() - 1);
-    const double b_d = std::max(static_cast<double>(out.display.at(ix, iy)), kLeastBackground);
+    const auto [ix, iy] = light_pixel(x, y, out.display.width(), out.display.height());
+    const double b_d = background_of(out.display.at(ix, iy));
     const double peak_scale = centre_omega / out.display.pixel_solid_angle(ix, iy).value();
     const RasterLightTarget t = raster_light_target(
         l.visibility_ratio, arc_minutes(l.angular_size_arcmin), CandelaPerM2(b_d), threshold_,
@@ -158,16 +207,10 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
   }
   out.overlay_background_cd_m2.reserve(overlay.size());
   for (const ScheduledLight& l : overlay) {
-    if (!std::isfinite(l.screen_x_px) || !std::isfinite(l.screen_y_px)) {
-      throw std::invalid_argument("raster: overlay light " + std::to_string(l.id) +
-                                  " has a non-finite position");
-    }
-    const int ix =
-        std::clamp(static_cast<int>(std::floor(l.screen_x_px)), 0, out.display.width() - 1);
-    const int iy =
-        std::clamp(static_cast<int>(std::floor(l.screen_y_px)), 0, out.display.height() - 1);
-    out.overlay_background_cd_m2.push_back(
-        std::max(static_cast<double>(out.display.at(ix, iy)), kLeastBackground));
+    check_overlay_light(l);
+    const auto [ix, iy] =
+        light_pixel(l.screen_x_px, l.screen_y_px, out.display.width(), out.display.height());
+    out.overlay_background_cd_m2.push_back(background_of(out.display.at(ix, iy)));
   }
   for (const Pending& p : pending) {
     splat(out.display, p.x, p.y, p.display_e, *p.profile);

@@ -232,29 +232,34 @@ CandelaPerM2 SurfaceRenderer::luminance(const EyePoint& eye, const double dir[3]
   return CandelaPerM2(l0 * tr + lh * (1.0 - tr));
 }
 
+float SurfaceRenderer::pixel(const HdrFrame& frame, const ViewBasis& view, const EyePoint& eye,
+                             const SurfaceLighting& lighting, int x, int y, int samples) const {
+  const int w = frame.width(), h = frame.height();
+  const double th = frame.tan_half_horizontal(), tv = frame.tan_half_vertical();
+  const double inv_n = 1.0 / samples, inv_count = 1.0 / (samples * samples);
+  double sum = 0.0;
+  for (int sy = 0; sy < samples; ++sy) {
+    const double v = (1.0 - 2.0 * (y + (sy + 0.5) * inv_n) / h) * tv;
+    for (int sx = 0; sx < samples; ++sx) {
+      const double u = (-1.0 + 2.0 * (x + (sx + 0.5) * inv_n) / w) * th;
+      const double dir[3] = {view.forward[0] + u * view.right[0] + v * view.up[0],
+                             view.forward[1] + u * view.right[1] + v * view.up[1],
+                             view.forward[2] + u * view.right[2] + v * view.up[2]};
+      sum += luminance(eye, dir, lighting).value();
+    }
+  }
+  return static_cast<float>(sum * inv_count);
+}
+
 void SurfaceRenderer::render(HdrFrame& frame, const ViewBasis& view, const EyePoint& eye,
                              const SurfaceLighting& lighting, int samples) const {
   lighting.validate();
   if (samples < 1 || samples > 8) {
     throw std::invalid_argument("surfaces: samples per axis must lie in 1..8");
   }
-  const int w = frame.width(), h = frame.height();
-  const double th = frame.tan_half_horizontal(), tv = frame.tan_half_vertical();
-  const double inv_n = 1.0 / samples, inv_count = 1.0 / (samples * samples);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      double sum = 0.0;
-      for (int sy = 0; sy < samples; ++sy) {
-        const double v = (1.0 - 2.0 * (y + (sy + 0.5) * inv_n) / h) * tv;
-        for (int sx = 0; sx < samples; ++sx) {
-          const double u = (-1.0 + 2.0 * (x + (sx + 0.5) * inv_n) / w) * th;
-          const double dir[3] = {view.forward[0] + u * view.right[0] + v * view.up[0],
-                                 view.forward[1] + u * view.right[1] + v * view.up[1],
-                                 view.forward[2] + u * view.right[2] + v * view.up[2]};
-          sum += luminance(eye, dir, lighting).value();
-        }
-      }
-      frame.at(x, y) = static_cast<float>(sum * inv_count);
+  for (int y = 0; y < frame.height(); ++y) {
+    for (int x = 0; x < frame.width(); ++x) {
+      frame.at(x, y) = pixel(frame, view, eye, lighting, x, y, samples);
     }
   }
 }

@@ -28,6 +28,7 @@
 #include "caligo/core/threshold.hpp"
 #include "caligo/core/view.hpp"
 #include "caligo/emulator/display_emulation.hpp"
+#include "caligo/host/hybrid_host.hpp"
 #include "caligo/raster/display.hpp"
 #include "caligo/raster/framebuffer.hpp"
 
@@ -111,6 +112,9 @@ class HybridEmulator {
   [[nodiscard]] const ThresholdModel& threshold() const { return threshold_; }
   // The projector as a mode runs it (calligraphic: the whole field as its budget).
   [[nodiscard]] const calligraphic::CalligraphicProjector& projector(DrawMode mode) const;
+  // The hybrid host a mode runs (its scene, channels and projector): every emulated frame is this
+  // host's frame, composited.
+  [[nodiscard]] const host::HybridHost& host(DrawMode mode) const;
 
  private:
   struct ModeState;

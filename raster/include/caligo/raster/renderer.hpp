@@ -100,7 +100,15 @@ class RasterRenderer {
                                     std::span<const ScheduledLight> lights, std::uint64_t frame,
                                     std::span<const ScheduledLight> overlay = {}) const;
 
+  // The displayed background B_d at each of `overlay`'s lights without rendering the frame: the
+  // surfaces of those pixels alone, through the same tone map and toe, the same bits as
+  // `render(...).overlay_background_cd_m2` gives (a test holds them equal).
+  [[nodiscard]] std::vector<double> overlay_backgrounds(
+      const Channel& channel, const EyePoint& eye, const RasterConditions& conditions,
+      std::span<const ScheduledLight> overlay) const;
+
   [[nodiscard]] const DisplayProfile& display() const { return display_; }
+  [[nodiscard]] int samples() const { return samples_; }
   [[nodiscard]] const IlluminanceToneMap& tone_map() const { return tone_map_; }
 
  private:
@@ -110,6 +118,8 @@ class RasterRenderer {
   IlluminanceToneMap tone_map_;
   int samples_;
   std::optional<Lux> compression_top_;
+
+  void check_channel(const Channel& channel) const;
 };
 
 }  // namespace caligo::raster

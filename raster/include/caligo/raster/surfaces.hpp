@@ -61,6 +61,11 @@ class SurfaceRenderer {
   void render(HdrFrame& frame, const ViewBasis& view, const EyePoint& eye,
               const SurfaceLighting& lighting, int samples = 1) const;
 
+  // Pixel (x, y) of that frame alone, the same bits as `render` gives it: what a host needs under
+  // a few calligraphic lights when it renders no video.
+  [[nodiscard]] float pixel(const HdrFrame& geometry, const ViewBasis& view, const EyePoint& eye,
+                            const SurfaceLighting& lighting, int x, int y, int samples = 1) const;
+
   // The luminance seen along world direction `dir` (any length) from `eye`.
   [[nodiscard]] CandelaPerM2 luminance(const EyePoint& eye, const double dir[3],
                                        const SurfaceLighting& lighting) const;

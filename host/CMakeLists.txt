@@ -1,0 +1,9 @@
+add_library(caligo_host
+  src/hybrid_host.cpp
+)
+add_library(caligo::host ALIAS caligo_host)
+target_include_directories(caligo_host PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(caligo_host
+  PUBLIC caligo::core caligo::raster caligo::calligraphic caligo::protocol
+  PRIVATE $<BUILD_INTERFACE:caligo::warnings>)
