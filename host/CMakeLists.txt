@@ -1,5 +1,7 @@
 add_library(caligo_host
   src/hybrid_host.cpp
+  src/projector_link.cpp
+  src/timeline.cpp
 )
 add_library(caligo::host ALIAS caligo_host)
 target_include_directories(caligo_host PUBLIC

@@ -121,3 +121,12 @@ if(NOT CALIGO_SANITIZE AND NOT CALIGO_FUZZ)
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_consumer)
   set_tests_properties(install.consumer PROPERTIES TIMEOUT 600)
 endif()
+
+add_executable(caligo_host_tests
+  host/host_test.cpp
+  host/timeline_test.cpp
+)
+target_link_libraries(caligo_host_tests PRIVATE caligo::host GTest::gtest_main caligo::warnings)
+target_compile_definitions(caligo_host_tests PRIVATE CALIGO_EXE="$<TARGET_FILE:caligo>")
+add_dependencies(caligo_host_tests caligo)
+gtest_discover_tests(caligo_host_tests DISCOVERY_TIMEOUT 60)

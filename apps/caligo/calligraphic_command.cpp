@@ -8,8 +8,6 @@
 #include "caligo/calligraphic/ilda.hpp"
 #include "caligo/core/scheduler.hpp"
 #include "caligo/core/toml_reader.hpp"
-#include "caligo/raster/renderer.hpp"
-#include "caligo/raster/surfaces.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
 
@@ -58,30 +56,6 @@ void add_info_command(CLI::App& ilda) {
 
 }  // namespace
 
-std::vector<double> displayed_backgrounds(const PipelineSetup& setup,
-                                          const raster::DisplayProfile& display,
-                                          const Channel& channel,
-                                          std::span<const ScheduledLight> lights) {
-  std::vector<double> background;
-  if (lights.empty()) return background;
-  background.reserve(lights.size());
-  const Conditions& c = setup.conditions;
-  const Lux ambient = c.ambient_illuminance();
-  const double scale = raster::tone_map_scale(raster::display_tone_map(display), ambient);
-  const raster::SurfaceRenderer surfaces(setup.scene);
-  raster::HdrFrame frame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
-                         channel.vertical_fov_deg);
-  surfaces.render(frame, channel_basis(setup.eye, channel), setup.eye,
-                  {ambient, c.background, c.extinction.sigma});
-  for (const ScheduledLight& l : lights) {
-    const int x = std::clamp(static_cast<int>(l.screen_x_px), 0, channel.width_px - 1);
-    const int y = std::clamp(static_cast<int>(l.screen_y_px), 0, channel.height_px - 1);
-    const double shown = raster::display_toe(scale * frame.at(x, y), display.eotf.black().value());
-    background.push_back(std::max(shown, 1e-6));
-  }
-  return background;
-}
-
 void add_calligraphic_command(CLI::App& app) {
   struct Args {
     ConditionArgs conditions;
@@ -104,26 +78,18 @@ void add_calligraphic_command(CLI::App& app) {
     PipelineSetup setup = args->conditions.resolve();
     const raster::DisplayProfile display = display_from_option(args->display);
     const calligraphic::CalligraphicProjector projector = projector_from_option(args->display);
-    setup.channels = channels_of_display(display, args->conditions.channels);
-    for (Channel& c : setup.channels) c.calligraphic_budget_s = projector.field_budget_s;
-    const LightpointScheduler scheduler(setup.scene, setup.channels);
-    const FrameSchedule schedule = scheduler.schedule(setup.conditions.frame(setup.eye));
-
-    const calligraphic::DisplayListBuilder builder(projector, *setup.threshold);
+    // The host frame without video: the fields over the displayed background at each light.
+    const auto host = host_of_display(setup, display, projector, args->conditions.channels);
+    const host::HostFrame frame = host->frame(setup.conditions, setup.eye, 0, nullptr, false);
 
     Json channels = Json::array();
     std::vector<calligraphic::IldaFrame> frames;
     std::size_t points = 0, shed = 0;
     int clipped = 0;
     const calligraphic::Field* busiest = nullptr;
-    std::vector<calligraphic::Field> fields;
-    fields.reserve(setup.channels.size());
     for (std::size_t k = 0; k < setup.channels.size(); ++k) {
       const Channel& ch = setup.channels[k];
-      const std::vector<ScheduledLight>& lights = schedule.channels[k].calligraphic;
-      const std::vector<double> background = displayed_backgrounds(setup, display, ch, lights);
-      fields.push_back(builder.build(ch, lights, background));
-      const calligraphic::Field& f = fields.back();
+      const calligraphic::Field& f = frame.channels[k].field;
       points += f.points.size(), shed += f.shed_to_raster.size(), clipped += f.clipped;
       if (busiest == nullptr || f.used_s > busiest->used_s) busiest = &f;
       channels.push_back({{"name", ch.name},
@@ -144,7 +110,8 @@ void add_calligraphic_command(CLI::App& app) {
           static_cast<std::uint16_t>(setup.channels.size())));
     }
     std::uint16_t min_code = 0xffff, max_code = 0;
-    for (const calligraphic::Field& f : fields) {
+    for (const host::HostChannel& c : frame.channels) {
+      const calligraphic::Field& f = c.field;
       if (f.points.empty()) continue;
       min_code = std::min(min_code, f.min_code), max_code = std::max(max_code, f.max_code);
     }
@@ -168,7 +135,7 @@ void add_calligraphic_command(CLI::App& app) {
     out["settle_s"] = busiest ? busiest->settle_s : 0.0;
     out["max_code"] = max_code;
     out["min_code"] = min_code;
-    out["scheduled_calligraphic"] = schedule.counts.calligraphic;
+    out["scheduled_calligraphic"] = frame.schedule.counts.calligraphic;
     if (!args->ilda.empty()) out["ilda"] = args->ilda;
     out["channels"] = channels;
     out["conditions"] = conditions_json(setup);

@@ -52,17 +52,9 @@ std::vector<double> parse_triple(const std::string& option, const std::string& t
 
 }  // namespace
 
-PipelineSetup ConditionArgs::resolve() const {
-  PipelineSetup p;
-  try {
-    p.scene = scene == "default" ? default_scene() : load_scene(scene);
-  } catch (const SceneError& e) {
-    throw UsageError(std::string("--scene: ") + e.what());
-  }
-  p.threshold = threshold.build();
+ConditionInputs ConditionArgs::inputs() const {
   ConditionInputs in;
   in.rvr = parse_option("--rvr", rvr, parse_length);
-  p.rvr_m = in.rvr.value();
   if (!background.empty())
     in.background = parse_option("--background", background, parse_luminance);
   if (!sky.time.empty()) {
@@ -80,13 +72,31 @@ PipelineSetup ConditionArgs::resolve() const {
   in.runway = runway;
   if (!light.light.empty())
     in.instrument_light = parse_option("--light", light.light, parse_intensity);
+  return in;
+}
+
+Conditions resolve_or_usage(const Scene& scene, const ThresholdModel& threshold,
+                            const ConditionInputs& in) {
   try {
-    p.conditions = resolve_conditions(p.scene, *p.threshold, in);
+    return resolve_conditions(scene, threshold, in);
   } catch (const std::domain_error& e) {
     throw UsageError(std::string("--rvr: ") + e.what());
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--runway: ") + e.what());
   }
+}
+
+PipelineSetup ConditionArgs::resolve() const {
+  PipelineSetup p;
+  try {
+    p.scene = scene == "default" ? default_scene() : load_scene(scene);
+  } catch (const SceneError& e) {
+    throw UsageError(std::string("--scene: ") + e.what());
+  }
+  p.threshold = threshold.build();
+  p.inputs = inputs();
+  p.rvr_m = p.inputs.rvr.value();
+  p.conditions = resolve_or_usage(p.scene, *p.threshold, p.inputs);
   // The eye.
   if (!eye.empty() && !eye_distance.empty()) {
     throw UsageError("--eye: give --eye with --heading, or --eye-distance, not both");

@@ -26,6 +26,7 @@ struct PipelineSetup {
   EyePoint eye;
   std::vector<Channel> channels;
   double rvr_m = 0.0;
+  ConditionInputs inputs;  // what `conditions` was resolved from (a timeline changes them)
 };
 
 struct ConditionArgs {
@@ -44,7 +45,12 @@ struct ConditionArgs {
 
   void add(CLI::App& cmd);
   [[nodiscard]] PipelineSetup resolve() const;
+  [[nodiscard]] ConditionInputs inputs() const;
 };
+
+// resolve_conditions with its errors as the options that caused them.
+Conditions resolve_or_usage(const Scene& scene, const ThresholdModel& threshold,
+                            const ConditionInputs& in);
 
 // The conditions of a setup as JSON (`conditions` object of every pipeline command).
 Json conditions_json(const PipelineSetup& setup);

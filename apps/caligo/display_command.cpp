@@ -18,16 +18,33 @@ raster::DisplayProfile display_from_option(const std::string& value) {
   }
 }
 
-calligraphic::CalligraphicProjector projector_from_option(const std::string& value) {
+std::optional<calligraphic::CalligraphicProjector> optional_projector_from_option(
+    const std::string& value) {
   if (value == "default") return calligraphic::default_projector();
   try {
     const std::string text =
         toml_support::read_text_file<calligraphic::ProjectorError>(value, "display file");
-    std::optional<calligraphic::CalligraphicProjector> p =
-        calligraphic::parse_projector(text, value);
-    if (!p) throw UsageError("--display: " + value + " has no [calligraphic] table");
-    return *p;
+    return calligraphic::parse_projector(text, value);
   } catch (const calligraphic::ProjectorError& e) {
+    throw UsageError(std::string("--display: ") + e.what());
+  }
+}
+
+calligraphic::CalligraphicProjector projector_from_option(const std::string& value) {
+  std::optional<calligraphic::CalligraphicProjector> p = optional_projector_from_option(value);
+  if (!p) throw UsageError("--display: " + value + " has no [calligraphic] table");
+  return *p;
+}
+
+std::unique_ptr<host::HybridHost> host_of_display(
+    PipelineSetup& setup, const raster::DisplayProfile& display,
+    std::optional<calligraphic::CalligraphicProjector> projector, int channel_count,
+    host::HostOptions options) {
+  setup.channels = channels_of_display(display, channel_count);
+  try {
+    return std::make_unique<host::HybridHost>(setup.scene, setup.channels, display,
+                                              std::move(projector), *setup.threshold, options);
+  } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--display: ") + e.what());
   }
 }

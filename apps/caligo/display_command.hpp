@@ -1,5 +1,7 @@
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -7,7 +9,9 @@
 
 #include "caligo/calligraphic/projector.hpp"
 #include "caligo/core/view.hpp"
+#include "caligo/host/hybrid_host.hpp"
 #include "caligo/raster/display.hpp"
+#include "condition_args.hpp"
 
 namespace caligo::cli {
 
@@ -18,8 +22,20 @@ raster::DisplayProfile display_from_option(const std::string& option_value);
 // embedded default for "default"; UsageError when the file has none or it is wrong.
 calligraphic::CalligraphicProjector projector_from_option(const std::string& option_value);
 
+// The projector of a --display option when it has one: the embedded default for "default", the
+// file's [calligraphic] table, or none (a raster-only display); UsageError when it is wrong.
+std::optional<calligraphic::CalligraphicProjector> optional_projector_from_option(
+    const std::string& option_value);
+
 // `count` channels side by side, each a display of this profile: its field of view and resolution.
 std::vector<Channel> channels_of_display(const raster::DisplayProfile& display, int count);
+
+// The hybrid host every pipeline command runs: `channel_count` channels of `display` side by side
+// (also written to setup.channels), drawing on `projector` where there is one.
+std::unique_ptr<host::HybridHost> host_of_display(
+    PipelineSetup& setup, const raster::DisplayProfile& display,
+    std::optional<calligraphic::CalligraphicProjector> projector, int channel_count,
+    host::HostOptions options = {});
 
 // Registers `caligo display-threshold`: the display luminance at threshold on a display profile.
 void add_display_command(CLI::App& app);

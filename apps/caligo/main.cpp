@@ -12,6 +12,7 @@
 #include "emulate_commands.hpp"
 #include "projector_commands.hpp"
 #include "render_command.hpp"
+#include "run_command.hpp"
 #include "rvr_command.hpp"
 #include "schedule_command.hpp"
 #include "sky_command.hpp"
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   add_ilda_command(app);
   add_projectord_command(app);
   add_send_command(app);
+  add_run_command(app);
   add_emulate_command(app);
   add_check_command(app);
   add_demo_command(app);

@@ -7,18 +7,14 @@
 #include <chrono>
 #include <csignal>
 #include <fstream>
-#include <map>
 #include <memory>
-#include <set>
 #include <thread>
 
-#include "caligo/calligraphic/display_list.hpp"
-#include "caligo/core/scheduler.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
 #include "caligo/firmware/usb_device.hpp"
+#include "caligo/host/projector_link.hpp"
 #include "caligo/protocol/transport.hpp"
 #include "caligo/protocol/usb_transport.hpp"
-#include "calligraphic_command.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
 
@@ -257,6 +253,30 @@ void add_projectord_command(CLI::App& app) {
   });
 }
 
+std::unique_ptr<protocol::Transport> open_projector(const std::string& option,
+                                                    const std::string& url) {
+  const std::string tcp = "tcp://", usb = "usb://";
+  try {
+    if (url.rfind(usb, 0) == 0) {
+      protocol::UsbDeviceId id;
+      try {
+        id = protocol::parse_usb_id(url.substr(usb.size()));
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(option + ": " + e.what());
+      }
+      return protocol::UsbTransport::open(id);
+    }
+    if (url.rfind(tcp, 0) != 0) {
+      throw UsageError(option + ": give tcp://HOST:PORT or usb://VVVV:PPPP (not '" + url + "')");
+    }
+    const std::pair<std::string, int> where = host_port(option, url.substr(tcp.size()));
+    if (where.second == 0) throw UsageError(option + ": port must lie in 1..65535");
+    return protocol::StreamTransport::connect_tcp(where.first, where.second);
+  } catch (const protocol::TransportError& e) {
+    throw UsageError(option + ": " + e.what());
+  }
+}
+
 void add_send_command(CLI::App& app) {
   struct Args {
     ConditionArgs conditions;
@@ -269,10 +289,11 @@ void add_send_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "send",
-      "drive a projector: each frame's calligraphic field as a display list over the protocol, "
-      "committed for the next field, at 60 fields/s");
+      "drive one projector from a fixed eye: each frame's calligraphic field of one channel, "
+      "committed for the projector's next field, paced by its field clock (caligo run drives "
+      "every channel along a timeline)");
   args->conditions.add(*cmd);
-  cmd->add_option("--projector", args->projector, "tcp://HOST:PORT of the projector")->required();
+  cmd->add_option("--projector", args->projector, "tcp://HOST:PORT or usb://VVVV:PPPP")->required();
   cmd->add_option("--display", args->display, "display file or 'default' (as calligraphic)")
       ->capture_default_str();
   cmd->add_option("--frames", args->frames, "fields to send")
@@ -281,209 +302,56 @@ void add_send_command(CLI::App& app) {
   cmd->add_option("--channel", args->channel, "channel index (default: the centre one)");
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
-    const std::string tcp = "tcp://", usb = "usb://";
-    const bool over_usb = args->projector.rfind(usb, 0) == 0;
-    if (!over_usb && args->projector.rfind(tcp, 0) != 0) {
-      throw UsageError("--projector: give tcp://HOST:PORT or usb://VVVV:PPPP");
-    }
-    std::string host;
-    int port = 0;
-    protocol::UsbDeviceId usb_id;
-    if (over_usb) {
-      try {
-        usb_id = protocol::parse_usb_id(args->projector.substr(usb.size()));
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--projector: ") + e.what());
-      }
-    } else {
-      const std::pair<std::string, int> where =
-          host_port("--projector", args->projector.substr(tcp.size()));
-      host = where.first;
-      port = where.second;
-      if (port == 0) throw UsageError("--projector: port must lie in 1..65535");
-    }
-
-    // The field: the scheduler's calligraphic lights of one channel, as the calligraphic command
-    // builds them (over the displayed background at each light).
     PipelineSetup setup = args->conditions.resolve();
     const raster::DisplayProfile display = display_from_option(args->display);
-    const calligraphic::CalligraphicProjector projector = projector_from_option(args->display);
-    setup.channels = channels_of_display(display, args->conditions.channels);
+    const auto host = host_of_display(setup, display, projector_from_option(args->display),
+                                      args->conditions.channels);
     const int ch = args->channel < 0 ? static_cast<int>(setup.channels.size()) / 2 : args->channel;
     if (ch >= static_cast<int>(setup.channels.size())) {
       throw UsageError("--channel: there are " + std::to_string(setup.channels.size()) +
                        " channels (0.." + std::to_string(setup.channels.size() - 1) + ")");
     }
-    const LightpointScheduler scheduler(setup.scene, setup.channels);
-    const FrameSchedule schedule = scheduler.schedule(setup.conditions.frame(setup.eye));
-    const auto& lights = schedule.channels[ch].calligraphic;
-    const std::vector<double> background =
-        displayed_backgrounds(setup, display, setup.channels[ch], lights);
-    const calligraphic::DisplayListBuilder builder(projector, *setup.threshold);
-    const calligraphic::Field field = builder.build(setup.channels[ch], lights, background);
-    std::vector<protocol::WirePoint> points;
-    for (const calligraphic::FieldPoint& p : field.points) {
-      points.push_back({p.dac_x, p.dac_y, p.code, false});
-    }
-    if (points.empty()) points.push_back({0, 0, 0, true});  // an empty field: the beam parked
-
-    std::unique_ptr<protocol::Transport> link;
+    std::unique_ptr<host::ProjectorLink> link;
     try {
-      if (over_usb) {
-        link = protocol::UsbTransport::open(usb_id);
-      } else {
-        link = protocol::StreamTransport::connect_tcp(host, port);
-      }
-    } catch (const protocol::TransportError& e) {
+      link = std::make_unique<host::ProjectorLink>(open_projector("--projector", args->projector));
+    } catch (const host::LinkError& e) {
       throw UsageError(std::string("--projector: ") + e.what());
     }
-    protocol::FrameReader reader;
-    std::vector<std::uint8_t> buf(64 * 1024);
-    std::uint32_t seq = 1;
-    std::map<std::uint32_t, Clock::time_point> commit_sent;  // commit sequence → when
-    std::map<std::uint32_t, std::uint32_t> commit_list;      // commit sequence → list id
-    std::vector<double> latency;
-    int retransmits = 0;
-    std::set<std::uint32_t> acked_lists;  // list ids whose commit was acknowledged
-    std::vector<std::uint32_t> refused;   // list ids whose commit was NAKed
-    std::map<std::uint32_t, int> resent;  // list id → times sent again
-    std::optional<protocol::Status> last_status;
-    std::set<std::uint32_t> executed;  // list ids the projector's STATUS showed being drawn
-    std::optional<protocol::Capabilities> caps;
-    const auto pump = [&](std::chrono::milliseconds timeout) {
-      const std::size_t n = link->receive(buf, timeout);
-      if (n == 0) return;
-      reader.feed(std::span(buf.data(), n));
-      while (auto d = reader.next()) {
-        if (const auto* a = std::get_if<protocol::Ack>(&d->message)) {
-          const auto it = commit_sent.find(a->sequence);
-          if (it != commit_sent.end()) {
-            latency.push_back(std::chrono::duration<double>(Clock::now() - it->second).count());
-            commit_sent.erase(it);
-            acked_lists.insert(commit_list[a->sequence]);
-          }
-        } else if (const auto* k = std::get_if<protocol::Nak>(&d->message)) {
-          const auto it = commit_list.find(k->sequence);
-          if (commit_sent.erase(k->sequence) && it != commit_list.end()) {
-            refused.push_back(it->second);
-          }
-        } else if (const auto* s = std::get_if<protocol::Status>(&d->message)) {
-          last_status = *s;
-          if (s->current_list != 0) executed.insert(s->current_list);
-        } else if (const auto* c = std::get_if<protocol::Capabilities>(&d->message)) {
-          caps = *c;
-        }
-      }
-    };
-    link->send(protocol::encode_frame(protocol::Hello{1, 1}, seq++));
-    for (int i = 0; i < 100 && !caps; ++i) pump(10ms);
-    if (!caps || caps->version != 1) {
-      throw UsageError("--projector: no CAPABILITIES answer for protocol version 1");
-    }
-    if (points.size() > caps->max_points) {
-      throw UsageError("the field has " + std::to_string(points.size()) +
-                       " points, the projector takes at most " + std::to_string(caps->max_points));
-    }
-    const std::size_t per_chunk = std::max<std::size_t>(
-        1, (std::min<std::size_t>(caps->max_chunk_payload, protocol::kMaxPayload) -
-            protocol::kChunkHeadSize) /
-               protocol::kPointSize);
-    // A refused commit (its list arrived incomplete or corrupt, or no answer came) is sent again,
-    // chunks and commit, up to twice while no newer list has been sent; after that, or once a
-    // newer list has gone out, it counts as lost.
-    constexpr int kMostRetransmits = 2;
-    std::uint32_t newest = 0;
-    const auto send_list = [&](std::uint32_t id) {
-      const std::uint32_t field_now = last_status ? last_status->field : 0;
-      std::uint32_t commit_seq = 0;
-      std::vector<std::uint8_t> out =
-          protocol::encode_display_list(points, id, field_now + 1, per_chunk, seq, &commit_seq);
-      commit_sent[commit_seq] = Clock::now();
-      commit_list[commit_seq] = id;
-      const auto s = protocol::encode_frame(protocol::StatusRequest{}, seq++);
-      out.insert(out.end(), s.begin(), s.end());
-      link->send(out);
-    };
-    const auto resend_refused = [&] {
-      // A commit unanswered for 10 ms (it, or its ACK, was lost) is treated as refused.
-      const auto now = Clock::now();
-      for (auto it = commit_sent.begin(); it != commit_sent.end();) {
-        if (now - it->second > 10ms) {
-          refused.push_back(commit_list[it->first]);
-          it = commit_sent.erase(it);
-        } else {
-          ++it;
-        }
-      }
-      while (!refused.empty()) {
-        const std::uint32_t id = refused.back();
-        refused.pop_back();
-        if (id == newest && resent[id] < kMostRetransmits && !acked_lists.count(id)) {
-          ++resent[id];
-          ++retransmits;
-          send_list(id);
-        }
-      }
-    };
     const auto start = Clock::now();
-    auto tick = start;
-    for (int k = 1; k <= args->frames; ++k) {
-      const auto id = static_cast<std::uint32_t>(k);
-      // Follow the projector's field clock: while the last list still waits for its field,
-      // a new commit would supersede it (the host is not genlocked to the projector).
-      const auto give_up = Clock::now() + 50ms;
-      auto ask = Clock::now();
-      while (last_status && last_status->pending_list != 0 && Clock::now() < give_up) {
-        if (Clock::now() >= ask) {
-          link->send(protocol::encode_frame(protocol::StatusRequest{}, seq++));
-          ask = Clock::now() + 2ms;
-        }
-        pump(1ms);
+    std::optional<host::HostFrame> previous;
+    std::size_t points = 0;
+    for (int k = 0; k < args->frames; ++k) {
+      host::HostFrame f = host->frame(setup.conditions, setup.eye, static_cast<std::uint64_t>(k),
+                                      previous ? &*previous : nullptr, false);
+      const auto& list = f.channels[static_cast<std::size_t>(ch)].display_list;
+      points = list.size();
+      // The projector's field clock: its last list drawn before the next is committed.
+      if (link->newest() != 0) link->wait_drawn(link->newest(), 50ms);
+      try {
+        link->commit(list);
+      } catch (const host::LinkError& e) {
+        throw UsageError(e.what());
       }
-      newest = id;
-      send_list(id);
-      tick += std::chrono::microseconds(16667);
-      while (Clock::now() < tick) {
-        pump(std::chrono::duration_cast<std::chrono::milliseconds>(tick - Clock::now()) + 1ms);
-        resend_refused();
-      }
+      link->poll(0ms);
+      previous = std::move(f);
     }
-    // The last answers, and the projector's own count.
-    const auto until = Clock::now() + 200ms;
-    while (Clock::now() < until && (!commit_sent.empty() || !refused.empty())) {
-      pump(10ms);
-      resend_refused();
-    }
-    // Until the projector shows the last list drawn (or a few fields have passed).
-    const auto last_id = static_cast<std::uint32_t>(args->frames);
-    const auto status_until = Clock::now() + 300ms;
-    while (Clock::now() < status_until && !(last_status && last_status->current_list == last_id &&
-                                            last_status->pending_list == 0)) {
-      link->send(protocol::encode_frame(protocol::StatusRequest{}, seq++));
-      pump(5ms);
-    }
-    // Lost: lists never acknowledged, whatever was tried.
-    const int acked = static_cast<int>(acked_lists.size());
-    const int lost = args->frames - acked;
-    std::sort(latency.begin(), latency.end());
-    const auto at = [&](double q) {
-      return latency.empty()
-                 ? 0.0
-                 : latency[static_cast<std::size_t>(q * static_cast<double>(latency.size() - 1))];
-    };
+    link->finish(300ms);
+    const host::LinkStats s = link->stats();
+    const auto& st = link->last_status();
     Json out;
     out["projector"] = args->projector;
-    out["points_per_list"] = points.size();
-    out["frames_sent"] = args->frames;
-    out["frames_acked"] = acked;
-    out["frames_executed"] = executed.size();
-    out["projector_fields_drawn"] = last_status ? last_status->fields_drawn : 0;
-    out["retransmits"] = retransmits;
-    out["lost"] = lost;
-    out["latency_p50_s"] = at(0.5);
-    out["latency_p99_s"] = at(0.99);
-    out["projector_lists_lost"] = last_status ? last_status->lists_lost : 0;
-    out["projector_frames_rejected"] = last_status ? last_status->frames_rejected : 0;
+    out["points_per_list"] = points;
+    out["frames_sent"] = s.committed;
+    out["frames_acked"] = s.acked;
+    out["frames_executed"] = s.drawn;
+    out["projector_fields_drawn"] = st ? st->fields_drawn : 0;
+    out["retransmits"] = s.retransmits;
+    out["heartbeats"] = s.heartbeats;
+    out["lost"] = s.lost;
+    out["latency_p50_s"] = s.latency_p50_s;
+    out["latency_p99_s"] = s.latency_p99_s;
+    out["projector_lists_lost"] = st ? st->lists_lost : 0;
+    out["projector_frames_rejected"] = st ? st->frames_rejected : 0;
     out["elapsed_s"] = std::chrono::duration<double>(Clock::now() - start).count();
     out["conditions"] = conditions_json(setup);
     print_result(out, args->json);

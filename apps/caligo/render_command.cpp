@@ -5,9 +5,8 @@
 #include <chrono>
 #include <memory>
 
-#include "caligo/core/scheduler.hpp"
+#include "caligo/host/hybrid_host.hpp"
 #include "caligo/raster/image_io.hpp"
-#include "caligo/raster/renderer.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
 
@@ -51,8 +50,9 @@ void add_render_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "render",
-      "one frame of the raster HDR path: surfaces in fog and the scheduled raster lights, "
-      "tone-mapped, calibrated and dithered to 8-bit video for a display profile");
+      "one frame of the raster HDR path: surfaces in fog and the raster lights (with the "
+      "display's projector, those its field sheds too), tone-mapped, calibrated and dithered to "
+      "8-bit video for a display profile");
   args->conditions.add(*cmd);
   cmd->add_option("--display", args->display,
                   "display profile of every channel (TOML, docs/display-format.md) or 'default'")
@@ -63,7 +63,8 @@ void add_render_command(CLI::App& app) {
       ->capture_default_str()
       ->check(CLI::Range(1, 8));
   cmd->add_flag("--all-raster", args->all_raster,
-                "draw every light on the raster path (no calligraphic projector)");
+                "draw every light on the raster path (no calligraphic projector; a display file "
+                "without a [calligraphic] table is raster-only anyway)");
   cmd->add_option("--out", args->out, "8-bit video, greyscale PNG (docs/image-formats.md)")
       ->required();
   cmd->add_option("--exr", args->exr,
@@ -72,22 +73,16 @@ void add_render_command(CLI::App& app) {
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
     const raster::DisplayProfile display = display_from_option(args->display);
-    // Every channel is a display of this profile, side by side.
-    setup.channels = channels_of_display(display, args->conditions.channels);
-    for (Channel& c : setup.channels) c.calligraphic = !args->all_raster;
-
-    auto t0 = std::chrono::steady_clock::now();
-    const LightpointScheduler scheduler(setup.scene, setup.channels);
-    const FrameSchedule schedule = scheduler.schedule(setup.conditions.frame(setup.eye));
-    const double schedule_s = seconds_since(t0);
-
-    const Conditions& c = setup.conditions;
-    raster::RasterConditions rc;
-    rc.background = c.background;
-    rc.sigma = c.extinction.sigma;
-    rc.ambient = c.ambient_illuminance();
-    const raster::RasterRenderer renderer(setup.scene, display, *setup.threshold, {}, {},
-                                          args->samples);
+    // The host frame: every channel a display of this profile, side by side; with the display's
+    // projector (unless --all-raster, or the file has none) the calligraphic lights go to the
+    // beam and the video is what is drawn under them.
+    host::HostOptions options;
+    options.samples = args->samples;
+    const auto host = host_of_display(
+        setup, display,
+        args->all_raster ? std::nullopt : optional_projector_from_option(args->display),
+        args->conditions.channels, options);
+    const host::HostFrame frame = host->frame(setup.conditions, setup.eye, args->frame);
 
     const int w = display.width_px, h = display.height_px;
     const auto n = static_cast<int>(setup.channels.size());
@@ -97,17 +92,14 @@ void add_render_command(CLI::App& app) {
     if (!args->exr.empty()) scene_y.resize(video.size()), display_y.resize(video.size());
     int raster_lights = 0, clipped = 0;
     std::size_t out_of_range = 0;
-    double surfaces_s = 0.0, lights_s = 0.0, video_s = 0.0;
     double peak = 0.0;
     CandelaPerM2 shown_background{0.0};
     Json channels = Json::array();
     for (int k = 0; k < n; ++k) {
-      const std::vector<ScheduledLight>& lights = schedule.channels[k].raster;
-      const raster::ChannelFrame f =
-          renderer.render(setup.channels[k], setup.eye, rc, lights, args->frame);
+      const host::HostChannel& hc = frame.channels[static_cast<std::size_t>(k)];
+      const raster::ChannelFrame& f = *hc.raster;
       raster_lights += f.raster_lights, clipped += f.clipped_lights;
       out_of_range += f.video_out_of_range;
-      surfaces_s += f.surfaces_s, lights_s += f.lights_s, video_s += f.video_s;
       shown_background = f.display_background;
       const auto lum = f.display.luminance();
       const double channel_peak = *std::max_element(lum.begin(), lum.end());
@@ -117,14 +109,15 @@ void add_render_command(CLI::App& app) {
         blit<float>(f.scene.luminance(), w, h, scene_y, total_w, k * w);
         blit<float>(f.display.luminance(), w, h, display_y, total_w, k * w);
       }
-      channels.push_back({{"name", setup.channels[k].name},
+      channels.push_back({{"name", setup.channels[static_cast<std::size_t>(k)].name},
                           {"raster_lights", f.raster_lights},
                           {"clipped_lights", f.clipped_lights},
-                          {"calligraphic_lights", schedule.channels[k].calligraphic.size()},
+                          {"calligraphic_lights", hc.field.points.size()},
+                          {"shed_to_raster", hc.field.shed_to_raster.size()},
                           {"peak_cd_m2", channel_peak}});
     }
 
-    t0 = std::chrono::steady_clock::now();
+    const auto t0 = std::chrono::steady_clock::now();
     try {
       raster::write_png_gray8(args->out, total_w, h, video);
       if (!args->exr.empty()) {
@@ -150,16 +143,15 @@ void add_render_command(CLI::App& app) {
     out["background_cd_m2"] = shown_background.value();
     out["raster_lights"] = raster_lights;
     out["clipped_lights"] = clipped;
-    out["calligraphic_lights"] = schedule.counts.calligraphic;
+    out["calligraphic_lights"] = frame.calligraphic_lights();
+    out["shed_to_raster"] = frame.shed();
     out["video_out_of_range_px"] = out_of_range;
     out["frame"] = args->frame;
     out["out"] = args->out;
     if (!args->exr.empty()) out["exr"] = args->exr;
-    out["stage_s"] = {{"schedule", schedule_s},
-                      {"surfaces", surfaces_s},
-                      {"lights", lights_s},
-                      {"video", video_s},
-                      {"write", write_s}};
+    out["stage_s"] = {{"schedule", frame.stage_s.schedule}, {"field", frame.stage_s.field},
+                      {"surfaces", frame.stage_s.surfaces}, {"lights", frame.stage_s.lights},
+                      {"video", frame.stage_s.video},       {"write", write_s}};
     out["channels"] = channels;
     out["conditions"] = conditions_json(setup);
     print_result(out, args->json);

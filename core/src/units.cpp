@@ -105,6 +105,22 @@ constexpr std::array kIlluminanceUnits{
     UnitSpelling{"lux", 1.0},
     UnitSpelling{"fc", kLuxPerFootCandle},
 };
+// 1 kt = 1852 m / 3600 s (the international nautical mile).
+constexpr std::array kSpeedUnits{
+    UnitSpelling{"m/s", 1.0},
+    UnitSpelling{"km/h", 1000.0 / 3600.0},
+    UnitSpelling{"kt", 1852.0 / 3600.0},
+};
+constexpr std::array kDurationUnits{
+    UnitSpelling{"s", 1.0},
+    UnitSpelling{"ms", 1e-3},
+    UnitSpelling{"min", 60.0},
+    UnitSpelling{"h", 3600.0},
+};
+constexpr std::array kFrequencyUnits{
+    UnitSpelling{"Hz", 1.0},
+    UnitSpelling{"kHz", 1000.0},
+};
 constexpr std::array kExtinctionUnits{
     UnitSpelling{"/m", 1.0},
     UnitSpelling{"1/m", 1.0},
@@ -150,6 +166,18 @@ Lux parse_illuminance(std::string_view text) {
 
 PerMetre parse_extinction(std::string_view text) {
   return PerMetre(parse_quantity(text, "an extinction coefficient", "/m or /km", kExtinctionUnits));
+}
+
+double parse_speed_m_s(std::string_view text) {
+  return parse_quantity(text, "a speed", "m/s, km/h or kt", kSpeedUnits);
+}
+
+double parse_duration_s(std::string_view text) {
+  return parse_quantity(text, "a duration", "s, ms, min or h", kDurationUnits, Sign::non_negative);
+}
+
+double parse_frequency_hz(std::string_view text) {
+  return parse_quantity(text, "a frequency", "Hz or kHz", kFrequencyUnits);
 }
 
 Metres parse_elevation(std::string_view text) {

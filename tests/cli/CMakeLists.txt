@@ -268,3 +268,20 @@ set_tests_properties(cli.demo_table PROPERTIES TIMEOUT 900)
 caligo_cli_test(demo_bad_threshold 2 "--threshold: nasa not in" demo --threshold nasa)
 caligo_cli_test(demo_custom_needs_calibration 2 "--calibration: the custom threshold model needs"
   demo --threshold custom --out ${EMU_OUT}/demo_custom)
+
+# caligo run: three channels against three projectors (TCP, TCP, USB), the approach to touchdown.
+add_test(NAME cli.run_session
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_session.sh $<TARGET_FILE:caligo>
+                 ${CMAKE_CURRENT_BINARY_DIR}/run_session)
+set_tests_properties(cli.run_session PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+  ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
+caligo_cli_test(run_help 0 "--approach-from.*--projector.*--log" run --help)
+caligo_cli_test(run_bad_rate 2 "--rate: .*unknown unit" run --rate 60fps --frames 2)
+caligo_cli_test(run_too_many_projectors 2 "--projector: 2 projectors for 1 channels"
+  run --channels 1 --frames 2 --projector tcp://127.0.0.1:1 --projector tcp://127.0.0.1:2)
+caligo_cli_test(run_fixed_eye_needs_frames 2 "--frames: the eye is fixed"
+  run --eye-distance 1km)
+caligo_cli_test(run_bad_timeline 2 "--timeline: /nonexistent.toml: cannot read"
+  run --timeline /nonexistent.toml --frames 2)
+caligo_cli_test(run_no_projector 0 "frames +3\n.*fields_committed +0"
+  run --frames 3 --approach-from 500m)

@@ -99,6 +99,9 @@ PerMetre parse_extinction(std::string_view text);     // /m, /km (also 1/m, 1/km
 Metres parse_elevation(std::string_view text);        // m, km, ft; any finite value
 double parse_pressure_hpa(std::string_view text);     // hPa, mbar, Pa, kPa, inHg; >= 0
 double parse_temperature_c(std::string_view text);    // C (degC), K, F; above 0 K
+double parse_speed_m_s(std::string_view text);        // m/s, km/h, kt; > 0
+double parse_duration_s(std::string_view text);       // s, ms, min, h; >= 0
+double parse_frequency_hz(std::string_view text);     // Hz, kHz; > 0
 // An angle in degrees: a plain number, or with "deg" or "°". Finite.
 double parse_degrees(std::string_view text);
 

@@ -1,0 +1,377 @@
+// `caligo run`: the frame loop. Each frame: the eye and the conditions at its time, the host frame
+// of every channel, its display list committed to that channel's projector (paced by the
+// projector's field clock), the video when asked for, a log line.
+#include "run_command.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <thread>
+
+#include "caligo/host/hybrid_host.hpp"
+#include "caligo/host/projector_link.hpp"
+#include "caligo/host/timeline.hpp"
+#include "caligo/raster/image_io.hpp"
+#include "condition_args.hpp"
+#include "display_command.hpp"
+#include "projector_commands.hpp"
+#include "render_command.hpp"
+
+namespace caligo::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop = true;
+}
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+bool same_inputs(const ConditionInputs& a, const ConditionInputs& b) {
+  return a.rvr.value() == b.rvr.value() && a.background == b.background &&
+         a.light_step == b.light_step && a.time == b.time;
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  struct Args {
+    ConditionArgs conditions;
+    std::string display = "default";
+    std::string timeline, trajectory;
+    std::string approach_from, glide_slope = "3deg", speed = "70m/s";
+    int frames = 0;
+    std::string duration;
+    std::string rate = "60Hz";
+    bool realtime = false;
+    std::vector<std::string> projectors;
+    std::string video_dir, log;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "run",
+      "the frame loop: the eye on an approach (or a trajectory), the conditions of a timeline, "
+      "each frame's hybrid fields sent to the projectors, one per channel");
+  args->conditions.add(*cmd);
+  cmd->add_option("--display", args->display, "display file (docs/display-format.md) or 'default'")
+      ->capture_default_str();
+  cmd->add_option("--timeline", args->timeline,
+                  "conditions over time: RVR, background, light step (TOML, docs/timeline.md)");
+  cmd->add_option("--trajectory", args->trajectory,
+                  "the eye over time (CSV t_s,east_m,north_m,up_m,heading_deg,pitch_deg,roll_deg)");
+  cmd->add_option("--approach-from", args->approach_from,
+                  "a straight-in approach from this far before the threshold (m, km, ft; "
+                  "default 3km when no --eye, --eye-distance or --trajectory is given)");
+  cmd->add_option("--glide-slope", args->glide_slope, "the approach's glide slope (deg)")
+      ->capture_default_str();
+  cmd->add_option("--speed", args->speed, "the approach's ground speed (m/s, km/h, kt)")
+      ->capture_default_str();
+  cmd->add_option("--frames", args->frames, "frames to run (default: the timeline's length)")
+      ->check(CLI::Range(1, 100000000));
+  cmd->add_option("--duration", args->duration, "time to run (s, min), instead of --frames");
+  cmd->add_option("--rate", args->rate, "frame rate (Hz)")->capture_default_str();
+  cmd->add_flag("--realtime", args->realtime,
+                "hold each frame to the frame rate's clock (default: as fast as the projectors "
+                "draw, or as fast as possible without one)");
+  cmd->add_option("--projector", args->projectors,
+                  "tcp://HOST:PORT or usb://VVVV:PPPP, one per channel in channel order");
+  cmd->add_option("--video-dir", args->video_dir,
+                  "write each frame's video (every channel side by side) as PNG here");
+  cmd->add_option("--log", args->log, "one JSON object per frame (JSON Lines)");
+  cmd->add_flag("--json", args->json, "print the summary as JSON");
+  cmd->callback([args] {
+    PipelineSetup setup = args->conditions.resolve();
+    const raster::DisplayProfile display = display_from_option(args->display);
+    const std::optional<calligraphic::CalligraphicProjector> projector =
+        optional_projector_from_option(args->display);
+    const auto host = host_of_display(setup, display, projector, args->conditions.channels);
+    const std::size_t channels = setup.channels.size();
+    if (args->projectors.size() > channels) {
+      throw UsageError("--projector: " + std::to_string(args->projectors.size()) +
+                       " projectors for " + std::to_string(channels) + " channels");
+    }
+    if (!args->projectors.empty() && !projector) {
+      throw UsageError("--projector: the display " + args->display +
+                       " has no [calligraphic] table to drive a projector with");
+    }
+    const double rate_hz = parse_option("--rate", args->rate, parse_frequency_hz);
+    if (rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
+
+    // The eye over time.
+    const bool fixed_eye = !args->conditions.eye.empty() || !args->conditions.eye_distance.empty();
+    if (!args->trajectory.empty() && (fixed_eye || !args->approach_from.empty())) {
+      throw UsageError(
+          "--trajectory: give it alone, without --eye, --eye-distance or "
+          "--approach-from");
+    }
+    if (fixed_eye && !args->approach_from.empty()) {
+      throw UsageError("--approach-from: give it or --eye/--eye-distance, not both");
+    }
+    host::Trajectory trajectory = host::Trajectory::fixed(setup.eye);
+    if (!args->trajectory.empty()) {
+      try {
+        trajectory = host::Trajectory::from_csv(args->trajectory);
+      } catch (const host::TimelineError& e) {
+        throw UsageError(std::string("--trajectory: ") + e.what());
+      }
+    } else if (!fixed_eye) {
+      if (setup.scene.runway_ends.empty()) {
+        throw UsageError("--approach-from: the scene has no runway; give --eye or --trajectory");
+      }
+      host::ApproachPath path;
+      path.from_m =
+          args->approach_from.empty()
+              ? 3000.0
+              : parse_option("--approach-from", args->approach_from, parse_length).value();
+      path.glide_slope_deg = parse_option("--glide-slope", args->glide_slope, parse_degrees);
+      path.speed_m_s = parse_option("--speed", args->speed, parse_speed_m_s);
+      try {
+        trajectory =
+            host::Trajectory::approach(setup.scene.runway_ends[setup.conditions.runway_end], path);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--approach-from: ") + e.what());
+      }
+    }
+    host::ConditionTimeline timeline;
+    if (!args->timeline.empty()) {
+      try {
+        timeline = host::ConditionTimeline::load(args->timeline);
+      } catch (const host::TimelineError& e) {
+        throw UsageError(std::string("--timeline: ") + e.what());
+      }
+    }
+    // How long.
+    if (args->frames > 0 && !args->duration.empty()) {
+      throw UsageError("--frames: give --frames or --duration, not both");
+    }
+    long long frames = args->frames;
+    if (!args->duration.empty()) {
+      const double d = parse_option("--duration", args->duration, parse_duration_s);
+      frames = std::max(1LL, static_cast<long long>(std::ceil(d * rate_hz)));
+    } else if (frames == 0) {
+      const double d = timeline.duration_s ? *timeline.duration_s : trajectory.duration_s();
+      if (!(d > 0.0)) {
+        throw UsageError(
+            "--frames: the eye is fixed and no timeline gives a duration; give "
+            "--frames or --duration");
+      }
+      frames = static_cast<long long>(std::floor(d * rate_hz)) + 1;
+    }
+
+    // The projectors, one per channel in order.
+    std::vector<std::unique_ptr<host::ProjectorLink>> links(channels);
+    for (std::size_t k = 0; k < args->projectors.size(); ++k) {
+      try {
+        links[k] = std::make_unique<host::ProjectorLink>(
+            open_projector("--projector", args->projectors[k]));
+      } catch (const host::LinkError& e) {
+        throw UsageError(std::string("--projector: ") + e.what());
+      }
+    }
+    std::ofstream log;
+    if (!args->log.empty()) {
+      log.open(args->log);
+      if (!log) throw UsageError("--log: cannot write " + args->log);
+    }
+    if (!args->video_dir.empty()) {
+      std::error_code ec;
+      std::filesystem::create_directories(args->video_dir, ec);
+      if (ec) throw UsageError("--video-dir: cannot create " + args->video_dir);
+    }
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+
+    const auto period = std::chrono::duration<double>(1.0 / rate_hz);
+    const bool video = !args->video_dir.empty();
+    ConditionInputs in = setup.inputs;
+    Conditions conditions = setup.conditions;
+    const std::optional<UtcTime> start_time = setup.inputs.time;
+    std::optional<host::HostFrame> previous;
+    std::vector<double> st_schedule, st_background, st_field, st_raster, st_send, st_frame;
+    const auto start = Clock::now();
+    auto last_progress = start;
+    long long done = 0;
+    bool interrupted = false;
+    for (long long k = 0; k < frames; ++k) {
+      if (g_stop) {
+        interrupted = true;
+        break;
+      }
+      const auto frame_start = Clock::now();
+      const double t = static_cast<double>(k) / rate_hz;
+      // The instructor's settings at t; the sky moves on with the clock, a second at a time.
+      ConditionInputs now = setup.inputs;
+      if (const auto r = timeline.rvr_m(t)) now.rvr = Metres(*r);
+      if (const auto b = timeline.background_cd_m2(t)) now.background = CandelaPerM2(*b);
+      if (const auto s = timeline.light_step(t)) now.light_step = *s;
+      if (start_time) now.time = UtcTime{start_time->unix_seconds + std::floor(t)};
+      if (!same_inputs(now, in)) {
+        in = now;
+        conditions = resolve_or_usage(setup.scene, *setup.threshold, in);
+      }
+      const EyePoint eye = trajectory.at(t);
+      host::HostFrame f = host->frame(conditions, eye, static_cast<std::uint64_t>(k),
+                                      previous ? &*previous : nullptr, video);
+      // Each channel's list, once its projector has drawn the one before (its field clock).
+      const auto send_start = Clock::now();
+      for (std::size_t c = 0; c < channels; ++c) {
+        if (!links[c]) continue;
+        if (links[c]->newest() != 0) links[c]->wait_drawn(links[c]->newest(), 50ms);
+        links[c]->commit(f.channels[c].display_list);
+        links[c]->poll(0ms);
+      }
+      const double send_s = seconds_since(send_start);
+      if (video) {
+        const int w = display.width_px, h = display.height_px;
+        const int total_w = w * static_cast<int>(channels);
+        std::vector<std::uint8_t> image(static_cast<std::size_t>(total_w) * h);
+        for (std::size_t c = 0; c < channels; ++c) {
+          blit<std::uint8_t>(f.channels[c].raster->video, w, h, image, total_w,
+                             static_cast<int>(c) * w);
+        }
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%06lld.png", k);
+        try {
+          raster::write_png_gray8((std::filesystem::path(args->video_dir) / name).string(), total_w,
+                                  h, image);
+        } catch (const raster::ImageError& e) {
+          throw UsageError(std::string("--video-dir: ") + e.what());
+        }
+      }
+      st_schedule.push_back(f.stage_s.schedule);
+      st_background.push_back(f.stage_s.background);
+      st_field.push_back(f.stage_s.field);
+      st_raster.push_back(f.stage_s.surfaces + f.stage_s.lights + f.stage_s.video);
+      st_send.push_back(send_s);
+      st_frame.push_back(seconds_since(frame_start));
+      if (log) {
+        Json far = Json::object();
+        for (int j = 0; j < kLightKindCount; ++j) {
+          far[std::string(to_string(static_cast<LightKind>(j)))] =
+              f.schedule.farthest_visible_m[static_cast<std::size_t>(j)];
+        }
+        double used = 0.0;
+        for (const host::HostChannel& c : f.channels) used = std::max(used, c.field.used_s);
+        Json line = {{"frame", k},
+                     {"t_s", t},
+                     {"eye",
+                      {{"east_m", eye.east_m},
+                       {"north_m", eye.north_m},
+                       {"up_m", eye.up_m},
+                       {"heading_deg", eye.heading_deg},
+                       {"pitch_deg", eye.pitch_deg}}},
+                     {"rvr_m", in.rvr.value()},
+                     {"sigma_per_m", conditions.extinction.sigma.value()},
+                     {"background_cd_m2", conditions.background.value()},
+                     {"light_step", conditions.light_step},
+                     {"lights_drawn",
+                      {{"raster", f.raster_lights()}, {"calligraphic", f.calligraphic_lights()}}},
+                     {"shed", f.shed()},
+                     {"farthest_visible_m", far},
+                     {"field_time_used_s", used},
+                     {"stage_s",
+                      {{"schedule", f.stage_s.schedule},
+                       {"background", f.stage_s.background},
+                       {"field", f.stage_s.field},
+                       {"raster", st_raster.back()},
+                       {"send", send_s}}}};
+        log << line.dump() << "\n";
+      }
+      previous = std::move(f);
+      done = k + 1;
+      if (Clock::now() - last_progress >= 1s || done == frames) {
+        last_progress = Clock::now();
+        const double elapsed = seconds_since(start);
+        std::fprintf(stderr, "\rcaligo run: frame %lld/%lld, %.1f frames/s   ", done, frames,
+                     elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0);
+        std::fflush(stderr);
+      }
+      if (args->realtime) {
+        std::this_thread::sleep_until(
+            start + std::chrono::duration_cast<Clock::duration>(period * (k + 1)));
+      }
+    }
+    std::fprintf(stderr, "\n");
+    // Interrupted: the beams go dark. Otherwise the last lists are seen drawn.
+    for (auto& l : links) {
+      if (!l) continue;
+      try {
+        if (interrupted) {
+          l->set_parameter(protocol::Parameter::blank, 1);
+        } else {
+          l->finish(300ms);
+        }
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "caligo run: %s\n", e.what());
+      }
+    }
+    host::LinkStats total;
+    std::vector<double> p50, p99;
+    Json projectors = Json::array();
+    for (std::size_t c = 0; c < links.size(); ++c) {
+      if (!links[c]) continue;
+      const host::LinkStats s = links[c]->stats();
+      total.committed += s.committed, total.acked += s.acked, total.drawn += s.drawn;
+      total.lost += s.lost, total.retransmits += s.retransmits, total.refused += s.refused;
+      total.heartbeats += s.heartbeats;
+      total.latency_p50_s = std::max(total.latency_p50_s, s.latency_p50_s);
+      total.latency_p99_s = std::max(total.latency_p99_s, s.latency_p99_s);
+      const auto& st = links[c]->last_status();
+      projectors.push_back({{"channel", c},
+                            {"projector", args->projectors[c]},
+                            {"fields_committed", s.committed},
+                            {"fields_acked", s.acked},
+                            {"fields_drawn", s.drawn},
+                            {"fields_lost", s.lost},
+                            {"retransmits", s.retransmits},
+                            {"heartbeats", s.heartbeats},
+                            {"latency_p50_s", s.latency_p50_s},
+                            {"latency_p99_s", s.latency_p99_s},
+                            {"projector_lists_lost", st ? st->lists_lost : 0},
+                            {"projector_frames_rejected", st ? st->frames_rejected : 0},
+                            {"projector_watchdog_blanks", st ? st->watchdog_blanks : 0}});
+    }
+    Json out;
+    out["frames"] = done;
+    out["frames_asked"] = frames;
+    out["interrupted"] = interrupted;
+    out["rate_hz"] = rate_hz;
+    out["channel_count"] = channels;
+    out["fields_committed"] = total.committed;
+    out["fields_acked"] = total.acked;
+    out["fields_drawn"] = total.drawn;
+    out["fields_lost"] = total.lost;
+    out["retransmits"] = total.retransmits;
+    out["latency_p50_s"] = total.latency_p50_s;
+    out["latency_p99_s"] = total.latency_p99_s;
+    out["stage_s"] = {{"schedule", median(st_schedule)}, {"background", median(st_background)},
+                      {"field", median(st_field)},       {"raster", median(st_raster)},
+                      {"send", median(st_send)},         {"frame", median(st_frame)}};
+    out["elapsed_s"] = seconds_since(start);
+    out["projectors"] = projectors;
+    if (!args->log.empty()) out["log"] = args->log;
+    out["conditions"] = conditions_json(setup);
+    print_result(out, args->json);
+  });
+}
+
+}  // namespace caligo::cli

@@ -1,0 +1,120 @@
+// The host's side of one projector (protocol/SPEC.md): HELLO and the version it answers, display
+// lists committed for the projector's next field and sent again when refused or unanswered,
+// pacing by the projector's field clock (the host is not genlocked: it waits to see its last list
+// drawn before committing the next, so none is superseded unseen), HEARTBEATs while the host has
+// nothing else to say, PARAM_SET (blank, mode, intensity step), STATUS polling and the latency of
+// every commit. Over any transport: in-process, TCP, USB.
+//
+// Accounting (what `caligo run` reports): a list is `acked` when its COMMIT was acknowledged,
+// `drawn` when a STATUS from the projector showed it being drawn, and `lost` otherwise — whatever
+// the reason (refused after every retransmit, superseded, or drawn but never seen): a loss is
+// never silent.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include "caligo/protocol/messages.hpp"
+#include "caligo/protocol/transport.hpp"
+
+namespace caligo::host {
+
+class LinkError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct LinkOptions {
+  std::chrono::milliseconds hello_timeout{1000};
+  // A commit unanswered this long (it, or its ACK, was lost) is treated as refused.
+  std::chrono::milliseconds commit_timeout{10};
+  int max_retransmits = 2;  // per list, while it is the newest
+  // A HEARTBEAT when the host has sent nothing for this long (the projector's watchdog blanks
+  // after 100 ms of silence by default).
+  std::chrono::milliseconds heartbeat_period{25};
+  // While waiting to see a list drawn, a STATUS_REQUEST this often.
+  std::chrono::milliseconds status_period{2};
+};
+
+struct LinkStats {
+  std::uint64_t committed = 0, acked = 0, drawn = 0, lost = 0;
+  std::uint64_t retransmits = 0, refused = 0;  // commits sent again; NAKs and timeouts seen
+  std::uint64_t heartbeats = 0, status_requests = 0;
+  double latency_p50_s = 0.0, latency_p99_s = 0.0, latency_max_s = 0.0;  // commit → ACK
+};
+
+class ProjectorLink {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  // Sends HELLO and waits for CAPABILITIES of protocol version 1; LinkError when none comes or
+  // the version is refused.
+  explicit ProjectorLink(std::unique_ptr<protocol::Transport> transport, LinkOptions options = {});
+
+  [[nodiscard]] const protocol::Capabilities& capabilities() const { return caps_; }
+
+  // Commits a display list for the projector's next field (an empty list parks the beam) and
+  // returns its id (1, 2, ...). LinkError when it exceeds the projector's point limit.
+  std::uint32_t commit(std::span<const protocol::WirePoint> points);
+
+  // Reads what the projector sent, sends refused commits again and heartbeats when due, for at
+  // most `timeout` (0: what is there now).
+  void poll(std::chrono::milliseconds timeout);
+
+  // Field-clock pacing: polls (asking for STATUS) until list `id` has been seen drawn, or `limit`
+  // has passed. Returns whether it was seen.
+  bool wait_drawn(std::uint32_t id, std::chrono::milliseconds limit);
+
+  // PARAM_SET, waiting up to `limit` for its ACK; LinkError when refused or unanswered.
+  void set_parameter(protocol::Parameter parameter, std::int32_t value,
+                     std::chrono::milliseconds limit = std::chrono::milliseconds(200));
+
+  // The last answers: waits up to `limit` for the last list to be seen drawn, then counts what
+  // was never seen drawn as lost.
+  void finish(std::chrono::milliseconds limit);
+
+  [[nodiscard]] LinkStats stats() const;
+  [[nodiscard]] const std::optional<protocol::Status>& last_status() const { return status_; }
+  [[nodiscard]] std::uint32_t newest() const { return newest_; }
+  [[nodiscard]] bool seen_drawn(std::uint32_t id) const { return drawn_.count(id) != 0; }
+  [[nodiscard]] std::string name() const { return transport_->name(); }
+
+ private:
+  void send(std::span<const std::uint8_t> bytes);
+  void send_list(std::uint32_t id);
+  void read(std::chrono::milliseconds timeout);
+  void resend_refused();
+  void heartbeat_if_due();
+
+  std::unique_ptr<protocol::Transport> transport_;
+  LinkOptions options_;
+  protocol::FrameReader reader_;
+  std::vector<std::uint8_t> buf_;
+  protocol::Capabilities caps_;
+  std::size_t points_per_chunk_ = 1;
+  std::uint32_t sequence_ = 1;
+  std::uint32_t newest_ = 0;
+  std::vector<protocol::WirePoint> newest_points_;  // kept for retransmits
+  struct Pending {
+    std::uint32_t list_id;
+    Clock::time_point sent;
+  };
+  std::map<std::uint32_t, Pending> commits_;  // commit sequence → list, while unanswered
+  std::vector<std::uint32_t> refused_;        // list ids
+  std::map<std::uint32_t, int> resent_;       // list id → times sent again
+  std::set<std::uint32_t> acked_, drawn_;
+  std::map<std::uint32_t, std::int32_t> param_acks_;  // PARAM_SET sequence → 1 acked, -1 refused
+  std::optional<protocol::Status> status_;
+  std::vector<double> latency_s_;
+  Clock::time_point last_sent_;
+  LinkStats counts_;
+};
+
+}  // namespace caligo::host

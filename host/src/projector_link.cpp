@@ -1,0 +1,195 @@
+#include "caligo/host/projector_link.hpp"
+
+#include <algorithm>
+#include <string>
+#include <variant>
+
+#include "caligo/protocol/codec.hpp"
+
+namespace caligo::host {
+
+using namespace std::chrono_literals;
+
+ProjectorLink::ProjectorLink(std::unique_ptr<protocol::Transport> transport, LinkOptions options)
+    : transport_(std::move(transport)), options_(options), buf_(64 * 1024) {
+  if (!transport_) throw LinkError("projector link: no transport");
+  send(protocol::encode_frame(protocol::Hello{1, 1}, sequence_++));
+  const auto until = Clock::now() + options_.hello_timeout;
+  bool answered = false;
+  while (!answered && Clock::now() < until) {
+    const std::size_t n = transport_->receive(buf_, 10ms);
+    if (n == 0) continue;
+    reader_.feed(std::span(buf_.data(), n));
+    while (auto d = reader_.next()) {
+      if (const auto* c = std::get_if<protocol::Capabilities>(&d->message)) {
+        caps_ = *c;
+        answered = true;
+      }
+    }
+  }
+  if (!answered) {
+    throw LinkError(transport_->name() + ": no CAPABILITIES answer to HELLO within " +
+                    std::to_string(options_.hello_timeout.count()) + " ms");
+  }
+  if (caps_.version != 1) {
+    throw LinkError(transport_->name() + ": the projector refused protocol version 1");
+  }
+  points_per_chunk_ = std::max<std::size_t>(
+      1, (std::min<std::size_t>(caps_.max_chunk_payload, protocol::kMaxPayload) -
+          protocol::kChunkHeadSize) /
+             protocol::kPointSize);
+}
+
+void ProjectorLink::send(std::span<const std::uint8_t> bytes) {
+  transport_->send(bytes);
+  last_sent_ = Clock::now();
+}
+
+std::uint32_t ProjectorLink::commit(std::span<const protocol::WirePoint> points) {
+  if (points.size() > caps_.max_points) {
+    throw LinkError(transport_->name() + ": a list of " + std::to_string(points.size()) +
+                    " points; the projector takes at most " + std::to_string(caps_.max_points));
+  }
+  newest_points_.assign(points.begin(), points.end());
+  // An empty field is the beam parked: one blanked point at the centre.
+  if (newest_points_.empty()) newest_points_.push_back({0, 0, 0, true});
+  const std::uint32_t id = ++newest_;
+  ++counts_.committed;
+  send_list(id);
+  return id;
+}
+
+void ProjectorLink::send_list(std::uint32_t id) {
+  const std::uint32_t field_now = status_ ? status_->field : 0;
+  std::uint32_t commit_seq = 0;
+  std::vector<std::uint8_t> out = protocol::encode_display_list(
+      newest_points_, id, field_now + 1, points_per_chunk_, sequence_, &commit_seq);
+  commits_[commit_seq] = {id, Clock::now()};
+  const auto s = protocol::encode_frame(protocol::StatusRequest{}, sequence_++);
+  out.insert(out.end(), s.begin(), s.end());
+  ++counts_.status_requests;
+  send(out);
+}
+
+void ProjectorLink::read(std::chrono::milliseconds timeout) {
+  const std::size_t n = transport_->receive(buf_, timeout);
+  if (n == 0) return;
+  reader_.feed(std::span(buf_.data(), n));
+  while (auto d = reader_.next()) {
+    if (const auto* a = std::get_if<protocol::Ack>(&d->message)) {
+      const auto it = commits_.find(a->sequence);
+      if (it != commits_.end()) {
+        latency_s_.push_back(std::chrono::duration<double>(Clock::now() - it->second.sent).count());
+        acked_.insert(it->second.list_id);
+        commits_.erase(it);
+      } else if (param_acks_.count(a->sequence) != 0) {
+        param_acks_[a->sequence] = 1;
+      }
+    } else if (const auto* k = std::get_if<protocol::Nak>(&d->message)) {
+      const auto it = commits_.find(k->sequence);
+      if (it != commits_.end()) {
+        refused_.push_back(it->second.list_id);
+        ++counts_.refused;
+        commits_.erase(it);
+      } else if (param_acks_.count(k->sequence) != 0) {
+        param_acks_[k->sequence] = -1;
+      }
+    } else if (const auto* s = std::get_if<protocol::Status>(&d->message)) {
+      status_ = *s;
+      if (s->current_list != 0) drawn_.insert(s->current_list);
+    }
+  }
+}
+
+void ProjectorLink::resend_refused() {
+  const auto now = Clock::now();
+  for (auto it = commits_.begin(); it != commits_.end();) {
+    if (now - it->second.sent > options_.commit_timeout) {
+      refused_.push_back(it->second.list_id);
+      ++counts_.refused;
+      it = commits_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  // Only the newest list is worth sending again: an older one would supersede a newer.
+  for (const std::uint32_t id : refused_) {
+    if (id == newest_ && resent_[id] < options_.max_retransmits && acked_.count(id) == 0) {
+      ++resent_[id];
+      ++counts_.retransmits;
+      send_list(id);
+    }
+  }
+  refused_.clear();
+}
+
+void ProjectorLink::heartbeat_if_due() {
+  const auto now = Clock::now();
+  if (now - last_sent_ < options_.heartbeat_period) return;
+  const auto clock_ns = static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count());
+  send(protocol::encode_frame(protocol::Heartbeat{clock_ns}, sequence_++));
+  ++counts_.heartbeats;
+}
+
+void ProjectorLink::poll(std::chrono::milliseconds timeout) {
+  read(timeout);
+  resend_refused();
+  heartbeat_if_due();
+}
+
+bool ProjectorLink::wait_drawn(std::uint32_t id, std::chrono::milliseconds limit) {
+  const auto until = Clock::now() + limit;
+  auto ask = Clock::now();
+  while (drawn_.count(id) == 0) {
+    const auto now = Clock::now();
+    if (now >= until) return false;
+    if (now >= ask) {
+      send(protocol::encode_frame(protocol::StatusRequest{}, sequence_++));
+      ++counts_.status_requests;
+      ask = now + options_.status_period;
+    }
+    poll(1ms);
+  }
+  return true;
+}
+
+void ProjectorLink::set_parameter(protocol::Parameter parameter, std::int32_t value,
+                                  std::chrono::milliseconds limit) {
+  const std::uint32_t seq = sequence_++;
+  param_acks_[seq] = 0;
+  send(protocol::encode_frame(protocol::ParamSet{parameter, value}, seq,
+                              protocol::kFlagAckRequested));
+  const auto until = Clock::now() + limit;
+  while (param_acks_[seq] == 0 && Clock::now() < until) poll(1ms);
+  const std::int32_t answer = param_acks_[seq];
+  param_acks_.erase(seq);
+  if (answer != 1) {
+    throw LinkError(transport_->name() + ": PARAM_SET " +
+                    std::to_string(static_cast<int>(parameter)) + " = " + std::to_string(value) +
+                    (answer < 0 ? " refused" : " unanswered"));
+  }
+}
+
+void ProjectorLink::finish(std::chrono::milliseconds limit) {
+  if (newest_ != 0) wait_drawn(newest_, limit);
+}
+
+LinkStats ProjectorLink::stats() const {
+  LinkStats s = counts_;
+  s.acked = acked_.size();
+  // Lists seen drawn that this link committed (ids 1..newest).
+  s.drawn = static_cast<std::uint64_t>(
+      std::count_if(drawn_.begin(), drawn_.end(), [&](std::uint32_t id) { return id <= newest_; }));
+  s.lost = s.committed - s.drawn;
+  std::vector<double> l = latency_s_;
+  std::sort(l.begin(), l.end());
+  const auto at = [&](double q) {
+    return l.empty() ? 0.0 : l[static_cast<std::size_t>(q * static_cast<double>(l.size() - 1))];
+  };
+  s.latency_p50_s = at(0.5), s.latency_p99_s = at(0.99);
+  s.latency_max_s = l.empty() ? 0.0 : l.back();
+  return s;
+}
+
+}  // namespace caligo::host

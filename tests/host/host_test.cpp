@@ -1,0 +1,205 @@
+// The hybrid host: the frame every command shares, checked against the commands' own output, the
+// renderer's full frame, and across the move of a light between the two paths.
+#include "caligo/host/hybrid_host.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unordered_map>
+
+#include "caligo/calligraphic/ilda.hpp"
+#include "caligo/core/conditions.hpp"
+#include "caligo/raster/image_io.hpp"
+
+namespace caligo::host {
+namespace {
+
+std::vector<Channel> channels_of(const raster::DisplayProfile& d, int count) {
+  std::vector<Channel> ch = side_by_side_channels(count, d.horizontal_fov_deg);
+  for (Channel& c : ch) {
+    c.width_px = d.width_px, c.height_px = d.height_px, c.vertical_fov_deg = d.vertical_fov_deg();
+  }
+  return ch;
+}
+
+struct Airport {
+  Scene scene = default_scene();
+  IcaoThreshold threshold;
+  Conditions conditions;
+  EyePoint eye;
+  explicit Airport(double rvr_ft = 1200.0, double eye_m = 1000.0) {
+    ConditionInputs in;
+    in.rvr = feet(rvr_ft);
+    conditions = resolve_conditions(scene, threshold, in);
+    eye = eye_on_approach(scene.runway_ends[conditions.runway_end], Metres(eye_m));
+  }
+};
+
+std::filesystem::path temp_dir() {
+  const auto d =
+      std::filesystem::temp_directory_path() / ("caligo_host_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+int run(const std::string& command) {
+  return std::system(command.c_str());  // NOLINT(cert-env33-c): the test's own binary
+}
+
+// The backgrounds under the beam read without a frame are the frame's own, bit for bit.
+TEST(HybridHost, BackgroundsWithoutVideoAreTheFramesBits) {
+  const Airport s(1200.0, 500.0);
+  const raster::DisplayProfile display = raster::default_display();
+  const HybridHost host(s.scene, channels_of(display, 3), display,
+                        calligraphic::default_projector(), s.threshold);
+  const HostFrame with = host.frame(s.conditions, s.eye, 7, nullptr, true);
+  const HostFrame without = host.frame(s.conditions, s.eye, 7, nullptr, false);
+  int lights = 0;
+  for (std::size_t k = 0; k < with.channels.size(); ++k) {
+    const HostChannel& a = with.channels[k];
+    const HostChannel& b = without.channels[k];
+    ASSERT_TRUE(a.raster.has_value());
+    EXPECT_FALSE(b.raster.has_value());
+    EXPECT_EQ(a.background_cd_m2, b.background_cd_m2);
+    EXPECT_EQ(a.background_cd_m2, a.raster->overlay_background_cd_m2);
+    EXPECT_EQ(a.display_list, b.display_list);
+    lights += static_cast<int>(a.calligraphic_lights.size());
+  }
+  EXPECT_GT(lights, 20);
+}
+
+// render's video and calligraphic's fields are the host frame's, byte for byte and point for
+// point (before the host, render drew no field and never took back what a field shed).
+TEST(HybridHost, CommandsGiveTheHostFrame) {
+  const auto dir = temp_dir();
+  const std::string png = (dir / "render.png").string(), ild = (dir / "field.ild").string();
+  // A projector that takes 8 points a field: the rest of its lights are shed back to the video.
+  const std::string display_file = (dir / "tight.toml").string();
+  std::string projector_toml(calligraphic::default_projector_toml());
+  projector_toml = projector_toml.substr(projector_toml.find("\n[calligraphic]"));
+  const auto key = projector_toml.find("max_points = 4000");
+  ASSERT_NE(key, std::string::npos);
+  projector_toml.replace(key, 17, "max_points = 8");
+  {
+    std::ofstream f(display_file);
+    f << raster::default_display_toml() << "\n" << projector_toml;
+  }
+  calligraphic::CalligraphicProjector tight = calligraphic::default_projector();
+  tight.max_points = 8;
+  const std::string common =
+      " --rvr 1200ft --eye-distance 300m --threshold icao --channels 3 "
+      "--display " +
+      display_file;
+  ASSERT_EQ(run(std::string(CALIGO_EXE) + " render" + common + " --frame 5 --out " + png +
+                " > /dev/null"),
+            0);
+  ASSERT_EQ(
+      run(std::string(CALIGO_EXE) + " calligraphic" + common + " --ilda " + ild + " > /dev/null"),
+      0);
+  const Airport s(1200.0, 300.0);
+  const raster::DisplayProfile display = raster::default_display();
+  const HybridHost host(s.scene, channels_of(display, 3), display, tight, s.threshold);
+  const HostFrame f = host.frame(s.conditions, s.eye, 5);
+  EXPECT_GT(f.shed(), 50);  // the video holds them
+
+  const raster::Gray8Image image = raster::read_png_gray8(png);
+  ASSERT_EQ(image.width, display.width_px * 3);
+  ASSERT_EQ(image.height, display.height_px);
+  std::size_t differ = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<std::uint8_t>& v = f.channels[static_cast<std::size_t>(k)].raster->video;
+    for (int y = 0; y < display.height_px; ++y) {
+      for (int x = 0; x < display.width_px; ++x) {
+        const std::size_t at = static_cast<std::size_t>(y) * image.width + k * display.width_px + x;
+        differ += image.pixels[at] != v[static_cast<std::size_t>(y) * display.width_px + x];
+      }
+    }
+  }
+  EXPECT_EQ(differ, 0u);
+
+  const calligraphic::IldaFile file = calligraphic::read_ilda(ild);
+  ASSERT_EQ(file.frames.size(), 3u);
+  int points = 0;
+  for (std::size_t k = 0; k < 3; ++k) {
+    const calligraphic::IldaFrame want = calligraphic::field_to_ilda(
+        f.channels[k].field, "ch " + std::to_string(k + 1), static_cast<std::uint16_t>(k), 3);
+    EXPECT_EQ(file.frames[k].points, want.points) << "channel " << k;
+    points += static_cast<int>(f.channels[k].field.points.size());
+  }
+  EXPECT_EQ(points, 8);
+  std::filesystem::remove_all(dir);
+}
+
+// A light the field sheds is drawn raster in the same frame with the illuminance the beam would
+// have delivered (within 2 %, the code's and the splat's quantisation), up to the raster
+// ceiling; beyond it the raster holds its ceiling and only the beam keeps rising.
+TEST(HybridHost, ShedLightKeepsItsIlluminance) {
+  const Airport s(1800.0, 600.0);
+  const raster::DisplayProfile display = raster::default_display();
+  const std::vector<Channel> channels = channels_of(display, 1);
+  calligraphic::CalligraphicProjector roomy = calligraphic::default_projector();
+  calligraphic::CalligraphicProjector tight = roomy;
+  tight.max_points = 1;  // every light but one goes back to raster
+  const HybridHost beam(s.scene, channels, display, roomy, s.threshold);
+  const HybridHost shed(s.scene, channels, display, tight, s.threshold);
+  const HostFrame a = beam.frame(s.conditions, s.eye, 0);
+  const HostFrame b = shed.frame(s.conditions, s.eye, 0);
+  ASSERT_GT(a.channels[0].field.points.size(), 20u);
+  EXPECT_LE(b.channels[0].field.points.size(), 1u);
+  EXPECT_GE(b.shed(), static_cast<int>(a.channels[0].field.points.size()) - 1);
+  std::unordered_map<std::uint32_t, const raster::RasterSplat*> splat;
+  for (const raster::RasterSplat& r : b.channels[0].raster->splats) splat[r.id] = &r;
+  int compared = 0, above = 0;
+  for (const calligraphic::FieldPoint& p : a.channels[0].field.points) {
+    const auto it = splat.find(p.light_id);
+    if (it == splat.end()) continue;  // the one the tight field kept
+    const raster::RasterSplat& r = *it->second;
+    if (r.clipped) {
+      ++above;
+      EXPECT_LT(r.target_lx, p.delivered_lx) << "light " << p.light_id;
+      continue;
+    }
+    ++compared;
+    EXPECT_NEAR(r.target_lx / p.delivered_lx, 1.0, 0.02) << "light " << p.light_id;
+  }
+  EXPECT_GT(compared, 20);
+  EXPECT_GT(above, 0) << "no light above the raster ceiling: the case is not covered";
+}
+
+// The beam order is kept from field to field: seeded by the previous field, a field of the same
+// lights keeps its order.
+TEST(HybridHost, BeamOrderKeptFromThePreviousField) {
+  const Airport s(1200.0, 800.0);
+  const raster::DisplayProfile display = raster::default_display();
+  const HybridHost host(s.scene, channels_of(display, 1), display,
+                        calligraphic::default_projector(), s.threshold);
+  const HostFrame first = host.frame(s.conditions, s.eye, 0, nullptr, false);
+  EyePoint moved = s.eye;
+  moved.east_m += 0.5;
+  const HostFrame second = host.frame(s.conditions, moved, 1, &first, false);
+  const auto ids = [](const HostFrame& f) {
+    std::vector<std::uint32_t> v;
+    for (const calligraphic::FieldPoint& p : f.channels[0].field.points) v.push_back(p.light_id);
+    return v;
+  };
+  ASSERT_GT(ids(first).size(), 20u);
+  EXPECT_EQ(ids(first), ids(second));
+  EXPECT_EQ(second.channels[0].field.improving_moves, 0);
+}
+
+TEST(HybridHost, RasterOnlyWithoutAProjector) {
+  const Airport s;
+  const raster::DisplayProfile display = raster::default_display();
+  const HybridHost host(s.scene, channels_of(display, 1), display, std::nullopt, s.threshold);
+  const HostFrame f = host.frame(s.conditions, s.eye, 0, nullptr, false);
+  EXPECT_TRUE(f.channels[0].display_list.empty());
+  EXPECT_EQ(f.calligraphic_lights(), 0);
+  EXPECT_GT(f.raster_lights(), 20);
+}
+
+}  // namespace
+}  // namespace caligo::host
