@@ -44,3 +44,6 @@ target_link_libraries(caligo_protocol_bench PRIVATE caligo::protocol caligo::fir
 add_executable(caligo_emulator_bench emulator_bench.cpp)
 target_link_libraries(caligo_emulator_bench PRIVATE caligo::emulator benchmark::benchmark
                                             caligo::warnings)
+
+add_executable(caligo_host_bench host_bench.cpp)
+target_link_libraries(caligo_host_bench PRIVATE caligo::host benchmark::benchmark caligo::warnings)

@@ -1,5 +1,6 @@
 add_library(caligo_host
   src/hybrid_host.cpp
+  src/frame_loop.cpp
   src/projector_link.cpp
   src/timeline.cpp
 )

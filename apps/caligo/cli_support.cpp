@@ -1,5 +1,7 @@
 #include "cli_support.hpp"
 
+#include <csignal>
+
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -22,6 +24,11 @@ double parse_positive_number(std::string_view option, const std::string& text) {
 }
 
 namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) {
+  g_stop = true;
+}
 
 void flatten(const Json& doc, const std::string& prefix,
              std::vector<std::pair<std::string, std::string>>& rows) {
@@ -53,6 +60,12 @@ void print_result(const Json& doc, bool json) {
   for (const auto& [key, value] : rows) {
     std::cout << key << std::string(width + 2 - key.size(), ' ') << value << "\n";
   }
+}
+
+const std::atomic<bool>& stop_on_signals() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  return g_stop;
 }
 
 }  // namespace caligo::cli

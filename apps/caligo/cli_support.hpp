@@ -2,6 +2,8 @@
 // option parsing, and output in text or JSON.
 #pragma once
 
+#include <atomic>
+
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -49,5 +51,8 @@ double parse_positive_number(std::string_view option, const std::string& text);
 // Prints `doc` as indented JSON when `json` is set, otherwise as aligned "key  value" lines
 // (nested objects flattened with dots), followed by a newline.
 void print_result(const Json& doc, bool json);
+
+// SIGINT and SIGTERM set the flag this returns (a long-running command polls it and ends cleanly).
+const std::atomic<bool>& stop_on_signals();
 
 }  // namespace caligo::cli

@@ -5,14 +5,13 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <fstream>
 #include <memory>
 #include <thread>
 
 #include "caligo/firmware/projector_firmware.hpp"
 #include "caligo/firmware/usb_device.hpp"
-#include "caligo/host/projector_link.hpp"
+#include "caligo/host/frame_loop.hpp"
 #include "caligo/protocol/transport.hpp"
 #include "caligo/protocol/usb_transport.hpp"
 #include "condition_args.hpp"
@@ -23,11 +22,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
-
-std::atomic<bool> g_stop{false};
-void on_signal(int) {
-  g_stop = true;
-}
 
 std::uint64_t now_ns() {
   return static_cast<std::uint64_t>(
@@ -99,11 +93,10 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
     log.open(log_path);
     if (!log) throw UsageError("--log: cannot write " + log_path);
   }
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
+  const std::atomic<bool>& stop = stop_on_signals();
   const auto period = std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns);
   auto next_sync = Clock::now() + period;
-  while (!g_stop) {
+  while (!stop) {
     std::this_thread::sleep_until(next_sync);
     next_sync += period;
     device->vsync();
@@ -188,14 +181,13 @@ void add_projectord_command(CLI::App& app) {
       log.open(args->log);
       if (!log) throw UsageError("--log: cannot write " + args->log);
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    const std::atomic<bool>& stop = stop_on_signals();
     firmware::ProjectorFirmware fw;
     const auto period = std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns);
     int hosts = 0;
     std::uint64_t received = 0, dropped = 0;
     std::vector<std::uint8_t> buf(64 * 1024);
-    while (!g_stop) {
+    while (!stop) {
       std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
       if (!link) continue;
       ++hosts;
@@ -203,7 +195,7 @@ void add_projectord_command(CLI::App& app) {
       protocol::FrameReader reader;
       auto next_sync = Clock::now() + period;
       try {
-        while (!g_stop) {
+        while (!stop) {
           const auto wait =
               std::chrono::duration_cast<std::chrono::milliseconds>(next_sync - Clock::now());
           const std::size_t n = link->receive(buf, std::max(wait, 0ms));
@@ -317,27 +309,25 @@ void add_send_command(CLI::App& app) {
     } catch (const host::LinkError& e) {
       throw UsageError(std::string("--projector: ") + e.what());
     }
-    const auto start = Clock::now();
-    std::optional<host::HostFrame> previous;
+    // The frame loop from a fixed eye, with this channel's projector alone.
+    std::vector<std::unique_ptr<host::ProjectorLink>> links(setup.channels.size());
+    links[static_cast<std::size_t>(ch)] = std::move(link);
+    host::FrameLoopOptions options;
+    options.frames = args->frames;
+    const std::atomic<bool> never{false};
     std::size_t points = 0;
-    for (int k = 0; k < args->frames; ++k) {
-      host::HostFrame f = host->frame(setup.conditions, setup.eye, static_cast<std::uint64_t>(k),
-                                      previous ? &*previous : nullptr, false);
-      const auto& list = f.channels[static_cast<std::size_t>(ch)].display_list;
-      points = list.size();
-      // The projector's field clock: its last list drawn before the next is committed.
-      if (link->newest() != 0) link->wait_drawn(link->newest(), 50ms);
-      try {
-        link->commit(list);
-      } catch (const host::LinkError& e) {
-        throw UsageError(e.what());
-      }
-      link->poll(0ms);
-      previous = std::move(f);
+    host::LoopSummary summary;
+    try {
+      summary = host::run_frames(
+          *host, setup.scene, *setup.threshold, setup.inputs, host::Trajectory::fixed(setup.eye),
+          {}, links, options, never, [&](const host::LoopFrame& f) {
+            points = f.frame->channels[static_cast<std::size_t>(ch)].display_list.size();
+          });
+    } catch (const host::LinkError& e) {
+      throw UsageError(e.what());
     }
-    link->finish(300ms);
-    const host::LinkStats s = link->stats();
-    const auto& st = link->last_status();
+    const host::LinkStats& s = summary.links[static_cast<std::size_t>(ch)];
+    const auto& st = links[static_cast<std::size_t>(ch)]->last_status();
     Json out;
     out["projector"] = args->projector;
     out["points_per_list"] = points;
@@ -352,7 +342,7 @@ void add_send_command(CLI::App& app) {
     out["latency_p99_s"] = s.latency_p99_s;
     out["projector_lists_lost"] = st ? st->lists_lost : 0;
     out["projector_frames_rejected"] = st ? st->frames_rejected : 0;
-    out["elapsed_s"] = std::chrono::duration<double>(Clock::now() - start).count();
+    out["elapsed_s"] = summary.elapsed_s;
     out["conditions"] = conditions_json(setup);
     print_result(out, args->json);
   });

@@ -1,23 +1,17 @@
-// `caligo run`: the frame loop. Each frame: the eye and the conditions at its time, the host frame
-// of every channel, its display list committed to that channel's projector (paced by the
-// projector's field clock), the video when asked for, a log line.
+// `caligo run`: the frame loop (host/frame_loop.hpp) from the command line: its eye, timeline and
+// projectors from the options; each frame's video, log line and progress; the summary.
 #include "run_command.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <memory>
-#include <thread>
 
-#include "caligo/host/hybrid_host.hpp"
-#include "caligo/host/projector_link.hpp"
-#include "caligo/host/timeline.hpp"
+#include "caligo/host/frame_loop.hpp"
 #include "caligo/raster/image_io.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
@@ -30,24 +24,43 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-std::atomic<bool> g_stop{false};
-void on_signal(int) {
-  g_stop = true;
-}
-
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-bool same_inputs(const ConditionInputs& a, const ConditionInputs& b) {
-  return a.rvr.value() == b.rvr.value() && a.background == b.background &&
-         a.light_step == b.light_step && a.time == b.time;
+// One frame of the --log file (docs/command-line.md, `caligo run`).
+Json log_line(const host::LoopFrame& lf) {
+  const host::HostFrame& f = *lf.frame;
+  Json far = Json::object();
+  for (int j = 0; j < kLightKindCount; ++j) {
+    far[std::string(to_string(static_cast<LightKind>(j)))] =
+        f.schedule.farthest_visible_m[static_cast<std::size_t>(j)];
+  }
+  double used = 0.0;
+  for (const host::HostChannel& c : f.channels) used = std::max(used, c.field.used_s);
+  return {
+      {"frame", lf.number},
+      {"t_s", lf.t_s},
+      {"eye",
+       {{"east_m", lf.eye.east_m},
+        {"north_m", lf.eye.north_m},
+        {"up_m", lf.eye.up_m},
+        {"heading_deg", lf.eye.heading_deg},
+        {"pitch_deg", lf.eye.pitch_deg}}},
+      {"rvr_m", lf.inputs->rvr.value()},
+      {"sigma_per_m", lf.conditions->extinction.sigma.value()},
+      {"background_cd_m2", lf.conditions->background.value()},
+      {"light_step", lf.conditions->light_step},
+      {"lights_drawn", {{"raster", f.raster_lights()}, {"calligraphic", f.calligraphic_lights()}}},
+      {"shed", f.shed()},
+      {"farthest_visible_m", far},
+      {"field_time_used_s", used},
+      {"stage_s",
+       {{"schedule", f.stage_s.schedule},
+        {"background", f.stage_s.background},
+        {"field", f.stage_s.field},
+        {"raster", f.stage_s.surfaces + f.stage_s.lights + f.stage_s.video},
+        {"send", lf.send_s}}}};
 }
 
 }  // namespace
@@ -197,50 +210,18 @@ void add_run_command(CLI::App& app) {
       std::filesystem::create_directories(args->video_dir, ec);
       if (ec) throw UsageError("--video-dir: cannot create " + args->video_dir);
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-
-    const auto period = std::chrono::duration<double>(1.0 / rate_hz);
-    const bool video = !args->video_dir.empty();
-    ConditionInputs in = setup.inputs;
-    Conditions conditions = setup.conditions;
-    const std::optional<UtcTime> start_time = setup.inputs.time;
-    std::optional<host::HostFrame> previous;
-    std::vector<double> st_schedule, st_background, st_field, st_raster, st_send, st_frame;
+    host::FrameLoopOptions options;
+    options.rate_hz = rate_hz;
+    options.frames = frames;
+    options.realtime = args->realtime;
+    options.video = !args->video_dir.empty();
+    const std::atomic<bool>& stop = stop_on_signals();
     const auto start = Clock::now();
     auto last_progress = start;
-    long long done = 0;
-    bool interrupted = false;
-    for (long long k = 0; k < frames; ++k) {
-      if (g_stop) {
-        interrupted = true;
-        break;
-      }
-      const auto frame_start = Clock::now();
-      const double t = static_cast<double>(k) / rate_hz;
-      // The instructor's settings at t; the sky moves on with the clock, a second at a time.
-      ConditionInputs now = setup.inputs;
-      if (const auto r = timeline.rvr_m(t)) now.rvr = Metres(*r);
-      if (const auto b = timeline.background_cd_m2(t)) now.background = CandelaPerM2(*b);
-      if (const auto s = timeline.light_step(t)) now.light_step = *s;
-      if (start_time) now.time = UtcTime{start_time->unix_seconds + std::floor(t)};
-      if (!same_inputs(now, in)) {
-        in = now;
-        conditions = resolve_or_usage(setup.scene, *setup.threshold, in);
-      }
-      const EyePoint eye = trajectory.at(t);
-      host::HostFrame f = host->frame(conditions, eye, static_cast<std::uint64_t>(k),
-                                      previous ? &*previous : nullptr, video);
-      // Each channel's list, once its projector has drawn the one before (its field clock).
-      const auto send_start = Clock::now();
-      for (std::size_t c = 0; c < channels; ++c) {
-        if (!links[c]) continue;
-        if (links[c]->newest() != 0) links[c]->wait_drawn(links[c]->newest(), 50ms);
-        links[c]->commit(f.channels[c].display_list);
-        links[c]->poll(0ms);
-      }
-      const double send_s = seconds_since(send_start);
-      if (video) {
+    // What each frame leaves: its video, its log line, the progress.
+    const auto on_frame = [&](const host::LoopFrame& lf) {
+      const host::HostFrame& f = *lf.frame;
+      if (options.video) {
         const int w = display.width_px, h = display.height_px;
         const int total_w = w * static_cast<int>(channels);
         std::vector<std::uint8_t> image(static_cast<std::size_t>(total_w) * h);
@@ -249,7 +230,7 @@ void add_run_command(CLI::App& app) {
                              static_cast<int>(c) * w);
         }
         char name[32];
-        std::snprintf(name, sizeof name, "frame_%06lld.png", k);
+        std::snprintf(name, sizeof name, "frame_%06lld.png", lf.number);
         try {
           raster::write_png_gray8((std::filesystem::path(args->video_dir) / name).string(), total_w,
                                   h, image);
@@ -257,47 +238,8 @@ void add_run_command(CLI::App& app) {
           throw UsageError(std::string("--video-dir: ") + e.what());
         }
       }
-      st_schedule.push_back(f.stage_s.schedule);
-      st_background.push_back(f.stage_s.background);
-      st_field.push_back(f.stage_s.field);
-      st_raster.push_back(f.stage_s.surfaces + f.stage_s.lights + f.stage_s.video);
-      st_send.push_back(send_s);
-      st_frame.push_back(seconds_since(frame_start));
-      if (log) {
-        Json far = Json::object();
-        for (int j = 0; j < kLightKindCount; ++j) {
-          far[std::string(to_string(static_cast<LightKind>(j)))] =
-              f.schedule.farthest_visible_m[static_cast<std::size_t>(j)];
-        }
-        double used = 0.0;
-        for (const host::HostChannel& c : f.channels) used = std::max(used, c.field.used_s);
-        Json line = {{"frame", k},
-                     {"t_s", t},
-                     {"eye",
-                      {{"east_m", eye.east_m},
-                       {"north_m", eye.north_m},
-                       {"up_m", eye.up_m},
-                       {"heading_deg", eye.heading_deg},
-                       {"pitch_deg", eye.pitch_deg}}},
-                     {"rvr_m", in.rvr.value()},
-                     {"sigma_per_m", conditions.extinction.sigma.value()},
-                     {"background_cd_m2", conditions.background.value()},
-                     {"light_step", conditions.light_step},
-                     {"lights_drawn",
-                      {{"raster", f.raster_lights()}, {"calligraphic", f.calligraphic_lights()}}},
-                     {"shed", f.shed()},
-                     {"farthest_visible_m", far},
-                     {"field_time_used_s", used},
-                     {"stage_s",
-                      {{"schedule", f.stage_s.schedule},
-                       {"background", f.stage_s.background},
-                       {"field", f.stage_s.field},
-                       {"raster", st_raster.back()},
-                       {"send", send_s}}}};
-        log << line.dump() << "\n";
-      }
-      previous = std::move(f);
-      done = k + 1;
+      if (log) log << log_line(lf).dump() << "\n";
+      const long long done = lf.number + 1;
       if (Clock::now() - last_progress >= 1s || done == frames) {
         last_progress = Clock::now();
         const double elapsed = seconds_since(start);
@@ -305,36 +247,24 @@ void add_run_command(CLI::App& app) {
                      elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0);
         std::fflush(stderr);
       }
-      if (args->realtime) {
-        std::this_thread::sleep_until(
-            start + std::chrono::duration_cast<Clock::duration>(period * (k + 1)));
-      }
+    };
+    host::LoopSummary summary;
+    try {
+      summary = host::run_frames(*host, setup.scene, *setup.threshold, setup.inputs, trajectory,
+                                 timeline, links, options, stop, on_frame);
+    } catch (const std::domain_error& e) {
+      throw UsageError(std::string("--timeline: ") + e.what());
+    } catch (const host::LinkError& e) {
+      throw UsageError(std::string("--projector: ") + e.what());
     }
     std::fprintf(stderr, "\n");
-    // Interrupted: the beams go dark. Otherwise the last lists are seen drawn.
-    for (auto& l : links) {
-      if (!l) continue;
-      try {
-        if (interrupted) {
-          l->set_parameter(protocol::Parameter::blank, 1);
-        } else {
-          l->finish(300ms);
-        }
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "caligo run: %s\n", e.what());
-      }
+    for (const std::string& e : summary.link_errors) {
+      std::fprintf(stderr, "caligo run: %s\n", e.c_str());
     }
-    host::LinkStats total;
-    std::vector<double> p50, p99;
     Json projectors = Json::array();
     for (std::size_t c = 0; c < links.size(); ++c) {
       if (!links[c]) continue;
-      const host::LinkStats s = links[c]->stats();
-      total.committed += s.committed, total.acked += s.acked, total.drawn += s.drawn;
-      total.lost += s.lost, total.retransmits += s.retransmits, total.refused += s.refused;
-      total.heartbeats += s.heartbeats;
-      total.latency_p50_s = std::max(total.latency_p50_s, s.latency_p50_s);
-      total.latency_p99_s = std::max(total.latency_p99_s, s.latency_p99_s);
+      const host::LinkStats& s = summary.links[c];
       const auto& st = links[c]->last_status();
       projectors.push_back({{"channel", c},
                             {"projector", args->projectors[c]},
@@ -351,9 +281,10 @@ void add_run_command(CLI::App& app) {
                             {"projector_watchdog_blanks", st ? st->watchdog_blanks : 0}});
     }
     Json out;
-    out["frames"] = done;
+    const host::LinkStats& total = summary.total;
+    out["frames"] = summary.frames;
     out["frames_asked"] = frames;
-    out["interrupted"] = interrupted;
+    out["interrupted"] = summary.interrupted;
     out["rate_hz"] = rate_hz;
     out["channel_count"] = channels;
     out["fields_committed"] = total.committed;
@@ -363,10 +294,11 @@ void add_run_command(CLI::App& app) {
     out["retransmits"] = total.retransmits;
     out["latency_p50_s"] = total.latency_p50_s;
     out["latency_p99_s"] = total.latency_p99_s;
-    out["stage_s"] = {{"schedule", median(st_schedule)}, {"background", median(st_background)},
-                      {"field", median(st_field)},       {"raster", median(st_raster)},
-                      {"send", median(st_send)},         {"frame", median(st_frame)}};
-    out["elapsed_s"] = seconds_since(start);
+    out["stage_s"] = {
+        {"schedule", summary.stage_s.schedule}, {"background", summary.stage_s.background},
+        {"field", summary.stage_s.field},       {"raster", summary.stage_s.raster},
+        {"send", summary.stage_s.send},         {"frame", summary.stage_s.frame}};
+    out["elapsed_s"] = summary.elapsed_s;
     out["projectors"] = projectors;
     if (!args->log.empty()) out["log"] = args->log;
     out["conditions"] = conditions_json(setup);

@@ -7,6 +7,7 @@
 
 #include "caligo/core/scheduler.hpp"
 #include "condition_args.hpp"
+#include "display_command.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -47,11 +48,14 @@ void add_schedule_command(CLI::App& app) {
       ->check(CLI::Range(1, 256));
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
-    const PipelineSetup setup = args->conditions.resolve();
-    SchedulerOptions options;
-    options.threads = args->threads;
-    const LightpointScheduler scheduler(setup.scene, setup.channels, options);
-    const FrameSchedule frame = scheduler.schedule(setup.conditions.frame(setup.eye));
+    PipelineSetup setup = args->conditions.resolve();
+    // The host's schedule on the default hybrid display (its channels and projector budget).
+    host::HostOptions options;
+    options.scheduler_threads = args->threads;
+    const auto host =
+        host_of_display(setup, raster::default_display(), calligraphic::default_projector(),
+                        args->conditions.channels, options);
+    const FrameSchedule frame = host->schedule(setup.conditions, setup.eye);
     Json out;
     out["lights_total"] = frame.counts.lights_total;
     out["lights_in_view"] = frame.counts.in_view;

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
-#include <unordered_set>
+#include <unordered_map>
 
 namespace caligo::host {
 namespace {
@@ -35,6 +35,11 @@ std::vector<Channel> host_channels(std::vector<Channel> channels,
     }
   }
   return channels;
+}
+
+ScheduledLight as_raster(ScheduledLight l) {
+  l.path = DisplayPath::raster;
+  return l;
 }
 
 const calligraphic::CalligraphicProjector& validated(const calligraphic::CalligraphicProjector& p) {
@@ -146,34 +151,33 @@ HostFrame HybridHost::frame(const Conditions& conditions, const EyePoint& eye, s
       hc.field_s = seconds_since(t0);
       out.stage_s.field += hc.field_s;
       if (!hc.field.shed_to_raster.empty()) {
-        // The shed lights join the raster frame, in the order the field gave them back.
-        const std::unordered_set<std::uint32_t> shed(hc.field.shed_to_raster.begin(),
-                                                     hc.field.shed_to_raster.end());
-        std::vector<ScheduledLight> kept;
-        std::vector<double> kept_background;
-        kept.reserve(hc.calligraphic_lights.size());
+        // The shed lights join the raster frame, in the order the field gave them back; the
+        // rest stay on the beam with their backgrounds.
+        std::unordered_map<std::uint32_t, std::size_t> index;
+        index.reserve(hc.calligraphic_lights.size());
         for (std::size_t i = 0; i < hc.calligraphic_lights.size(); ++i) {
-          const ScheduledLight& l = hc.calligraphic_lights[i];
-          if (shed.count(l.id) != 0) continue;
-          kept.push_back(l);
-          kept_background.push_back(hc.background_cd_m2[i]);
+          index.emplace(hc.calligraphic_lights[i].id, i);
         }
+        std::vector<char> shed(hc.calligraphic_lights.size(), 0);
         for (const std::uint32_t id : hc.field.shed_to_raster) {
-          const auto it = std::find_if(hc.calligraphic_lights.begin(), hc.calligraphic_lights.end(),
-                                       [id](const ScheduledLight& l) { return l.id == id; });
-          ScheduledLight l = *it;
-          l.path = DisplayPath::raster;
-          hc.raster_lights.push_back(l);
+          const std::size_t i = index.at(id);
+          shed[i] = 1;
+          hc.raster_lights.push_back(as_raster(hc.calligraphic_lights[i]));
         }
-        hc.calligraphic_lights = std::move(kept);
-        hc.background_cd_m2 = std::move(kept_background);
+        std::size_t kept = 0;
+        for (std::size_t i = 0; i < shed.size(); ++i) {
+          if (shed[i]) continue;
+          hc.calligraphic_lights[kept] = hc.calligraphic_lights[i];
+          hc.background_cd_m2[kept] = hc.background_cd_m2[i];
+          ++kept;
+        }
+        hc.calligraphic_lights.resize(kept);
+        hc.background_cd_m2.resize(kept);
       }
     } else {
       // No beam: every light the scheduler gave it is drawn raster.
-      for (ScheduledLight l : hc.calligraphic_lights) {
-        l.path = DisplayPath::raster;
-        hc.raster_lights.push_back(l);
-      }
+      for (const ScheduledLight& l : hc.calligraphic_lights)
+        hc.raster_lights.push_back(as_raster(l));
       hc.calligraphic_lights.clear();
     }
 
@@ -188,6 +192,10 @@ HostFrame HybridHost::frame(const Conditions& conditions, const EyePoint& eye, s
     out.stage_s.encode += seconds_since(t0);
   }
   return out;
+}
+
+FrameSchedule HybridHost::schedule(const Conditions& conditions, const EyePoint& eye) const {
+  return scheduler_.schedule(conditions.frame(eye));
 }
 
 raster::ChannelFrame HybridHost::dark_frame(std::size_t channel, const Conditions& conditions,

@@ -23,8 +23,8 @@ double phi(double z) {
 
 }  // namespace
 
-HdrFrame::HdrFrame(int width_px, int height_px, double horizontal_fov_deg, double vertical_fov_deg)
-    : width_(width_px), height_(height_px) {
+ImagePlane ImagePlane::of(int width_px, int height_px, double horizontal_fov_deg,
+                          double vertical_fov_deg) {
   if (width_px <= 0 || height_px <= 0 || width_px > 16384 || height_px > 16384) {
     throw std::invalid_argument("frame: resolution must lie in 1..16384 pixels");
   }
@@ -32,8 +32,16 @@ HdrFrame::HdrFrame(int width_px, int height_px, double horizontal_fov_deg, doubl
       !(vertical_fov_deg > 0 && vertical_fov_deg < 170)) {
     throw std::invalid_argument("frame: fields of view must lie in (0, 170) degrees");
   }
-  tan_half_h_ = std::tan(horizontal_fov_deg * kDeg / 2.0);
-  tan_half_v_ = std::tan(vertical_fov_deg * kDeg / 2.0);
+  return {width_px, height_px, std::tan(horizontal_fov_deg * kDeg / 2.0),
+          std::tan(vertical_fov_deg * kDeg / 2.0)};
+}
+
+HdrFrame::HdrFrame(int width_px, int height_px, double horizontal_fov_deg, double vertical_fov_deg)
+    : width_(width_px), height_(height_px) {
+  const ImagePlane plane =
+      ImagePlane::of(width_px, height_px, horizontal_fov_deg, vertical_fov_deg);
+  tan_half_h_ = plane.tan_half_horizontal;
+  tan_half_v_ = plane.tan_half_vertical;
   luminance_.assign(static_cast<std::size_t>(width_px) * height_px, 0.0f);
 }
 

@@ -128,8 +128,8 @@ std::vector<double> RasterRenderer::overlay_backgrounds(
   std::vector<double> out;
   if (overlay.empty()) return out;
   out.reserve(overlay.size());
-  const HdrFrame geometry(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
-                          channel.vertical_fov_deg);
+  const ImagePlane plane = ImagePlane::of(channel.width_px, channel.height_px,
+                                          channel.horizontal_fov_deg, channel.vertical_fov_deg);
   const ViewBasis view = channel_basis(eye, channel);
   const SurfaceLighting lighting{conditions.ambient, conditions.background, conditions.sigma};
   lighting.validate();
@@ -140,7 +140,7 @@ std::vector<double> RasterRenderer::overlay_backgrounds(
     check_overlay_light(l);
     const auto [ix, iy] =
         light_pixel(l.screen_x_px, l.screen_y_px, channel.width_px, channel.height_px);
-    const float scene = surfaces_.pixel(geometry, view, eye, lighting, ix, iy, samples_);
+    const float scene = surfaces_.pixel(plane, view, eye, lighting, ix, iy, samples_);
     out.push_back(background_of(toe_scaled_pixel(scene, s, b2)));
   }
   return out;

@@ -232,10 +232,10 @@ CandelaPerM2 SurfaceRenderer::luminance(const EyePoint& eye, const double dir[3]
   return CandelaPerM2(l0 * tr + lh * (1.0 - tr));
 }
 
-float SurfaceRenderer::pixel(const HdrFrame& frame, const ViewBasis& view, const EyePoint& eye,
+float SurfaceRenderer::pixel(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
                              const SurfaceLighting& lighting, int x, int y, int samples) const {
-  const int w = frame.width(), h = frame.height();
-  const double th = frame.tan_half_horizontal(), tv = frame.tan_half_vertical();
+  const int w = plane.width_px, h = plane.height_px;
+  const double th = plane.tan_half_horizontal, tv = plane.tan_half_vertical;
   const double inv_n = 1.0 / samples, inv_count = 1.0 / (samples * samples);
   double sum = 0.0;
   for (int sy = 0; sy < samples; ++sy) {
@@ -257,9 +257,10 @@ void SurfaceRenderer::render(HdrFrame& frame, const ViewBasis& view, const EyePo
   if (samples < 1 || samples > 8) {
     throw std::invalid_argument("surfaces: samples per axis must lie in 1..8");
   }
+  const ImagePlane plane = frame.plane();
   for (int y = 0; y < frame.height(); ++y) {
     for (int x = 0; x < frame.width(); ++x) {
-      frame.at(x, y) = pixel(frame, view, eye, lighting, x, y, samples);
+      frame.at(x, y) = pixel(plane, view, eye, lighting, x, y, samples);
     }
   }
 }

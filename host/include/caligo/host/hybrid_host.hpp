@@ -101,6 +101,9 @@ class HybridHost {
                                 std::uint64_t number, const HostFrame* previous = nullptr,
                                 bool video = true) const;
 
+  // The frame's schedule alone (step 1, with this host's channels and their budgets).
+  [[nodiscard]] FrameSchedule schedule(const Conditions& conditions, const EyePoint& eye) const;
+
   // The raster frame with every light off (the same dither otherwise): the photometer's
   // background.
   [[nodiscard]] raster::ChannelFrame dark_frame(std::size_t channel, const Conditions& conditions,

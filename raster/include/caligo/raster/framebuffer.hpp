@@ -9,6 +9,16 @@
 
 namespace caligo::raster {
 
+// A rectilinear (pinhole) channel's image plane at unit distance: its pixels and half its width
+// and height, tan(fov / 2). What a ray through a pixel needs, without the pixels' storage.
+struct ImagePlane {
+  int width_px = 1, height_px = 1;
+  double tan_half_horizontal = 1.0, tan_half_vertical = 1.0;
+  // std::invalid_argument outside 1..16384 pixels or (0, 170) degrees.
+  static ImagePlane of(int width_px, int height_px, double horizontal_fov_deg,
+                       double vertical_fov_deg);
+};
+
 // Linear luminance per pixel (cd/m², row-major from the top-left), with each pixel's solid angle
 // as seen from the eye for a rectilinear (pinhole) channel of the given fields of view.
 class HdrFrame {
@@ -31,6 +41,7 @@ class HdrFrame {
   // Half the image plane's width and height at unit distance: tan(fov / 2).
   [[nodiscard]] double tan_half_horizontal() const { return tan_half_h_; }
   [[nodiscard]] double tan_half_vertical() const { return tan_half_v_; }
+  [[nodiscard]] ImagePlane plane() const { return {width_, height_, tan_half_h_, tan_half_v_}; }
   // Angular size of one pixel at the centre of the frame (radians per pixel, horizontally).
   [[nodiscard]] Radians pixel_angle() const;
   // Illuminance at the eye from everything above `background` in the frame: Σ (L - B) Ω, with

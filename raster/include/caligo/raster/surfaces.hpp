@@ -63,7 +63,7 @@ class SurfaceRenderer {
 
   // Pixel (x, y) of that frame alone, the same bits as `render` gives it: what a host needs under
   // a few calligraphic lights when it renders no video.
-  [[nodiscard]] float pixel(const HdrFrame& geometry, const ViewBasis& view, const EyePoint& eye,
+  [[nodiscard]] float pixel(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
                             const SurfaceLighting& lighting, int x, int y, int samples = 1) const;
 
   // The luminance seen along world direction `dir` (any length) from `eye`.

@@ -1,0 +1,87 @@
+// The host frame of one channel without video (schedule + B_d under the beam + field + wire list)
+// for the default airport at CAT II (1200 ft, ICAO, night) with 1 000 000 more lights 20–60 km
+// away, against its first stage alone in the same run (the scheduler: the floor the rest of the
+// frame adds to). Target: ≤ 1 ms a channel (issue 14).
+// Run: build/release/bench/caligo_host_bench --benchmark_min_time=0.2 --benchmark_repetitions=5
+//      --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+
+#include "caligo/calligraphic/projector.hpp"
+#include "caligo/core/conditions.hpp"
+#include "caligo/host/hybrid_host.hpp"
+#include "caligo/raster/display.hpp"
+
+namespace {
+
+using namespace caligo;
+
+struct Bench {
+  IcaoThreshold icao;
+  Scene scene = default_scene();
+  raster::DisplayProfile display = raster::default_display();
+  Conditions conditions;
+  EyePoint approach, runway;
+  std::unique_ptr<host::HybridHost> host;
+  Bench() {
+    std::mt19937_64 rng(777);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (std::uint32_t i = 0; i < 1000000; ++i) {  // a ring 20 to 60 km from the airport
+      const double r = 20000.0 + 40000.0 * u(rng), a = 2.0 * kPi * u(rng);
+      LightPoint p;
+      p.id = static_cast<std::uint32_t>(scene.lights.size());
+      p.definition = 0;
+      p.east_m = r * std::sin(a);
+      p.north_m = r * std::cos(a);
+      p.axis_azimuth_deg = 360.0 * u(rng);
+      scene.lights.push_back(p);
+    }
+    ConditionInputs in;
+    in.rvr = feet(1200.0);
+    in.background = kDefaultNightBackground;
+    conditions = resolve_conditions(scene, icao, in);
+    approach = eye_on_approach(scene.runway_ends[0], Metres(1000.0));
+    runway = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+    std::vector<Channel> ch = side_by_side_channels(1, display.horizontal_fov_deg);
+    for (Channel& c : ch) {
+      c.width_px = display.width_px, c.height_px = display.height_px;
+      c.vertical_fov_deg = display.vertical_fov_deg();
+    }
+    host = std::make_unique<host::HybridHost>(scene, ch, display, calligraphic::default_projector(),
+                                              icao);
+  }
+};
+const Bench& bench() {
+  static const Bench b;
+  return b;
+}
+
+void BM_ScheduleOnly_Floor(benchmark::State& state, bool on_runway) {
+  const Bench& b = bench();
+  const EyePoint& eye = on_runway ? b.runway : b.approach;
+  for (auto _ : state) benchmark::DoNotOptimize(b.host->schedule(b.conditions, eye));
+}
+BENCHMARK_CAPTURE(BM_ScheduleOnly_Floor, approach_1km, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_ScheduleOnly_Floor, runway, true)->Unit(benchmark::kMicrosecond);
+
+// Frame after frame, each seeded by the one before (the frame loop's form).
+void BM_HostFrame_NoVideo(benchmark::State& state, bool on_runway) {
+  const Bench& b = bench();
+  const EyePoint& eye = on_runway ? b.runway : b.approach;
+  host::HostFrame previous = b.host->frame(b.conditions, eye, 0, nullptr, false);
+  std::uint64_t n = 1;
+  for (auto _ : state) {
+    host::HostFrame f = b.host->frame(b.conditions, eye, n++, &previous, false);
+    benchmark::DoNotOptimize(f.channels[0].display_list.data());
+    previous = std::move(f);
+  }
+  state.counters["beam_lights"] = static_cast<double>(previous.channels[0].display_list.size());
+}
+BENCHMARK_CAPTURE(BM_HostFrame_NoVideo, approach_1km, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_HostFrame_NoVideo, runway, true)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,72 @@
+// The frame loop (`caligo run`, and `caligo send`: a fixed eye, one projector). Frame k is at
+// t = k / rate: the eye of the trajectory at t, the conditions at t (the timeline's settings over
+// the base inputs, the sky moving on with the clock a second at a time; the instrument model is run
+// again only when a setting changed), the host frame of every channel with the previous frame's
+// beam order, and each channel's display list committed to its projector once the projector has
+// drawn the one before (its field clock paces the loop). Interrupted, it blanks every projector;
+// otherwise it waits to see the last lists drawn.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "caligo/core/conditions.hpp"
+#include "caligo/host/hybrid_host.hpp"
+#include "caligo/host/projector_link.hpp"
+#include "caligo/host/timeline.hpp"
+
+namespace caligo::host {
+
+struct FrameLoopOptions {
+  double rate_hz = 60.0;                       // (0, 1000]
+  long long frames = 1;                        // >= 1
+  bool realtime = false;                       // hold each frame to the rate's clock
+  bool video = false;                          // render each frame's raster video
+  std::chrono::milliseconds field_wait{50};    // longest wait to see the last list drawn
+  std::chrono::milliseconds finish_wait{300};  // at the end, for the last lists
+  void validate() const;                       // std::invalid_argument naming the field
+};
+
+// What each frame hands to the caller (for its log, video and progress).
+struct LoopFrame {
+  long long number = 0;
+  double t_s = 0.0;
+  EyePoint eye;
+  const ConditionInputs* inputs = nullptr;
+  const Conditions* conditions = nullptr;
+  const HostFrame* frame = nullptr;
+  double send_s = 0.0;  // commits and field-clock waits
+};
+
+struct LoopSummary {
+  long long frames = 0;
+  bool interrupted = false;
+  LinkStats total;               // all projectors: counts summed, latencies the worst link's
+  std::vector<LinkStats> links;  // by channel (zero for channels without a projector)
+  struct Medians {               // median seconds per frame
+    double schedule = 0.0, background = 0.0, field = 0.0, raster = 0.0, send = 0.0, frame = 0.0;
+  } stage_s;
+  double elapsed_s = 0.0;
+  std::vector<std::string> link_errors;  // blanking or finishing that failed, by link name
+};
+
+// Commits each channel's display list to its projector (`links[k]`, null: none), each once its
+// projector has been seen drawing the list before (at most `wait`). Returns the seconds it took.
+double send_fields(std::span<const std::unique_ptr<ProjectorLink>> links, const HostFrame& frame,
+                   std::chrono::milliseconds wait);
+
+// Runs the loop; `stop` (set from a signal handler) ends it after the current frame. Throws what
+// resolve_conditions throws for a timeline setting no atmosphere gives, and what `on_frame` throws.
+LoopSummary run_frames(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,
+                       const ConditionInputs& base, const Trajectory& trajectory,
+                       const ConditionTimeline& timeline,
+                       std::span<const std::unique_ptr<ProjectorLink>> links,
+                       const FrameLoopOptions& options, const std::atomic<bool>& stop,
+                       const std::function<void(const LoopFrame&)>& on_frame = {});
+
+}  // namespace caligo::host
