@@ -1,5 +1,6 @@
 add_library(caligo_firmware
   src/beam_sequencer.cpp
+  src/field_clock.cpp
   src/projector_firmware.cpp
 )
 add_library(caligo::firmware ALIAS caligo_firmware)

@@ -125,8 +125,10 @@ endif()
 add_executable(caligo_host_tests
   host/host_test.cpp
   host/timeline_test.cpp
+  host/projector_link_test.cpp
 )
-target_link_libraries(caligo_host_tests PRIVATE caligo::host GTest::gtest_main caligo::warnings)
+target_link_libraries(caligo_host_tests PRIVATE caligo::host caligo::firmware GTest::gtest_main
+  caligo::warnings)
 target_compile_definitions(caligo_host_tests PRIVATE CALIGO_EXE="$<TARGET_FILE:caligo>")
 add_dependencies(caligo_host_tests caligo)
 gtest_discover_tests(caligo_host_tests DISCOVERY_TIMEOUT 60)

@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "caligo/firmware/field_clock.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
 #include "caligo/firmware/usb_device.hpp"
 #include "caligo/host/frame_loop.hpp"
@@ -61,6 +62,18 @@ void add_status(Json& out, const protocol::Status& s) {
   out["watchdog_blanks"] = s.watchdog_blanks;
 }
 
+// A watchdog blank, logged with the host's silence that caused it (daemon clock).
+void log_watchdog(std::ofstream& log, const firmware::ProjectorFirmware& fw,
+                  std::uint32_t& blanks_seen, std::uint64_t now) {
+  const std::uint32_t blanks = fw.status().watchdog_blanks;
+  if (blanks == blanks_seen) return;
+  blanks_seen = blanks;
+  if (log) {
+    log << "watchdog blank field " << fw.field() << " after "
+        << static_cast<double>(now - fw.last_heard_ns()) * 1e-6 << " ms of host silence\n";
+  }
+}
+
 // `projectord --usb-vid/--usb-pid`: the firmware behind a USB device emulated with umockdev, its
 // fields at 60 Hz, until SIGINT/SIGTERM (or, with --once, until the host lets the device go).
 void serve_usb(const std::string& vid, const std::string& pid, const std::string& device_file,
@@ -94,17 +107,24 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
     if (!log) throw UsageError("--log: cannot write " + log_path);
   }
   const std::atomic<bool>& stop = stop_on_signals();
-  const auto period = std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns);
-  auto next_sync = Clock::now() + period;
+  firmware::FieldClock clock(std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns),
+                             Clock::now());
+  std::uint32_t blanks_seen = 0;
   while (!stop) {
-    std::this_thread::sleep_until(next_sync);
-    next_sync += period;
-    device->vsync();
-    if (log) {
-      device->with_firmware([&](firmware::ProjectorFirmware& fw) {
-        log << "field " << fw.field() << " list " << fw.executing_list_id() << "\n";
-      });
+    std::this_thread::sleep_until(clock.next());
+    const firmware::FieldClock::Event e = clock.take(Clock::now());
+    if (e == firmware::FieldClock::Event::none) continue;
+    if (e == firmware::FieldClock::Event::vsync) {
+      device->vsync();
+    } else {
+      device->tick();
     }
+    device->with_firmware([&](firmware::ProjectorFirmware& fw) {
+      log_watchdog(log, fw, blanks_seen, device->now_ns());
+      if (log && e == firmware::FieldClock::Event::vsync) {
+        log << "field " << fw.field() << " list " << fw.executing_list_id() << "\n";
+      }
+    });
     if (once && device->interface_releases() > 0) break;
   }
   protocol::Status s;
@@ -184,6 +204,7 @@ void add_projectord_command(CLI::App& app) {
     const std::atomic<bool>& stop = stop_on_signals();
     firmware::ProjectorFirmware fw;
     const auto period = std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns);
+    std::uint32_t blanks_seen = 0;
     int hosts = 0;
     std::uint64_t received = 0, dropped = 0;
     std::vector<std::uint8_t> buf(64 * 1024);
@@ -193,12 +214,10 @@ void add_projectord_command(CLI::App& app) {
       ++hosts;
       if (log) log << "host " << link->name() << " connected\n";
       protocol::FrameReader reader;
-      auto next_sync = Clock::now() + period;
+      firmware::FieldClock clock(period, Clock::now());
       try {
         while (!stop) {
-          const auto wait =
-              std::chrono::duration_cast<std::chrono::milliseconds>(next_sync - Clock::now());
-          const std::size_t n = link->receive(buf, std::max(wait, 0ms));
+          const std::size_t n = link->receive(buf, clock.wait(Clock::now()));
           if (n > 0) {
             reader.feed(std::span(buf.data(), n));
             std::size_t rejected = reader.rejected();
@@ -220,11 +239,14 @@ void add_projectord_command(CLI::App& app) {
             }
             if (reader.rejected() != rejected) fw.reject(reader.last_rejection());
           }
-          if (Clock::now() >= next_sync) {
+          const firmware::FieldClock::Event e = clock.take(Clock::now());
+          if (e == firmware::FieldClock::Event::vsync) {
             fw.vsync(now_ns());
-            next_sync += period;
             if (log) log << "field " << fw.field() << " list " << fw.executing_list_id() << "\n";
+          } else if (e == firmware::FieldClock::Event::tick) {
+            fw.tick(now_ns());
           }
+          log_watchdog(log, fw, blanks_seen, now_ns());
           if (!fw.replies().empty()) {
             link->send(fw.replies());
             fw.clear_replies();

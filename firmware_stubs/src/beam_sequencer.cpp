@@ -11,6 +11,16 @@ double BeamModel::slew_time(double d) const noexcept {
   return slew_s[i - 1] + (slew_s[i] - slew_s[i - 1]) * (d - x0) / (x1 - x0);
 }
 
+const char* to_string(SequenceRefusal r) noexcept {
+  switch (r) {
+    case SequenceRefusal::none:
+      return "none";
+    case SequenceRefusal::list_longer_than_buffer:
+      return "list longer than the sequencer's buffer";
+  }
+  return "unknown";
+}
+
 BeamSequencer::BeamSequencer(const BeamModel& model, std::size_t max_points)
     : model_(model), encoding_(model.lsb()) {
   commands_.resize(max_points + 1);
@@ -19,6 +29,13 @@ BeamSequencer::BeamSequencer(const BeamModel& model, std::size_t max_points)
 std::span<const BeamCommand> BeamSequencer::sequence(std::span<const protocol::WirePoint> list,
                                                      std::uint32_t budget_ns) noexcept {
   count_ = not_run_ = 0;
+  used_ns_ = 0;
+  refusal_ = SequenceRefusal::none;
+  if (list.size() > capacity()) {  // one slot is the return to park
+    refusal_ = SequenceRefusal::list_longer_than_buffer;
+    not_run_ = list.size();
+    return {};
+  }
   double t = 0.0;  // seconds from the field's start
   double at_x = 0.0, at_y = 0.0;
   const double budget = budget_ns * 1e-9;

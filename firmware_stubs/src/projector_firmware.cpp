@@ -12,7 +12,27 @@ namespace {
 constexpr std::size_t kReplyBuffer = 64 * 1024;
 }
 
-ProjectorFirmware::ProjectorFirmware(const FirmwareConfig& config) : config_(config) {
+std::vector<WirePoint> test_pattern() {
+  constexpr int kSide = 5;
+  constexpr std::int16_t kStep = 12288, kEdge = 2 * kStep;
+  std::vector<WirePoint> p;
+  for (int row = 0; row < kSide; ++row) {
+    for (int i = 0; i < kSide; ++i) {
+      const int col = row % 2 == 0 ? i : kSide - 1 - i;
+      WirePoint q;
+      q.x = static_cast<std::int16_t>(-kEdge + col * kStep);
+      q.y = static_cast<std::int16_t>(kEdge - row * kStep);
+      q.code = static_cast<std::uint16_t>(p.size() << kMantissaBits);
+      p.push_back(q);
+    }
+  }
+  return p;
+}
+
+ProjectorFirmware::ProjectorFirmware(const FirmwareConfig& config)
+    : config_(config),
+      pattern_(test_pattern()),
+      sequencer_(config.beam, std::max<std::size_t>(config.max_points, 25)) {
   if (config.can_node < 1 || config.can_node > 15) config_.can_node = 1;
   for (auto& p : points_) p.resize(config.max_points);
   chunk_seen_.resize(65536);
@@ -21,7 +41,9 @@ ProjectorFirmware::ProjectorFirmware(const FirmwareConfig& config) : config_(con
 }
 
 std::span<const WirePoint> ProjectorFirmware::executing() const noexcept {
-  if (blanked() || mode_ != 1 || list_id_[exec_] == 0) return {};
+  if (blanked() || mode_ == 0) return {};
+  if (mode_ == 2) return pattern_;
+  if (list_id_[exec_] == 0) return {};
   return {points_[exec_].data(), list_size_[exec_]};
 }
 
@@ -36,6 +58,8 @@ Status ProjectorFirmware::status() const noexcept {
   s.watchdog_blanks = watchdog_blanks_;
   s.faults = watchdog_blanked_ ? 0x8u : 0u;
   s.deflection_temp_centi_c = 3500, s.supply_temp_centi_c = 4000;  // an emulated projector
+  s.last_beam_time_ns = last_beam_time_ns_;
+  s.fields_cut = fields_cut_;
   return s;
 }
 
@@ -262,7 +286,14 @@ void ProjectorFirmware::vsync(std::uint64_t now_ns) noexcept {
     have_committed_ = false;
     list_id_[committed_] = 0;
   }
-  if (!executing().empty()) ++fields_drawn_;
+  const std::span<const WirePoint> list = executing();
+  beam_ = {};
+  last_beam_time_ns_ = 0;
+  if (list.empty()) return;
+  ++fields_drawn_;
+  beam_ = sequencer_.sequence(list, config_.field_budget_ns);
+  last_beam_time_ns_ = sequencer_.used_ns();
+  if (sequencer_.overrun()) ++fields_cut_;
 }
 
 }  // namespace caligo::firmware

@@ -343,6 +343,11 @@ void EmulatedUsbProjector::vsync() {
   with_firmware([&](ProjectorFirmware& fw) { fw.vsync(now); });
 }
 
+void EmulatedUsbProjector::tick() {
+  const std::uint64_t now = state_->now_ns();
+  with_firmware([&](ProjectorFirmware& fw) { fw.tick(now); });
+}
+
 std::uint64_t EmulatedUsbProjector::now_ns() const {
   return state_->now_ns();
 }

@@ -1,6 +1,7 @@
 #include "caligo/host/projector_link.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <variant>
 
@@ -55,8 +56,38 @@ std::uint32_t ProjectorLink::commit(std::span<const protocol::WirePoint> points)
   if (newest_points_.empty()) newest_points_.push_back({0, 0, 0, true});
   const std::uint32_t id = ++newest_;
   ++counts_.committed;
+  forget_old();
   send_list(id);
   return id;
+}
+
+void ProjectorLink::forget_old() {
+  if (newest_ <= kWindow) return;
+  const std::uint32_t oldest = newest_ - kWindow;  // ids below it are forgotten
+  acked_.erase(acked_.begin(), acked_.lower_bound(oldest));
+  drawn_.erase(drawn_.begin(), drawn_.lower_bound(oldest));
+  resent_.erase(resent_.begin(), resent_.lower_bound(oldest));
+}
+
+void ProjectorLink::add_latency(double seconds) {
+  const double bin = std::floor(std::log(std::max(seconds, 1e-6) / 1e-6) / std::log(1.01));
+  const auto k = static_cast<std::size_t>(std::clamp(bin, 0.0, kLatencyBins - 1.0));
+  ++latency_bins_[k];
+  ++latencies_;
+  latency_max_s_ = std::max(latency_max_s_, seconds);
+}
+
+double ProjectorLink::latency_quantile(double q) const {
+  if (latencies_ == 0) return 0.0;
+  // The sample of rank floor(q (n - 1)), as a sorted list would give it, to within its bin: the
+  // bin's geometric centre (0.5 % off at most), never above the largest seen.
+  const auto rank = static_cast<std::uint64_t>(q * static_cast<double>(latencies_ - 1));
+  std::uint64_t below = 0;
+  for (int k = 0; k < kLatencyBins; ++k) {
+    below += latency_bins_[static_cast<std::size_t>(k)];
+    if (below > rank) return std::min(1e-6 * std::pow(1.01, k + 0.5), latency_max_s_);
+  }
+  return latency_max_s_;
 }
 
 void ProjectorLink::send_list(std::uint32_t id) {
@@ -73,14 +104,29 @@ void ProjectorLink::send_list(std::uint32_t id) {
 
 void ProjectorLink::read(std::chrono::milliseconds timeout) {
   const std::size_t n = transport_->receive(buf_, timeout);
-  if (n == 0) return;
+  if (n == 0) {
+    // Part of a frame pending and the link quiet for 20 ms: its length was corrupted on the
+    // way (a frame split between transfers is never that slow); what follows the next magic is
+    // read again.
+    const auto now = Clock::now();
+    if (reader_.pending() == 0) {
+      partial_since_.reset();
+    } else if (!partial_since_) {
+      partial_since_ = now;
+    } else if (now - *partial_since_ >= 20ms) {
+      reader_.drop_partial();
+      partial_since_.reset();
+    }
+    return;
+  }
+  partial_since_.reset();
   reader_.feed(std::span(buf_.data(), n));
   while (auto d = reader_.next()) {
     if (const auto* a = std::get_if<protocol::Ack>(&d->message)) {
       const auto it = commits_.find(a->sequence);
       if (it != commits_.end()) {
-        latency_s_.push_back(std::chrono::duration<double>(Clock::now() - it->second.sent).count());
-        acked_.insert(it->second.list_id);
+        add_latency(std::chrono::duration<double>(Clock::now() - it->second.sent).count());
+        if (acked_.insert(it->second.list_id).second) ++acked_count_;
         commits_.erase(it);
       } else if (param_acks_.count(a->sequence) != 0) {
         param_acks_[a->sequence] = 1;
@@ -96,7 +142,13 @@ void ProjectorLink::read(std::chrono::milliseconds timeout) {
       }
     } else if (const auto* s = std::get_if<protocol::Status>(&d->message)) {
       status_ = *s;
-      if (s->current_list != 0) drawn_.insert(s->current_list);
+      // A list of this link's (1..newest), within the window, counted once — and only while the
+      // beam is not blanked by the watchdog (fault bit 3): a current list blanked is not drawn.
+      const std::uint32_t id = s->current_list;
+      if (id != 0 && (s->faults & 0x8u) == 0 && id <= newest_ && newest_ - id < kWindow &&
+          drawn_.insert(id).second) {
+        ++drawn_count_;
+      }
     }
   }
 }
@@ -114,10 +166,13 @@ void ProjectorLink::resend_refused() {
   }
   // Only the newest list is worth sending again: an older one would supersede a newer.
   for (const std::uint32_t id : refused_) {
-    if (id == newest_ && resent_[id] < options_.max_retransmits && acked_.count(id) == 0) {
+    if (id != newest_ || acked_.count(id) != 0) continue;
+    if (resent_[id] < options_.max_retransmits) {
       ++resent_[id];
       ++counts_.retransmits;
       send_list(id);
+    } else {
+      given_up_ = id;  // refused every time: not worth waiting for
     }
   }
   refused_.clear();
@@ -143,7 +198,7 @@ bool ProjectorLink::wait_drawn(std::uint32_t id, std::chrono::milliseconds limit
   auto ask = Clock::now();
   while (drawn_.count(id) == 0) {
     const auto now = Clock::now();
-    if (now >= until) return false;
+    if (now >= until || given_up_ == id) return false;
     if (now >= ask) {
       send(protocol::encode_frame(protocol::StatusRequest{}, sequence_++));
       ++counts_.status_requests;
@@ -177,18 +232,11 @@ void ProjectorLink::finish(std::chrono::milliseconds limit) {
 
 LinkStats ProjectorLink::stats() const {
   LinkStats s = counts_;
-  s.acked = acked_.size();
-  // Lists seen drawn that this link committed (ids 1..newest).
-  s.drawn = static_cast<std::uint64_t>(
-      std::count_if(drawn_.begin(), drawn_.end(), [&](std::uint32_t id) { return id <= newest_; }));
+  s.acked = acked_count_;
+  s.drawn = drawn_count_;
   s.lost = s.committed - s.drawn;
-  std::vector<double> l = latency_s_;
-  std::sort(l.begin(), l.end());
-  const auto at = [&](double q) {
-    return l.empty() ? 0.0 : l[static_cast<std::size_t>(q * static_cast<double>(l.size() - 1))];
-  };
-  s.latency_p50_s = at(0.5), s.latency_p99_s = at(0.99);
-  s.latency_max_s = l.empty() ? 0.0 : l.back();
+  s.latency_p50_s = latency_quantile(0.5), s.latency_p99_s = latency_quantile(0.99);
+  s.latency_max_s = latency_max_s_;
   return s;
 }
 

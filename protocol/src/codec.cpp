@@ -208,7 +208,7 @@ std::size_t encode_frame(const Message& m, std::uint32_t sequence, std::uint16_t
           w.u32(msg.field), w.u32(msg.frames_rejected), w.u32(msg.lists_lost);
           w.u32(msg.watchdog_blanks), w.u32(msg.faults);
           w.i16(msg.deflection_temp_centi_c), w.i16(msg.supply_temp_centi_c);
-          w.u32(msg.last_beam_time_ns), w.u32(0);
+          w.u32(msg.last_beam_time_ns), w.u32(msg.fields_cut);
         } else if constexpr (std::is_same_v<T, Heartbeat>) {
           w.u64(msg.clock_ns);
         } else if constexpr (std::is_same_v<T, ParamSet> || std::is_same_v<T, ParamValue>) {
@@ -343,8 +343,8 @@ Decoded decode_frame(std::span<const std::uint8_t> b) {
       s.deflection_temp_centi_c = static_cast<std::int16_t>(rd16(p + 36));
       s.supply_temp_centi_c = static_cast<std::int16_t>(rd16(p + 38));
       s.last_beam_time_ns = rd32(p + 40);
+      s.fields_cut = rd32(p + 44);
       if ((s.faults & ~0xfu) != 0) return field(32);
-      if (rd32(p + 44) != 0) return field(44);
       d.message = s;
       break;
     }

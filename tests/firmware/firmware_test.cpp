@@ -1,5 +1,7 @@
 #include "caligo/firmware/projector_firmware.hpp"
 
+#include "caligo/firmware/field_clock.hpp"
+
 #include <atomic>
 #include <cstdlib>
 #include <map>
@@ -222,6 +224,121 @@ TEST(Firmware, WatchdogBlanksWithin100msOfSilenceAndRecovers) {
   fw.vsync(t + kMs);
   EXPECT_FALSE(fw.blanked());
   EXPECT_EQ(fw.executing_list_id(), 2u);
+}
+
+// The beam sequencer never writes past its buffer: a list longer than it is refused whole, with
+// its reason; a list that fits runs.
+TEST(BeamSequencer, RefusesAListLongerThanItsBuffer) {
+  BeamSequencer seq(BeamModel{}, 4);
+  const std::vector<WirePoint> five(5, WirePoint{100, 100, 0, false});
+  EXPECT_TRUE(seq.sequence(five, 2500000).empty());
+  EXPECT_EQ(seq.refusal(), SequenceRefusal::list_longer_than_buffer);
+  EXPECT_STREQ(to_string(seq.refusal()), "list longer than the sequencer's buffer");
+  EXPECT_EQ(seq.not_run(), 5u);
+  EXPECT_EQ(seq.used_ns(), 0u);
+  const std::span<const WirePoint> four(five.data(), 4);
+  EXPECT_EQ(seq.sequence(four, 2500000).size(), 5u);  // four points and the return to park
+  EXPECT_EQ(seq.refusal(), SequenceRefusal::none);
+  EXPECT_FALSE(seq.overrun());
+}
+
+// STATUS carries the last field's beam time, by the projector's own model: here one lit point at
+// the right edge (x = 1), code 0, from the default BeamModel's table: slew 0 -> 1 by linear
+// interpolation between 0.5 (10 us) and 2.0 (22 us) = 14 us, settle 1.5 us, the shortest dwell
+// (20 quanta of 10 ns = 0.2 us at the lowest current is code 0's energy), and 14 us back to park:
+// 29.7 us. A list over the budget is cut and counted.
+TEST(Firmware, StatusReportsTheLastFieldsBeamTimeAndCutFields) {
+  ProjectorFirmware fw;
+  FrameReader reader;
+  Host host;
+  const std::vector<WirePoint> edge{{32767, 0, 0, false}};
+  host.send_list(1, edge, 1, 1);
+  deliver(fw, reader, host.frames, 0);
+  EXPECT_EQ(fw.status().last_beam_time_ns, 0u);  // nothing drawn yet
+  fw.vsync(1 * kMs);
+  EXPECT_EQ(fw.status().last_beam_time_ns, 29700u);
+  EXPECT_EQ(fw.beam().size(), 2u);
+  EXPECT_EQ(fw.status().fields_cut, 0u);
+  // 200 corner-to-corner points at the longest dwell: 200 x (28 + 1.5 + 20) us > 2.5 ms.
+  std::vector<WirePoint> far;
+  for (int i = 0; i < 200; ++i) {
+    const auto c = static_cast<std::int16_t>(i % 2 ? 32767 : -32767);
+    far.push_back({c, c, kMaxCode, false});
+  }
+  host.frames.clear();
+  host.send_list(2, far, 1, fw.field() + 1);
+  deliver(fw, reader, host.frames, 2 * kMs);
+  fw.vsync(3 * kMs);
+  EXPECT_EQ(fw.executing_list_id(), 2u);
+  EXPECT_EQ(fw.status().fields_cut, 1u);
+  EXPECT_LE(fw.status().last_beam_time_ns, 2500000u);
+  EXPECT_GT(fw.status().last_beam_time_ns, 2400000u);
+}
+
+// Mode 2 draws the documented test pattern (protocol/SPEC.md) in place of the list, which comes
+// back on mode 1.
+TEST(Firmware, TestPatternModeDrawsTheDocumentedGrid) {
+  ProjectorFirmware fw;
+  FrameReader reader;
+  Host host;
+  const auto pts = list_points(30, 9);
+  host.send_list(1, pts, 1, 1);
+  host.send(ParamSet{Parameter::mode, 2});
+  deliver(fw, reader, host.frames, 0);
+  fw.vsync(1 * kMs);
+  const auto pattern = fw.executing();
+  ASSERT_EQ(pattern.size(), 25u);
+  const IntensityEncoding enc(1.0);
+  std::set<std::pair<int, int>> cells;
+  for (std::size_t k = 0; k < pattern.size(); ++k) {
+    const WirePoint& p = pattern[k];
+    EXPECT_FALSE(p.blank);
+    EXPECT_EQ((p.x + 24576) % 12288, 0) << k;
+    EXPECT_EQ((p.y + 24576) % 12288, 0) << k;
+    EXPECT_LE(std::abs(p.x), 24576);
+    EXPECT_LE(std::abs(p.y), 24576);
+    cells.insert({p.x, p.y});
+    EXPECT_EQ(p.y, 24576 - 12288 * static_cast<int>(k / 5)) << "row by row from the top";
+    if (k > 0) {
+      EXPECT_DOUBLE_EQ(enc.energy(p.code) / enc.energy(pattern[k - 1].code), 2.0) << k;
+      // Serpentine: each point one grid step from the one before.
+      EXPECT_EQ(std::abs(p.x - pattern[k - 1].x) + std::abs(p.y - pattern[k - 1].y), 12288) << k;
+    }
+  }
+  EXPECT_EQ(cells.size(), 25u);
+  EXPECT_EQ(pattern[0].x, -24576);
+  EXPECT_GT(fw.status().last_beam_time_ns, 0u);
+  host.frames.clear();
+  host.send(ParamSet{Parameter::mode, 1});
+  deliver(fw, reader, host.frames, 2 * kMs);
+  ASSERT_EQ(fw.executing().size(), pts.size());
+  EXPECT_TRUE(std::equal(pts.begin(), pts.end(), fw.executing().begin()));
+}
+
+// The daemon's clock: syncs every field period and, between them, a tick each millisecond; a
+// late daemon gets every sync it missed, one a call.
+TEST(FieldClock, SyncsAtThePeriodAndTicksBetween) {
+  using C = FieldClock::Clock;
+  const C::time_point t0{};
+  FieldClock clock(std::chrono::microseconds(16667), t0);
+  EXPECT_EQ(clock.take(t0 + std::chrono::microseconds(500)), FieldClock::Event::none);
+  EXPECT_EQ(clock.next(), t0 + std::chrono::milliseconds(1));
+  EXPECT_EQ(clock.wait(t0 + std::chrono::microseconds(500)), std::chrono::milliseconds(1));
+  int ticks = 0;
+  for (int ms = 1; ms <= 16; ++ms) {
+    ticks += clock.take(t0 + std::chrono::milliseconds(ms)) == FieldClock::Event::tick;
+  }
+  EXPECT_EQ(ticks, 16);
+  EXPECT_EQ(clock.take(t0 + std::chrono::microseconds(16667)), FieldClock::Event::vsync);
+  // 50 ms late (66.7 ms): the syncs at 33.3, 50.0 and 66.67 ms come one after the other; the next
+  // tick is a millisecond after.
+  const auto late = t0 + std::chrono::microseconds(66700);
+  EXPECT_EQ(clock.take(late), FieldClock::Event::vsync);
+  EXPECT_EQ(clock.take(late), FieldClock::Event::vsync);
+  EXPECT_EQ(clock.take(late), FieldClock::Event::vsync);
+  EXPECT_EQ(clock.take(late), FieldClock::Event::none);
+  EXPECT_EQ(clock.next(), late + std::chrono::milliseconds(1));
+  EXPECT_EQ(clock.take(t0 + std::chrono::microseconds(83335)), FieldClock::Event::vsync);
 }
 
 TEST(Firmware, NoHeapAllocationAfterStartUp) {

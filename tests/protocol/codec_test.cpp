@@ -95,6 +95,7 @@ TEST(Codec, ExactBytesOfEveryMessageType) {
   st.current_list = 7, st.pending_list = 8, st.fields_drawn = 0x100000001ull, st.field = 9;
   st.frames_rejected = 1, st.lists_lost = 2, st.watchdog_blanks = 3, st.faults = 0x8;
   st.deflection_temp_centi_c = -150, st.supply_temp_centi_c = 4200, st.last_beam_time_ns = 2400000;
+  st.fields_cut = 0x0b;
   EXPECT_EQ(frame(st, 7),
             "434c4731010700000700000030000000"
             "07000000"
@@ -108,7 +109,7 @@ TEST(Codec, ExactBytesOfEveryMessageType) {
             "6aff"
             "6810"
             "009f2400"
-            "00000000");
+            "0b000000");
   EXPECT_EQ(frame(Heartbeat{0x0102030405060708ull}, 8),
             "434c4731010800000800000008000000"
             "0807060504030201");

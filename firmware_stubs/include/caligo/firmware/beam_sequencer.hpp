@@ -53,17 +53,29 @@ struct BeamCommand {
   double energy_lx = 0.0;  // k I t of the dwell
 };
 
+// Why a list was not sequenced at all.
+enum class SequenceRefusal {
+  none,
+  list_longer_than_buffer,  // more points than the sequencer has command slots for
+};
+const char* to_string(SequenceRefusal r) noexcept;
+
 class BeamSequencer {
  public:
   // Room for `max_points` commands and the return to park, taken here.
   BeamSequencer(const BeamModel& model, std::size_t max_points);
 
-  // The commands of one field; budget_ns: the calligraphic time of the field.
+  // The commands of one field; budget_ns: the calligraphic time of the field. A list longer
+  // than the buffer is refused whole (no commands, refusal() says why): the sequencer never
+  // writes past its buffer and never draws a list it cannot hold entire.
   std::span<const BeamCommand> sequence(std::span<const protocol::WirePoint> list,
                                         std::uint32_t budget_ns) noexcept;
   [[nodiscard]] std::uint32_t used_ns() const noexcept { return used_ns_; }
   [[nodiscard]] bool overrun() const noexcept { return not_run_ > 0; }
   [[nodiscard]] std::size_t not_run() const noexcept { return not_run_; }
+  [[nodiscard]] SequenceRefusal refusal() const noexcept { return refusal_; }
+  [[nodiscard]] std::size_t capacity() const noexcept { return commands_.size() - 1; }
+  [[nodiscard]] const BeamModel& model() const noexcept { return model_; }
 
  private:
   BeamModel model_;
@@ -71,6 +83,7 @@ class BeamSequencer {
   std::vector<BeamCommand> commands_;
   std::size_t count_ = 0, not_run_ = 0;
   std::uint32_t used_ns_ = 0;
+  SequenceRefusal refusal_ = SequenceRefusal::none;
 };
 
 }  // namespace caligo::firmware

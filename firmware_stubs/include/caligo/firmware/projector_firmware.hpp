@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "caligo/firmware/beam_sequencer.hpp"
 #include "caligo/protocol/can.hpp"
 #include "caligo/protocol/codec.hpp"
 #include "caligo/protocol/messages.hpp"
@@ -23,7 +24,15 @@ struct FirmwareConfig {
   std::uint32_t watchdog_timeout_ms = 100;
   std::uint16_t firmware_version = 0x0100;
   int can_node = 1;  // 1..15
+  BeamModel beam;    // the projector's timing and light, for its beam sequencer
 };
+
+// The test pattern (mode 2, protocol/SPEC.md): a 5 x 5 grid of lit points, DAC codes
+// -24576..24576 in steps of 12288, drawn row by row from the top, serpentine (left to right, then
+// right to left), point k (0..24) at intensity code k * 2048 — each point twice the energy of the
+// one before. It shows the deflection's linearity (the grid), the code's exponent (the doubling)
+// and the drawing order.
+std::vector<protocol::WirePoint> test_pattern();
 
 class ProjectorFirmware {
  public:
@@ -33,8 +42,9 @@ class ProjectorFirmware {
   void handle(const protocol::Decoded& frame, std::uint64_t now_ns) noexcept;
   // A frame the reader rejected: counted and NAKed with its reason.
   void reject(const protocol::Decoded& bad) noexcept;
-  // The vertical sync that starts the next field: a committed list whose field has come becomes
-  // the one drawn; the watchdog looks at the host's silence.
+  // The vertical sync that starts the next field: the watchdog looks at the host's silence, a
+  // committed list whose field has come becomes the one drawn, and the beam sequencer runs the
+  // field (its beam time is STATUS's last_beam_time_ns; a field cut at its budget is counted).
   void vsync(std::uint64_t now_ns) noexcept;
   // The watchdog between syncs.
   void tick(std::uint64_t now_ns) noexcept;
@@ -54,13 +64,19 @@ class ProjectorFirmware {
   }
   void clear_replies() noexcept { reply_end_ = 0; }
 
-  // The list being drawn: empty when there is none or the beam is blanked.
+  // The list being drawn: empty when there is none, the beam is blanked or calligraphic drawing
+  // is off (mode 0); the test pattern in mode 2.
   [[nodiscard]] std::span<const protocol::WirePoint> executing() const noexcept;
   [[nodiscard]] std::uint32_t executing_list_id() const noexcept { return list_id_[exec_]; }
   [[nodiscard]] bool blanked() const noexcept { return watchdog_blanked_ || host_blank_; }
   [[nodiscard]] protocol::Status status() const noexcept;
   [[nodiscard]] std::uint32_t field() const noexcept { return field_; }
   [[nodiscard]] int intensity_step() const noexcept { return intensity_step_; }
+  // The beam commands of the field now being drawn (empty when nothing is).
+  [[nodiscard]] std::span<const BeamCommand> beam() const noexcept { return beam_; }
+  [[nodiscard]] std::uint32_t fields_cut() const noexcept { return fields_cut_; }
+  // When the last valid frame from the host came (the watchdog's reference).
+  [[nodiscard]] std::uint64_t last_heard_ns() const noexcept { return last_valid_ns_; }
 
  private:
   void reply(const protocol::Message& m) noexcept;
@@ -97,6 +113,10 @@ class ProjectorFirmware {
   std::uint8_t heartbeat_echo_ = 0;
   std::vector<std::uint8_t> replies_;
   std::size_t reply_end_ = 0;
+  std::vector<protocol::WirePoint> pattern_;
+  BeamSequencer sequencer_;
+  std::span<const BeamCommand> beam_;
+  std::uint32_t last_beam_time_ns_ = 0, fields_cut_ = 0;
 };
 
 }  // namespace caligo::firmware

@@ -37,6 +37,8 @@ class EmulatedUsbProjector {
   // The vertical sync of the next field, on the device's clock (nanoseconds since it was made,
   // the clock its frames are received on).
   void vsync();
+  // The watchdog between syncs (FieldClock's ticks).
+  void tick();
   [[nodiscard]] std::uint64_t now_ns() const;
 
   // The device is pulled out: transfers in flight fail (-ENODEV), later ones cannot be

@@ -8,7 +8,8 @@
 // Accounting (what `caligo run` reports): a list is `acked` when its COMMIT was acknowledged,
 // `drawn` when a STATUS from the projector showed it being drawn, and `lost` otherwise — whatever
 // the reason (refused after every retransmit, superseded, or drawn but never seen): a loss is
-// never silent.
+// never silent. A link's memory does not grow with its fields: lists are remembered for the last
+// kWindow ids (counts for all of them), commit latencies in a histogram of 1 % bins.
 #pragma once
 
 #include <chrono>
@@ -53,6 +54,8 @@ struct LinkStats {
 class ProjectorLink {
  public:
   using Clock = std::chrono::steady_clock;
+  // How many of the newest list ids the link remembers (acked, drawn, sent again).
+  static constexpr std::uint32_t kWindow = 1024;
 
   // Sends HELLO and waits for CAPABILITIES of protocol version 1; LinkError when none comes or
   // the version is refused.
@@ -68,8 +71,8 @@ class ProjectorLink {
   // most `timeout` (0: what is there now).
   void poll(std::chrono::milliseconds timeout);
 
-  // Field-clock pacing: polls (asking for STATUS) until list `id` has been seen drawn, or `limit`
-  // has passed. Returns whether it was seen.
+  // Field-clock pacing: polls (asking for STATUS) until list `id` has been seen drawn, `limit`
+  // has passed, or the list was refused on every retransmit. Returns whether it was seen.
   bool wait_drawn(std::uint32_t id, std::chrono::milliseconds limit);
 
   // PARAM_SET, waiting up to `limit` for its ACK; LinkError when refused or unanswered.
@@ -83,6 +86,7 @@ class ProjectorLink {
   [[nodiscard]] LinkStats stats() const;
   [[nodiscard]] const std::optional<protocol::Status>& last_status() const { return status_; }
   [[nodiscard]] std::uint32_t newest() const { return newest_; }
+  // Whether list `id` (one of the last kWindow) was seen drawn.
   [[nodiscard]] bool seen_drawn(std::uint32_t id) const { return drawn_.count(id) != 0; }
   [[nodiscard]] std::string name() const { return transport_->name(); }
 
@@ -92,6 +96,9 @@ class ProjectorLink {
   void read(std::chrono::milliseconds timeout);
   void resend_refused();
   void heartbeat_if_due();
+  void forget_old();
+  void add_latency(double seconds);
+  [[nodiscard]] double latency_quantile(double q) const;
 
   std::unique_ptr<protocol::Transport> transport_;
   LinkOptions options_;
@@ -108,12 +115,19 @@ class ProjectorLink {
   };
   std::map<std::uint32_t, Pending> commits_;  // commit sequence → list, while unanswered
   std::vector<std::uint32_t> refused_;        // list ids
-  std::map<std::uint32_t, int> resent_;       // list id → times sent again
-  std::set<std::uint32_t> acked_, drawn_;
+  std::map<std::uint32_t, int> resent_;       // list id → times sent again (the window)
+  std::set<std::uint32_t> acked_, drawn_;     // the window's list ids
+  std::uint64_t acked_count_ = 0, drawn_count_ = 0;
+  std::uint32_t given_up_ = 0;  // the newest list, refused on every retransmit
   std::map<std::uint32_t, std::int32_t> param_acks_;  // PARAM_SET sequence → 1 acked, -1 refused
   std::optional<protocol::Status> status_;
-  std::vector<double> latency_s_;
+  // Commit latencies: bin k holds [1 us * 1.01^k, 1 us * 1.01^(k+1)); bin 0 everything below.
+  static constexpr int kLatencyBins = 2100;  // to 1 us * 1.01^2100 = 1.2 s; the last holds more
+  std::vector<std::uint64_t> latency_bins_ = std::vector<std::uint64_t>(kLatencyBins, 0);
+  std::uint64_t latencies_ = 0;
+  double latency_max_s_ = 0.0;
   Clock::time_point last_sent_;
+  std::optional<Clock::time_point> partial_since_;  // part of a frame pending since, link quiet
   LinkStats counts_;
 };
 

@@ -140,7 +140,8 @@ struct Status {
   std::uint32_t frames_rejected = 0, lists_lost = 0, watchdog_blanks = 0;
   std::uint32_t faults = 0;
   std::int16_t deflection_temp_centi_c = 0, supply_temp_centi_c = 0;
-  std::uint32_t last_beam_time_ns = 0;
+  std::uint32_t last_beam_time_ns = 0;  // the last field's executed beam time
+  std::uint32_t fields_cut = 0;         // fields whose beam time would have overrun the budget
   friend bool operator==(const Status&, const Status&) = default;
 };
 
