@@ -26,7 +26,7 @@ void ConditionArgs::add(CLI::App& cmd) {
       ->check(CLI::Range(1, 16));
   sky.add(cmd);
   threshold.add(cmd, "--threshold", false);
-  light.add(cmd, false, "");
+  light.add(cmd, false, "", true);
   instrument.add(cmd);
 }
 
@@ -52,7 +52,7 @@ std::vector<double> parse_triple(const std::string& option, const std::string& t
 
 }  // namespace
 
-ConditionInputs ConditionArgs::inputs() const {
+ConditionInputs ConditionArgs::inputs(const Scene& loaded) const {
   ConditionInputs in;
   in.rvr = parse_option("--rvr", rvr, parse_length);
   if (!background.empty())
@@ -67,7 +67,11 @@ ConditionInputs ConditionArgs::inputs() const {
   } else if (!sky.lat.empty() || !sky.lon.empty()) {
     throw UsageError("--lat/--lon: give --time too (the sky needs a time)");
   }
-  in.light_step = light.step;
+  try {
+    in.light_steps = parse_circuit_steps(light.circuit_steps, loaded.step_groups);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--step: ") + e.what());
+  }
   in.instrument = instrument.options();
   in.runway = runway;
   if (!light.light.empty())
@@ -94,7 +98,7 @@ PipelineSetup ConditionArgs::resolve() const {
     throw UsageError(std::string("--scene: ") + e.what());
   }
   p.threshold = threshold.build();
-  p.inputs = inputs();
+  p.inputs = inputs(p.scene);
   p.rvr_m = p.inputs.rvr.value();
   p.conditions = resolve_or_usage(p.scene, *p.threshold, p.inputs);
   // The eye.
@@ -137,7 +141,14 @@ Json conditions_json(const PipelineSetup& p) {
   out["background_cd_m2"] = c.background.value();
   out["threshold_model"] = std::string(p.threshold->name());
   out["threshold_lx"] = c.extinction.threshold.value();
-  out["light_step"] = c.light_step;
+  out["light_step"] = c.light_steps.all;
+  if (!c.light_steps.uniform()) {
+    Json circuits;
+    for (std::size_t i = 0; i < p.scene.step_groups.size(); ++i) {
+      circuits[p.scene.step_groups[i]] = c.light_steps.of(static_cast<int>(i));
+    }
+    out["circuit_steps"] = circuits;
+  }
   out["instrument_light_cd"] = c.instrument_intensity.value();
   out["runway"] = p.scene.runway_ends.empty() ? "" : p.scene.runway_ends[c.runway_end].designator;
   out["eye"] = {{"east_m", p.eye.east_m},

@@ -45,7 +45,7 @@ struct ConditionArgs {
 
   void add(CLI::App& cmd);
   [[nodiscard]] PipelineSetup resolve() const;
-  [[nodiscard]] ConditionInputs inputs() const;
+  [[nodiscard]] ConditionInputs inputs(const Scene& loaded) const;
 };
 
 // resolve_conditions with its errors as the options that caused them.

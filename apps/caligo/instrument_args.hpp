@@ -63,8 +63,11 @@ struct ThresholdArgs {
 struct LightArgs {
   std::string light;
   int step = 5;
+  std::string circuit_steps = "5";  // by_circuit: "5" or "approach=5,edge=4,..."
 
-  void add(CLI::App& cmd, bool required, const std::string& default_light = "10000cd") {
+  // by_circuit: --step takes a step per circuit of the scene (parse_circuit_steps).
+  void add(CLI::App& cmd, bool required, const std::string& default_light = "10000cd",
+           bool by_circuit = false) {
     light = default_light;
     auto* opt = cmd.add_option("--light", light,
                                "runway light intensity toward the observer at step 5 (cd, kcd)");
@@ -72,6 +75,14 @@ struct LightArgs {
       opt->required();
     } else {
       opt->capture_default_str();
+    }
+    if (by_circuit) {
+      cmd.add_option("--step", circuit_steps,
+                     "light step 1..5 of every circuit (5 = brightest; 100/25/5/1/0.2 %), or "
+                     "per circuit: approach=5,edge=4,centreline=3,tdz=3 (the rest at 5, or at a "
+                     "bare step among them)")
+          ->capture_default_str();
+      return;
     }
     cmd.add_option("--step", step, "runway light step 1..5 (5 = brightest; 100/25/5/1/0.2 %)")
         ->capture_default_str()

@@ -30,7 +30,7 @@ std::vector<raster::ExrNamedAttribute> exr_condition_attributes(
           {"caligo.background_cd_m2", c.background.value()},
           {"caligo.ambient_lx", c.ambient_illuminance().value()},
           {"caligo.threshold_model", std::string(setup.threshold->name())},
-          {"caligo.light_step", static_cast<double>(c.light_step)},
+          {"caligo.light_step", static_cast<double>(c.light_steps.all)},
           {"caligo.time", c.sky ? format_iso8601(c.sky->time) : std::string("none")},
           {"caligo.display", display.name},
           {"caligo.display_peak_cd_m2", display.eotf.peak().value()},

@@ -50,7 +50,7 @@ Json log_line(const host::LoopFrame& lf) {
       {"rvr_m", lf.inputs->rvr.value()},
       {"sigma_per_m", lf.conditions->extinction.sigma.value()},
       {"background_cd_m2", lf.conditions->background.value()},
-      {"light_step", lf.conditions->light_step},
+      {"light_step", lf.conditions->light_steps.all},
       {"lights_drawn", {{"raster", f.raster_lights()}, {"calligraphic", f.calligraphic_lights()}}},
       {"shed", f.shed()},
       {"farthest_visible_m", far},

@@ -12,7 +12,7 @@ FrameConditions Conditions::frame(const EyePoint& eye, const LightStepTable& tab
   FrameConditions f;
   f.sigma = extinction.sigma;
   f.threshold = extinction.threshold;
-  f.light_step = light_step;
+  f.light_steps = light_steps;
   f.step_table = table;
   f.eye = eye;
   f.time_s = time_s;
@@ -33,7 +33,7 @@ Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshol
     }
     if (!found) throw std::invalid_argument("the scene has no runway end '" + in.runway + "'");
   }
-  c.light_step = in.light_step;
+  c.light_steps = in.light_steps;
   if (in.time) {
     c.time_s = in.time->unix_seconds;
     c.sky = evaluate_sky(*in.time, in.observer.value_or(scene.reference), in.sky);
@@ -41,6 +41,7 @@ Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshol
   }
   if (in.background) c.background = *in.background;
   Candela rating{0.0};
+  int circuit = -1;  // the instrument's lights' circuit (the override: every circuit's step)
   if (in.instrument_light) {
     rating = *in.instrument_light;
   } else {
@@ -50,8 +51,10 @@ Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshol
                                   " has no edge lights for the RVR instrument");
     }
     rating = scene.definitions[*end.edge_definition].intensity;
+    circuit = scene.definitions[*end.edge_definition].step_group;
   }
-  c.instrument_intensity = intensity_at_step(rating, in.light_step, in.step_table);
+  // The instrument sees the edge lights at their circuit's step.
+  c.instrument_intensity = intensity_at_step(rating, in.light_steps.of(circuit), in.step_table);
   c.extinction =
       extinction_for_rvr(in.rvr, c.background, c.instrument_intensity, threshold, in.instrument);
   return c;

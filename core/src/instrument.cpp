@@ -98,6 +98,54 @@ Candela intensity_at_step(Candela maximum, int step, const LightStepTable& table
   return maximum * table.fraction_of_max[static_cast<std::size_t>(step - 1)];
 }
 
+bool CircuitSteps::uniform() const {
+  return std::all_of(own.begin(), own.end(), [&](std::int8_t s) { return s == 0 || s == all; });
+}
+
+CircuitSteps parse_circuit_steps(const std::string& text,
+                                 const std::vector<std::string>& circuit_names) {
+  const auto step_of = [&](const std::string& item, const std::string& v) {
+    if (v.size() != 1 || v[0] < '1' || v[0] > '5') {
+      throw std::invalid_argument("'" + item + "': a light step is 1..5");
+    }
+    return v[0] - '0';
+  };
+  CircuitSteps steps;
+  std::vector<std::pair<int, int>> apart;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string item = text.substr(start, comma - start);
+    start = comma + 1;
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos) {
+      steps.all = step_of(item, item);
+      continue;
+    }
+    const std::string name = item.substr(0, eq);
+    int circuit = -1;
+    for (std::size_t i = 0; i < circuit_names.size(); ++i) {
+      if (circuit_names[i] == name) circuit = static_cast<int>(i);
+    }
+    if (circuit < 0 && !name.empty() &&
+        std::all_of(name.begin(), name.end(), [](unsigned char c) { return std::isdigit(c); }) &&
+        name.size() <= 2) {
+      circuit = std::stoi(name);
+    }
+    if (circuit < 0 || circuit >= CircuitSteps::kCircuits) {
+      std::string known;
+      for (const std::string& n : circuit_names) known += (known.empty() ? "" : ", ") + n;
+      throw std::invalid_argument("'" + item + "': no circuit '" + name +
+                                  "' (the scene's: " + known + "; or a number 0..63)");
+    }
+    apart.emplace_back(circuit, step_of(item, item.substr(eq + 1)));
+  }
+  for (const auto& [circuit, step] : apart) {
+    steps.own[static_cast<std::size_t>(circuit)] = static_cast<std::int8_t>(step);
+  }
+  return steps;
+}
+
 // --- Reporting ----------------------------------------------------------------------------------
 
 std::string_view to_string(ReportingRules rules) {

@@ -11,7 +11,15 @@ namespace {
 constexpr double kDeg = kPi / 180.0;
 constexpr double kFoot = kMetresPerFoot;
 
-enum StepGroup : int { kRunwayGroup = 0, kApproachGroup = 1, kReilGroup = 2 };
+// The intensity-step circuits of the generated lighting, each on its own as towers run them
+// (edge, threshold and end lights share one; docs/scene-format.md).
+enum StepGroup : int {
+  kEdgeGroup = 0,
+  kApproachGroup = 1,
+  kReilGroup = 2,
+  kCentrelineGroup = 3,
+  kTdzGroup = 4
+};
 
 // --- The palette the generator uses ---------------------------------------------------------
 // Intensities, colours and beams: physics.md (ICAO Annex 14 / EASA CS ADR-DSN) where it gives
@@ -199,9 +207,9 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
     const double cd = high ? 10000 : 200;
     const std::string tag = high ? "HIRL" : "MIRL";
     const std::uint32_t white =
-        define(s, def(tag + " edge white", cd, 0.15, kAviationWhite, kEdgeBeam, 6, kRunwayGroup));
+        define(s, def(tag + " edge white", cd, 0.15, kAviationWhite, kEdgeBeam, 6, kEdgeGroup));
     const std::uint32_t yellow = define(
-        s, def(tag + " edge yellow", 0.4 * cd, 0.15, kAviationYellow, kEdgeBeam, 6, kRunwayGroup));
+        s, def(tag + " edge yellow", 0.4 * cd, 0.15, kAviationYellow, kEdgeBeam, 6, kEdgeGroup));
     info.edge_definition = white;
     const double spacing = kEdgeLightSpacing.value();
     const int n = static_cast<int>(std::floor(length / spacing + 1e-9));
@@ -218,10 +226,10 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
     const double spacing = end.centreline_spacing->value();
     const double cd = spacing < 20.0 ? 2500 : 5000;
     const std::string tag = spacing < 20.0 ? "centreline 15 m" : "centreline 30 m";
-    const std::uint32_t white =
-        define(s, def(tag + " white", cd, 0.2, kAviationWhite, kCentrelineBeam, 8, kRunwayGroup));
+    const std::uint32_t white = define(
+        s, def(tag + " white", cd, 0.2, kAviationWhite, kCentrelineBeam, 8, kCentrelineGroup));
     const std::uint32_t red = define(
-        s, def(tag + " red", 0.25 * cd, 0.2, kAviationRed, kCentrelineBeam, 8, kRunwayGroup));
+        s, def(tag + " red", 0.25 * cd, 0.2, kAviationRed, kCentrelineBeam, 8, kCentrelineGroup));
     int index = 0;
     for (double x = spacing / 2.0; x < length; x += spacing, ++index) {
       const double to_end = length - x;
@@ -233,7 +241,7 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
   // 18 m apart, lights 1.5 m apart.
   if (end.touchdown_zone) {
     const std::uint32_t tdz =
-        define(s, def("touchdown zone", 5000, 0.2, kAviationWhite, kTdzBeam, 7, kRunwayGroup));
+        define(s, def("touchdown zone", 5000, 0.2, kAviationWhite, kTdzBeam, 7, kTdzGroup));
     for (double x = 30.0; x <= 900.0 + 1e-9 && x < length; x += 30.0) {
       b.bar(tdz, LightKind::tdz, x, 9.0, 1.5, 3, 0.02);
       b.bar(tdz, LightKind::tdz, x, -9.0, -1.5, 3, 0.02);
@@ -242,7 +250,7 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
   // Threshold: green, across the full width at most 3 m apart (CAT II/III), 1 m before it.
   if (end.threshold_bar) {
     const std::uint32_t green = define(
-        s, def("threshold green", 10000, 0.2, kAviationGreen, kThresholdBeam, 9, kRunwayGroup));
+        s, def("threshold green", 10000, 0.2, kAviationGreen, kThresholdBeam, 9, kEdgeGroup));
     const int n = static_cast<int>(std::ceil(2 * half_width / 3.0));
     b.bar(green, LightKind::threshold, -1.0, -half_width, 2 * half_width / n, n + 1, 0.05);
   }
@@ -250,7 +258,7 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
   // runway by the landing aircraft.
   if (end.end_bar) {
     const std::uint32_t red =
-        define(s, def("runway end red", 2500, 0.2, kAviationRed, kEndBeam, 7, kRunwayGroup));
+        define(s, def("runway end red", 2500, 0.2, kAviationRed, kEndBeam, 7, kEdgeGroup));
     const int n = static_cast<int>(std::ceil(2 * half_width / 6.0));
     b.bar(red, LightKind::end, length + 1.0, -half_width, 2 * half_width / n, n + 1, 0.05);
   }
@@ -320,7 +328,8 @@ void add_runway_lighting(Scene& scene, const RunwayDescription& r) {
       !(r.width.value() > 0 && r.width.value() <= 100)) {
     throw std::invalid_argument("runway: length must lie in (0, 6000] m, width in (0, 100] m");
   }
-  if (scene.step_groups.empty()) scene.step_groups = {"runway", "approach", "reil"};
+  if (scene.step_groups.empty())
+    scene.step_groups = {"edge", "approach", "reil", "centreline", "tdz"};
   const double h = r.heading_deg * kDeg;
   const double half = r.length.value() / 2.0;
   // The first end's threshold lies half a length back along the landing direction.
@@ -483,7 +492,8 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     r.second = read_end(in, *second, "[runway.second]");
     add_runway_lighting(scene, r);
   });
-  if (scene.step_groups.empty()) scene.step_groups = {"runway", "approach", "reil"};
+  if (scene.step_groups.empty())
+    scene.step_groups = {"edge", "approach", "reil", "centreline", "tdz"};
   std::map<std::string, std::uint32_t> by_name;
   for (std::size_t i = 0; i < scene.definitions.size(); ++i) {
     by_name[scene.definitions[i].name] = static_cast<std::uint32_t>(i);

@@ -429,7 +429,7 @@ double LightpointScheduler::cull_radius_m(const FrameConditions& f) const {
   const Lux cull_threshold = f.threshold * options_.cull_visibility_ratio;
   double radius = 0.0;
   for (const LightDefinition& d : definitions_) {
-    const Candela i = intensity_at_step(d.intensity, f.light_step, f.step_table);
+    const Candela i = intensity_at_step(d.intensity, f.light_steps.of(d.step_group), f.step_table);
     radius = std::max(radius, allard_range(i, f.sigma, cull_threshold).value());
   }
   return radius;
@@ -466,8 +466,8 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
   std::vector<DefinitionFrame> defs(definitions_.size());
   for (std::size_t d = 0; d < defs.size(); ++d) {
     const LightDefinition& ld = definitions_[d];
-    defs[d].intensity_cd =
-        static_cast<float>(intensity_at_step(ld.intensity, f.light_step, f.step_table).value());
+    defs[d].intensity_cd = static_cast<float>(
+        intensity_at_step(ld.intensity, f.light_steps.of(ld.step_group), f.step_table).value());
     const double a[3] = {ld.beam.main_horizontal_deg, ld.beam.half_horizontal_deg,
                          ld.beam.tenth_horizontal_deg};
     const double b[3] = {ld.beam.main_vertical_deg, ld.beam.half_vertical_deg,

@@ -23,7 +23,7 @@ double median(std::vector<double> v) {
 
 bool same_settings(const ConditionInputs& a, const ConditionInputs& b) {
   return a.rvr.value() == b.rvr.value() && a.background == b.background &&
-         a.light_step == b.light_step && a.time == b.time;
+         a.light_steps == b.light_steps && a.time == b.time;
 }
 
 // The instructor's settings at t over the base inputs; the sky moves on a second at a time.
@@ -32,7 +32,7 @@ ConditionInputs inputs_at(const ConditionInputs& base, const ConditionTimeline& 
   ConditionInputs in = base;
   if (const auto r = timeline.rvr_m(t)) in.rvr = Metres(*r);
   if (const auto b = timeline.background_cd_m2(t)) in.background = CandelaPerM2(*b);
-  if (const auto s = timeline.light_step(t)) in.light_step = *s;
+  if (const auto s = timeline.light_step(t)) in.light_steps.all = *s;
   if (base.time) in.time = UtcTime{base.time->unix_seconds + std::floor(t)};
   return in;
 }

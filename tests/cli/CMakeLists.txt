@@ -276,6 +276,11 @@ add_test(NAME cli.run_session
 set_tests_properties(cli.run_session PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
   ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
 caligo_cli_test(run_help 0 "--approach-from.*--projector.*--log" run --help)
+caligo_cli_test(step_per_circuit 0 "\"circuit_steps\": \\{[^}]*\"edge\": 4,[^}]*\"approach\": 5,[^}]*\"centreline\": 3,[^}]*\"tdz\": 3"
+  schedule --step approach=5,edge=4,centreline=3,tdz=3 --json)
+caligo_cli_test(step_unknown_circuit 2 "--step: 'taxiway=3': no circuit 'taxiway' \\(the scene's: edge, approach"
+  schedule --step taxiway=3)
+caligo_cli_test(step_out_of_range 2 "--step: 'tdz=6': a light step is 1\\.\\.5" schedule --step tdz=6)
 caligo_cli_test(run_bad_rate 2 "--rate: .*unknown unit" run --rate 60fps --frames 2)
 caligo_cli_test(run_too_many_projectors 2 "--projector: 2 projectors for 1 channels"
   run --channels 1 --frames 2 --projector tcp://127.0.0.1:1 --projector tcp://127.0.0.1:2)

@@ -1,5 +1,7 @@
 #include "caligo/core/instrument.hpp"
 
+#include "caligo/core/conditions.hpp"
+
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -225,6 +227,58 @@ TEST(Reporting, MetarGroups) {
   }
   EXPECT_EQ(parse_reporting_rules("faa-legacy"), ReportingRules::faa_legacy);
   EXPECT_THROW((void)parse_reporting_rules("nws"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace caligo
+
+namespace caligo {
+namespace {
+
+TEST(CircuitSteps, ParsedByTheScenesCircuitNames) {
+  const std::vector<std::string> names{"edge", "approach", "reil", "centreline", "tdz"};
+  const CircuitSteps five = parse_circuit_steps("5", names);
+  EXPECT_TRUE(five.uniform());
+  EXPECT_EQ(five.of(0), 5);
+  EXPECT_EQ(five.of(63), 5);
+  const CircuitSteps tower = parse_circuit_steps("approach=5,edge=4,centreline=3,tdz=3", names);
+  EXPECT_FALSE(tower.uniform());
+  EXPECT_EQ(tower.of(0), 4);
+  EXPECT_EQ(tower.of(1), 5);
+  EXPECT_EQ(tower.of(2), 5);  // REIL: not named, at `all`
+  EXPECT_EQ(tower.of(3), 3);
+  EXPECT_EQ(tower.of(4), 3);
+  const CircuitSteps low = parse_circuit_steps("edge=4,2,40=1", names);
+  EXPECT_EQ(low.all, 2);
+  EXPECT_EQ(low.of(0), 4);
+  EXPECT_EQ(low.of(1), 2);
+  EXPECT_EQ(low.of(40), 1);
+  for (const char* bad :
+       {"", "6", "edge=6", "edge=", "taxiway=3", "64=2", "edge=4,,tdz=3", "=3", "edge=44"}) {
+    EXPECT_THROW(parse_circuit_steps(bad, names), std::invalid_argument) << bad;
+  }
+  try {
+    parse_circuit_steps("taxiway=3", names);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no circuit 'taxiway'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("centreline"), std::string::npos) << e.what();
+  }
+}
+
+// The RVR instrument sees the edge lights at the edge circuit's step: edge at step 4 (25 %) is
+// the instrument's light at a quarter of the rating; another circuit's step changes nothing.
+TEST(CircuitSteps, TheInstrumentReadsTheEdgeCircuit) {
+  const Scene scene = default_scene();
+  const auto threshold = model("icao");
+  ConditionInputs in;
+  in.light_steps = parse_circuit_steps("edge=4", scene.step_groups);
+  const Conditions edge4 = resolve_conditions(scene, *threshold, in);
+  in.light_steps = parse_circuit_steps("tdz=1,approach=2", scene.step_groups);
+  const Conditions others = resolve_conditions(scene, *threshold, in);
+  const RunwayEnd& end = scene.runway_ends[0];
+  const double rating = scene.definitions[*end.edge_definition].intensity.value();
+  EXPECT_DOUBLE_EQ(edge4.instrument_intensity.value(), 0.25 * rating);
+  EXPECT_DOUBLE_EQ(others.instrument_intensity.value(), rating);
 }
 
 }  // namespace

@@ -65,7 +65,7 @@ double continuous_crossing(const Scene& s, LightKind kind, const FrameConditions
       const LightDefinition& d = s.definitions[it->second];
       const double vx = f.eye.east_m - east, vy = f.eye.north_m - north, vz = f.eye.up_m - row.z;
       const double range = std::sqrt(vx * vx + vy * vy + vz * vz);
-      const double i = intensity_at_step(d.intensity, f.light_step).value() *
+      const double i = intensity_at_step(d.intensity, f.light_steps.of(d.step_group)).value() *
                        beam_fraction(d, row.axis, vx, vy, vz);
       const double e_lx = i * std::exp(-f.sigma.value() * range) / (range * range);
       if (e_lx >= f.threshold.value()) {
@@ -146,7 +146,7 @@ TEST(Scheduler, KernelAgreesWithTheScalarBeamAndAllard) {
         const double vx = f.eye.east_m - p.east_m, vy = f.eye.north_m - p.north_m,
                      vz = f.eye.up_m - p.up_m;
         const double range = std::sqrt(vx * vx + vy * vy + vz * vz);
-        const double i = intensity_at_step(d.intensity, f.light_step).value() *
+        const double i = intensity_at_step(d.intensity, f.light_steps.of(d.step_group)).value() *
                          beam_fraction(d, p.axis_azimuth_deg, vx, vy, vz);
         EXPECT_NEAR(l.range_m / range, 1.0, 1e-6);
         EXPECT_NEAR(l.intensity_cd, i, 1e-4 * i + 1e-3);
@@ -272,6 +272,42 @@ void expect_same(const FrameSchedule& a, const FrameSchedule& b) {
       }
     }
   }
+}
+
+// Circuits set apart: the touchdown zone at step 3 delivers 5 % (the table's step 3) of what it
+// delivers at step 5, light by light; the edge lights, on their own circuit, are unchanged.
+TEST(Scheduler, EachCircuitAtItsOwnStep) {
+  const Scene scene = default_scene();
+  FrameConditions all5 = night_frame(scene, 2400, Metres(300.0));
+  FrameConditions tdz3 = all5;
+  tdz3.light_steps = parse_circuit_steps("tdz=3", scene.step_groups);
+  all5.threshold = tdz3.threshold = Lux(1e-12);  // every light in view drawn, however dim
+  const LightpointScheduler scheduler(scene, side_by_side_channels(1));
+  const FrameSchedule a = scheduler.schedule(all5), b = scheduler.schedule(tdz3);
+  std::map<std::uint32_t, double> at5;
+  for (const ChannelLights& c : a.channels) {
+    for (const auto* list : {&c.raster, &c.calligraphic}) {
+      for (const ScheduledLight& l : *list) at5[l.id] = l.illuminance_lx;
+    }
+  }
+  int tdz = 0, edge = 0;
+  for (const ChannelLights& c : b.channels) {
+    for (const auto* list : {&c.raster, &c.calligraphic}) {
+      for (const ScheduledLight& l : *list) {
+        const LightDefinition& d = scene.definitions[l.definition];
+        ASSERT_EQ(at5.count(l.id), 1u);
+        if (d.name == "touchdown zone") {
+          EXPECT_NEAR(l.illuminance_lx / at5[l.id], 0.05, 1e-5) << l.id;
+          ++tdz;
+        } else {
+          EXPECT_EQ(l.illuminance_lx, at5[l.id]) << d.name;
+          edge += d.name.find("edge") != std::string::npos;
+        }
+      }
+    }
+  }
+  EXPECT_GT(tdz, 20);
+  EXPECT_GT(edge, 20);
 }
 
 TEST(Scheduler, BitIdenticalWhateverTheThreadCount) {

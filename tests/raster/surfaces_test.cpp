@@ -52,7 +52,7 @@ TEST(Surfaces, BlackTargetThroughResolvedConditions) {
   ConditionInputs in;
   in.rvr = Metres(600.0);
   in.background = CandelaPerM2(10000.0);  // a bright fog by day, the edge lights on step 1
-  in.light_step = 1;
+  in.light_steps.all = 1;
   const Conditions c = resolve_conditions(scene, faa, in);
   const PerMetre sigma = c.extinction.sigma;
   ASSERT_EQ(c.extinction.governing, GoverningLaw::koschmieder);

@@ -20,7 +20,7 @@ struct ConditionInputs {
   std::optional<UtcTime> time;             // the sky at the scene's reference point (or observer)
   std::optional<Observer> observer;
   SkyOptions sky{};
-  int light_step = 5;
+  CircuitSteps light_steps{};
   LightStepTable step_table{};
   InstrumentOptions instrument{};
   std::string runway;  // landing end for the instrument and the eye; empty: the scene's first
@@ -33,7 +33,7 @@ struct Conditions {
   std::optional<SkyState> sky;
   Candela instrument_intensity{0.0};  // at the step
   ExtinctionSetting extinction{};
-  int light_step = 5;
+  CircuitSteps light_steps{};
   double time_s = 0.0;  // frame clock: the Unix time of `time`, else 0
 
   // The horizontal illuminance on the ground: the sky's, or without a sky the overcast horizon's

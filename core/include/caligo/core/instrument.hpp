@@ -18,8 +18,10 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "caligo/core/atmosphere.hpp"
 #include "caligo/core/threshold.hpp"
@@ -77,6 +79,29 @@ struct LightStepTable {
 
 // Intensity at `step` (1..5) of a circuit whose step 5 gives `maximum`.
 Candela intensity_at_step(Candela maximum, int step, const LightStepTable& table = {});
+
+// The step each intensity-step circuit is set to (a light definition's step_group, 0..63): one
+// step for all, and circuits set apart — a tower sets approach, edge, centreline and touchdown
+// zone lights on circuits of their own.
+struct CircuitSteps {
+  static constexpr int kCircuits = 64;
+  int all = 5;                               // 1..5
+  std::array<std::int8_t, kCircuits> own{};  // 1..5, or 0: the circuit follows `all`
+  [[nodiscard]] int of(int circuit) const {
+    return circuit >= 0 && circuit < kCircuits && own[static_cast<std::size_t>(circuit)] != 0
+               ? own[static_cast<std::size_t>(circuit)]
+               : all;
+  }
+  // Whether any circuit is set apart from `all`.
+  [[nodiscard]] bool uniform() const;
+  friend bool operator==(const CircuitSteps&, const CircuitSteps&) = default;
+};
+
+// "5" (every circuit) or "approach=5,edge=4,centreline=3,tdz=3": circuits by the scene's names
+// (or their numbers), the rest at `all` (5 unless a bare step is among the items, "3,edge=4").
+// std::invalid_argument naming the item that is not a circuit or a step 1..5.
+CircuitSteps parse_circuit_steps(const std::string& text,
+                                 const std::vector<std::string>& circuit_names);
 
 // --- Reporting ----------------------------------------------------------------------------------
 

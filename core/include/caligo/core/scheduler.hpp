@@ -26,9 +26,9 @@
 namespace caligo {
 
 struct FrameConditions {
-  PerMetre sigma{0.0};  // >= 0
-  Lux threshold{8e-7};  // E_t at the background B_w, > 0
-  int light_step = 5;   // 1..5, every step group
+  PerMetre sigma{0.0};         // >= 0
+  Lux threshold{8e-7};         // E_t at the background B_w, > 0
+  CircuitSteps light_steps{};  // the step of each circuit (step_group)
   LightStepTable step_table{};
   EyePoint eye{};
   double time_s = 0.0;  // frame start, for flash sequences (seconds on any fixed clock)
