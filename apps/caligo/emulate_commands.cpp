@@ -147,11 +147,14 @@ Json verification_json(const emulator::Verification& v) {
         {"lights_drawn", m.lights_drawn},
         {"lights_seen", m.lights_seen},
         {"lights_unresolved", m.lights_unresolved},
+        {"lights_cut", m.lights_cut},
         {"raster_lights", m.raster_lights},
         {"calligraphic_lights", m.calligraphic_lights},
         {"beam_used_s", m.beam_used_s},
         {"beam_budget_s", m.beam_budget_s},
-        {"max_energy_error", i == 2 ? v.mixed_max_energy_error : v.max_energy_error},
+        {"max_energy_error", i == 2   ? v.mixed_max_energy_error
+                             : i == 3 ? v.split_max_energy_error
+                                      : v.max_energy_error},
         {"pass", v.rvr_pass[i] && !m.beam_overrun && v.energy_pass && v.beam_keeps_rising}};
   }
   Json out;
@@ -162,6 +165,7 @@ Json verification_json(const emulator::Verification& v) {
   out["lights_compared"] = v.compared;
   out["max_energy_error"] = v.max_energy_error;
   out["mixed_max_energy_error"] = v.mixed_max_energy_error;
+  out["split_max_energy_error"] = v.split_max_energy_error;
   out["above_raster_ceiling"] = v.above_raster_ceiling;
   out["beam_keeps_rising"] = v.beam_keeps_rising;
   out["pass"] = v.pass;
@@ -219,9 +223,11 @@ void add_emulate_command(CLI::App& app) {
                   "display file (docs/display-format.md, with its [calligraphic] table) or "
                   "'default'")
       ->capture_default_str();
-  cmd->add_option("--mode", args->mode, "raster, calligraphic or mixed")
+  cmd->add_option("--mode", args->mode,
+                  "raster, calligraphic, mixed (the hybrid as it runs) or split (odd ids held "
+                  "to raster)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"raster", "calligraphic", "mixed"}));
+      ->check(CLI::IsMember({"raster", "calligraphic", "mixed", "split"}));
   cmd->add_option("--frame", args->frame, "frame number: the dither's first field")
       ->capture_default_str();
   cmd->add_option("--exr", args->exr,
@@ -380,7 +386,7 @@ void add_demo_command(CLI::App& app) {
       }
       // The mixed mode's calligraphic fields, one ILDA frame a channel.
       std::vector<calligraphic::IldaFrame> ilda;
-      const emulator::EmulatedFrame& mixed = frames.back();
+      const emulator::EmulatedFrame& mixed = frames[2];
       for (std::size_t k = 0; k < mixed.channels.size(); ++k) {
         ilda.push_back(calligraphic::field_to_ilda(
             mixed.channels[k].field, "ch " + std::to_string(k + 1), static_cast<std::uint16_t>(k),
@@ -403,7 +409,7 @@ void add_demo_command(CLI::App& app) {
       row["rvr_set_ft"] = c.rvr_ft;
       row["background_cd_m2"] = setup.conditions.background.value();
       row["files"] = {slug + "-raster.png", slug + "-calligraphic.png", slug + "-mixed.png",
-                      slug + "-mixed.exr", slug + "-mixed.ild"};
+                      slug + "-split.png",  slug + "-mixed.exr",        slug + "-mixed.ild"};
       rows.push_back(row);
     }
     write_text(args->out + "/report.html", emulator::html_report(report), "--out");
@@ -421,24 +427,28 @@ void add_demo_command(CLI::App& app) {
       std::printf("\ncaligo demo: %s, eye on the runway (5 m up, at the aiming point)\n",
                   report.scene.c_str());
       std::printf("display: %s\n\n", report.display.c_str());
-      std::printf("%-18s %-9s %-30s %-17s %-12s %s\n", "case", "RVR set", "RVR seen on the display",
-                  "lights (mixed)", "energy diff", "result");
-      std::printf("%-18s %-9s %-30s %-17s %-12s\n", "", "", "raster / calligraphic / mixed",
-                  "raster / beam", "(max)");
+      std::printf("%-18s %-9s %-37s %-21s %-12s %s\n", "case", "RVR set", "RVR seen on the display",
+                  "lights raster / beam", "energy diff", "result");
+      std::printf("%-18s %-9s %-37s %-21s %-12s\n", "", "", "raster / calligraphic / mixed / split",
+                  "mixed; split", "(max)");
       for (const Json& r : rows) {
         const Json& m = r["modes"];
-        char seen[64], lights[32], err[24];
-        std::snprintf(seen, sizeof seen, "%.0f / %.0f / %.0f ft",
+        char seen[80], lights[48], err[24];
+        std::snprintf(seen, sizeof seen, "%.0f / %.0f / %.0f / %.0f ft",
                       m["raster"]["rvr_seen_m"].get<double>() / kFt,
                       m["calligraphic"]["rvr_seen_m"].get<double>() / kFt,
-                      m["mixed"]["rvr_seen_m"].get<double>() / kFt);
-        std::snprintf(lights, sizeof lights, "%d / %d", m["mixed"]["raster_lights"].get<int>(),
-                      m["mixed"]["calligraphic_lights"].get<int>());
+                      m["mixed"]["rvr_seen_m"].get<double>() / kFt,
+                      m["split"]["rvr_seen_m"].get<double>() / kFt);
+        std::snprintf(
+            lights, sizeof lights, "%d / %d; %d / %d", m["mixed"]["raster_lights"].get<int>(),
+            m["mixed"]["calligraphic_lights"].get<int>(), m["split"]["raster_lights"].get<int>(),
+            m["split"]["calligraphic_lights"].get<int>());
         std::snprintf(err, sizeof err, "%.2f %%",
-                      100.0 * std::max(r["max_energy_error"].get<double>(),
-                                       r["mixed_max_energy_error"].get<double>()));
+                      100.0 * std::max({r["max_energy_error"].get<double>(),
+                                        r["mixed_max_energy_error"].get<double>(),
+                                        r["split_max_energy_error"].get<double>()}));
         std::printf(
-            "%-18s %-9s %-30s %-17s %-12s %s\n", r["case"].get<std::string>().c_str(),
+            "%-18s %-9s %-37s %-21s %-12s %s\n", r["case"].get<std::string>().c_str(),
             (std::to_string(static_cast<int>(r["rvr_set_ft"].get<double>())) + " ft").c_str(), seen,
             lights, err, r["pass"].get<bool>() ? "pass" : "FAIL");
       }

@@ -31,6 +31,8 @@ std::string_view to_string(DrawMode m) {
       return "calligraphic";
     case DrawMode::mixed:
       return "mixed";
+    case DrawMode::split:
+      return "split";
   }
   return "?";
 }
@@ -40,7 +42,7 @@ DrawMode parse_draw_mode(std::string_view text) {
     if (text == to_string(m)) return m;
   }
   throw std::invalid_argument("mode '" + std::string(text) +
-                              "': choose raster, calligraphic or mixed");
+                              "': choose raster, calligraphic, mixed or split");
 }
 
 // What one mode needs, made once: its scene (every light calligraphic in that mode), its hybrid
@@ -108,10 +110,14 @@ HybridEmulator::HybridEmulator(const Scene& scene, std::vector<Channel> channels
         p.field_budget_s = kFieldPeriodS;
         for (Channel& c : ch) c.calligraphic = true, c.calligraphic_budget_s = kFieldPeriodS;
         break;
-      case DrawMode::mixed: {
-        // The hybrid display as it runs, with every light of odd id held to the raster path
-        // (through a raster-only twin of its definition), so that the two paths draw side by
-        // side in every group of lights whatever the budget leaves to the beam.
+      case DrawMode::mixed:
+        // The hybrid display as it runs: the scheduler's assignment, the projector's budget.
+        for (Channel& c : ch) c.calligraphic_budget_s = projector_.field_budget_s;
+        break;
+      case DrawMode::split: {
+        // The hybrid display with every light of odd id held to the raster path (through a
+        // raster-only twin of its definition), so that the two paths draw side by side in every
+        // group of lights whatever the budget leaves to the beam.
         const std::size_t defs = s.definitions.size();
         for (std::size_t d = 0; d < defs; ++d) {
           LightDefinition twin = s.definitions[d];
@@ -259,9 +265,10 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
     for (std::size_t i = 0; i < hc.calligraphic_lights.size(); ++i) {
       background_of[hc.calligraphic_lights[i].id] = hc.background_cd_m2[i];
     }
-    for (std::size_t i = 0; i < field.points.size() && i < ce.beam.points; ++i) {
+    for (std::size_t i = 0; i < field.points.size(); ++i) {
       const calligraphic::FieldPoint& p = field.points[i];
       DrawnLight d = base(p.light_id, DisplayPath::calligraphic);
+      d.cut = i >= ce.beam.points;  // the firmware stopped the field before it
       const Landing at = m.beam.landing(p.dac_x, p.dac_y);
       const raster::PointSpreadProfile& spot = m.beam.spot(p.beam.current_level);
       d.x_px = at.x_px, d.y_px = at.y_px, d.sigma_px = spot.sigma_px(),

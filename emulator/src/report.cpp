@@ -39,7 +39,7 @@ std::string num(double v, int digits = 4) {
   return buf;
 }
 
-// Series colours (mode order: raster, calligraphic, mixed; then further curves).
+// Series colours (mode order: raster, calligraphic, mixed, split; then further curves).
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c",
                                     "#9467bd", "#ff7f0e", "#8c564b"};
 
@@ -243,11 +243,12 @@ std::string html_report(const ReportInput& in) {
        "of the raster video (through the display's EOTF) and the calligraphic beam, against the "
        "same display with the lights off. Modes: <b>raster</b> draws every light on the raster "
        "path, <b>calligraphic</b> every light on the beam, <b>mixed</b> the hybrid display as it "
-       "runs (every light of odd id held to raster).</p>\n";
+       "runs (the scheduler's own path for every light), <b>split</b> the same with every light "
+       "of odd id held to raster, so that both paths draw side by side.</p>\n";
 
   // Summary table.
   h << "<h2>Summary</h2>\n<table><tr><th class=\"l\">case</th><th>RVR set (m)</th>"
-       "<th>RVR seen raster (m)</th><th>calligraphic (m)</th><th>mixed (m)</th>"
+       "<th>RVR seen raster (m)</th><th>calligraphic (m)</th><th>mixed (m)</th><th>split (m)</th>"
        "<th>lights compared</th><th>max energy difference</th><th>result</th></tr>\n";
   for (const ReportCase& c : in.cases) {
     const Verification& v = c.verification;
@@ -282,7 +283,8 @@ std::string html_report(const ReportInput& in) {
       << num(c.sigma_per_m, 4) << " /m; "
       << (v.lights_govern ? "Allard's law (the lights) governs" : "Koschmieder's law governs")
       << ".</p>\n<table><tr><th class=\"l\">mode</th><th>lights drawn</th><th>raster</th>"
-         "<th>calligraphic</th><th>seen</th><th>unresolved</th><th>beam used / budget (ms)</th>";
+         "<th>calligraphic</th><th>seen</th><th>unresolved</th><th>cut by the firmware</th>"
+         "<th>beam used / budget (ms)</th>";
     for (const LightKind k : {LightKind::edge, LightKind::centreline, LightKind::tdz}) {
       h << "<th>farthest " << kind_name(k) << " (m)</th>";
     }
@@ -291,8 +293,9 @@ std::string html_report(const ReportInput& in) {
       const ModeVerification& m = v.modes[i];
       h << "<tr><td class=\"l\">" << to_string(m.mode) << "</td><td>" << m.lights_drawn
         << "</td><td>" << m.raster_lights << "</td><td>" << m.calligraphic_lights << "</td><td>"
-        << m.lights_seen << "</td><td>" << m.lights_unresolved << "</td><td>"
-        << num(m.beam_used_s * 1e3, 3) << " / " << num(m.beam_budget_s * 1e3, 3) << "</td>";
+        << m.lights_seen << "</td><td>" << m.lights_unresolved << "</td><td>" << m.lights_cut
+        << "</td><td>" << num(m.beam_used_s * 1e3, 3) << " / " << num(m.beam_budget_s * 1e3, 3)
+        << "</td>";
       for (const LightKind k : {LightKind::edge, LightKind::centreline, LightKind::tdz}) {
         h << "<td>" << num(m.farthest_seen_m[static_cast<std::size_t>(k)], 4) << "</td>";
       }

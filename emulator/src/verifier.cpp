@@ -127,6 +127,10 @@ std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
   std::vector<Footprint> fp;
   fp.reserve(n);
   for (const DrawnLight& l : lights) {
+    if (l.cut) {  // not on the display: no footprint to fit
+      fp.emplace_back();
+      continue;
+    }
     if (!std::isfinite(l.x_px) || !std::isfinite(l.y_px) || !std::isfinite(l.sigma_px) ||
         !(l.sigma_px > 0.0) || l.radius_px < 1 || l.radius_px > 256) {
       throw std::invalid_argument("verifier: light " + std::to_string(l.id) +
@@ -140,6 +144,7 @@ std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
   constexpr int kCell = 16;
   std::unordered_map<std::int64_t, std::vector<int>> cells;
   for (std::size_t i = 0; i < n; ++i) {
+    if (lights[i].cut) continue;
     const Footprint& f = fp[i];
     for (int cy = f.y0 / kCell - 1; cy <= (f.y0 + f.size) / kCell; ++cy) {
       for (int cx = f.x0 / kCell - 1; cx <= (f.x0 + f.size) / kCell; ++cx) {
@@ -156,7 +161,9 @@ std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
     }
   }
   std::unordered_map<int, std::vector<std::size_t>> groups;
-  for (std::size_t i = 0; i < n; ++i) groups[find_root(parent, static_cast<int>(i))].push_back(i);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!lights[i].cut) groups[find_root(parent, static_cast<int>(i))].push_back(i);
+  }
 
   std::vector<LightMeasurement> out(n);
   std::vector<double> amplitude(n, 0.0), inflation(n, 1e30), inside(n, 0.0), background(n, 0.0);
@@ -237,6 +244,11 @@ std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
     m.display_visibility = m.delivered_lx / m.display_threshold_lx;
     m.resolved = inside[i] > 0.5 && inflation[i] <= kMostVarianceInflation;
     m.seen = m.resolved && m.display_visibility >= 1.0;
+    if (l.cut) {  // known not drawn: nothing delivered, nothing to resolve
+      m.cut = true, m.resolved = true, m.seen = false;
+      m.delivered_lx = 0.0, m.display_visibility = 0.0;
+      m.background_cd_m2 = l.background_cd_m2;
+    }
   }
   return out;
 }
@@ -261,6 +273,7 @@ ModeVerification verify_mode(const EmulatedFrame& frame, const ThresholdModel& t
   }
   v.lights_drawn = static_cast<int>(v.lights.size());
   for (const LightMeasurement& m : v.lights) {
+    if (m.cut) ++v.lights_cut;
     if (!m.resolved) ++v.lights_unresolved;
     if (!m.seen) continue;
     ++v.lights_seen;
@@ -283,10 +296,13 @@ Verification verify(const HybridEmulator& emulator, const Conditions& conditions
 Verification verify_frames(std::span<const EmulatedFrame> frames, const ThresholdModel& threshold,
                            const Conditions& conditions, double rvr_set_m,
                            VerificationLimits limits) {
-  if (frames.size() != 3 || frames[0].mode != DrawMode::raster ||
-      frames[1].mode != DrawMode::calligraphic || frames[2].mode != DrawMode::mixed) {
+  bool in_order = frames.size() == kDrawModeCount;
+  for (std::size_t k = 0; in_order && k < kDrawModeCount; ++k) {
+    in_order = frames[k].mode == kDrawModes[k];
+  }
+  if (!in_order) {
     throw std::invalid_argument(
-        "verifier: give the raster, calligraphic and mixed frames, in order");
+        "verifier: give the raster, calligraphic, mixed and split frames, in order");
   }
   Verification out;
   out.rvr_set_m = rvr_set_m;
@@ -324,21 +340,28 @@ Verification verify_frames(std::span<const EmulatedFrame> frames, const Threshol
     }
     out.comparisons.push_back(cmp);
   }
-  // Mixed: each light against the single-path mode of the path it took.
-  for (const LightMeasurement& m : out.modes[2].lights) {
-    const auto& single = m.path == DisplayPath::raster ? raster : beam;
-    const auto it = single.find(m.id);
-    if (it == single.end()) continue;
-    const LightMeasurement& s = *it->second;
-    if (!m.resolved || !s.resolved || m.clipped || s.clipped || m.visibility < 1.0 ||
-        !(s.delivered_lx > 0.0)) {
-      continue;
+  // Mixed and split: each light against the single-path mode of the path it took (a light cut
+  // by the firmware in one and drawn in the other is a difference, not left out).
+  const auto against_single = [&](const ModeVerification& mode) {
+    double worst = 0.0;
+    for (const LightMeasurement& m : mode.lights) {
+      const auto& single = m.path == DisplayPath::raster ? raster : beam;
+      const auto it = single.find(m.id);
+      if (it == single.end()) continue;
+      const LightMeasurement& s = *it->second;
+      if (!m.resolved || !s.resolved || m.clipped || s.clipped || m.visibility < 1.0 ||
+          !(s.delivered_lx > 0.0)) {
+        continue;
+      }
+      worst = std::max(worst, std::fabs(m.delivered_lx - s.delivered_lx) / s.delivered_lx);
     }
-    out.mixed_max_energy_error = std::max(
-        out.mixed_max_energy_error, std::fabs(m.delivered_lx - s.delivered_lx) / s.delivered_lx);
-  }
+    return worst;
+  };
+  out.mixed_max_energy_error = against_single(out.modes[2]);
+  out.split_max_energy_error = against_single(out.modes[3]);
   out.energy_pass = out.compared > 0 && out.max_energy_error <= limits.energy_tolerance &&
-                    out.mixed_max_energy_error <= limits.energy_tolerance;
+                    out.mixed_max_energy_error <= limits.energy_tolerance &&
+                    out.split_max_energy_error <= limits.energy_tolerance;
   bool all = out.energy_pass && out.beam_keeps_rising;
   for (std::size_t k = 0; k < out.modes.size(); ++k) {
     out.rvr_pass[k] = !out.lights_govern || std::fabs(out.modes[k].rvr_seen_m - rvr_set_m) <=

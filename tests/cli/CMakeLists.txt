@@ -239,8 +239,8 @@ caligo_cli_test(projectord_not_loopback 2 "--listen: 0\\.0\\.0\\.0 is not loopba
 # caligo emulate, check and demo: the emulated hybrid display and its verifier.
 set(EMU_OUT ${CMAKE_CURRENT_BINARY_DIR}/emulate)
 file(MAKE_DIRECTORY ${EMU_OUT})
-caligo_cli_test(emulate_json_keys 0 "\"mode\": \"mixed\",\n +\"raster_lights\": [1-9][0-9]*,\n +\"calligraphic_lights\": [1-9][0-9]*,.*\"beam_used_s\": .*\"stage_s\": \\{.*\"emulate\": .*\"exr\": "
-  emulate --channels 1 --rvr 1200ft --json --exr ${EMU_OUT}/mixed.exr --png ${EMU_OUT}/mixed.png)
+caligo_cli_test(emulate_json_keys 0 "\"mode\": \"split\",\n +\"raster_lights\": [1-9][0-9]*,\n +\"calligraphic_lights\": [1-9][0-9]*,.*\"beam_used_s\": .*\"stage_s\": \\{.*\"emulate\": .*\"exr\": "
+  emulate --channels 1 --mode split --rvr 1200ft --json --exr ${EMU_OUT}/mixed.exr --png ${EMU_OUT}/mixed.png)
 caligo_cli_test(emulate_all_raster 0 "raster_lights +[1-9][0-9]*\ncalligraphic_lights +0\n"
   emulate --channels 1 --mode raster --exr ${EMU_OUT}/raster.exr)
 caligo_cli_test(emulate_bad_mode 2 "--mode: vector not in"

@@ -171,6 +171,19 @@ TEST(MeasureLights, KnownLightsComeBackAndBlendsAreFlagged) {
   std::vector<DrawnLight> bad = drawn;
   bad[0].sigma_px = 0.0;
   EXPECT_THROW(measure_lights(lit, dark, bad, icao), std::invalid_argument);
+  // A light the firmware cut, sent where light 0 shines: counted, delivering nothing, unseen —
+  // and not fitted, so light 0 keeps all of its light.
+  std::vector<DrawnLight> with_cut = drawn;
+  DrawnLight cut = drawn[0];
+  cut.id = 99, cut.cut = true, cut.sigma_px = 0.0;  // no footprint needed: it was not drawn
+  with_cut.push_back(cut);
+  const std::vector<LightMeasurement> mc = measure_lights(lit, dark, with_cut, icao);
+  ASSERT_EQ(mc.size(), with_cut.size());
+  EXPECT_TRUE(mc.back().cut);
+  EXPECT_FALSE(mc.back().seen);
+  EXPECT_EQ(mc.back().delivered_lx, 0.0);
+  EXPECT_TRUE(mc[0].resolved);
+  EXPECT_NEAR(mc[0].delivered_lx / put[0].lx, 1.0, 2e-3);
 }
 
 // Same inputs, bit-identical frames, whatever the decoding threads.
@@ -189,8 +202,8 @@ TEST(HybridEmulator, DeterministicWhateverTheThreadCount) {
                          calligraphic::default_projector(), icao, one);
   const HybridEmulator b(scene, test::channels_for(display, 1), display,
                          calligraphic::default_projector(), icao, two);
-  const EmulatedFrame fa = a.emulate(c, eye, DrawMode::mixed, 7);
-  const EmulatedFrame fb = b.emulate(c, eye, DrawMode::mixed, 7);
+  const EmulatedFrame fa = a.emulate(c, eye, DrawMode::split, 7);
+  const EmulatedFrame fb = b.emulate(c, eye, DrawMode::split, 7);
   ASSERT_EQ(fa.channels.size(), 1u);
   const auto la = fa.channels[0].composite.luminance(), lb = fb.channels[0].composite.luminance();
   EXPECT_TRUE(std::equal(la.begin(), la.end(), lb.begin(), lb.end()));

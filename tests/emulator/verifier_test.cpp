@@ -1,4 +1,4 @@
-// The verifier's acceptance: on the emulated hybrid display, in all three modes, the farthest
+// The verifier's acceptance: on the emulated hybrid display, in all four modes, the farthest
 // seen edge light stands within one light spacing of the RVR set, and each light delivers the
 // same illuminance whichever path drew it.
 #include "caligo/emulator/verifier.hpp"
@@ -38,7 +38,7 @@ TEST_P(OnTheEmulatedDisplay, EveryModeShowsTheRvrAndTheSameEnergies) {
   ASSERT_EQ(c.extinction.governing, GoverningLaw::allard);
   const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
   const Verification v = verify(emu, c, eye, in.rvr.value());
-  ASSERT_EQ(v.modes.size(), 3u);
+  ASSERT_EQ(v.modes.size(), 4u);
   for (const ModeVerification& m : v.modes) {
     SCOPED_TRACE(std::string(to_string(m.mode)));
     EXPECT_GT(m.lights_seen, 10);
@@ -47,11 +47,24 @@ TEST_P(OnTheEmulatedDisplay, EveryModeShowsTheRvrAndTheSameEnergies) {
   }
   EXPECT_EQ(v.modes[0].calligraphic_lights, 0);
   EXPECT_EQ(v.modes[1].raster_lights, 0);
-  EXPECT_GT(v.modes[2].raster_lights, 0);
   EXPECT_GT(v.modes[2].calligraphic_lights, 0);
+  EXPECT_GT(v.modes[3].raster_lights, 0);
+  EXPECT_GT(v.modes[3].calligraphic_lights, 0);
+  // Mixed takes the scheduler's own paths (odd ids on the beam too), split holds odd ids raster.
+  int odd_beam_mixed = 0, odd_beam_split = 0;
+  for (const LightMeasurement& l : v.modes[2].lights) {
+    odd_beam_mixed += l.id % 2 == 1 && l.path == DisplayPath::calligraphic;
+  }
+  for (const LightMeasurement& l : v.modes[3].lights) {
+    odd_beam_split += l.id % 2 == 1 && l.path == DisplayPath::calligraphic;
+  }
+  EXPECT_GT(odd_beam_mixed, 5);
+  EXPECT_EQ(odd_beam_split, 0);
+  for (const ModeVerification& m : v.modes) EXPECT_EQ(m.lights_cut, 0) << to_string(m.mode);
   EXPECT_GE(v.compared, 10);
   EXPECT_LE(v.max_energy_error, 0.02);
   EXPECT_LE(v.mixed_max_energy_error, 0.02);
+  EXPECT_LE(v.split_max_energy_error, 0.02);
   EXPECT_TRUE(v.beam_keeps_rising);
   EXPECT_TRUE(v.pass);
 }

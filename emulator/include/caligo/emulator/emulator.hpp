@@ -11,8 +11,10 @@
 //
 // Modes: `raster` draws every light raster (no projector), `calligraphic` every light
 // calligraphic (the projector draws the whole field, as a calligraphic-only display would),
-// `mixed` what the scheduler assigns with the projector's own field budget, every light of odd
-// id held to the raster path so that both paths draw side by side.
+// `mixed` the hybrid display as it runs (the scheduler's own path for every light, the
+// projector's field budget), and `split` the same with every light of odd id held to the raster
+// path, so that both paths draw side by side in every group of lights whatever the budget
+// leaves to the beam.
 #pragma once
 
 #include <cstdint>
@@ -34,9 +36,10 @@
 
 namespace caligo::emulator {
 
-enum class DrawMode : std::uint8_t { raster, calligraphic, mixed };
-inline constexpr DrawMode kDrawModes[] = {DrawMode::raster, DrawMode::calligraphic,
-                                          DrawMode::mixed};
+enum class DrawMode : std::uint8_t { raster, calligraphic, mixed, split };
+inline constexpr DrawMode kDrawModes[] = {DrawMode::raster, DrawMode::calligraphic, DrawMode::mixed,
+                                          DrawMode::split};
+inline constexpr std::size_t kDrawModeCount = 4;
 std::string_view to_string(DrawMode m);
 DrawMode parse_draw_mode(std::string_view text);  // std::invalid_argument naming the choices
 
@@ -56,6 +59,9 @@ struct DrawnLight {
   double background_cd_m2 = 0.0;  // the displayed background its path drew it against
   double target_lx = 0.0;         // raster: the splat's; calligraphic: the beam setting's
   bool clipped = false;           // V beyond its path's ceiling
+  // In the field the host sent, but cut by the projector's firmware (its beam time ran past the
+  // budget): not drawn, so not seen — counted, never dropped.
+  bool cut = false;
 };
 
 struct ChannelEmulation {
@@ -123,7 +129,7 @@ class HybridEmulator {
   calligraphic::CalligraphicProjector projector_;
   const ThresholdModel& threshold_;
   EmulatorOptions options_;
-  std::unique_ptr<ModeState> modes_[3];  // by DrawMode
+  std::unique_ptr<ModeState> modes_[kDrawModeCount];  // by DrawMode
 };
 
 }  // namespace caligo::emulator

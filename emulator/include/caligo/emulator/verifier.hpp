@@ -10,7 +10,8 @@
 // separate from its neighbours' (variance inflation above 4: the noise on it doubled) is
 // reported unresolved and left out of visibility decisions. Its background B_d is the lights-off
 // display averaged over its footprint; its delivered visibility V_d = ΔE / E_t(B_d) with the
-// threshold model the display is calibrated to; it is seen when V_d ≥ 1.
+// threshold model the display is calibrated to; it is seen when V_d ≥ 1. A light the projector's
+// firmware cut from its field is measured as what it is: not drawn, delivering nothing, unseen.
 #pragma once
 
 #include <array>
@@ -40,7 +41,8 @@ struct LightMeasurement {
   bool clipped = false;               // beyond its path's ceiling
   bool resolved = false;
   bool seen = false;
-  int group = 0;  // lights fitted together share a group number
+  bool cut = false;  // cut from the field by the firmware: delivered nothing
+  int group = 0;     // lights fitted together share a group number
 };
 
 // Measures every drawn light of one channel. `lit` and `dark` are the display with and without
@@ -56,6 +58,7 @@ struct ModeVerification {
   std::vector<LightMeasurement> lights;  // every channel's, by channel then drawing order
   std::array<double, kLightKindCount> farthest_seen_m{};  // 0 where none is seen
   int lights_drawn = 0, lights_seen = 0, lights_unresolved = 0;
+  int lights_cut = 0;  // sent but cut by the firmware (among lights_drawn, never seen)
   int raster_lights = 0, calligraphic_lights = 0, shed_to_raster = 0;
   double beam_used_s = 0.0, beam_budget_s = 0.0;  // the busiest channel's
   bool beam_overrun = false;
@@ -85,26 +88,27 @@ struct Verification {
   double rvr_set_m = 0.0;
   bool lights_govern = true;  // Allard's law sets the RVR (else the light check is not made)
   double edge_spacing_m = 60.0;
-  std::vector<ModeVerification> modes;       // raster, calligraphic, mixed
+  std::vector<ModeVerification> modes;       // raster, calligraphic, mixed, split
   std::vector<LightComparison> comparisons;  // raster vs calligraphic, by light id
   int compared = 0;
-  double max_energy_error = 0.0;        // over the compared lights
-  double mixed_max_energy_error = 0.0;  // mixed vs the single-path mode of each light's path
+  double max_energy_error = 0.0;  // over the compared lights
+  // Mixed and split, each light against the single-path mode of the path it took.
+  double mixed_max_energy_error = 0.0, split_max_energy_error = 0.0;
   // Lights beyond the raster ceiling but within the beam's: the beam must deliver more.
   int above_raster_ceiling = 0;
   bool beam_keeps_rising = true;
   bool energy_pass = false;
-  std::array<bool, 3> rvr_pass{};  // by mode
+  std::array<bool, kDrawModeCount> rvr_pass{};  // by mode
   bool pass = false;
 };
 
-// Runs the three modes at these conditions and compares them.
+// Runs the four modes at these conditions and compares them.
 Verification verify(const HybridEmulator& emulator, const Conditions& conditions,
                     const EyePoint& eye, double rvr_set_m, std::uint64_t frame_number = 0,
                     VerificationLimits limits = {});
 
-// The same from frames already emulated at those conditions: raster, calligraphic and mixed, in
-// that order, each with its dark frame (std::invalid_argument otherwise).
+// The same from frames already emulated at those conditions: raster, calligraphic, mixed and
+// split, in that order, each with its dark frame (std::invalid_argument otherwise).
 Verification verify_frames(std::span<const EmulatedFrame> frames, const ThresholdModel& threshold,
                            const Conditions& conditions, double rvr_set_m,
                            VerificationLimits limits = {});
