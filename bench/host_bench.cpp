@@ -2,10 +2,14 @@
 // for the default airport at CAT II (1200 ft, ICAO, night) with 1 000 000 more lights 20–60 km
 // away, against its first stage alone in the same run (the scheduler: the floor the rest of the
 // frame adds to). Target: ≤ 1 ms a channel (issue 14).
+// With the CPU raster video at 1920 × 1200 (surfaces, fog, lights, tone map, dither; by day, so
+// the surfaces are lit), one thread, against the floor of writing the frame's floats once and
+// converting them to 8 bits once. Target: ≤ 16.7 ms a channel (issue 14).
 // Run: build/release/bench/caligo_host_bench --benchmark_min_time=0.2 --benchmark_repetitions=5
 //      --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -51,7 +55,21 @@ struct Bench {
     }
     host = std::make_unique<host::HybridHost>(scene, ch, display, calligraphic::default_projector(),
                                               icao);
+    // The video host: a 1920 x 1200 display, by day in CAT II fog.
+    video_display.height_px = 1200;
+    std::vector<Channel> vch = side_by_side_channels(1, video_display.horizontal_fov_deg);
+    for (Channel& c : vch) {
+      c.width_px = video_display.width_px, c.height_px = video_display.height_px;
+      c.vertical_fov_deg = video_display.vertical_fov_deg();
+    }
+    video_host = std::make_unique<host::HybridHost>(scene, vch, video_display,
+                                                    calligraphic::default_projector(), icao);
+    in.background = CandelaPerM2(1000.0);
+    day = resolve_conditions(scene, icao, in);
   }
+  raster::DisplayProfile video_display = raster::default_display();
+  std::unique_ptr<host::HybridHost> video_host;
+  Conditions day;
 };
 const Bench& bench() {
   static const Bench b;
@@ -81,6 +99,54 @@ void BM_HostFrame_NoVideo(benchmark::State& state, bool on_runway) {
 }
 BENCHMARK_CAPTURE(BM_HostFrame_NoVideo, approach_1km, false)->Unit(benchmark::kMicrosecond);
 BENCHMARK_CAPTURE(BM_HostFrame_NoVideo, runway, true)->Unit(benchmark::kMicrosecond);
+
+// The floor of a video frame: every float of the frame written once, and once converted to 8 bits.
+void BM_VideoFrame_Floor(benchmark::State& state) {
+  const Bench& b = bench();
+  const std::size_t n = static_cast<std::size_t>(b.video_display.width_px) *
+                        static_cast<std::size_t>(b.video_display.height_px);
+  std::vector<float> frame(n);
+  std::vector<std::uint8_t> video(n);
+  float level = 0.25f;
+  for (auto _ : state) {
+    std::fill(frame.begin(), frame.end(), level);
+    for (std::size_t i = 0; i < n; ++i) {
+      video[i] = static_cast<std::uint8_t>(std::min(frame[i] * 255.0f, 255.0f));
+    }
+    benchmark::DoNotOptimize(video.data());
+    level = level < 0.9f ? level + 0.01f : 0.25f;
+  }
+}
+BENCHMARK(BM_VideoFrame_Floor)->Unit(benchmark::kMillisecond);
+
+// The whole frame with its video, frame after frame; the stages' medians as counters (ms).
+void BM_HostFrame_Video(benchmark::State& state, bool on_runway) {
+  const Bench& b = bench();
+  const EyePoint& eye = on_runway ? b.runway : b.approach;
+  host::HostFrame previous = b.video_host->frame(b.day, eye, 0, nullptr, true);
+  host::HostFrame spare = b.video_host->frame(b.day, eye, 0, nullptr, true);
+  std::uint64_t n = 1;
+  std::vector<double> surfaces, lights, video;
+  for (auto _ : state) {
+    // As the frame loop runs: the frame before last lends this one its buffers.
+    host::HostFrame f = b.video_host->frame(b.day, eye, n++, &previous, true, &spare);
+    benchmark::DoNotOptimize(f.channels[0].raster->video.data());
+    surfaces.push_back(f.channels[0].raster->surfaces_s);
+    lights.push_back(f.channels[0].raster->lights_s);
+    video.push_back(f.channels[0].raster->video_s);
+    spare = std::move(previous);
+    previous = std::move(f);
+  }
+  const auto median_ms = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : 1e3 * v[v.size() / 2];
+  };
+  state.counters["surfaces_ms"] = median_ms(surfaces);
+  state.counters["lights_ms"] = median_ms(lights);
+  state.counters["video_ms"] = median_ms(video);
+}
+BENCHMARK_CAPTURE(BM_HostFrame_Video, approach_1km, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_HostFrame_Video, runway, true)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -19,3 +19,8 @@ target_link_libraries(caligo_raster
 # neither changes a result bit (no fast-math: IEEE operations, no contraction).
 set_source_files_properties(src/renderer.cpp src/dither.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+
+# The surface rays are shaded a row at a time in branch-free loops the compiler vectorises: sqrt
+# of a non-negative never sets errno, and no FP exception is looked at, so neither needs to hold
+# the loops back (the values are IEEE's either way; -ffp-contract=off still holds).
+set_source_files_properties(src/surfaces.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")

@@ -70,7 +70,7 @@ LoopSummary run_frames(const HybridHost& host, const Scene& scene, const Thresho
   const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
   std::optional<ConditionInputs> in;
   Conditions conditions;
-  std::optional<HostFrame> previous;
+  std::optional<HostFrame> previous, spare;  // spare: the frame before last, its buffers reused
   std::vector<double> schedule_s, background_s, field_s, raster_s, send_s, frame_s;
   const auto start = Clock::now();
   for (long long k = 0; k < options.frames; ++k) {
@@ -89,8 +89,9 @@ LoopSummary run_frames(const HybridHost& host, const Scene& scene, const Thresho
     lf.number = k;
     lf.t_s = t;
     lf.eye = trajectory.at(t);
-    HostFrame f = host.frame(conditions, lf.eye, static_cast<std::uint64_t>(k),
-                             previous ? &*previous : nullptr, options.video);
+    HostFrame f =
+        host.frame(conditions, lf.eye, static_cast<std::uint64_t>(k),
+                   previous ? &*previous : nullptr, options.video, spare ? &*spare : nullptr);
     lf.send_s = send_fields(links, f, options.field_wait);
     lf.inputs = &*in;
     lf.conditions = &conditions;
@@ -102,6 +103,7 @@ LoopSummary run_frames(const HybridHost& host, const Scene& scene, const Thresho
     raster_s.push_back(f.stage_s.surfaces + f.stage_s.lights + f.stage_s.video);
     send_s.push_back(lf.send_s);
     frame_s.push_back(seconds_since(frame_start));
+    spare = std::move(previous);
     previous = std::move(f);
     out.frames = k + 1;
     if (options.realtime) {

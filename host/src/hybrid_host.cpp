@@ -120,7 +120,7 @@ HybridHost::HybridHost(const Scene& scene, std::vector<Channel> channels,
 }
 
 HostFrame HybridHost::frame(const Conditions& conditions, const EyePoint& eye, std::uint64_t number,
-                            const HostFrame* previous, bool video) const {
+                            const HostFrame* previous, bool video, HostFrame* recycle) const {
   HostFrame out;
   out.number = number;
   auto t0 = Clock::now();
@@ -182,7 +182,14 @@ HostFrame HybridHost::frame(const Conditions& conditions, const EyePoint& eye, s
     }
 
     if (video) {
-      hc.raster = renderer_.render(ch, eye, rc, hc.raster_lights, number, hc.calligraphic_lights);
+      if (recycle != nullptr && k < recycle->channels.size() && recycle->channels[k].raster) {
+        hc.raster = std::move(recycle->channels[k].raster);
+        recycle->channels[k].raster.reset();
+        renderer_.render_into(*hc.raster, ch, eye, rc, hc.raster_lights, number,
+                              hc.calligraphic_lights);
+      } else {
+        hc.raster = renderer_.render(ch, eye, rc, hc.raster_lights, number, hc.calligraphic_lights);
+      }
       out.stage_s.surfaces += hc.raster->surfaces_s;
       out.stage_s.lights += hc.raster->lights_s;
       out.stage_s.video += hc.raster->video_s;

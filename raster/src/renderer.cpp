@@ -151,8 +151,6 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
                                     std::span<const ScheduledLight> lights,
                                     std::uint64_t frame_number,
                                     std::span<const ScheduledLight> overlay) const {
-  conditions.validate();
-  check_channel(channel);
   ChannelFrame out{HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
                             channel.vertical_fov_deg),
                    HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
@@ -160,6 +158,31 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
                    {},
                    {},
                    {}};
+  render_into(out, channel, eye, conditions, lights, frame_number, overlay);
+  return out;
+}
+
+void RasterRenderer::render_into(ChannelFrame& out, const Channel& channel, const EyePoint& eye,
+                                 const RasterConditions& conditions,
+                                 std::span<const ScheduledLight> lights, std::uint64_t frame_number,
+                                 std::span<const ScheduledLight> overlay) const {
+  conditions.validate();
+  check_channel(channel);
+  // Every pixel of both frames and of the video is written below: reused buffers need no
+  // clearing, only the right size and fields of view.
+  const HdrFrame shape(1, 1, channel.horizontal_fov_deg, channel.vertical_fov_deg);
+  for (HdrFrame* f : {&out.scene, &out.display}) {
+    if (f->width() != channel.width_px || f->height() != channel.height_px ||
+        f->tan_half_horizontal() != shape.tan_half_horizontal() ||
+        f->tan_half_vertical() != shape.tan_half_vertical()) {
+      *f = HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
+                    channel.vertical_fov_deg);
+    }
+  }
+  out.splats.clear();
+  out.overlay_background_cd_m2.clear();
+  out.raster_lights = out.clipped_lights = 0;
+  out.video_out_of_range = 0;
 
   // Surfaces and fog, scene-referred; the display frame is the same scaled by s (both E and L_h
   // scale, so L = ρ E/π e^-σd + L_h (1 - e^-σd) scales), then the toe.
@@ -224,7 +247,6 @@ ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
       dither_to_8bit(out.display.luminance(), out.display.width(), out.display.height(),
                      display_.eotf, frame_number, out.video);
   out.video_s = seconds_since(t0);
-  return out;
 }
 
 }  // namespace caligo::raster

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -199,56 +200,222 @@ double SurfaceRenderer::ground_reflectance(double east_m, double north_m) const 
   return materials_.ground;
 }
 
-CandelaPerM2 SurfaceRenderer::luminance(const EyePoint& eye, const double dir[3],
-                                        const SurfaceLighting& lit) const {
-  const double len = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-  double t_hit = std::numeric_limits<double>::infinity();
-  double rho = 0.0, shade = 0.0;  // reflectance, and the share of E on the surface hit
+namespace {
+
+// e^z for z <= 0 (clamped at -700, where e^z < 1e-304 is nothing next to the airlight): z = k ln2 +
+// r with |r| <= ln2 / 2, k rounded to nearest by the 1.5 * 2^52 shift and ln2 split so that k ln2
+// is exact (fdlibm's ln2_hi / ln2_lo); e^r by its Taylor series to r^12 (relative error below
+// 1e-14); 2^k built in the exponent bits. Branch-free, so that a row of rays vectorises, and the
+// same bits for one ray alone or in a row.
+inline double exp_nonpositive(double z) {
+  z = z < -700.0 ? -700.0 : z;
+  constexpr double kShift = 0x1.8p52;
+  const double kd = z * 1.4426950408889634074 + kShift;
+  const double k = kd - kShift;
+  const double r = (z - k * 6.93147180369123816490e-01) - k * 1.90821492927058770002e-10;
+  double p = 1.0 / 479001600.0;  // 1/12!
+  p = p * r + 1.0 / 39916800.0;
+  p = p * r + 1.0 / 3628800.0;
+  p = p * r + 1.0 / 362880.0;
+  p = p * r + 1.0 / 40320.0;
+  p = p * r + 1.0 / 5040.0;
+  p = p * r + 1.0 / 720.0;
+  p = p * r + 1.0 / 120.0;
+  p = p * r + 1.0 / 24.0;
+  p = p * r + 1.0 / 6.0;
+  p = p * r + 0.5;
+  p = p * r + 1.0;
+  p = p * r + 1.0;
+  // kd's low mantissa bits hold k (two's complement): k + 1023 in the exponent field.
+  const std::uint64_t bits = (std::bit_cast<std::uint64_t>(kd) + 1023u) << 52;
+  return p * std::bit_cast<double>(bits);
+}
+
+}  // namespace
+
+// A run of rays, each shaded in closed form (the header's formulas) in three passes over the
+// run: the rays and where they meet the ground (branch-free, vectorised), what they meet there
+// (runway, marking, ground, target: branchy, one ray at a time), the fog (branch-free). A ray's
+// result depends on its own direction alone, so the same ray gives the same bits in any run.
+struct SurfaceRenderer::Rays {
+  std::vector<double> dx, dy, dz, len, t, rho, shade, out, acc, ge, gn;
+  // The image-plane u of every ray of a row (the same for every row), for the run it was made for.
+  std::vector<double> u;
+  int u_x0 = -1, u_count = -1, u_samples = -1, u_width = -1;
+  double u_tan = 0.0;
+  std::vector<std::int8_t> half;  // the runway half a ground ray meets, -1 none
+  void resize(std::size_t n) {
+    for (auto* v : {&dx, &dy, &dz, &len, &t, &rho, &shade, &out, &ge, &gn}) v->resize(n);
+    half.resize(n);
+  }
+};
+
+// Cloned for AVX-512 and AVX2 (chosen at load time by the CPU): wider vectors, the same IEEE
+// operations (no FMA), so the same bits on every machine.
+[[gnu::target_clones("avx512f", "avx2", "default")]] void SurfaceRenderer::shade_rays(
+    const EyePoint& eye, const SurfaceLighting& lit, Rays& r, std::size_t n) const {
   const double height = eye.up_m - ground_up_m_;
-  if (dir[2] < 0.0 && height > 0.0) {
-    t_hit = height / -dir[2];
-    rho = ground_reflectance(eye.east_m + t_hit * dir[0], eye.north_m + t_hit * dir[1]);
-    shade = 1.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  double* __restrict t = r.t.data();  // (t, len, ...: the rays' own arrays, never aliased)
+  double* __restrict len = r.len.data();
+  const double* __restrict dx = r.dx.data();
+  const double* __restrict dy = r.dy.data();
+  const double* __restrict dz = r.dz.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    len[i] = std::sqrt(dx[i] * dx[i] + dy[i] * dy[i] + dz[i] * dz[i]);
+    const double hit = height / -dz[i];
+    t[i] = (dz[i] < 0.0) & (height > 0.0) ? hit : inf;
+  }
+  // What the ground rays meet: ground_reflectance's tests for every runway half, branch-free
+  // (the first half that holds the point wins, as there), then the markings of the points on a
+  // runway, one at a time.
+  double* __restrict rho = r.rho.data();
+  double* __restrict shade = r.shade.data();
+  double* __restrict ge = r.ge.data();
+  double* __restrict gn = r.gn.data();
+  std::int8_t* __restrict half = r.half.data();
+  const double ground = materials_.ground;
+  const double eye_e = eye.east_m, eye_n = eye.north_m;  // locals: no aliasing with the rows
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool hit = t[i] != inf;
+    ge[i] = eye_e + t[i] * dx[i];
+    gn[i] = eye_n + t[i] * dy[i];
+    rho[i] = hit ? ground : 0.0;
+    shade[i] = hit ? 1.0 : 0.0;
+  }
+  std::fill(half, half + n, std::int8_t{-1});
+  for (std::size_t k = halves_.size(); k-- > 0;) {
+    const RunwayHalf& h = halves_[k];
+    const double half_length = h.length_m / 2.0, half_width = h.width_m / 2.0;
+    const double he = h.east_m, hn = h.north_m, al0 = h.along[0], al1 = h.along[1],
+                 ac0 = h.across[0], ac1 = h.across[1];
+    const auto mark = static_cast<std::int8_t>(k);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double de = ge[i] - he, dn = gn[i] - hn;
+      const double a = de * al0 + dn * al1;
+      const double c = de * ac0 + dn * ac1;
+      const bool on = (t[i] != inf) & (a >= 0.0) & (a < half_length) & (std::fabs(c) < half_width);
+      half[i] = on ? mark : half[i];
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (half[i] < 0) continue;
+    const RunwayHalf& h = halves_[static_cast<std::size_t>(half[i])];
+    const double de = ge[i] - h.east_m, dn = gn[i] - h.north_m;
+    rho[i] = marking_or_runway(h, de * h.along[0] + dn * h.along[1],
+                               de * h.across[0] + dn * h.across[1]);
   }
   for (const VerificationTarget& tg : targets_) {
     const double f = tg.facing_deg * kDeg;
-    const double n[2] = {std::sin(f), std::cos(f)};
-    const double denom = dir[0] * n[0] + dir[1] * n[1];
-    if (denom == 0.0) continue;
-    const double t = ((tg.east_m - eye.east_m) * n[0] + (tg.north_m - eye.north_m) * n[1]) / denom;
-    if (!(t > 0.0) || t >= t_hit) continue;
-    const double pe = eye.east_m + t * dir[0] - tg.east_m,
-                 pn = eye.north_m + t * dir[1] - tg.north_m;
-    const double lateral = pe * n[1] - pn * n[0];
-    const double up = eye.up_m + t * dir[2] - ground_up_m_;
-    if (std::fabs(lateral) <= tg.width_m / 2.0 && up >= 0.0 && up <= tg.height_m) {
-      t_hit = t, rho = tg.reflectance, shade = 0.5;
+    const double nv[2] = {std::sin(f), std::cos(f)};
+    for (std::size_t i = 0; i < n; ++i) {
+      const double denom = dx[i] * nv[0] + dy[i] * nv[1];
+      if (denom == 0.0) continue;
+      const double d =
+          ((tg.east_m - eye.east_m) * nv[0] + (tg.north_m - eye.north_m) * nv[1]) / denom;
+      if (!(d > 0.0) || d >= t[i]) continue;
+      const double pe = eye.east_m + d * dx[i] - tg.east_m,
+                   pn = eye.north_m + d * dy[i] - tg.north_m;
+      const double lateral = pe * nv[1] - pn * nv[0];
+      const double up = eye.up_m + d * dz[i] - ground_up_m_;
+      if (std::fabs(lateral) <= tg.width_m / 2.0 && up >= 0.0 && up <= tg.height_m) {
+        t[i] = d, rho[i] = tg.reflectance, shade[i] = 0.5;
+      }
     }
   }
-  const double lh = lit.horizon.value();
-  if (!std::isfinite(t_hit)) return CandelaPerM2(lh);
-  const double l0 = rho * shade * lit.ambient.value() / kPi;
-  const double tr = std::exp(-lit.sigma.value() * t_hit * len);
-  return CandelaPerM2(l0 * tr + lh * (1.0 - tr));
+  const double lh = lit.horizon.value(), ambient = lit.ambient.value(), sigma = lit.sigma.value();
+  double* __restrict out = r.out.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool sky = t[i] == inf;
+    const double l0 = rho[i] * shade[i] * ambient / kPi;
+    const double tr = exp_nonpositive(-sigma * (sky ? 0.0 : t[i]) * len[i]);
+    const double l = l0 * tr + lh * (1.0 - tr);
+    out[i] = sky ? lh : l;
+  }
+}
+
+CandelaPerM2 SurfaceRenderer::luminance(const EyePoint& eye, const double dir[3],
+                                        const SurfaceLighting& lit) const {
+  Rays r;
+  r.resize(1);
+  r.dx[0] = dir[0], r.dy[0] = dir[1], r.dz[0] = dir[2];
+  shade_rays(eye, lit, r, 1);
+  return CandelaPerM2(r.out[0]);
+}
+
+void SurfaceRenderer::row(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
+                          const SurfaceLighting& lighting, int y, int x0, int count, int samples,
+                          Rays& rays, float* out) const {
+  const int w = plane.width_px, h = plane.height_px;
+  const double th = plane.tan_half_horizontal, tv = plane.tan_half_vertical;
+  const double inv_n = 1.0 / samples, inv_count = 1.0 / (samples * samples);
+  const auto ns = static_cast<std::size_t>(samples);
+  const std::size_t n = static_cast<std::size_t>(count) * ns;
+  rays.resize(n);
+  rays.acc.assign(static_cast<std::size_t>(count), 0.0);
+  double* __restrict acc = rays.acc.data();
+  // Without roll the right vector is level: u * right_z adds nothing, so every ray of a sub-row
+  // has the same dz, and a sub-row that does not look down meets nothing but sky (when there are
+  // no targets standing in it): each of its rays is L_h, added as the rays would be.
+  const bool level = view.right[2] == 0.0 && targets_.empty();
+  const double height = eye.up_m - ground_up_m_;
+  for (int sy = 0; sy < samples; ++sy) {
+    const double v = (1.0 - 2.0 * (y + (sy + 0.5) * inv_n) / h) * tv;
+    const double row_dz = view.forward[2] + 0.0 + v * view.up[2];
+    if (level && !(row_dz < 0.0 && height > 0.0)) {
+      const double lh = lighting.horizon.value();
+      for (int x = 0; x < count; ++x) {
+        for (int sx = 0; sx < samples; ++sx) acc[x] += lh;
+      }
+      continue;
+    }
+    if (rays.u_x0 != x0 || rays.u_count != count || rays.u_samples != samples ||
+        rays.u_width != w || rays.u_tan != th) {
+      rays.u.resize(n);
+      for (int x = 0; x < count; ++x) {
+        for (int sx = 0; sx < samples; ++sx) {
+          rays.u[static_cast<std::size_t>(x) * ns + static_cast<std::size_t>(sx)] =
+              (-1.0 + 2.0 * ((x0 + x) + (sx + 0.5) * inv_n) / w) * th;
+        }
+      }
+      rays.u_x0 = x0, rays.u_count = count, rays.u_samples = samples, rays.u_width = w;
+      rays.u_tan = th;
+    }
+    double* __restrict dx = rays.dx.data();
+    double* __restrict dy = rays.dy.data();
+    double* __restrict dz = rays.dz.data();
+    const double* __restrict us = rays.u.data();
+    const double* __restrict l = rays.out.data();
+    const double f0 = view.forward[0], f1 = view.forward[1], f2 = view.forward[2];
+    const double r0 = view.right[0], r1 = view.right[1], r2 = view.right[2];
+    const double vu0 = v * view.up[0], vu1 = v * view.up[1], vu2 = v * view.up[2];
+    for (std::size_t i = 0; i < n; ++i) {
+      dx[i] = f0 + us[i] * r0 + vu0;
+      dy[i] = f1 + us[i] * r1 + vu1;
+      dz[i] = f2 + us[i] * r2 + vu2;
+    }
+    shade_rays(eye, lighting, rays, n);
+    if (samples == 1) {
+      for (int x = 0; x < count; ++x) acc[x] += l[x];
+      continue;
+    }
+    for (int x = 0; x < count; ++x) {
+      for (int sx = 0; sx < samples; ++sx) {
+        acc[x] += l[static_cast<std::size_t>(x) * ns + static_cast<std::size_t>(sx)];
+      }
+    }
+  }
+  for (int x = 0; x < count; ++x) {
+    out[x] = static_cast<float>(acc[static_cast<std::size_t>(x)] * inv_count);
+  }
 }
 
 float SurfaceRenderer::pixel(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
                              const SurfaceLighting& lighting, int x, int y, int samples) const {
-  const int w = plane.width_px, h = plane.height_px;
-  const double th = plane.tan_half_horizontal, tv = plane.tan_half_vertical;
-  const double inv_n = 1.0 / samples, inv_count = 1.0 / (samples * samples);
-  double sum = 0.0;
-  for (int sy = 0; sy < samples; ++sy) {
-    const double v = (1.0 - 2.0 * (y + (sy + 0.5) * inv_n) / h) * tv;
-    for (int sx = 0; sx < samples; ++sx) {
-      const double u = (-1.0 + 2.0 * (x + (sx + 0.5) * inv_n) / w) * th;
-      const double dir[3] = {view.forward[0] + u * view.right[0] + v * view.up[0],
-                             view.forward[1] + u * view.right[1] + v * view.up[1],
-                             view.forward[2] + u * view.right[2] + v * view.up[2]};
-      sum += luminance(eye, dir, lighting).value();
-    }
-  }
-  return static_cast<float>(sum * inv_count);
+  Rays rays;
+  float out = 0.0f;
+  row(plane, view, eye, lighting, y, x, 1, samples, rays, &out);
+  return out;
 }
 
 void SurfaceRenderer::render(HdrFrame& frame, const ViewBasis& view, const EyePoint& eye,
@@ -258,10 +425,9 @@ void SurfaceRenderer::render(HdrFrame& frame, const ViewBasis& view, const EyePo
     throw std::invalid_argument("surfaces: samples per axis must lie in 1..8");
   }
   const ImagePlane plane = frame.plane();
+  Rays rays;
   for (int y = 0; y < frame.height(); ++y) {
-    for (int x = 0; x < frame.width(); ++x) {
-      frame.at(x, y) = pixel(plane, view, eye, lighting, x, y, samples);
-    }
+    row(plane, view, eye, lighting, y, 0, frame.width(), samples, rays, &frame.at(0, y));
   }
 }
 

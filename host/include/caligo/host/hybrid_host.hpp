@@ -97,9 +97,11 @@ class HybridHost {
   // One frame at `eye` under `conditions`; `number` is the dither's temporal step. `previous`,
   // the frame before (when keep_beam_order), seeds the beam order. `video`: render the raster
   // frame (else only the backgrounds under the beam are read, and `raster` stays empty).
+  // `recycle`: a frame done with (the one before `previous`), whose video buffers this frame
+  // takes over — the same bits as fresh ones, without a fresh frame's page faults.
   [[nodiscard]] HostFrame frame(const Conditions& conditions, const EyePoint& eye,
                                 std::uint64_t number, const HostFrame* previous = nullptr,
-                                bool video = true) const;
+                                bool video = true, HostFrame* recycle = nullptr) const;
 
   // The frame's schedule alone (step 1, with this host's channels and their budgets).
   [[nodiscard]] FrameSchedule schedule(const Conditions& conditions, const EyePoint& eye) const;

@@ -99,6 +99,11 @@ class RasterRenderer {
                                     const RasterConditions& conditions,
                                     std::span<const ScheduledLight> lights, std::uint64_t frame,
                                     std::span<const ScheduledLight> overlay = {}) const;
+  // The same into `out`, whose buffers are reused when they have the channel's size (a frame
+  // loop renders into the frame before last: fresh memory costs page faults every frame).
+  void render_into(ChannelFrame& out, const Channel& channel, const EyePoint& eye,
+                   const RasterConditions& conditions, std::span<const ScheduledLight> lights,
+                   std::uint64_t frame, std::span<const ScheduledLight> overlay = {}) const;
 
   // The displayed background B_d at each of `overlay`'s lights without rendering the frame: the
   // surfaces of those pixels alone, through the same tone map and toe, the same bits as

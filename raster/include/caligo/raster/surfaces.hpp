@@ -84,6 +84,13 @@ class SurfaceRenderer {
     std::vector<int> number;  // designation digits, left to right
   };
   [[nodiscard]] double marking_or_runway(const RunwayHalf& h, double a, double c) const;
+  struct Rays;
+  // Shades rays 0..n-1 of `rays` (their directions set) into rays.out.
+  void shade_rays(const EyePoint& eye, const SurfaceLighting& lit, Rays& rays, std::size_t n) const;
+  // Pixels x0 .. x0 + count - 1 of row y into out[0 .. count - 1].
+  void row(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
+           const SurfaceLighting& lighting, int y, int x0, int count, int samples, Rays& rays,
+           float* out) const;
 
   SurfaceMaterials materials_;
   std::vector<VerificationTarget> targets_;
