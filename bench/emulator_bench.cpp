@@ -2,13 +2,20 @@
 // 4000 calligraphic dwells (as the firmware's beam sequencer emits them) added as Gaussian spots
 // — what `caligo emulate` does per channel and field (issue 8 asks <= 10 ms on two threads).
 // Floor in the same run: a plain copy of the same float frame (the memory traffic of writing it).
+// And the whole `emulate` frame of one 1920 x 1080 channel of the default display (CAT II by
+// night, mixed): the host frame with its video, the list through the protocol into the firmware,
+// the video decoded over the eye's 8 integration fields, the beam added, and the lights-off frame
+// the verifier needs — each stage's median as a counter (ms).
 // Run:
 //   build/release/bench/caligo_emulator_bench --benchmark_min_time=0.2
 //     --benchmark_repetitions=6 --benchmark_enable_random_interleaving=true
 //     --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -16,12 +23,21 @@
 #include <vector>
 
 #include "caligo/calligraphic/projector.hpp"
+#include "caligo/core/conditions.hpp"
 #include "caligo/emulator/display_emulation.hpp"
+#include "caligo/emulator/emulator.hpp"
 #include "caligo/raster/dither.hpp"
 
 namespace {
 
 using namespace caligo;
+
+// As `caligo` sets it (apps/caligo/main.cpp): frames from the heap, kept when freed.
+const bool g_heap = [] {
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  return true;
+}();
 
 constexpr int kW = 1920, kH = 1200, kPoints = 4000;
 
@@ -106,6 +122,52 @@ void BM_FloorCopyFloatFrame(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_FloorCopyFloatFrame)->Unit(benchmark::kMillisecond);
+
+void BM_EmulateFrame(benchmark::State& state) {
+  static const Scene scene = default_scene();
+  static const IcaoThreshold icao;
+  const raster::DisplayProfile display = raster::default_display();
+  std::vector<Channel> ch = side_by_side_channels(1, display.horizontal_fov_deg);
+  for (Channel& c : ch) {
+    c.width_px = display.width_px, c.height_px = display.height_px;
+    c.vertical_fov_deg = display.vertical_fov_deg();
+  }
+  const emulator::HybridEmulator emu(scene, ch, display, calligraphic::default_projector(), icao);
+  ConditionInputs in;
+  in.rvr = feet(1200.0);
+  in.background = kDefaultNightBackground;
+  const Conditions c = resolve_conditions(scene, icao, in);
+  const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+  std::vector<double> schedule, raster, field, firmware, display_s, dark, total;
+  std::uint64_t n = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const emulator::EmulatedFrame f = emu.emulate(c, eye, emulator::DrawMode::mixed, n++);
+    total.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    benchmark::DoNotOptimize(f.channels[0].composite.luminance().data());
+    schedule.push_back(f.schedule_s);
+    raster.push_back(f.channels[0].raster_s);
+    field.push_back(f.channels[0].field_s);
+    firmware.push_back(f.channels[0].firmware_s);
+    display_s.push_back(f.channels[0].emulate_s);
+    dark.push_back(f.channels[0].dark_s);
+  }
+  const auto median_ms = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : 1e3 * v[v.size() / 2];
+  };
+  state.counters["schedule_ms"] = median_ms(schedule);
+  state.counters["raster_ms"] = median_ms(raster);
+  state.counters["field_ms"] = median_ms(field);
+  state.counters["firmware_ms"] = median_ms(firmware);
+  state.counters["display_ms"] = median_ms(display_s);
+  state.counters["dark_ms"] = median_ms(dark);
+  // What no stage holds: the frames' fresh memory (page faults) and the lights' bookkeeping.
+  state.counters["other_ms"] = median_ms(total) - median_ms(schedule) - median_ms(raster) -
+                               median_ms(field) - median_ms(firmware) - median_ms(display_s) -
+                               median_ms(dark);
+}
+BENCHMARK(BM_EmulateFrame)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

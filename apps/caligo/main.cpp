@@ -1,5 +1,7 @@
 // caligo: one executable, one subcommand per job. Exit codes: 0 success, 1 a check failed,
 // 2 bad usage or bad input (the message names the option or file at fault).
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 #include <iostream>
@@ -19,6 +21,11 @@
 
 int main(int argc, char** argv) {
   using namespace caligo::cli;
+  // Frames (8 MB a 1920 x 1080 channel) from the heap, and kept there when freed: glibc would
+  // map each afresh and give it back, and every fresh page faults — on a virtual machine 30 ms
+  // a frame, more than rendering it (bench/emulator_bench.cpp, BM_EmulateFrame: 260 -> 57 ms).
+  mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{
       "caligo: physically exact RVR for hybrid raster/calligraphic flight-simulator displays"};
   app.name("caligo");

@@ -239,10 +239,12 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
     ce.video = std::move(rf.video);
 
     if (options_.dark_frame) {
+      t0 = std::chrono::steady_clock::now();
       const raster::ChannelFrame dark = m.host.dark_frame(k, conditions, eye, frame_number);
       ce.dark =
           raster::HdrFrame(ch.width_px, ch.height_px, ch.horizontal_fov_deg, ch.vertical_fov_deg);
       integrate(dark, ce.dark);
+      ce.dark_s = seconds_since(t0);
     }
 
     // Where every light was drawn.

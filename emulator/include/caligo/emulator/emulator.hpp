@@ -77,6 +77,7 @@ struct ChannelEmulation {
   int clipped_raster = 0, clipped_calligraphic = 0;
   std::uint32_t firmware_list = 0;  // the list id the firmware drew (0: none)
   double raster_s = 0.0, field_s = 0.0, firmware_s = 0.0, emulate_s = 0.0;
+  double dark_s = 0.0;  // the lights-off frame: rendered and decoded
 };
 
 struct EmulatedFrame {
