@@ -127,7 +127,8 @@ add_executable(caligo_host_tests
   host/timeline_test.cpp
   host/projector_link_test.cpp
 )
-target_link_libraries(caligo_host_tests PRIVATE caligo::host caligo::firmware GTest::gtest_main
+target_link_libraries(caligo_host_tests PRIVATE caligo::host caligo::firmware caligo::emulator
+  GTest::gtest_main
   caligo::warnings)
 target_compile_definitions(caligo_host_tests PRIVATE CALIGO_EXE="$<TARGET_FILE:caligo>")
 add_dependencies(caligo_host_tests caligo)

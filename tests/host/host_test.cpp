@@ -13,6 +13,7 @@
 
 #include "caligo/calligraphic/ilda.hpp"
 #include "caligo/core/conditions.hpp"
+#include "caligo/emulator/emulator.hpp"
 #include "caligo/raster/image_io.hpp"
 
 namespace caligo::host {
@@ -100,6 +101,10 @@ TEST(HybridHost, CommandsGiveTheHostFrame) {
   ASSERT_EQ(
       run(std::string(CALIGO_EXE) + " calligraphic" + common + " --ilda " + ild + " > /dev/null"),
       0);
+  const std::string exr = (dir / "emulate.exr").string();
+  ASSERT_EQ(run(std::string(CALIGO_EXE) + " emulate" + common + " --frame 5 --exr " + exr +
+                " > /dev/null"),
+            0);
   const Airport s(1200.0, 300.0);
   const raster::DisplayProfile display = raster::default_display();
   const HybridHost host(s.scene, channels_of(display, 3), display, tight, s.threshold);
@@ -131,6 +136,47 @@ TEST(HybridHost, CommandsGiveTheHostFrame) {
     points += static_cast<int>(f.channels[k].field.points.size());
   }
   EXPECT_EQ(points, 8);
+
+  // emulate: its composite is its host's frame, composited (the emulator's host draws lights
+  // down to a quarter of threshold, so that the display decides what is seen: its own frame,
+  // not render's). The command's EXR against the emulator run here, float for float; and the
+  // emulated frame holds that host frame's video bytes and field points.
+  // The projector as the command read it from the display file (its numbers parsed from text).
+  std::ifstream text(display_file);
+  const std::string toml((std::istreambuf_iterator<char>(text)), std::istreambuf_iterator<char>());
+  const std::optional<calligraphic::CalligraphicProjector> parsed =
+      calligraphic::parse_projector(toml, display_file);
+  ASSERT_TRUE(parsed);
+  const emulator::HybridEmulator emu(s.scene, channels_of(display, 3), display, *parsed,
+                                     s.threshold);
+  const emulator::EmulatedFrame e = emu.emulate(s.conditions, s.eye, emulator::DrawMode::mixed, 5);
+  const HostFrame hf = emu.host(emulator::DrawMode::mixed).frame(s.conditions, s.eye, 5);
+  const raster::ExrImage written = raster::read_exr(exr);
+  ASSERT_EQ(written.width, display.width_px * 3);
+  const std::vector<float>& composite = written.channel("composite.Y");
+  std::size_t composite_differ = 0, video_differ = 0;
+  for (int k = 0; k < 3; ++k) {
+    const emulator::ChannelEmulation& c = e.channels[static_cast<std::size_t>(k)];
+    const HostChannel& hc = hf.channels[static_cast<std::size_t>(k)];
+    const std::vector<std::uint8_t>& v = hc.raster->video;
+    ASSERT_EQ(c.video.size(), v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) video_differ += c.video[i] != v[i];
+    ASSERT_EQ(c.field.points.size(), hc.field.points.size());
+    for (std::size_t i = 0; i < hc.field.points.size(); ++i) {
+      EXPECT_EQ(c.field.points[i].light_id, hc.field.points[i].light_id);
+      EXPECT_EQ(c.field.points[i].dac_x, hc.field.points[i].dac_x);
+      EXPECT_EQ(c.field.points[i].dac_y, hc.field.points[i].dac_y);
+    }
+    for (int y = 0; y < display.height_px; ++y) {
+      for (int x = 0; x < display.width_px; ++x) {
+        const std::size_t at =
+            static_cast<std::size_t>(y) * written.width + k * display.width_px + x;
+        composite_differ += composite[at] != c.composite.at(x, y);
+      }
+    }
+  }
+  EXPECT_EQ(video_differ, 0u);
+  EXPECT_EQ(composite_differ, 0u);
   std::filesystem::remove_all(dir);
 }
 
