@@ -275,6 +275,12 @@ add_test(NAME cli.run_session
                  ${CMAKE_CURRENT_BINARY_DIR}/run_session)
 set_tests_properties(cli.run_session PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
   ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
+# The same on a loaded machine, stopped by SIGINT: no silent loss, the beam blanked.
+add_test(NAME cli.run_loaded_sigint
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_loaded.sh $<TARGET_FILE:caligo>
+                 ${CMAKE_CURRENT_BINARY_DIR}/run_loaded)
+set_tests_properties(cli.run_loaded_sigint PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 caligo_cli_test(run_help 0 "--approach-from.*--projector.*--log" run --help)
 caligo_cli_test(step_per_circuit 0 "\"circuit_steps\": \\{[^}]*\"edge\": 4,[^}]*\"approach\": 5,[^}]*\"centreline\": 3,[^}]*\"tdz\": 3"
   schedule --step approach=5,edge=4,centreline=3,tdz=3 --json)
