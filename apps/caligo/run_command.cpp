@@ -266,19 +266,21 @@ void add_run_command(CLI::App& app) {
       if (!links[c]) continue;
       const host::LinkStats& s = summary.links[c];
       const auto& st = links[c]->last_status();
-      projectors.push_back({{"channel", c},
-                            {"projector", args->projectors[c]},
-                            {"fields_committed", s.committed},
-                            {"fields_acked", s.acked},
-                            {"fields_drawn", s.drawn},
-                            {"fields_lost", s.lost},
-                            {"retransmits", s.retransmits},
-                            {"heartbeats", s.heartbeats},
-                            {"latency_p50_s", s.latency_p50_s},
-                            {"latency_p99_s", s.latency_p99_s},
-                            {"projector_lists_lost", st ? st->lists_lost : 0},
-                            {"projector_frames_rejected", st ? st->frames_rejected : 0},
-                            {"projector_watchdog_blanks", st ? st->watchdog_blanks : 0}});
+      projectors.push_back(
+          {{"channel", c},
+           {"projector", args->projectors[c]},
+           {"fields_committed", s.committed},
+           {"fields_acked", s.acked},
+           {"fields_drawn", s.drawn},
+           {"fields_lost", s.lost},
+           {"retransmits", s.retransmits},
+           {"heartbeats", s.heartbeats},
+           {"latency_p50_s", s.latency_p50_s},
+           {"latency_p99_s", s.latency_p99_s},
+           {"projector_lists_lost", st ? st->lists_lost : 0},
+           {"projector_frames_rejected", st ? st->frames_rejected : 0},
+           {"projector_watchdog_blanks", st ? st->watchdog_blanks : 0},
+           {"failure", links[c]->failure() ? Json(*links[c]->failure()) : Json()}});
     }
     Json out;
     const host::LinkStats& total = summary.total;
@@ -294,6 +296,7 @@ void add_run_command(CLI::App& app) {
     out["retransmits"] = total.retransmits;
     out["latency_p50_s"] = total.latency_p50_s;
     out["latency_p99_s"] = total.latency_p99_s;
+    out["link_errors"] = summary.link_errors;
     out["stage_s"] = {
         {"schedule", summary.stage_s.schedule}, {"background", summary.stage_s.background},
         {"field", summary.stage_s.field},       {"raster", summary.stage_s.raster},

@@ -114,6 +114,10 @@ LoopSummary run_frames(const HybridHost& host, const Scene& scene, const Thresho
   // Interrupted: the beams go dark. Otherwise the last lists are seen drawn.
   for (const auto& l : links) {
     if (!l) continue;
+    if (l->failure()) {  // its lists since are counted lost; the others ran on
+      out.link_errors.push_back(l->name() + ": link failed: " + *l->failure());
+      continue;
+    }
     try {
       if (out.interrupted) {
         l->set_parameter(protocol::Parameter::blank, 1);

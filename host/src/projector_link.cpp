@@ -42,7 +42,12 @@ ProjectorLink::ProjectorLink(std::unique_ptr<protocol::Transport> transport, Lin
 }
 
 void ProjectorLink::send(std::span<const std::uint8_t> bytes) {
-  transport_->send(bytes);
+  if (failure_) return;
+  try {
+    transport_->send(bytes);
+  } catch (const protocol::TransportError& e) {
+    failure_ = e.what();
+  }
   last_sent_ = Clock::now();
 }
 
@@ -103,7 +108,14 @@ void ProjectorLink::send_list(std::uint32_t id) {
 }
 
 void ProjectorLink::read(std::chrono::milliseconds timeout) {
-  const std::size_t n = transport_->receive(buf_, timeout);
+  if (failure_) return;
+  std::size_t n = 0;
+  try {
+    n = transport_->receive(buf_, timeout);
+  } catch (const protocol::TransportError& e) {
+    failure_ = e.what();
+    return;
+  }
   if (n == 0) {
     // Part of a frame pending and the link quiet for 20 ms: its length was corrupted on the
     // way (a frame split between transfers is never that slow); what follows the next magic is
@@ -198,7 +210,7 @@ bool ProjectorLink::wait_drawn(std::uint32_t id, std::chrono::milliseconds limit
   auto ask = Clock::now();
   while (drawn_.count(id) == 0) {
     const auto now = Clock::now();
-    if (now >= until || given_up_ == id) return false;
+    if (now >= until || given_up_ == id || failure_) return false;
     if (now >= ask) {
       send(protocol::encode_frame(protocol::StatusRequest{}, sequence_++));
       ++counts_.status_requests;
@@ -216,9 +228,10 @@ void ProjectorLink::set_parameter(protocol::Parameter parameter, std::int32_t va
   send(protocol::encode_frame(protocol::ParamSet{parameter, value}, seq,
                               protocol::kFlagAckRequested));
   const auto until = Clock::now() + limit;
-  while (param_acks_[seq] == 0 && Clock::now() < until) poll(1ms);
+  while (param_acks_[seq] == 0 && Clock::now() < until && !failure_) poll(1ms);
   const std::int32_t answer = param_acks_[seq];
   param_acks_.erase(seq);
+  if (failure_) throw LinkError(transport_->name() + ": " + *failure_);
   if (answer != 1) {
     throw LinkError(transport_->name() + ": PARAM_SET " +
                     std::to_string(static_cast<int>(parameter)) + " = " + std::to_string(value) +
@@ -227,7 +240,7 @@ void ProjectorLink::set_parameter(protocol::Parameter parameter, std::int32_t va
 }
 
 void ProjectorLink::finish(std::chrono::milliseconds limit) {
-  if (newest_ != 0) wait_drawn(newest_, limit);
+  if (newest_ != 0 && !failure_) wait_drawn(newest_, limit);
 }
 
 LinkStats ProjectorLink::stats() const {

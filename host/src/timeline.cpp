@@ -13,6 +13,8 @@ namespace caligo::host {
 namespace {
 
 constexpr double kDeg = kPi / 180.0;
+// Where the roll-out must have stopped by: this far before the runway's far end.
+constexpr double kStopMarginM = 100.0;
 
 std::string read_file(const std::string& path, const char* what) {
   std::ifstream f(path, std::ios::binary);
@@ -64,7 +66,14 @@ Trajectory Trajectory::approach(const RunwayEnd& end, const ApproachPath& path) 
   const double tan_g = std::tan(path.glide_slope_deg * kDeg);
   const double x_td = kAimingPointM - kEyeHeightOnGroundM / tan_g;
   t.touchdown_s_ = std::max(0.0, (x_td + path.from_m) / path.speed_m_s);
-  t.duration_s_ = t.touchdown_s_ + path.speed_m_s / path.deceleration_m_s2;
+  // The roll-out stops on the runway: where the set deceleration would run past its far end
+  // (less a margin), the eye brakes harder, v^2 / (2 d) over the runway left.
+  const double runway_left = end.length.value() - kStopMarginM - std::max(x_td, 0.0);
+  if (runway_left > 0.0) {
+    t.path_.deceleration_m_s2 =
+        std::max(path.deceleration_m_s2, path.speed_m_s * path.speed_m_s / (2.0 * runway_left));
+  }
+  t.duration_s_ = t.touchdown_s_ + path.speed_m_s / t.path_.deceleration_m_s2;
   return t;
 }
 

@@ -264,6 +264,31 @@ TEST(ProjectorLinkSoak, ImpairedInProcessLinkLosesNothingSilently) {
   for (const std::size_t r : rss) EXPECT_LE(r, rss.front() + 256 * 1024) << report.str();
 }
 
+// A projector that goes away mid-run: the link reports the transport's error, stays inert
+// (commits counted, and lost; no exception into the frame loop), and what was drawn before
+// stands.
+TEST(ProjectorLink, AProjectorGoneLeavesTheLinkInertAndItsListsLost) {
+  auto [host_end, projector_end] = protocol::in_process_pair();
+  auto projector = std::make_unique<BenchProjector>(std::move(projector_end), 100);
+  ProjectorLink link(std::move(host_end));
+  for (std::uint32_t k = 1; k <= 20; ++k) {
+    ASSERT_EQ(link.commit(list_for(k)), k);
+    ASSERT_TRUE(link.wait_drawn(k, 500ms)) << k;
+  }
+  projector.reset();  // its end closed
+  for (std::uint32_t k = 21; k <= 30; ++k) {
+    EXPECT_NO_THROW(link.commit(list_for(k)));
+    EXPECT_FALSE(link.wait_drawn(k, 50ms));
+  }
+  ASSERT_TRUE(link.failure());
+  EXPECT_NE(link.failure()->find("closed"), std::string::npos) << *link.failure();
+  EXPECT_THROW(link.set_parameter(protocol::Parameter::blank, 1), LinkError);
+  const LinkStats s = link.stats();
+  EXPECT_EQ(s.committed, 30u);
+  EXPECT_EQ(s.drawn, 20u);
+  EXPECT_EQ(s.lost, 10u);
+}
+
 // `caligo projectord` as a child process, its log and JSON summary in a folder of its own.
 class Daemon {
  public:

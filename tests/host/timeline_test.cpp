@@ -117,4 +117,26 @@ TEST(ConditionTimeline, BadFilesNameTheLine) {
 }
 
 }  // namespace
+// A fast approach on the default 3000 m runway: 120 m/s at 2 m/s2 would roll 3.6 km, past the
+// end; the eye brakes harder and stops 100 m before it, on the centreline.
+TEST(Trajectory, TheRollOutStopsOnTheRunway) {
+  const Scene scene = default_scene();
+  const RunwayEnd& end = scene.runway_ends[0];
+  ApproachPath fast;
+  fast.from_m = 1200.0, fast.speed_m_s = 120.0;
+  const Trajectory t = Trajectory::approach(end, fast);
+  const EyePoint stop = t.at(t.duration_s() + 10.0);
+  const double h = end.heading_deg * kPi / 180.0;
+  const double along = (stop.east_m - end.threshold_east_m) * std::sin(h) +
+                       (stop.north_m - end.threshold_north_m) * std::cos(h);
+  EXPECT_NEAR(along, end.length.value() - 100.0, 1e-6);
+  // Slower, the set deceleration holds: 70 m/s, 2 m/s2 stop 1225 m past touchdown.
+  const Trajectory slow = Trajectory::approach(end, ApproachPath{});
+  const double x_td = kAimingPointM - 5.0 / std::tan(3.0 * kPi / 180.0);
+  const EyePoint s = slow.at(slow.duration_s() + 10.0);
+  const double slow_along = (s.east_m - end.threshold_east_m) * std::sin(h) +
+                            (s.north_m - end.threshold_north_m) * std::cos(h);
+  EXPECT_NEAR(slow_along, x_td + 70.0 * 70.0 / (2.0 * 2.0), 1e-6);
+}
+
 }  // namespace caligo::host

@@ -52,7 +52,8 @@ struct LoopSummary {
     double schedule = 0.0, background = 0.0, field = 0.0, raster = 0.0, send = 0.0, frame = 0.0;
   } stage_s;
   double elapsed_s = 0.0;
-  std::vector<std::string> link_errors;  // blanking or finishing that failed, by link name
+  // Links that failed during the run (the others ran on), and blanking or finishing that failed.
+  std::vector<std::string> link_errors;
 };
 
 // Commits each channel's display list to its projector (`links[k]`, null: none), each once its

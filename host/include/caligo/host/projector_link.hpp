@@ -89,6 +89,10 @@ class ProjectorLink {
   // Whether list `id` (one of the last kWindow) was seen drawn.
   [[nodiscard]] bool seen_drawn(std::uint32_t id) const { return drawn_.count(id) != 0; }
   [[nodiscard]] std::string name() const { return transport_->name(); }
+  // The link failed (the projector gone, the cable pulled): what the transport said. From then
+  // on the link is inert — commits are counted, and lost; nothing is sent or read — so that one
+  // projector's failure does not stop the others' frame loop.
+  [[nodiscard]] const std::optional<std::string>& failure() const { return failure_; }
 
  private:
   void send(std::span<const std::uint8_t> bytes);
@@ -127,7 +131,8 @@ class ProjectorLink {
   std::uint64_t latencies_ = 0;
   double latency_max_s_ = 0.0;
   Clock::time_point last_sent_;
-  std::optional<Clock::time_point> partial_since_;  // part of a frame pending since, link quiet
+  std::optional<Clock::time_point> partial_since_;
+  std::optional<std::string> failure_;  // part of a frame pending since, link quiet
   LinkStats counts_;
 };
 

@@ -23,7 +23,8 @@ class TimelineError : public std::runtime_error {
 // threshold, descending on the glide slope toward the aiming point (core/view.hpp, 304.8 m past
 // the threshold) at a constant ground speed, down to the eye's height over the runway at
 // touchdown (kEyeHeightOnGroundM; the flare is not modelled), then a roll-out along the
-// centreline at a constant deceleration to a stop.
+// centreline at a constant deceleration to a stop — harder than set when the set one would run
+// within 100 m of the runway's far end (or past it): the eye always stops on the runway.
 struct ApproachPath {
   double from_m = 3000.0;
   double glide_slope_deg = 3.0;
