@@ -4,6 +4,8 @@
 #include "caligo/emulator/verifier.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <unordered_map>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +69,54 @@ TEST_P(OnTheEmulatedDisplay, EveryModeShowsTheRvrAndTheSameEnergies) {
   EXPECT_LE(v.split_max_energy_error, 0.02);
   EXPECT_TRUE(v.beam_keeps_rising);
   EXPECT_TRUE(v.pass);
+}
+
+// A light that moves from the beam to the raster path keeps what it delivers, measured on the
+// emulated display: a projector that takes 8 points a field sheds the rest of its lights back
+// to the video in the same frame; each shed light, measured in that frame, against the same
+// light measured where a projector with room for every light drew it on the beam. Within 2 %
+// for every light within both paths' ceilings; beyond the raster ceiling the raster delivers
+// less (clipped), never more.
+TEST(OnTheEmulatedDisplay, AShedLightKeepsWhatItDelivers) {
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  const raster::DisplayProfile display = raster::default_display();
+  calligraphic::CalligraphicProjector tight = calligraphic::default_projector();
+  tight.max_points = 8;
+  const HybridEmulator roomy(scene, test::channels_for(display, 1), display,
+                             calligraphic::default_projector(), icao);
+  const HybridEmulator shedding(scene, test::channels_for(display, 1), display, tight, icao);
+  ConditionInputs in;
+  in.rvr = feet(1200.0);
+  in.background = kDefaultNightBackground;
+  const Conditions c = resolve_conditions(scene, icao, in);
+  const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+  const ModeVerification beam = verify_mode(roomy.emulate(c, eye, DrawMode::mixed), icao);
+  const ModeVerification shed = verify_mode(shedding.emulate(c, eye, DrawMode::mixed), icao);
+  std::unordered_map<std::uint32_t, const LightMeasurement*> on_beam;
+  for (const LightMeasurement& m : beam.lights) {
+    if (m.path == DisplayPath::calligraphic) on_beam[m.id] = &m;
+  }
+  int compared = 0, clipped = 0;
+  double worst = 0.0;
+  for (const LightMeasurement& m : shed.lights) {
+    const auto it = on_beam.find(m.id);
+    if (m.path != DisplayPath::raster || it == on_beam.end()) continue;
+    const LightMeasurement& b = *it->second;
+    if (!m.resolved || !b.resolved || m.visibility < 1.0) continue;
+    if (m.clipped) {
+      ++clipped;
+      EXPECT_LE(m.delivered_lx, b.delivered_lx * 1.02) << m.id;
+      continue;
+    }
+    ++compared;
+    worst = std::max(worst, std::fabs(m.delivered_lx - b.delivered_lx) / b.delivered_lx);
+  }
+  EXPECT_GT(shed.shed_to_raster, 50);
+  EXPECT_GT(compared, 20);
+  EXPECT_LE(worst, 0.02) << compared << " lights compared";
+  std::printf("shed lights compared %d (clipped %d): worst %.3f %%\n", compared, clipped,
+              100.0 * worst);
 }
 
 INSTANTIATE_TEST_SUITE_P(RvrDayNight, OnTheEmulatedDisplay,
