@@ -239,7 +239,8 @@ void ProjectorFirmware::handle(const Decoded& f, std::uint64_t now_ns) noexcept 
 
 void ProjectorFirmware::tick(std::uint64_t now_ns) noexcept {
   const std::uint64_t limit = static_cast<std::uint64_t>(config_.watchdog_timeout_ms) * 1000000u;
-  if (heard_ && !watchdog_blanked_ && now_ns - last_valid_ns_ >= limit) {
+  // (A frame handled on another thread may carry a later time than this tick's: not silence.)
+  if (heard_ && !watchdog_blanked_ && now_ns > last_valid_ns_ && now_ns - last_valid_ns_ >= limit) {
     watchdog_blanked_ = true;
     ++watchdog_blanks_;
   }

@@ -338,14 +338,14 @@ void EmulatedUsbProjector::with_firmware(const std::function<void(ProjectorFirmw
   state_->fw.clear_replies();
 }
 
+// The time is read under the device's lock, so that no frame the ioctl thread hands the
+// firmware meanwhile is later than the sync or tick.
 void EmulatedUsbProjector::vsync() {
-  const std::uint64_t now = state_->now_ns();
-  with_firmware([&](ProjectorFirmware& fw) { fw.vsync(now); });
+  with_firmware([&](ProjectorFirmware& fw) { fw.vsync(state_->now_ns()); });
 }
 
 void EmulatedUsbProjector::tick() {
-  const std::uint64_t now = state_->now_ns();
-  with_firmware([&](ProjectorFirmware& fw) { fw.tick(now); });
+  with_firmware([&](ProjectorFirmware& fw) { fw.tick(state_->now_ns()); });
 }
 
 std::uint64_t EmulatedUsbProjector::now_ns() const {

@@ -264,7 +264,7 @@ struct SurfaceRenderer::Rays {
   for (std::size_t i = 0; i < n; ++i) {
     len[i] = std::sqrt(dx[i] * dx[i] + dy[i] * dy[i] + dz[i] * dz[i]);
     const double hit = height / -dz[i];
-    t[i] = (dz[i] < 0.0) & (height > 0.0) ? hit : inf;
+    t[i] = ((dz[i] < 0.0) & (height > 0.0)) ? hit : inf;
   }
   // What the ground rays meet: ground_reflectance's tests for every runway half, branch-free
   // (the first half that holds the point wins, as there), then the markings of the points on a

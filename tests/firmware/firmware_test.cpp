@@ -215,6 +215,8 @@ TEST(Firmware, WatchdogBlanksWithin100msOfSilenceAndRecovers) {
     ASSERT_LE(t, last_heard + 100 * kMs + kMs) << "not blanked in time";
   }
   EXPECT_LE(t - kMs - last_heard, 100 * kMs);
+  // A tick whose time is earlier than the last frame's (a frame handled on another thread, its
+  // time read later) is not silence: before this tick's fix it wrapped to 2^64 ns and blanked.
   EXPECT_TRUE(fw.executing().empty());
   EXPECT_EQ(fw.status().faults & 0x8u, 0x8u);
   EXPECT_EQ(fw.status().watchdog_blanks, 1u);
@@ -339,6 +341,21 @@ TEST(FieldClock, SyncsAtThePeriodAndTicksBetween) {
   EXPECT_EQ(clock.take(late), FieldClock::Event::none);
   EXPECT_EQ(clock.next(), late + std::chrono::milliseconds(1));
   EXPECT_EQ(clock.take(t0 + std::chrono::microseconds(83335)), FieldClock::Event::vsync);
+}
+
+TEST(Firmware, ATickBeforeTheLastFrameIsNotSilence) {
+  ProjectorFirmware fw;
+  FrameReader reader;
+  Host host;
+  host.send_list(1, list_points(10, 2), 1, 1);
+  deliver(fw, reader, host.frames, 50 * kMs);
+  fw.vsync(50 * kMs + 1);
+  fw.tick(50 * kMs - 1000);  // read before the frame came in
+  EXPECT_FALSE(fw.blanked());
+  fw.tick(149 * kMs);
+  EXPECT_FALSE(fw.blanked());
+  fw.tick(150 * kMs);
+  EXPECT_TRUE(fw.blanked());
 }
 
 TEST(Firmware, NoHeapAllocationAfterStartUp) {

@@ -261,7 +261,11 @@ TEST(ProjectorLinkSoak, ImpairedInProcessLinkLosesNothingSilently) {
   EXPECT_GT(s.retransmits, 0u);
   EXPECT_GT(s.drawn, fields * 3 / 4) << report.str();
   // Flat: no more than 256 KiB more resident after the first 10 000 fields, whatever the length.
+  // (Not under AddressSanitizer, whose quarantine holds freed memory back on purpose; there
+  // LeakSanitizer checks the memory instead.)
+#if !defined(__SANITIZE_ADDRESS__)
   for (const std::size_t r : rss) EXPECT_LE(r, rss.front() + 256 * 1024) << report.str();
+#endif
 }
 
 // A projector that goes away mid-run: the link reports the transport's error, stays inert
