@@ -127,11 +127,7 @@ void BM_EmulateFrame(benchmark::State& state) {
   static const Scene scene = default_scene();
   static const IcaoThreshold icao;
   const raster::DisplayProfile display = raster::default_display();
-  std::vector<Channel> ch = side_by_side_channels(1, display.horizontal_fov_deg);
-  for (Channel& c : ch) {
-    c.width_px = display.width_px, c.height_px = display.height_px;
-    c.vertical_fov_deg = display.vertical_fov_deg();
-  }
+  const std::vector<Channel> ch = raster::display_channels(display, 1);
   const emulator::HybridEmulator emu(scene, ch, display, calligraphic::default_projector(), icao);
   ConditionInputs in;
   in.rvr = feet(1200.0);

@@ -48,20 +48,12 @@ struct Bench {
     conditions = resolve_conditions(scene, icao, in);
     approach = eye_on_approach(scene.runway_ends[0], Metres(1000.0));
     runway = eye_on_approach(scene.runway_ends[0], Metres(0.0));
-    std::vector<Channel> ch = side_by_side_channels(1, display.horizontal_fov_deg);
-    for (Channel& c : ch) {
-      c.width_px = display.width_px, c.height_px = display.height_px;
-      c.vertical_fov_deg = display.vertical_fov_deg();
-    }
+    const std::vector<Channel> ch = raster::display_channels(display, 1);
     host = std::make_unique<host::HybridHost>(scene, ch, display, calligraphic::default_projector(),
                                               icao);
     // The video host: a 1920 x 1200 display, by day in CAT II fog.
     video_display.height_px = 1200;
-    std::vector<Channel> vch = side_by_side_channels(1, video_display.horizontal_fov_deg);
-    for (Channel& c : vch) {
-      c.width_px = video_display.width_px, c.height_px = video_display.height_px;
-      c.vertical_fov_deg = video_display.vertical_fov_deg();
-    }
+    const std::vector<Channel> vch = raster::display_channels(video_display, 1);
     video_host = std::make_unique<host::HybridHost>(scene, vch, video_display,
                                                     calligraphic::default_projector(), icao);
     in.background = CandelaPerM2(1000.0);

@@ -40,22 +40,13 @@ std::unique_ptr<host::HybridHost> host_of_display(
     PipelineSetup& setup, const raster::DisplayProfile& display,
     std::optional<calligraphic::CalligraphicProjector> projector, int channel_count,
     host::HostOptions options) {
-  setup.channels = channels_of_display(display, channel_count);
+  setup.channels = raster::display_channels(display, channel_count);
   try {
     return std::make_unique<host::HybridHost>(setup.scene, setup.channels, display,
                                               std::move(projector), *setup.threshold, options);
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--display: ") + e.what());
   }
-}
-
-std::vector<Channel> channels_of_display(const raster::DisplayProfile& display, int count) {
-  std::vector<Channel> channels = side_by_side_channels(count, display.horizontal_fov_deg);
-  for (Channel& c : channels) {
-    c.width_px = display.width_px, c.height_px = display.height_px;
-    c.vertical_fov_deg = display.vertical_fov_deg();
-  }
-  return channels;
 }
 
 void add_display_command(CLI::App& app) {

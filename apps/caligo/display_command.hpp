@@ -27,9 +27,6 @@ calligraphic::CalligraphicProjector projector_from_option(const std::string& opt
 std::optional<calligraphic::CalligraphicProjector> optional_projector_from_option(
     const std::string& option_value);
 
-// `count` channels side by side, each a display of this profile: its field of view and resolution.
-std::vector<Channel> channels_of_display(const raster::DisplayProfile& display, int count);
-
 // The hybrid host every pipeline command runs: `channel_count` channels of `display` side by side
 // (also written to setup.channels), drawing on `projector` where there is one.
 std::unique_ptr<host::HybridHost> host_of_display(

@@ -31,7 +31,7 @@ std::unique_ptr<emulator::HybridEmulator> make_emulator(PipelineSetup& setup,
                                                         int channel_count) {
   const raster::DisplayProfile display = display_from_option(display_option);
   calligraphic::CalligraphicProjector projector = projector_from_option(display_option);
-  setup.channels = channels_of_display(display, channel_count);
+  setup.channels = raster::display_channels(display, channel_count);
   return std::make_unique<emulator::HybridEmulator>(setup.scene, setup.channels, display,
                                                     std::move(projector), *setup.threshold);
 }

@@ -77,6 +77,15 @@ double DisplayProfile::vertical_fov_deg() const {
   return 2.0 * std::atan(std::tan(h / 2.0) * height_px / width_px) * 180.0 / kPi;
 }
 
+std::vector<Channel> display_channels(const DisplayProfile& display, int count) {
+  std::vector<Channel> channels = side_by_side_channels(count, display.horizontal_fov_deg);
+  for (Channel& c : channels) {
+    c.width_px = display.width_px, c.height_px = display.height_px;
+    c.vertical_fov_deg = display.vertical_fov_deg();
+  }
+  return channels;
+}
+
 namespace {
 
 using Reader = toml_support::Reader<DisplayError>;

@@ -12,7 +12,6 @@
 #include "caligo/emulator/emulator.hpp"
 #include "caligo/emulator/verifier.hpp"
 #include "caligo/raster/dither.hpp"
-#include "emulator_test_support.hpp"
 
 namespace caligo::emulator {
 namespace {
@@ -198,9 +197,9 @@ TEST(HybridEmulator, DeterministicWhateverTheThreadCount) {
   EmulatorOptions one, two;
   one.threads = 1, two.threads = 2;
   one.integration_fields = two.integration_fields = 2;
-  const HybridEmulator a(scene, test::channels_for(display, 1), display,
+  const HybridEmulator a(scene, raster::display_channels(display, 1), display,
                          calligraphic::default_projector(), icao, one);
-  const HybridEmulator b(scene, test::channels_for(display, 1), display,
+  const HybridEmulator b(scene, raster::display_channels(display, 1), display,
                          calligraphic::default_projector(), icao, two);
   const EmulatedFrame fa = a.emulate(c, eye, DrawMode::split, 7);
   const EmulatedFrame fb = b.emulate(c, eye, DrawMode::split, 7);

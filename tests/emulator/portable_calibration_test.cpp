@@ -19,7 +19,6 @@
 #include "caligo/core/toml_reader.hpp"
 #include "caligo/emulator/verifier.hpp"
 #include "caligo/raster/display.hpp"
-#include "emulator_test_support.hpp"
 
 namespace caligo::emulator {
 namespace {
@@ -47,9 +46,9 @@ TEST_P(PortableCalibration, TwoDisplaysGiveTheSameVerdicts) {
   in.background = CandelaPerM2(GetParam().background_cd_m2);
   const Conditions c = resolve_conditions(scene, icao, in);
   const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
-  const HybridEmulator a(scene, test::channels_for(def, 1), def, calligraphic::default_projector(),
-                         icao);
-  const HybridEmulator b(scene, test::channels_for(other, 1), other, *other_projector, icao);
+  const HybridEmulator a(scene, raster::display_channels(def, 1), def,
+                         calligraphic::default_projector(), icao);
+  const HybridEmulator b(scene, raster::display_channels(other, 1), other, *other_projector, icao);
   const Verification va = verify(a, c, eye, in.rvr.value());
   const Verification vb = verify(b, c, eye, in.rvr.value());
   EXPECT_TRUE(va.pass);

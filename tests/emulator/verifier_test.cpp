@@ -15,7 +15,6 @@
 #include "caligo/core/threshold.hpp"
 #include "caligo/core/view.hpp"
 #include "caligo/raster/display.hpp"
-#include "emulator_test_support.hpp"
 
 namespace caligo::emulator {
 namespace {
@@ -31,7 +30,7 @@ TEST_P(OnTheEmulatedDisplay, EveryModeShowsTheRvrAndTheSameEnergies) {
   const Scene scene = default_scene();
   const IcaoThreshold icao;
   const raster::DisplayProfile display = raster::default_display();
-  const HybridEmulator emu(scene, test::channels_for(display, 3), display,
+  const HybridEmulator emu(scene, raster::display_channels(display, 3), display,
                            calligraphic::default_projector(), icao);
   ConditionInputs in;
   in.rvr = feet(GetParam().rvr_ft);
@@ -83,9 +82,9 @@ TEST(OnTheEmulatedDisplay, AShedLightKeepsWhatItDelivers) {
   const raster::DisplayProfile display = raster::default_display();
   calligraphic::CalligraphicProjector tight = calligraphic::default_projector();
   tight.max_points = 8;
-  const HybridEmulator roomy(scene, test::channels_for(display, 1), display,
+  const HybridEmulator roomy(scene, raster::display_channels(display, 1), display,
                              calligraphic::default_projector(), icao);
-  const HybridEmulator shedding(scene, test::channels_for(display, 1), display, tight, icao);
+  const HybridEmulator shedding(scene, raster::display_channels(display, 1), display, tight, icao);
   ConditionInputs in;
   in.rvr = feet(1200.0);
   in.background = kDefaultNightBackground;

@@ -19,14 +19,6 @@
 namespace caligo::host {
 namespace {
 
-std::vector<Channel> channels_of(const raster::DisplayProfile& d, int count) {
-  std::vector<Channel> ch = side_by_side_channels(count, d.horizontal_fov_deg);
-  for (Channel& c : ch) {
-    c.width_px = d.width_px, c.height_px = d.height_px, c.vertical_fov_deg = d.vertical_fov_deg();
-  }
-  return ch;
-}
-
 struct Airport {
   Scene scene = default_scene();
   IcaoThreshold threshold;
@@ -55,7 +47,7 @@ int run(const std::string& command) {
 TEST(HybridHost, BackgroundsWithoutVideoAreTheFramesBits) {
   const Airport s(1200.0, 500.0);
   const raster::DisplayProfile display = raster::default_display();
-  const HybridHost host(s.scene, channels_of(display, 3), display,
+  const HybridHost host(s.scene, raster::display_channels(display, 3), display,
                         calligraphic::default_projector(), s.threshold);
   const HostFrame with = host.frame(s.conditions, s.eye, 7, nullptr, true);
   const HostFrame without = host.frame(s.conditions, s.eye, 7, nullptr, false);
@@ -107,7 +99,7 @@ TEST(HybridHost, CommandsGiveTheHostFrame) {
             0);
   const Airport s(1200.0, 300.0);
   const raster::DisplayProfile display = raster::default_display();
-  const HybridHost host(s.scene, channels_of(display, 3), display, tight, s.threshold);
+  const HybridHost host(s.scene, raster::display_channels(display, 3), display, tight, s.threshold);
   const HostFrame f = host.frame(s.conditions, s.eye, 5);
   EXPECT_GT(f.shed(), 50);  // the video holds them
 
@@ -147,8 +139,8 @@ TEST(HybridHost, CommandsGiveTheHostFrame) {
   const std::optional<calligraphic::CalligraphicProjector> parsed =
       calligraphic::parse_projector(toml, display_file);
   ASSERT_TRUE(parsed);
-  const emulator::HybridEmulator emu(s.scene, channels_of(display, 3), display, *parsed,
-                                     s.threshold);
+  const emulator::HybridEmulator emu(s.scene, raster::display_channels(display, 3), display,
+                                     *parsed, s.threshold);
   const emulator::EmulatedFrame e = emu.emulate(s.conditions, s.eye, emulator::DrawMode::mixed, 5);
   const HostFrame hf = emu.host(emulator::DrawMode::mixed).frame(s.conditions, s.eye, 5);
   const raster::ExrImage written = raster::read_exr(exr);
@@ -186,7 +178,7 @@ TEST(HybridHost, CommandsGiveTheHostFrame) {
 TEST(HybridHost, ShedLightKeepsItsIlluminance) {
   const Airport s(1800.0, 600.0);
   const raster::DisplayProfile display = raster::default_display();
-  const std::vector<Channel> channels = channels_of(display, 1);
+  const std::vector<Channel> channels = raster::display_channels(display, 1);
   calligraphic::CalligraphicProjector roomy = calligraphic::default_projector();
   calligraphic::CalligraphicProjector tight = roomy;
   tight.max_points = 1;  // every light but one goes back to raster
@@ -221,7 +213,7 @@ TEST(HybridHost, ShedLightKeepsItsIlluminance) {
 TEST(HybridHost, BeamOrderKeptFromThePreviousField) {
   const Airport s(1200.0, 800.0);
   const raster::DisplayProfile display = raster::default_display();
-  const HybridHost host(s.scene, channels_of(display, 1), display,
+  const HybridHost host(s.scene, raster::display_channels(display, 1), display,
                         calligraphic::default_projector(), s.threshold);
   const HostFrame first = host.frame(s.conditions, s.eye, 0, nullptr, false);
   EyePoint moved = s.eye;
@@ -240,7 +232,8 @@ TEST(HybridHost, BeamOrderKeptFromThePreviousField) {
 TEST(HybridHost, RasterOnlyWithoutAProjector) {
   const Airport s;
   const raster::DisplayProfile display = raster::default_display();
-  const HybridHost host(s.scene, channels_of(display, 1), display, std::nullopt, s.threshold);
+  const HybridHost host(s.scene, raster::display_channels(display, 1), display, std::nullopt,
+                        s.threshold);
   const HostFrame f = host.frame(s.conditions, s.eye, 0, nullptr, false);
   EXPECT_TRUE(f.channels[0].display_list.empty());
   EXPECT_EQ(f.calligraphic_lights(), 0);

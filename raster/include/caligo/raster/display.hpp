@@ -14,6 +14,7 @@
 
 #include "caligo/core/lightpoint.hpp"
 #include "caligo/core/units.hpp"
+#include "caligo/core/view.hpp"
 
 namespace caligo::raster {
 
@@ -59,6 +60,10 @@ struct DisplayProfile {
   // The vertical field of view for square pixels.
   [[nodiscard]] double vertical_fov_deg() const;
 };
+
+// `count` channels side by side (core's side_by_side_channels), each a display of this
+// profile: its resolution and fields of view.
+std::vector<Channel> display_channels(const DisplayProfile& display, int count);
 
 // A display file's text; errors name the file, line and key (DisplayError).
 DisplayProfile parse_display(std::string_view toml_text, const std::string& source_name);
