@@ -348,7 +348,8 @@ protocol::Status status_now(ProjectorLink& link) {
 
 // Through the daemon: heartbeats alone keep the list drawn; silence blanks the beam within the
 // watchdog's timeout (here 20 ms, so a watchdog that looked only at the 60 Hz syncs, up to
-// 16.7 ms late, shows), measured on the daemon's own clock; the next commit draws again.
+// 16.7 ms late, shows), measured on the daemon's own clock; the next commit draws again. Nine
+// rounds.
 TEST(ProjectordWatchdog, BlanksOnItsOwnClockAndHeartbeatsKeepTheListDrawn) {
   Daemon daemon("caligo-watchdog-test-" + std::to_string(getpid()));
   const int port = daemon.port();
@@ -360,7 +361,8 @@ TEST(ProjectordWatchdog, BlanksOnItsOwnClockAndHeartbeatsKeepTheListDrawn) {
   ProjectorLink& link = *owned;
   link.set_parameter(protocol::Parameter::watchdog_timeout_ms, 20);
   const std::vector<WirePoint> list = list_for(40);
-  for (int round = 0; round < 5; ++round) {
+  constexpr int kRounds = 9;
+  for (int round = 0; round < kRounds; ++round) {
     const std::uint32_t id = link.commit(list);
     ASSERT_TRUE(link.wait_drawn(id, 500ms)) << "round " << round;
     // Heartbeats alone for 300 ms (polling sends one each 5 ms of silence).
@@ -387,10 +389,12 @@ TEST(ProjectordWatchdog, BlanksOnItsOwnClockAndHeartbeatsKeepTheListDrawn) {
        ++it) {
     silence_ms.push_back(std::stod((*it)[1].str()));
   }
-  ASSERT_EQ(silence_ms.size(), 5u) << log.substr(0, 2000);
+  ASSERT_EQ(silence_ms.size(), static_cast<std::size_t>(kRounds)) << log.substr(0, 2000);
   for (const double ms : silence_ms) EXPECT_GE(ms, 20.0);
   std::sort(silence_ms.begin(), silence_ms.end());
-  EXPECT_LE(silence_ms[2], 22.0) << "median silence before the blank, ms";
+  // The median, with room for a loaded machine's scheduling (a sync-only watchdog spreads its
+  // blanks evenly over 20..36.7 ms: its median of 9 lies above 24 ms 96 times in 100).
+  EXPECT_LE(silence_ms[kRounds / 2], 24.0) << "median silence before the blank, ms";
   std::cout << "watchdog blanks after (ms):";
   for (const double ms : silence_ms) std::cout << " " << ms;
   std::cout << "\n";
