@@ -56,7 +56,9 @@ Status ProjectorFirmware::status() const noexcept {
   s.frames_rejected = frames_rejected_;
   s.lists_lost = lists_lost_;
   s.watchdog_blanks = watchdog_blanks_;
-  s.faults = watchdog_blanked_ ? 0x8u : 0u;
+  s.faults = (watchdog_blanked_ ? Status::kWatchdogBlanked : 0u) |
+             (host_blank_ || mode_ == 0 ? Status::kHostBlanked : 0u) |
+             (mode_ == 2 ? Status::kTestPattern : 0u);
   s.deflection_temp_centi_c = 3500, s.supply_temp_centi_c = 4000;  // an emulated projector
   s.last_beam_time_ns = last_beam_time_ns_;
   s.fields_cut = fields_cut_;

@@ -154,10 +154,10 @@ void ProjectorLink::read(std::chrono::milliseconds timeout) {
       }
     } else if (const auto* s = std::get_if<protocol::Status>(&d->message)) {
       status_ = *s;
-      // A list of this link's (1..newest), within the window, counted once — and only while the
-      // beam is not blanked by the watchdog (fault bit 3): a current list blanked is not drawn.
+      // A list of this link's (1..newest), within the window, counted once — and only while it
+      // is on the beam (not blanked by the watchdog or the host, no test pattern in its place).
       const std::uint32_t id = s->current_list;
-      if (id != 0 && (s->faults & 0x8u) == 0 && id <= newest_ && newest_ - id < kWindow &&
+      if (id != 0 && s->drawing_current() && id <= newest_ && newest_ - id < kWindow &&
           drawn_.insert(id).second) {
         ++drawn_count_;
       }

@@ -344,7 +344,7 @@ Decoded decode_frame(std::span<const std::uint8_t> b) {
       s.supply_temp_centi_c = static_cast<std::int16_t>(rd16(p + 38));
       s.last_beam_time_ns = rd32(p + 40);
       s.fields_cut = rd32(p + 44);
-      if ((s.faults & ~0xfu) != 0) return field(32);
+      if ((s.faults & ~0x3fu) != 0) return field(32);
       d.message = s;
       break;
     }

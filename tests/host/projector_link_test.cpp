@@ -15,7 +15,6 @@
 #include <fstream>
 #include <memory>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -293,6 +292,29 @@ TEST(ProjectorLink, AProjectorGoneLeavesTheLinkInertAndItsListsLost) {
   EXPECT_EQ(s.lost, 10u);
 }
 
+// A list the projector holds but does not draw — the host blanked it, or the test pattern is in
+// its place — is not counted drawn; once the beam is back it is.
+TEST(ProjectorLink, AListHeldButNotOnTheBeamIsNotCountedDrawn) {
+  auto [host_end, projector_end] = protocol::in_process_pair();
+  BenchProjector projector(std::move(projector_end), 100);
+  ProjectorLink link(std::move(host_end));
+  link.set_parameter(protocol::Parameter::blank, 1);
+  const std::uint32_t a = link.commit(list_for(1));
+  EXPECT_FALSE(link.wait_drawn(a, 100ms));
+  ASSERT_TRUE(link.last_status());
+  EXPECT_EQ(link.last_status()->current_list, a);       // held...
+  EXPECT_FALSE(link.last_status()->drawing_current());  // ...not drawn
+  link.set_parameter(protocol::Parameter::blank, 0);
+  link.set_parameter(protocol::Parameter::mode, 2);
+  const std::uint32_t b = link.commit(list_for(2));
+  EXPECT_FALSE(link.wait_drawn(b, 100ms));
+  EXPECT_EQ(link.last_status()->faults & protocol::Status::kTestPattern,
+            protocol::Status::kTestPattern);
+  link.set_parameter(protocol::Parameter::mode, 1);
+  EXPECT_TRUE(link.wait_drawn(b, 500ms));
+  EXPECT_EQ(link.stats().drawn, 1u);
+}
+
 // `caligo projectord` as a child process, its log and JSON summary in a folder of its own.
 class Daemon {
  public:
@@ -383,11 +405,14 @@ TEST(ProjectordWatchdog, BlanksOnItsOwnClockAndHeartbeatsKeepTheListDrawn) {
   owned.reset();  // the host goes: the daemon (--once) exits
   const std::string log = daemon.finish();
   // "watchdog blank field F after X ms of host silence", on the daemon's clock.
-  const std::regex line(R"(watchdog blank field \d+ after ([0-9.]+) ms of host silence)");
   std::vector<double> silence_ms;
-  for (auto it = std::sregex_iterator(log.begin(), log.end(), line); it != std::sregex_iterator();
-       ++it) {
-    silence_ms.push_back(std::stod((*it)[1].str()));
+  std::istringstream lines(log);
+  for (std::string l; std::getline(lines, l);) {
+    if (l.rfind("watchdog blank field ", 0) != 0) continue;
+    const std::size_t after = l.find(" after "), ms = l.find(" ms of host silence");
+    ASSERT_NE(after, std::string::npos) << l;
+    ASSERT_NE(ms, std::string::npos) << l;
+    silence_ms.push_back(std::stod(l.substr(after + 7, ms - after - 7)));
   }
   ASSERT_EQ(silence_ms.size(), static_cast<std::size_t>(kRounds)) << log.substr(0, 2000);
   for (const double ms : silence_ms) EXPECT_GE(ms, 20.0);

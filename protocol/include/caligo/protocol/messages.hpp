@@ -138,7 +138,12 @@ struct Status {
   std::uint64_t fields_drawn = 0;
   std::uint32_t field = 0;
   std::uint32_t frames_rejected = 0, lists_lost = 0, watchdog_blanks = 0;
-  std::uint32_t faults = 0;
+  std::uint32_t faults =
+      0;  // bits: 0-2 faults, 3 watchdog blank, 4 host blank / mode 0, 5 test pattern
+  // Whether the current list is on the beam (none of bits 3-5).
+  [[nodiscard]] bool drawing_current() const { return (faults & kNotDrawingBits) == 0; }
+  static constexpr std::uint32_t kWatchdogBlanked = 0x8, kHostBlanked = 0x10, kTestPattern = 0x20;
+  static constexpr std::uint32_t kNotDrawingBits = kWatchdogBlanked | kHostBlanked | kTestPattern;
   std::int16_t deflection_temp_centi_c = 0, supply_temp_centi_c = 0;
   std::uint32_t last_beam_time_ns = 0;  // the last field's executed beam time
   std::uint32_t fields_cut = 0;         // fields whose beam time would have overrun the budget
