@@ -189,10 +189,8 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
     firmware::FirmwareConfig fc;
     fc.max_points = static_cast<std::uint32_t>(m.projector.max_points);
     fc.field_budget_ns = budget_ns;
+    fc.beam = m.beam_model;  // the firmware sequences its field with this projector's timing
     firmware::ProjectorFirmware fw(fc);
-    firmware::BeamSequencer sequencer(m.beam_model,
-                                      static_cast<std::size_t>(m.projector.max_points));
-    std::span<const firmware::BeamCommand> commands;
     if (!hc.display_list.empty()) {
       std::uint32_t sequence = 1;
       const std::vector<std::uint8_t> bytes = protocol::encode_display_list(
@@ -209,7 +207,6 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
       }
       fw.vsync(static_cast<std::uint64_t>(kFieldPeriodS * 1e9));  // the next field's sync
       ce.firmware_list = fw.executing_list_id();
-      commands = sequencer.sequence(fw.executing(), budget_ns);
     }
     ce.firmware_s = seconds_since(t0);
     // The display: video to cd/m² (averaged over the eye's integration time), the beam added.
@@ -232,7 +229,9 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
       for (float& v : sum) v *= scale;
     };
     integrate(rf, ce.composite);
-    ce.beam = m.beam.accumulate(commands, sequencer, m.projector.field_budget_s, ce.composite);
+    // The beam the firmware sequenced at that sync (none without a list).
+    ce.beam =
+        m.beam.accumulate(fw.beam(), fw.sequencer(), m.projector.field_budget_s, ce.composite);
     ce.beam.budget_s = m.projector.field_budget_s;
     ce.emulate_s = seconds_since(t0);
     ce.calligraphic_lights = static_cast<int>(ce.beam.points);

@@ -17,8 +17,13 @@ ProjectorLink::ProjectorLink(std::unique_ptr<protocol::Transport> transport, Lin
   send(protocol::encode_frame(protocol::Hello{1, 1}, sequence_++));
   const auto until = Clock::now() + options_.hello_timeout;
   bool answered = false;
-  while (!answered && Clock::now() < until) {
-    const std::size_t n = transport_->receive(buf_, 10ms);
+  while (!answered && !failure_ && Clock::now() < until) {
+    std::size_t n = 0;
+    try {
+      n = transport_->receive(buf_, 10ms);
+    } catch (const protocol::TransportError& e) {
+      failure_ = e.what();
+    }
     if (n == 0) continue;
     reader_.feed(std::span(buf_.data(), n));
     while (auto d = reader_.next()) {
@@ -28,6 +33,7 @@ ProjectorLink::ProjectorLink(std::unique_ptr<protocol::Transport> transport, Lin
       }
     }
   }
+  if (failure_) throw LinkError(transport_->name() + ": " + *failure_);
   if (!answered) {
     throw LinkError(transport_->name() + ": no CAPABILITIES answer to HELLO within " +
                     std::to_string(options_.hello_timeout.count()) + " ms");

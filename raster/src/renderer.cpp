@@ -136,13 +136,17 @@ std::vector<double> RasterRenderer::overlay_backgrounds(
   const auto s = static_cast<float>(tone_map_scale(tone_map_, conditions.ambient));
   const double black = display_.eotf.black().value();
   const auto b2 = static_cast<float>(black * black);
+  std::vector<PixelAt> at;
+  at.reserve(overlay.size());
   for (const ScheduledLight& l : overlay) {
     check_overlay_light(l);
     const auto [ix, iy] =
         light_pixel(l.screen_x_px, l.screen_y_px, channel.width_px, channel.height_px);
-    const float scene = surfaces_.pixel(plane, view, eye, lighting, ix, iy, samples_);
-    out.push_back(background_of(toe_scaled_pixel(scene, s, b2)));
+    at.push_back({ix, iy});
   }
+  std::vector<float> scene(at.size());
+  surfaces_.pixels(plane, view, eye, lighting, at, scene, samples_);
+  for (const float v : scene) out.push_back(background_of(toe_scaled_pixel(v, s, b2)));
   return out;
 }
 
@@ -170,11 +174,13 @@ void RasterRenderer::render_into(ChannelFrame& out, const Channel& channel, cons
   check_channel(channel);
   // Every pixel of both frames and of the video is written below: reused buffers need no
   // clearing, only the right size and fields of view.
-  const HdrFrame shape(1, 1, channel.horizontal_fov_deg, channel.vertical_fov_deg);
+  const ImagePlane shape = ImagePlane::of(channel.width_px, channel.height_px,
+                                          channel.horizontal_fov_deg, channel.vertical_fov_deg);
   for (HdrFrame* f : {&out.scene, &out.display}) {
-    if (f->width() != channel.width_px || f->height() != channel.height_px ||
-        f->tan_half_horizontal() != shape.tan_half_horizontal() ||
-        f->tan_half_vertical() != shape.tan_half_vertical()) {
+    const ImagePlane has = f->plane();
+    if (has.width_px != shape.width_px || has.height_px != shape.height_px ||
+        has.tan_half_horizontal != shape.tan_half_horizontal ||
+        has.tan_half_vertical != shape.tan_half_vertical) {
       *f = HdrFrame(channel.width_px, channel.height_px, channel.horizontal_fov_deg,
                     channel.vertical_fov_deg);
     }

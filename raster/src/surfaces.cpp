@@ -189,13 +189,14 @@ double SurfaceRenderer::marking_or_runway(const RunwayHalf& h, double a, double 
 }
 
 double SurfaceRenderer::ground_reflectance(double east_m, double north_m) const {
+  // The same as a ground ray's reflectance in shade_rays (the same expressions, the same bits).
   for (const RunwayHalf& h : halves_) {
     const double de = east_m - h.east_m, dn = north_m - h.north_m;
     const double a = de * h.along[0] + dn * h.along[1];
-    if (!(a >= 0.0 && a < h.length_m / 2.0)) continue;
     const double c = de * h.across[0] + dn * h.across[1];
-    if (std::fabs(c) >= h.width_m / 2.0) continue;
-    return marking_or_runway(h, a, c);
+    if (a >= 0.0 && a < h.length_m / 2.0 && std::fabs(c) < h.width_m / 2.0) {
+      return marking_or_runway(h, a, c);
+    }
   }
   return materials_.ground;
 }
@@ -395,10 +396,6 @@ void SurfaceRenderer::row(const ImagePlane& plane, const ViewBasis& view, const 
       dz[i] = f2 + us[i] * r2 + vu2;
     }
     shade_rays(eye, lighting, rays, n);
-    if (samples == 1) {
-      for (int x = 0; x < count; ++x) acc[x] += l[x];
-      continue;
-    }
     for (int x = 0; x < count; ++x) {
       for (int sx = 0; sx < samples; ++sx) {
         acc[x] += l[static_cast<std::size_t>(x) * ns + static_cast<std::size_t>(sx)];
@@ -410,12 +407,14 @@ void SurfaceRenderer::row(const ImagePlane& plane, const ViewBasis& view, const 
   }
 }
 
-float SurfaceRenderer::pixel(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
-                             const SurfaceLighting& lighting, int x, int y, int samples) const {
-  Rays rays;
-  float out = 0.0f;
-  row(plane, view, eye, lighting, y, x, 1, samples, rays, &out);
-  return out;
+void SurfaceRenderer::pixels(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
+                             const SurfaceLighting& lighting, std::span<const PixelAt> at,
+                             std::span<float> out, int samples) const {
+  if (out.size() != at.size()) throw std::invalid_argument("surfaces: one output per pixel");
+  Rays rays;  // one scratch for all of them: each a run of one pixel, as in its row
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    row(plane, view, eye, lighting, at[k].y, at[k].x, 1, samples, rays, &out[k]);
+  }
 }
 
 void SurfaceRenderer::render(HdrFrame& frame, const ViewBasis& view, const EyePoint& eye,

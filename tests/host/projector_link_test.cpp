@@ -209,17 +209,15 @@ TEST(ProjectorLinkSoak, ImpairedInProcessLinkLosesNothingSilently) {
   LinkOptions options;
   options.commit_timeout = 1ms;
   options.status_period = 0ms;
+  // HELLO and CAPABILITIES are each direction's first frame, so the seeds decide their fate
+  // alone (1 and 2 let both through); the faults start with the lists.
   std::unique_ptr<ProjectorLink> link;
-  for (int attempt = 0; attempt < 10 && !link; ++attempt) {  // HELLO or its answer may be lost
-    try {
-      options.hello_timeout = 100ms;
-      link = std::make_unique<ProjectorLink>(
-          std::unique_ptr<protocol::Transport>(impaired_up.release()), options);
-    } catch (const LinkError&) {
-      FAIL() << "no CAPABILITIES through the impaired link";
-    }
+  try {
+    link = std::make_unique<ProjectorLink>(
+        std::unique_ptr<protocol::Transport>(impaired_up.release()), options);
+  } catch (const LinkError& e) {
+    FAIL() << "no CAPABILITIES through the impaired link: " << e.what();
   }
-  ASSERT_TRUE(link);
   std::vector<std::size_t> rss;
   std::uint64_t seen = 0, seen_but_not_drawn = 0;
   for (std::uint32_t k = 1; k <= fields; ++k) {

@@ -74,6 +74,8 @@ class ProjectorFirmware {
   [[nodiscard]] int intensity_step() const noexcept { return intensity_step_; }
   // The beam commands of the field now being drawn (empty when nothing is).
   [[nodiscard]] std::span<const BeamCommand> beam() const noexcept { return beam_; }
+  // The sequencer that made it: its beam time, and the commands cut at the budget.
+  [[nodiscard]] const BeamSequencer& sequencer() const noexcept { return sequencer_; }
   [[nodiscard]] std::uint32_t fields_cut() const noexcept { return fields_cut_; }
   // When the last valid frame from the host came (the watchdog's reference).
   [[nodiscard]] std::uint64_t last_heard_ns() const noexcept { return last_valid_ns_; }

@@ -49,6 +49,10 @@ struct SurfaceLighting {
   void validate() const;      // all finite and >= 0; std::invalid_argument
 };
 
+struct PixelAt {
+  int x = 0, y = 0;
+};
+
 class SurfaceRenderer {
  public:
   // The runways are taken from the scene's landing ends; the ground plane lies at the first
@@ -61,10 +65,12 @@ class SurfaceRenderer {
   void render(HdrFrame& frame, const ViewBasis& view, const EyePoint& eye,
               const SurfaceLighting& lighting, int samples = 1) const;
 
-  // Pixel (x, y) of that frame alone, the same bits as `render` gives it: what a host needs under
-  // a few calligraphic lights when it renders no video.
-  [[nodiscard]] float pixel(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
-                            const SurfaceLighting& lighting, int x, int y, int samples = 1) const;
+  // Pixels `at` of that frame alone, into out[k] (out.size() == at.size()), the same bits as
+  // `render` gives them: what a host needs under a few calligraphic lights when it renders no
+  // video.
+  void pixels(const ImagePlane& plane, const ViewBasis& view, const EyePoint& eye,
+              const SurfaceLighting& lighting, std::span<const PixelAt> at, std::span<float> out,
+              int samples = 1) const;
 
   // The luminance seen along world direction `dir` (any length) from `eye`.
   [[nodiscard]] CandelaPerM2 luminance(const EyePoint& eye, const double dir[3],
