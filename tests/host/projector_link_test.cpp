@@ -379,10 +379,12 @@ TEST(ProjectordWatchdog, BlanksOnItsOwnClockAndHeartbeatsKeepTheListDrawn) {
   auto owned = std::make_unique<ProjectorLink>(
       protocol::StreamTransport::connect_tcp("127.0.0.1", port), options);
   ProjectorLink& link = *owned;
-  link.set_parameter(protocol::Parameter::watchdog_timeout_ms, 20);
   const std::vector<WirePoint> list = list_for(40);
   constexpr int kRounds = 9;
   for (int round = 0; round < kRounds; ++round) {
+    // The heartbeats against the default 100 ms timeout (a loaded test machine can stall the
+    // host for more than 20 ms), the silence against 20 ms.
+    link.set_parameter(protocol::Parameter::watchdog_timeout_ms, 100);
     const std::uint32_t id = link.commit(list);
     ASSERT_TRUE(link.wait_drawn(id, 500ms)) << "round " << round;
     // Heartbeats alone for 300 ms (polling sends one each 5 ms of silence).
@@ -393,7 +395,8 @@ TEST(ProjectordWatchdog, BlanksOnItsOwnClockAndHeartbeatsKeepTheListDrawn) {
     EXPECT_EQ(kept.current_list, id);
     EXPECT_EQ(kept.watchdog_blanks, static_cast<std::uint32_t>(round));
     EXPECT_GE(kept.fields_drawn, drawn_before + 12) << "the list was not drawn on heartbeats";
-    // Silence.
+    // Silence, from the PARAM_SET's answer on.
+    link.set_parameter(protocol::Parameter::watchdog_timeout_ms, 20);
     std::this_thread::sleep_for(100ms);
     const protocol::Status blanked = status_now(link);
     EXPECT_EQ(blanked.watchdog_blanks, static_cast<std::uint32_t>(round + 1));
