@@ -1,8 +1,10 @@
 add_library(caligo_protocol
   src/can.cpp
   src/can_socket.cpp
+  src/cigi.cpp
   src/codec.cpp
   src/crc32c.cpp
+  src/pcap.cpp
   src/intensity_code.cpp
   src/transport.cpp
   src/usb_transport.cpp

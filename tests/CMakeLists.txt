@@ -49,6 +49,7 @@ add_executable(caligo_protocol_tests
   protocol/codec_test.cpp
   protocol/intensity_code_test.cpp
   protocol/can_test.cpp
+  protocol/cigi_test.cpp
   protocol/transport_test.cpp
 )
 target_link_libraries(caligo_protocol_tests PRIVATE caligo::protocol GTest::gtest_main
