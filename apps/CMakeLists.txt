@@ -9,6 +9,7 @@ add_executable(caligo
   caligo/render_command.cpp
   caligo/run_command.cpp
   caligo/rvr_command.cpp
+  caligo/scene_command.cpp
   caligo/schedule_command.cpp
   caligo/sky_args.cpp
   caligo/sky_command.cpp

@@ -1,6 +1,7 @@
 add_library(caligo_host
   src/hybrid_host.cpp
   src/frame_loop.cpp
+  src/geodesy.cpp
   src/projector_link.cpp
   src/timeline.cpp
 )
@@ -10,3 +11,8 @@ target_include_directories(caligo_host PUBLIC
 target_link_libraries(caligo_host
   PUBLIC caligo::core caligo::raster caligo::calligraphic caligo::protocol
   PRIVATE $<BUILD_INTERFACE:caligo::warnings>)
+# GeographicLib (Debian's libgeographiclib-dev): the scene's WGS-84 frame.
+find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/LocalCartesian.hpp REQUIRED)
+find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
+target_include_directories(caligo_host SYSTEM PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
+target_link_libraries(caligo_host PRIVATE ${GEOGRAPHICLIB_LIBRARY})

@@ -90,13 +90,17 @@ Conditions resolve_or_usage(const Scene& scene, const ThresholdModel& threshold,
   }
 }
 
-PipelineSetup ConditionArgs::resolve() const {
-  PipelineSetup p;
+Scene scene_from_option(const std::string& option_value) {
   try {
-    p.scene = scene == "default" ? default_scene() : load_scene(scene);
+    return option_value == "default" ? default_scene() : load_scene(option_value);
   } catch (const SceneError& e) {
     throw UsageError(std::string("--scene: ") + e.what());
   }
+}
+
+PipelineSetup ConditionArgs::resolve() const {
+  PipelineSetup p;
+  p.scene = scene_from_option(scene);
   p.threshold = threshold.build();
   p.inputs = inputs(p.scene);
   p.rvr_m = p.inputs.rvr.value();

@@ -48,6 +48,9 @@ struct ConditionArgs {
   [[nodiscard]] ConditionInputs inputs(const Scene& loaded) const;
 };
 
+// The scene a --scene option names: a TOML file or "default"; errors become UsageError.
+Scene scene_from_option(const std::string& option_value);
+
 // resolve_conditions with its errors as the options that caused them.
 Conditions resolve_or_usage(const Scene& scene, const ThresholdModel& threshold,
                             const ConditionInputs& in);

@@ -16,6 +16,7 @@
 #include "render_command.hpp"
 #include "run_command.hpp"
 #include "rvr_command.hpp"
+#include "scene_command.hpp"
 #include "schedule_command.hpp"
 #include "sky_command.hpp"
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "caligo 0.1.0");
   add_rvr_command(app);
   add_sky_command(app);
+  add_scene_command(app);
   add_schedule_command(app);
   add_display_command(app);
   add_render_command(app);

@@ -36,7 +36,7 @@ Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshol
   c.light_steps = in.light_steps;
   if (in.time) {
     c.time_s = in.time->unix_seconds;
-    c.sky = evaluate_sky(*in.time, in.observer.value_or(scene.reference), in.sky);
+    c.sky = evaluate_sky(*in.time, in.observer.value_or(scene.origin), in.sky);
     c.background = c.sky->background;
   }
   if (in.background) c.background = *in.background;

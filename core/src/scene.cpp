@@ -463,15 +463,21 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
   const Reader in(source_name);
   const toml::table doc = in.parse(toml_text);
   in.refuse_unknown_keys(
-      doc, {"format", "version", "name", "reference", "runway", "definition", "light"});
+      doc, {"format", "version", "name", "origin", "reference", "runway", "definition", "light"});
   in.require_header(doc, "caligo.scene");
   Scene scene;
   scene.name = in.optional_string(doc, "name").value_or(source_name);
+  // The geodetic origin; `[reference]` is its first name, still read.
+  const toml::table* origin = in.optional_table(doc, "origin");
   if (const toml::table* ref = in.optional_table(doc, "reference")) {
-    in.refuse_unknown_keys(*ref, {"latitude_deg", "longitude_deg", "elevation_m"});
-    scene.reference.latitude_deg = in.number_in(*ref, "latitude_deg", -90, 90, 0);
-    scene.reference.longitude_deg = in.number_in(*ref, "longitude_deg", -180, 180, 0);
-    scene.reference.elevation = Metres(in.number_in(*ref, "elevation_m", -1000, 10000, 0));
+    if (origin != nullptr) in.fail(*ref, "reference", "give [origin] or [reference], not both");
+    origin = ref;
+  }
+  if (origin != nullptr) {
+    in.refuse_unknown_keys(*origin, {"latitude_deg", "longitude_deg", "elevation_m"});
+    scene.origin.latitude_deg = in.number_in(*origin, "latitude_deg", -90, 90, 0);
+    scene.origin.longitude_deg = in.number_in(*origin, "longitude_deg", -180, 180, 0);
+    scene.origin.elevation = Metres(in.number_in(*origin, "elevation_m", -1000, 10000, 0));
   }
   in.each_table(doc, "runway", [&](const toml::table& t) {
     in.refuse_unknown_keys(t, {"centre_east_m", "centre_north_m", "heading_deg", "length_m",
@@ -542,7 +548,7 @@ format = "caligo.scene"
 version = 1
 name = "caligo default: CAT III runway 28/10, 3000 m x 45 m"
 
-[reference]
+[origin]
 latitude_deg = 47.45
 longitude_deg = 8.56
 elevation_m = 430

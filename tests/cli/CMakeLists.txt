@@ -296,3 +296,12 @@ caligo_cli_test(run_bad_timeline 2 "--timeline: /nonexistent.toml: cannot read"
   run --timeline /nonexistent.toml --frames 2)
 caligo_cli_test(run_no_projector 0 "frames +3\n.*fields_committed +0"
   run --frames 3 --approach-from 500m)
+
+# caligo scene info: the scene's origin and its runway ends on the Earth, against PROJ.
+add_test(NAME cli.scene_info_against_proj
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scene_geodesy.py $<TARGET_FILE:caligo>)
+set_tests_properties(cli.scene_info_against_proj PROPERTIES SKIP_RETURN_CODE 77)
+caligo_cli_test(scene_info_json 0 "\"origin\": \\{\n +\"lat\": 47\\.45,\n +\"lon\": 8\\.56,\n +\"elevation_m\": 430\\.0\n +\\},\n +\"runways\": \\[\n +\\{\n +\"designators\": \\[\n +\"28\",\n +\"10\""
+  scene info --json)
+caligo_cli_test(scene_info_needs_subcommand 2 "subcommand" scene)
+caligo_cli_test(scene_info_missing_file 2 "--scene: /nonexistent\\.toml" scene info --scene /nonexistent.toml)

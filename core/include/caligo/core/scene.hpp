@@ -63,7 +63,10 @@ inline constexpr Metres kEdgeLightSpacing{60.0};
 
 struct Scene {
   std::string name;
-  Observer reference;  // airport reference point: origin of the east-north-up frame
+  // The geodetic origin of the east-north-up frame (WGS-84, elevation above mean sea level): the
+  // airport reference point. The frame is the plane tangent to the ellipsoid there, its y axis
+  // true north; runway headings are true headings in it (host/geodesy.hpp converts).
+  Observer origin;
   std::vector<LightDefinition> definitions;
   std::vector<LightPoint> lights;
   std::vector<RunwayEnd> runway_ends;
