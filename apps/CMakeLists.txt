@@ -1,10 +1,12 @@
 add_executable(caligo
   caligo/main.cpp
+  caligo/ig_commands.cpp
   caligo/calligraphic_command.cpp
   caligo/cli_support.cpp
   caligo/condition_args.cpp
   caligo/display_command.cpp
   caligo/emulate_commands.cpp
+  caligo/frame_log.cpp
   caligo/projector_commands.cpp
   caligo/render_command.cpp
   caligo/run_command.cpp

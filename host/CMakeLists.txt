@@ -1,7 +1,9 @@
 add_library(caligo_host
   src/hybrid_host.cpp
+  src/cigi_host.cpp
   src/frame_loop.cpp
   src/geodesy.cpp
+  src/image_generator.cpp
   src/projector_link.cpp
   src/timeline.cpp
 )

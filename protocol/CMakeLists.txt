@@ -7,6 +7,7 @@ add_library(caligo_protocol
   src/pcap.cpp
   src/intensity_code.cpp
   src/transport.cpp
+  src/udp.cpp
   src/usb_transport.cpp
 )
 add_library(caligo::protocol ALIAS caligo_protocol)

@@ -39,8 +39,11 @@ calligraphic::CalligraphicProjector projector_from_option(const std::string& val
 std::unique_ptr<host::HybridHost> host_of_display(
     PipelineSetup& setup, const raster::DisplayProfile& display,
     std::optional<calligraphic::CalligraphicProjector> projector, int channel_count,
-    host::HostOptions options) {
+    host::HostOptions options, int only_channel) {
   setup.channels = raster::display_channels(display, channel_count);
+  if (only_channel >= 0) {
+    setup.channels = {setup.channels.at(static_cast<std::size_t>(only_channel))};
+  }
   try {
     return std::make_unique<host::HybridHost>(setup.scene, setup.channels, display,
                                               std::move(projector), *setup.threshold, options);

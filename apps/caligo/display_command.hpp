@@ -28,11 +28,13 @@ std::optional<calligraphic::CalligraphicProjector> optional_projector_from_optio
     const std::string& option_value);
 
 // The hybrid host every pipeline command runs: `channel_count` channels of `display` side by side
-// (also written to setup.channels), drawing on `projector` where there is one.
+// (also written to setup.channels), drawing on `projector` where there is one; with
+// `only_channel` (0-based) that channel of the layout alone (one channel of a multi-machine
+// visual system).
 std::unique_ptr<host::HybridHost> host_of_display(
     PipelineSetup& setup, const raster::DisplayProfile& display,
     std::optional<calligraphic::CalligraphicProjector> projector, int channel_count,
-    host::HostOptions options = {});
+    host::HostOptions options = {}, int only_channel = -1);
 
 // Registers `caligo display-threshold`: the display luminance at threshold on a display profile.
 void add_display_command(CLI::App& app);

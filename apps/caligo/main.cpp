@@ -12,6 +12,7 @@
 #include "cli_support.hpp"
 #include "display_command.hpp"
 #include "emulate_commands.hpp"
+#include "ig_commands.hpp"
 #include "projector_commands.hpp"
 #include "render_command.hpp"
 #include "run_command.hpp"
@@ -43,6 +44,7 @@ int main(int argc, char** argv) {
   add_projectord_command(app);
   add_send_command(app);
   add_run_command(app);
+  add_ig_commands(app);
   add_emulate_command(app);
   add_check_command(app);
   add_demo_command(app);

@@ -1,5 +1,6 @@
 #include "caligo/core/conditions.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace caligo {
@@ -55,6 +56,29 @@ Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshol
   }
   // The instrument sees the edge lights at their circuit's step.
   c.instrument_intensity = intensity_at_step(rating, in.light_steps.of(circuit), in.step_table);
+  if (in.mor) {
+    // Forward: the instrument's reading in this atmosphere is the RVR; the setting's two
+    // extinctions are those that reading would ask for.
+    if (!(in.mor->value() > 0.0) || !std::isfinite(in.mor->value())) {
+      throw std::invalid_argument("the MOR must be a positive length");
+    }
+    const PerMetre sigma = koschmieder_extinction(*in.mor);
+    const RvrReading r =
+        instrument_rvr(sigma, c.background, c.instrument_intensity, threshold, in.instrument);
+    c.rvr = r.rvr;
+    c.extinction.sigma = sigma;
+    c.extinction.mor = *in.mor;
+    c.extinction.sigma_koschmieder =
+        koschmieder_extinction(r.rvr, in.instrument.contrast_threshold);
+    c.extinction.sigma_allard =
+        PerMetre(-std::log(r.rvr.value() * r.rvr.value() * r.threshold.value() /
+                           c.instrument_intensity.value()) /
+                 r.rvr.value());
+    c.extinction.governing = r.governing;
+    c.extinction.threshold = r.threshold;
+    return c;
+  }
+  c.rvr = in.rvr;
   c.extinction =
       extinction_for_rvr(in.rvr, c.background, c.instrument_intensity, threshold, in.instrument);
   return c;

@@ -22,7 +22,7 @@ double median(std::vector<double> v) {
 }
 
 bool same_settings(const ConditionInputs& a, const ConditionInputs& b) {
-  return a.rvr.value() == b.rvr.value() && a.background == b.background &&
+  return a.rvr.value() == b.rvr.value() && a.mor == b.mor && a.background == b.background &&
          a.light_steps == b.light_steps && a.time == b.time;
 }
 
@@ -57,6 +57,44 @@ double send_fields(std::span<const std::unique_ptr<ProjectorLink>> links, const 
     link->poll(std::chrono::milliseconds(0));
   }
   return seconds_since(t0);
+}
+
+void finish_links(std::span<const std::unique_ptr<ProjectorLink>> links, bool blank,
+                  std::chrono::milliseconds wait, std::vector<std::string>& errors) {
+  for (const auto& l : links) {
+    if (!l) continue;
+    if (l->failure()) {  // its lists since are counted lost; the others ran on
+      errors.push_back(l->name() + ": link failed: " + *l->failure());
+      continue;
+    }
+    try {
+      if (blank) {
+        l->set_parameter(protocol::Parameter::blank, 1);
+      } else {
+        l->finish(wait);
+      }
+    } catch (const std::exception& e) {
+      errors.push_back(e.what());
+    }
+  }
+}
+
+LinkStats link_totals(std::span<const std::unique_ptr<ProjectorLink>> links,
+                      std::vector<LinkStats>& per_link) {
+  LinkStats t;
+  per_link.assign(links.size(), LinkStats{});
+  for (std::size_t c = 0; c < links.size(); ++c) {
+    if (!links[c]) continue;
+    const LinkStats s = links[c]->stats();
+    per_link[c] = s;
+    t.committed += s.committed, t.acked += s.acked, t.drawn += s.drawn, t.lost += s.lost;
+    t.retransmits += s.retransmits, t.refused += s.refused;
+    t.heartbeats += s.heartbeats, t.status_requests += s.status_requests;
+    t.latency_p50_s = std::max(t.latency_p50_s, s.latency_p50_s);
+    t.latency_p99_s = std::max(t.latency_p99_s, s.latency_p99_s);
+    t.latency_max_s = std::max(t.latency_max_s, s.latency_max_s);
+  }
+  return t;
 }
 
 LoopSummary run_frames(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,
@@ -112,35 +150,8 @@ LoopSummary run_frames(const HybridHost& host, const Scene& scene, const Thresho
     }
   }
   // Interrupted: the beams go dark. Otherwise the last lists are seen drawn.
-  for (const auto& l : links) {
-    if (!l) continue;
-    if (l->failure()) {  // its lists since are counted lost; the others ran on
-      out.link_errors.push_back(l->name() + ": link failed: " + *l->failure());
-      continue;
-    }
-    try {
-      if (out.interrupted) {
-        l->set_parameter(protocol::Parameter::blank, 1);
-      } else {
-        l->finish(options.finish_wait);
-      }
-    } catch (const std::exception& e) {
-      out.link_errors.push_back(e.what());
-    }
-  }
-  out.links.resize(links.size());
-  for (std::size_t c = 0; c < links.size(); ++c) {
-    if (!links[c]) continue;
-    const LinkStats s = links[c]->stats();
-    out.links[c] = s;
-    LinkStats& t = out.total;
-    t.committed += s.committed, t.acked += s.acked, t.drawn += s.drawn, t.lost += s.lost;
-    t.retransmits += s.retransmits, t.refused += s.refused;
-    t.heartbeats += s.heartbeats, t.status_requests += s.status_requests;
-    t.latency_p50_s = std::max(t.latency_p50_s, s.latency_p50_s);
-    t.latency_p99_s = std::max(t.latency_p99_s, s.latency_p99_s);
-    t.latency_max_s = std::max(t.latency_max_s, s.latency_max_s);
-  }
+  finish_links(links, out.interrupted, options.finish_wait, out.link_errors);
+  out.total = link_totals(links, out.links);
   out.stage_s = {median(schedule_s), median(background_s), median(field_s),
                  median(raster_s),   median(send_s),       median(frame_s)};
   out.elapsed_s = seconds_since(start);

@@ -108,4 +108,24 @@ EyePoint SceneFrame::eye(const GeodeticPoint& entity, const Attitude& attitude,
   return e;
 }
 
+Attitude SceneFrame::local_attitude(const GeodeticPoint& at, const EyePoint& eye) const {
+  Vec pos{};
+  std::vector<double> m(9);
+  impl_->local.Forward(at.lat_deg, at.lon_deg, at.height_m, pos[0], pos[1], pos[2], m);
+  const Axes scene_axes = rotate({{0.0, 1.0, 0.0}, {1.0, 0.0, 0.0}, {0.0, 0.0, 1.0}},
+                                 {eye.heading_deg, eye.pitch_deg, eye.roll_deg});
+  // v1 = M^T v0: scene-frame vectors in the point's east, north, up.
+  const auto local = [&](const Vec& v) {
+    return Vec{m[0] * v[0] + m[3] * v[1] + m[6] * v[2], m[1] * v[0] + m[4] * v[1] + m[7] * v[2],
+               m[2] * v[0] + m[5] * v[1] + m[8] * v[2]};
+  };
+  const Vec f = local(scene_axes.forward), r = local(scene_axes.right), u = local(scene_axes.up);
+  Attitude a;
+  a.yaw_deg = std::atan2(f[0], f[1]) / kDeg;
+  if (a.yaw_deg < 0.0) a.yaw_deg += 360.0;
+  a.pitch_deg = std::asin(std::clamp(f[2], -1.0, 1.0)) / kDeg;
+  a.roll_deg = std::atan2(-r[2], u[2]) / kDeg;
+  return a;
+}
+
 }  // namespace caligo::host

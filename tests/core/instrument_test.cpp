@@ -281,5 +281,29 @@ TEST(CircuitSteps, TheInstrumentReadsTheEdgeCircuit) {
   EXPECT_DOUBLE_EQ(others.instrument_intensity.value(), rating);
 }
 
+// A host that gives the MOR (a meteorological visibility) instead of an RVR: the conditions
+// render sigma = -ln(0.05)/MOR, report the RVR the instrument reads in it, and asking for that
+// RVR gives the same atmosphere back.
+TEST(Conditions, AMorGivesTheAtmosphereAndTheRvrTheInstrumentReadsInIt) {
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  ConditionInputs in;
+  in.mor = Metres(300.0);
+  const Conditions c = resolve_conditions(scene, icao, in);
+  EXPECT_NEAR(c.extinction.sigma.value(), -std::log(0.05) / 300.0, 1e-15);
+  const RvrReading r =
+      instrument_rvr(c.extinction.sigma, c.background, c.instrument_intensity, icao);
+  EXPECT_DOUBLE_EQ(c.rvr.value(), r.rvr.value());
+  EXPECT_GT(c.rvr.value(), 300.0);  // at night the lights see further than the MOR
+  ConditionInputs back;
+  back.rvr = c.rvr;
+  const Conditions again = resolve_conditions(scene, icao, back);
+  EXPECT_NEAR(again.extinction.sigma.value(), c.extinction.sigma.value(), 1e-9);
+  EXPECT_NEAR(again.extinction.mor.value(), 300.0, 1e-6);
+  EXPECT_EQ(again.extinction.governing, c.extinction.governing);
+  in.mor = Metres(0.0);
+  EXPECT_THROW(resolve_conditions(scene, icao, in), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace caligo

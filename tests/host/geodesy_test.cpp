@@ -100,6 +100,24 @@ TEST(SceneFrame, HeadingsFarFromTheOriginTurnByTheMeridianConvergence) {
   EXPECT_NEAR(convergence, 0.0977, 1e-4);
 }
 
+TEST(SceneFrame, ALocalAttitudeGivesTheSceneEyeBack) {
+  const SceneFrame frame(Observer{47.45, 8.56, Metres(430.0)});
+  EyePoint want;
+  want.east_m = 4000.0, want.north_m = -3000.0, want.up_m = 260.0;
+  want.heading_deg = 281.5, want.pitch_deg = -3.0, want.roll_deg = 2.0;
+  const GeodeticPoint at = frame.to_geodetic(want.east_m, want.north_m, want.up_m);
+  const Attitude a = frame.local_attitude(at, want);
+  // True heading differs from the scene's by the convergence (nonzero this far out).
+  EXPECT_GT(std::fabs(a.yaw_deg - want.heading_deg), 0.01);
+  const EyePoint got = frame.eye(at, a);
+  EXPECT_NEAR(got.east_m, want.east_m, 1e-6);
+  EXPECT_NEAR(got.north_m, want.north_m, 1e-6);
+  EXPECT_NEAR(got.up_m, want.up_m, 1e-6);
+  EXPECT_NEAR(got.heading_deg, want.heading_deg, 1e-9);
+  EXPECT_NEAR(got.pitch_deg, want.pitch_deg, 1e-9);
+  EXPECT_NEAR(got.roll_deg, want.roll_deg, 1e-9);
+}
+
 TEST(SceneFrame, RefusesAnOriginOffTheEarth) {
   EXPECT_THROW(SceneFrame(Observer{91.0, 0.0, Metres(0.0)}), std::invalid_argument);
   EXPECT_THROW(SceneFrame(Observer{0.0, 181.0, Metres(0.0)}), std::invalid_argument);

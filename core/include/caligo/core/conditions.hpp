@@ -16,6 +16,9 @@ inline constexpr CandelaPerM2 kDefaultNightBackground{1e-3};
 
 struct ConditionInputs {
   Metres rvr = feet(1200.0);
+  // The atmosphere given by its meteorological optical range instead (a host's "visibility"):
+  // sigma = -ln(0.05) / MOR, and the RVR is what the instrument reads in it. Overrides `rvr`.
+  std::optional<Metres> mor;
   std::optional<CandelaPerM2> background;  // overrides the sky's
   std::optional<UtcTime> time;             // the sky at the scene's reference point (or observer)
   std::optional<Observer> observer;
@@ -33,6 +36,7 @@ struct Conditions {
   std::optional<SkyState> sky;
   Candela instrument_intensity{0.0};  // at the step
   ExtinctionSetting extinction{};
+  Metres rvr{0.0};  // what the instrument reads: the RVR set, or the one the MOR gives
   CircuitSteps light_steps{};
   double time_s = 0.0;  // frame clock: the Unix time of `time`, else 0
 

@@ -61,6 +61,15 @@ struct LoopSummary {
 double send_fields(std::span<const std::unique_ptr<ProjectorLink>> links, const HostFrame& frame,
                    std::chrono::milliseconds wait);
 
+// At the end of a run: each link blanked (`blank`, an interrupted run) or its last lists seen
+// drawn (at most `wait`); what failed, and the links that had failed, appended to `errors`.
+void finish_links(std::span<const std::unique_ptr<ProjectorLink>> links, bool blank,
+                  std::chrono::milliseconds wait, std::vector<std::string>& errors);
+// Every link's counters (`per_link`, zero where a channel has none) and their sum (latencies:
+// the worst link's).
+LinkStats link_totals(std::span<const std::unique_ptr<ProjectorLink>> links,
+                      std::vector<LinkStats>& per_link);
+
 // Runs the loop; `stop` (set from a signal handler) ends it after the current frame. Throws what
 // resolve_conditions throws for a timeline setting no atmosphere gives, and what `on_frame` throws.
 LoopSummary run_frames(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,

@@ -49,6 +49,9 @@ class SceneFrame {
   // and its heading, pitch and roll, all in the scene frame (core/view.hpp's EyePoint).
   [[nodiscard]] EyePoint eye(const GeodeticPoint& entity, const Attitude& attitude,
                              const BodyOffset& view = {}) const;
+  // The other way: the attitude, in the local level frame at `at`, of a view whose heading,
+  // pitch and roll in the scene frame are `eye`'s (what a host sends for an eye it placed).
+  [[nodiscard]] Attitude local_attitude(const GeodeticPoint& at, const EyePoint& eye) const;
   [[nodiscard]] const Observer& origin() const { return origin_; }
 
  private:

@@ -8,12 +8,9 @@
 #include <span>
 #include <string>
 
-namespace caligo::protocol {
+#include "caligo/protocol/udp.hpp"
 
-struct UdpEndpoint {
-  std::uint32_t address = 0x7f000001;  // IPv4, host order (127.0.0.1)
-  std::uint16_t port = 0;
-};
+namespace caligo::protocol {
 
 class PcapWriter {
  public:

@@ -1,0 +1,160 @@
+// caligo as a CIGI 3.3 image generator (`caligo ig`; the mapping in docs/cigi.md). A simulator
+// host sends, each of its frames, an IG Control and what changed: the ownship (entity 0), the
+// pilot's eye in the cockpit (View Control), the date and time (Celestial Sphere Control), the
+// visibility (Atmosphere Control, and Weather Control's ground-fog layer), the runway light steps
+// and the calligraphic switch (Component Control, caligo's components below). IgSession keeps
+// that state and turns it into the frame's eye and conditions; run_image_generator receives the
+// datagrams, answers each host frame with a Start of Frame, runs the hybrid frame and commits
+// each channel's display list to its projector.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "caligo/core/conditions.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/host/frame_loop.hpp"
+#include "caligo/host/geodesy.hpp"
+#include "caligo/host/hybrid_host.hpp"
+#include "caligo/host/projector_link.hpp"
+#include "caligo/protocol/cigi.hpp"
+#include "caligo/protocol/udp.hpp"
+
+namespace caligo::host {
+
+// What the host's visibility means (docs/cigi.md says why RVR is the default).
+enum class VisibilityMeaning { rvr, mor };
+
+// caligo's components, class System (13): the runway light step of a circuit (instance: the
+// scene's circuit index, or kAllCircuits; state: step 1..5) and the calligraphic path (instance
+// 0; state 0 off: every light raster, 1 on).
+inline constexpr std::uint8_t kSystemComponentClass = 13;
+inline constexpr std::uint16_t kLightStepComponent = 1;
+inline constexpr std::uint16_t kCalligraphicComponent = 2;
+inline constexpr std::uint16_t kAllCircuits = 0xffff;
+
+struct IgSessionOptions {
+  VisibilityMeaning visibility_is = VisibilityMeaning::rvr;
+};
+
+class IgSession {
+ public:
+  // `base`: the conditions before the host says otherwise (the command line's). `threshold`
+  // must outlive the session.
+  IgSession(const Scene& scene, const ThresholdModel& threshold, ConditionInputs base,
+            IgSessionOptions options = {});
+
+  // A host message's packets, in order (the decoder has checked them).
+  void apply(const protocol::cigi::DecodedMessage& message);
+
+  [[nodiscard]] protocol::cigi::IgMode mode() const { return mode_; }
+  [[nodiscard]] bool operating() const;
+  // Whether the ownship has been placed (no frame is drawn before).
+  [[nodiscard]] bool ready() const { return ownship_.has_value(); }
+  [[nodiscard]] std::uint32_t host_frame() const { return host_frame_; }
+  [[nodiscard]] std::int8_t database() const { return database_; }
+  [[nodiscard]] EyePoint eye() const;
+  [[nodiscard]] const ConditionInputs& inputs() const { return inputs_; }
+  // The conditions of the state (resolved again only when a setting changed). A setting that no
+  // atmosphere gives keeps the conditions before it, and says so in a message.
+  const Conditions& conditions();
+  [[nodiscard]] bool calligraphic() const { return calligraphic_; }
+  // Messages for the host (sent as IG Message packets with the next Start of Frame).
+  std::vector<std::string> take_messages();
+  // Packets applied, and those read but not used (another entity, another class, ...).
+  [[nodiscard]] std::uint64_t applied() const { return applied_; }
+  [[nodiscard]] std::uint64_t ignored() const { return ignored_; }
+  [[nodiscard]] const SceneFrame& frame() const { return frame_; }
+
+ private:
+  void apply(const protocol::cigi::Packet& p);
+  void reset();
+  void component(std::uint8_t cls, std::uint16_t id, std::uint16_t instance, std::uint8_t state);
+  void say(std::string text);
+  void update_visibility();
+
+  const Scene& scene_;
+  const ThresholdModel& threshold_;
+  ConditionInputs base_, inputs_;
+  IgSessionOptions options_;
+  SceneFrame frame_;
+  protocol::cigi::IgMode mode_ = protocol::cigi::IgMode::reset_standby;
+  std::uint32_t host_frame_ = 0;
+  std::int8_t database_ = 0;
+  std::optional<protocol::cigi::EntityControl> ownship_;
+  BodyOffset view_;
+  std::optional<double> global_visibility_m_;
+  std::optional<protocol::cigi::WeatherControl> ground_fog_;
+  bool calligraphic_ = true;
+  std::optional<ConditionInputs> resolved_for_;
+  Conditions conditions_;
+  std::vector<std::string> messages_;
+  std::uint64_t applied_ = 0, ignored_ = 0;
+};
+
+enum class SyncMode {
+  host,  // one frame per IG Control received
+  free,  // frames at the IG's own rate, with the latest state
+};
+
+struct IgLoopOptions {
+  protocol::UdpEndpoint listen{0x7f000001, 8004};
+  // Start of Frame goes to the host's address at this port; 0: to the port the host sent from.
+  std::uint16_t host_port = 8005;
+  SyncMode sync = SyncMode::host;
+  double free_rate_hz = 60.0;
+  long long host_frames = 0;  // stop after this many host frames; 0: until stopped
+  bool video = false;
+  std::chrono::milliseconds field_wait{50};
+  std::chrono::milliseconds finish_wait{300};
+  std::optional<std::string> capture;  // a libpcap file of every datagram in and out
+  // Called once the CIGI port is bound, with its address and port (port 0 asks for any).
+  std::function<void(const protocol::UdpEndpoint&)> on_listening;
+  void validate() const;  // std::invalid_argument naming the field
+};
+
+// What each IG frame hands to the caller.
+struct IgFrame {
+  LoopFrame loop;  // number: the IG frame; eye, inputs, conditions, the host frame made
+  std::uint32_t host_frame = 0;
+  std::uint32_t ig_frame = 0;
+  std::uint64_t cigi_packets = 0, cigi_bad = 0;  // so far
+  bool calligraphic = true;
+};
+
+struct IgSummary {
+  long long host_frames = 0;  // IG Controls received
+  long long ig_frames = 0;    // frames drawn
+  long long sof_sent = 0;
+  std::uint64_t cigi_packets = 0;  // packets in the datagrams accepted
+  std::uint64_t cigi_bad = 0;      // datagrams dropped
+  std::uint64_t cigi_skipped = 0;  // packets of ids not read, skipped by their size
+  std::uint64_t cigi_ignored = 0;  // packets read but not used
+  std::map<std::string, std::uint64_t> bad_reasons;
+  std::vector<std::string> messages;  // every IG Message sent
+  double sof_latency_p50_s = 0.0, sof_latency_p99_s = 0.0, sof_latency_max_s = 0.0;
+  LinkStats total;
+  std::vector<LinkStats> links;
+  std::vector<std::string> link_errors;
+  bool interrupted = false;
+  double elapsed_s = 0.0;
+};
+
+// Runs the IG until `options.host_frames` host frames or `stop`. `raster_only`, when given, is
+// the host to draw with while the calligraphic switch is off (the same channels, every light
+// raster). Throws std::runtime_error when the CIGI port cannot be bound.
+IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster_only,
+                              IgSession& session,
+                              std::span<const std::unique_ptr<ProjectorLink>> links,
+                              const IgLoopOptions& options, const std::atomic<bool>& stop,
+                              const std::function<void(const IgFrame&)>& on_frame = {});
+
+}  // namespace caligo::host
