@@ -250,7 +250,7 @@ void add_cigi_host(CLI::App& app) {
     std::string scene = "default", runway;
     std::vector<std::string> to{"127.0.0.1:8004"};
     std::string listen = "127.0.0.1:8005";
-    std::string approach_from = "5km", glide_slope = "3deg", speed = "70m/s";
+    std::string approach_from = "5km", glide_slope = "3deg", speed = "70m/s", trajectory;
     std::string visibility = "1200ft", time;
     int step = 0;
     std::string rate = "60Hz", pace = "realtime", byte_order = "big";
@@ -274,6 +274,9 @@ void add_cigi_host(CLI::App& app) {
                   "start this far before the threshold (m, km, ft, NM)")
       ->capture_default_str();
   cmd->add_option("--glide-slope", args->glide_slope, "glide slope (deg)")->capture_default_str();
+  cmd->add_option("--trajectory", args->trajectory,
+                  "fly this eye instead of the approach (CSV t_s,east_m,north_m,up_m,"
+                  "heading_deg,pitch_deg,roll_deg in the scene frame, docs/timeline.md)");
   cmd->add_option("--speed", args->speed, "ground speed (m/s, km/h, kt)")->capture_default_str();
   cmd->add_option("--visibility", args->visibility,
                   "the visibility sent in Atmosphere Control (m, ft)")
@@ -315,10 +318,18 @@ void add_cigi_host(CLI::App& app) {
     path.glide_slope_deg = parse_option("--glide-slope", args->glide_slope, parse_degrees);
     path.speed_m_s = parse_option("--speed", args->speed, parse_speed_m_s);
     host::Trajectory trajectory = host::Trajectory::fixed({});
-    try {
-      trajectory = host::Trajectory::approach(scene.runway_ends[end], path);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--approach-from: ") + e.what());
+    if (!args->trajectory.empty()) {
+      try {
+        trajectory = host::Trajectory::from_csv(args->trajectory);
+      } catch (const host::TimelineError& e) {
+        throw UsageError(std::string("--trajectory: ") + e.what());
+      }
+    } else {
+      try {
+        trajectory = host::Trajectory::approach(scene.runway_ends[end], path);
+      } catch (const std::invalid_argument& e) {
+        throw UsageError(std::string("--approach-from: ") + e.what());
+      }
     }
     host::CigiHostScript script;
     script.rate_hz = parse_option("--rate", args->rate, parse_frequency_hz);

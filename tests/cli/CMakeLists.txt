@@ -305,3 +305,21 @@ caligo_cli_test(scene_info_json 0 "\"origin\": \\{\n +\"lat\": 47\\.45,\n +\"lon
   scene info --json)
 caligo_cli_test(scene_info_needs_subcommand 2 "subcommand" scene)
 caligo_cli_test(scene_info_missing_file 2 "--scene: /nonexistent\\.toml" scene info --scene /nonexistent.toml)
+
+# caligo ig: a CIGI host against the image generator on loopback (tests/cli/ig_session.py).
+foreach(case approach malformed channels)
+  add_test(NAME cli.ig_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ig_session.py $<TARGET_FILE:caligo>
+                   ${CMAKE_CURRENT_BINARY_DIR}/ig_${case} ${case})
+  set_tests_properties(cli.ig_${case} PROPERTIES TIMEOUT 180 SKIP_RETURN_CODE 77
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endforeach()
+caligo_cli_test(ig_help 0 "--cigi-port.*--host-port.*--bind.*--sync.*--channel.*--projector.*--frames.*--log"
+  ig --help)
+caligo_cli_test(ig_not_loopback 2 "--bind: 0\\.0\\.0\\.0 is not loopback; add --allow-remote"
+  ig --bind 0.0.0.0 --frames 1)
+caligo_cli_test(ig_bad_sync 2 "--sync: sometimes not in" ig --sync sometimes)
+caligo_cli_test(ig_channel_out_of_layout 2 "--channel: 3 of 2 channels" ig --channels 2 --channel 3)
+caligo_cli_test(ig_refuses_an_eye 2 "--eye: the host places the eye" ig --eye-distance 1km)
+caligo_cli_test(cigi_host_bad_to 2 "--to: 'nowhere' is not HOST:PORT" cigi-host --to nowhere --frames 1)
+caligo_cli_test(cigi_host_help 0 "--to.*--approach-from.*--visibility.*--time.*--pace" cigi-host --help)
