@@ -47,3 +47,6 @@ target_link_libraries(caligo_emulator_bench PRIVATE caligo::emulator benchmark::
 
 add_executable(caligo_host_bench host_bench.cpp)
 target_link_libraries(caligo_host_bench PRIVATE caligo::host benchmark::benchmark caligo::warnings)
+
+add_executable(caligo_cigi_bench cigi_bench.cpp)
+target_link_libraries(caligo_cigi_bench PRIVATE caligo::host benchmark::benchmark caligo::warnings)

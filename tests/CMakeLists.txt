@@ -127,6 +127,7 @@ add_executable(caligo_host_tests
   host/host_test.cpp
   host/timeline_test.cpp
   host/geodesy_test.cpp
+  host/image_generator_test.cpp
   host/projector_link_test.cpp
 )
 target_link_libraries(caligo_host_tests PRIVATE caligo::host caligo::firmware caligo::emulator

@@ -98,6 +98,14 @@ void IgSession::apply(const cigi::Packet& packet) {
       ++ignored_;
       return;
     }
+    if (!(std::fabs(e->lat_deg) <= 90.0) || !(std::fabs(e->lon_deg) <= 180.0) ||
+        !(std::fabs(e->alt_m) <= 1e6) || !std::isfinite(e->yaw_deg) ||
+        !std::isfinite(e->pitch_deg) || !std::isfinite(e->roll_deg)) {
+      say("caligo: the ownship's position or attitude is off the Earth or not a number; "
+          "ignored");
+      ++ignored_;
+      return;
+    }
     if (e->entity_state == 2) {
       ownship_.reset();
     } else {
@@ -110,6 +118,14 @@ void IgSession::apply(const cigi::Packet& packet) {
     if (v->entity_id != 0) {
       ++ignored_;
       return;
+    }
+    for (const float x : {v->x_m, v->y_m, v->z_m, v->roll_deg, v->pitch_deg, v->yaw_deg}) {
+      if (!std::isfinite(x) || std::fabs(x) > 1e4f) {
+        say("caligo: a View Control offset is not a finite number of metres or degrees; "
+            "ignored");
+        ++ignored_;
+        return;
+      }
     }
     // Only the fields the host enables change (ICD: each enable flag).
     if (v->x_enable) view_.x_m = v->x_m;

@@ -300,11 +300,12 @@ struct Encoder {
   }
 };
 
-// Decoding of one packet whose size has been checked; false for a field out of range.
-bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
+// Decoding of one packet whose size has been checked, in place into `slot` (a datagram's
+// packets are written once, not copied); false for a field out of range.
+bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& slot) {
   switch (id) {
     case PacketId::ig_control: {
-      IgControl p;
+      auto& p = slot.emplace<IgControl>();
       p.database_number = r.i8(3);
       p.ig_mode = static_cast<IgMode>(r.bits(4, 0, 2));
       p.timestamp_valid = r.bit(4, 2);
@@ -313,11 +314,10 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.host_frame = r.u32(8);
       p.timestamp_10us = r.u32(12);
       p.last_ig_frame = r.u32(16);
-      out = p;
       return true;
     }
     case PacketId::start_of_frame: {
-      StartOfFrame p;
+      auto& p = slot.emplace<StartOfFrame>();
       p.database_number = r.i8(3);
       p.ig_status = r.u8(4);
       p.ig_mode = static_cast<IgMode>(r.bits(5, 0, 2));
@@ -327,11 +327,10 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.ig_frame = r.u32(8);
       p.timestamp_10us = r.u32(12);
       p.last_host_frame = r.u32(16);
-      out = p;
       return true;
     }
     case PacketId::entity_control: {
-      EntityControl p;
+      auto& p = slot.emplace<EntityControl>();
       p.entity_id = r.u16(2);
       p.entity_state = r.bits(4, 0, 2);
       p.attach_state = r.bit(4, 2);
@@ -352,31 +351,28 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.lon_deg = r.f64(32);
       p.alt_m = r.f64(40);
       if (p.entity_state > 2 || p.ground_clamp > 2) return false;
-      out = p;
       return true;
     }
     case PacketId::component_control: {
-      ComponentControl p;
+      auto& p = slot.emplace<ComponentControl>();
       p.component_id = r.u16(2);
       p.instance_id = r.u16(4);
       p.component_class = r.bits(6, 0, 6);
       p.component_state = r.u8(7);
       for (std::size_t i = 0; i < p.data.size(); ++i) p.data[i] = r.u32(8 + 4 * i);
-      out = p;
       return true;
     }
     case PacketId::short_component_control: {
-      ShortComponentControl p;
+      auto& p = slot.emplace<ShortComponentControl>();
       p.component_id = r.u16(2);
       p.instance_id = r.u16(4);
       p.component_class = r.bits(6, 0, 6);
       p.component_state = r.u8(7);
       p.data = {r.u32(8), r.u32(12)};
-      out = p;
       return true;
     }
     case PacketId::rate_control: {
-      RateControl p;
+      auto& p = slot.emplace<RateControl>();
       p.entity_id = r.u16(2);
       p.articulated_part_id = r.u8(4);
       p.apply_to_articulated_part = r.bit(5, 0);
@@ -387,11 +383,10 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.roll_deg_s = r.f32(20);
       p.pitch_deg_s = r.f32(24);
       p.yaw_deg_s = r.f32(28);
-      out = p;
       return true;
     }
     case PacketId::celestial_sphere_control: {
-      CelestialSphereControl p;
+      auto& p = slot.emplace<CelestialSphereControl>();
       p.hour = r.u8(2);
       p.minute = r.u8(3);
       p.ephemeris_enable = r.bit(4, 0);
@@ -402,11 +397,10 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.date_mmddyyyy = r.u32(8);
       p.star_intensity_pct = r.f32(12);
       if (p.hour > 23 || p.minute > 59) return false;
-      out = p;
       return true;
     }
     case PacketId::atmosphere_control: {
-      AtmosphereControl p;
+      auto& p = slot.emplace<AtmosphereControl>();
       p.atmospheric_model_enable = r.bit(2, 0);
       p.humidity_pct = r.u8(3);
       p.air_temperature_c = r.f32(4);
@@ -415,11 +409,10 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.vertical_wind_m_s = r.f32(16);
       p.wind_direction_deg = r.f32(20);
       p.barometric_pressure_hpa = r.f32(24);
-      out = p;
       return true;
     }
     case PacketId::environmental_region_control: {
-      EnvironmentalRegionControl p;
+      auto& p = slot.emplace<EnvironmentalRegionControl>();
       p.region_id = r.u16(2);
       p.region_state = r.bits(4, 0, 2);
       p.merge_weather = r.bit(4, 2);
@@ -434,11 +427,10 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.rotation_deg = r.f32(36);
       p.transition_perimeter_m = r.f32(40);
       if (p.region_state > 2) return false;
-      out = p;
       return true;
     }
     case PacketId::weather_control: {
-      WeatherControl p;
+      auto& p = slot.emplace<WeatherControl>();
       p.entity_region_id = r.u16(2);
       p.layer_id = r.u8(4);
       p.humidity_pct = r.u8(5);
@@ -462,11 +454,10 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.barometric_pressure_hpa = r.f32(48);
       p.aerosol_g_m3 = r.f32(52);
       if (p.scope > 2 || p.severity > 5) return false;
-      out = p;
       return true;
     }
     case PacketId::view_control: {
-      ViewControl p;
+      auto& p = slot.emplace<ViewControl>();
       p.view_id = r.u16(2);
       p.group_id = r.u8(4);
       p.x_enable = r.bit(5, 0);
@@ -482,11 +473,10 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.roll_deg = r.f32(20);
       p.pitch_deg = r.f32(24);
       p.yaw_deg = r.f32(28);
-      out = p;
       return true;
     }
     case PacketId::view_definition: {
-      ViewDefinition p;
+      auto& p = slot.emplace<ViewDefinition>();
       p.view_id = r.u16(2);
       p.group_id = r.u8(4);
       p.near_enable = r.bit(5, 0);
@@ -506,18 +496,16 @@ bool read_packet(PacketId id, const Reader& r, std::size_t size, Packet& out) {
       p.right_deg = r.f32(20);
       p.top_deg = r.f32(24);
       p.bottom_deg = r.f32(28);
-      out = p;
       return true;
     }
     case PacketId::ig_message: {
-      IgMessage p;
+      auto& p = slot.emplace<IgMessage>();
       p.message_id = r.u16(2);
       // The text runs from byte 4 to its NUL, which must lie inside the packet.
       std::size_t n = 0;
       while (4 + n < size && r.u8(4 + n) != 0) ++n;
       if (4 + n == size || n > IgMessage::kMaxText) return false;
       for (std::size_t i = 0; i < n; ++i) p.text[i] = static_cast<char>(r.u8(4 + i));
-      out = p;
       return true;
     }
   }

@@ -1,12 +1,19 @@
 // The CIGI 3.3 decoder on any datagram: it decodes or refuses with an offset inside the datagram,
 // never reading past its end (the fuzzer's ASan build checks that); what it decodes, encoded
-// again in the datagram's byte order, decodes to the same packets.
+// again in the datagram's byte order, decodes to packets that encode to the same bytes (bytes,
+// not packets, are compared: a NaN field is not equal to itself); and an IG session takes any
+// decoded host message to a finite eye and conditions it can draw.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <span>
 #include <vector>
 
+#include <cmath>
+
+#include "caligo/core/scene.hpp"
+#include "caligo/core/threshold.hpp"
+#include "caligo/host/image_generator.hpp"
 #include "caligo/protocol/cigi.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -19,8 +26,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   const std::vector<std::uint8_t> again = encode(m.packets, m.order);
   DecodedMessage back;
-  if (!decode(again, back).ok || back.packets != m.packets || back.order != m.order) {
+  if (!decode(again, back).ok || back.order != m.order || back.packets.size() != m.packets.size() ||
+      encode(back.packets, back.order) != again) {
     std::abort();
+  }
+  if (std::holds_alternative<IgControl>(m.packets.front())) {
+    static const caligo::Scene scene = caligo::default_scene();
+    static const caligo::IcaoThreshold threshold;
+    caligo::host::IgSession session(scene, threshold, caligo::ConditionInputs{});
+    session.apply(m);
+    const caligo::EyePoint eye = session.eye();
+    const caligo::Conditions& c = session.conditions();
+    if (!std::isfinite(eye.east_m) || !std::isfinite(eye.north_m) || !std::isfinite(eye.up_m) ||
+        !std::isfinite(eye.heading_deg) || !(c.extinction.sigma.value() > 0.0)) {
+      std::abort();
+    }
   }
   return 0;
 }

@@ -1,0 +1,216 @@
+// The IG session's mapping from CIGI state to the frame (docs/cigi.md), packet by packet.
+#include "caligo/host/image_generator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "caligo/core/time.hpp"
+
+namespace caligo::host {
+namespace {
+namespace cigi = protocol::cigi;
+
+cigi::DecodedMessage message(std::vector<cigi::Packet> packets,
+                             cigi::IgMode mode = cigi::IgMode::operate) {
+  cigi::IgControl ig;
+  ig.ig_mode = mode;
+  ig.host_frame = 7;
+  cigi::DecodedMessage m;
+  m.packets.push_back(ig);
+  for (auto& p : packets) m.packets.push_back(p);
+  return m;
+}
+
+cigi::AtmosphereControl visibility(float m) {
+  cigi::AtmosphereControl a;
+  a.visibility_m = m;
+  return a;
+}
+
+cigi::WeatherControl ground_fog(float visibility_m, float base_m, float thickness_m) {
+  cigi::WeatherControl w;
+  w.layer_id = 0;
+  w.weather_enable = true;
+  w.visibility_m = visibility_m;
+  w.base_elevation_m = base_m;
+  w.thickness_m = thickness_m;
+  return w;
+}
+
+class IgSessionTest : public ::testing::Test {
+ protected:
+  Scene scene = default_scene();
+  IcaoThreshold icao;
+};
+
+TEST_F(IgSessionTest, TheGlobalVisibilityIsTheRvrByDefault) {
+  IgSession s(scene, icao, ConditionInputs{});
+  s.apply(message({visibility(550.0f)}));
+  EXPECT_EQ(s.host_frame(), 7U);
+  EXPECT_TRUE(s.operating());
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 550.0);
+  // And the frame renders the atmosphere the inverse instrument gives for it.
+  const ExtinctionSetting want = extinction_for_rvr(Metres(550.0), s.conditions().background,
+                                                    s.conditions().instrument_intensity, icao);
+  EXPECT_DOUBLE_EQ(s.conditions().extinction.sigma.value(), want.sigma.value());
+}
+
+TEST_F(IgSessionTest, AsMorTheVisibilityIsTheKoschmiederRange) {
+  IgSessionOptions o;
+  o.visibility_is = VisibilityMeaning::mor;
+  IgSession s(scene, icao, ConditionInputs{}, o);
+  s.apply(message({visibility(300.0f)}));
+  EXPECT_NEAR(s.conditions().extinction.sigma.value(), -std::log(0.05) / 300.0, 1e-12);
+  EXPECT_GT(s.conditions().rvr.value(), 300.0);  // at night the lights reach further
+}
+
+TEST_F(IgSessionTest, AGroundFogLayerOverTheRunwaySetsTheVisibility) {
+  IgSession s(scene, icao, ConditionInputs{});
+  // The default airport is at 430 m: a layer from 400 to 460 m holds the runway.
+  s.apply(message({visibility(5000.0f), ground_fog(250.0f, 400.0f, 60.0f)}));
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 250.0);
+  // A layer above the runway leaves the global visibility.
+  s.apply(message({ground_fog(250.0f, 500.0f, 60.0f)}));
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 5000.0);
+  // Switched off: the global again.
+  cigi::WeatherControl off = ground_fog(250.0f, 400.0f, 60.0f);
+  off.weather_enable = false;
+  s.apply(message({ground_fog(250.0f, 400.0f, 60.0f)}));
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 250.0);
+  s.apply(message({off}));
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 5000.0);
+  // Cloud layers are not the ground fog.
+  cigi::WeatherControl cloud = ground_fog(100.0f, 400.0f, 60.0f);
+  cloud.layer_id = 1;
+  s.apply(message({cloud}));
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 5000.0);
+  EXPECT_GE(s.ignored(), 1U);
+}
+
+TEST_F(IgSessionTest, ComponentsSetLightStepsPerCircuitAndTheCalligraphicPath) {
+  IgSession s(scene, icao, ConditionInputs{});
+  cigi::ShortComponentControl all;
+  all.component_class = kSystemComponentClass;
+  all.component_id = kLightStepComponent;
+  all.instance_id = kAllCircuits;
+  all.component_state = 3;
+  cigi::ComponentControl approach;
+  approach.component_class = kSystemComponentClass;
+  approach.component_id = kLightStepComponent;
+  approach.instance_id = 1;  // the default scene's "approach" circuit
+  approach.component_state = 5;
+  s.apply(message({all, approach}));
+  EXPECT_EQ(scene.step_groups.at(1), "approach");
+  EXPECT_EQ(s.conditions().light_steps.all, 3);
+  EXPECT_EQ(s.conditions().light_steps.of(1), 5);
+  EXPECT_EQ(s.conditions().light_steps.of(0), 3);
+  // The instrument reads the edge circuit (0) at step 3: a quarter of... the table's 5 %.
+  const Candela rating = scene.definitions[*scene.runway_ends[0].edge_definition].intensity;
+  EXPECT_DOUBLE_EQ(s.conditions().instrument_intensity.value(), 0.05 * rating.value());
+  // A step out of range and a circuit the scene does not have: said, not applied.
+  approach.component_state = 9;
+  cigi::ComponentControl nowhere = approach;
+  nowhere.component_state = 2;
+  nowhere.instance_id = 40;
+  s.apply(message({approach, nowhere}));
+  EXPECT_EQ(s.conditions().light_steps.of(1), 5);
+  const auto said = s.take_messages();
+  ASSERT_EQ(said.size(), 2U);
+  EXPECT_NE(said[0].find("light step 9"), std::string::npos);
+  EXPECT_NE(said[1].find("circuit 40"), std::string::npos);
+  // The calligraphic switch.
+  cigi::ShortComponentControl beam;
+  beam.component_class = kSystemComponentClass;
+  beam.component_id = kCalligraphicComponent;
+  beam.component_state = 0;
+  EXPECT_TRUE(s.calligraphic());
+  s.apply(message({beam}));
+  EXPECT_FALSE(s.calligraphic());
+  // Another class is not ours.
+  cigi::ShortComponentControl other = all;
+  other.component_class = 0;
+  other.component_state = 1;
+  s.apply(message({other}));
+  EXPECT_EQ(s.conditions().light_steps.all, 3);
+}
+
+TEST_F(IgSessionTest, TheCelestialSphereDateAndHourSetTheSky) {
+  IgSession s(scene, icao, ConditionInputs{});
+  cigi::CelestialSphereControl c;
+  c.date_mmddyyyy = 12132026;
+  c.hour = 22;
+  c.minute = 5;
+  s.apply(message({c}));
+  ASSERT_TRUE(s.inputs().time.has_value());
+  EXPECT_EQ(*s.inputs().time, parse_iso8601("2026-12-13T22:05Z"));
+  ASSERT_TRUE(s.conditions().sky.has_value());
+  // A date that is none: said and ignored.
+  c.date_mmddyyyy = 13402026;
+  s.apply(message({c}));
+  EXPECT_EQ(*s.inputs().time, parse_iso8601("2026-12-13T22:05Z"));
+  EXPECT_EQ(s.take_messages().size(), 1U);
+}
+
+TEST_F(IgSessionTest, TheEyeIsTheOwnshipWithItsViewOffset) {
+  IgSession s(scene, icao, ConditionInputs{});
+  EXPECT_FALSE(s.ready());
+  cigi::EntityControl e;
+  e.entity_id = 0;
+  e.lat_deg = scene.origin.latitude_deg;
+  e.lon_deg = scene.origin.longitude_deg;
+  e.alt_m = scene.origin.elevation.value() + 50.0;
+  e.yaw_deg = 280.0f;
+  cigi::ViewControl v;
+  v.entity_id = 0;
+  v.z_enable = true;
+  v.z_m = -1.5f;  // 1.5 m above the entity's reference point (z down)
+  v.x_m = 99.0f;  // not enabled: not applied
+  s.apply(message({e, v}));
+  EXPECT_TRUE(s.ready());
+  const EyePoint eye = s.eye();
+  EXPECT_NEAR(eye.east_m, 0.0, 1e-6);
+  EXPECT_NEAR(eye.up_m, 51.5, 1e-6);
+  EXPECT_NEAR(eye.heading_deg, 280.0, 1e-9);
+  // Another entity is not the ownship; a position off the Earth is refused.
+  cigi::EntityControl other = e;
+  other.entity_id = 3;
+  other.alt_m = 9000.0;
+  cigi::EntityControl wild = e;
+  wild.lat_deg = std::nan("");
+  s.apply(message({other, wild}));
+  EXPECT_NEAR(s.eye().up_m, 51.5, 1e-6);
+  EXPECT_EQ(s.take_messages().size(), 1U);
+}
+
+TEST_F(IgSessionTest, ResetForgetsTheHostsStateAndStandbyDrawsNothing) {
+  ConditionInputs base;
+  base.rvr = Metres(1000.0);
+  IgSession s(scene, icao, base);
+  cigi::EntityControl e;
+  e.lat_deg = scene.origin.latitude_deg;
+  e.lon_deg = scene.origin.longitude_deg;
+  s.apply(message({e, visibility(200.0f)}));
+  EXPECT_TRUE(s.ready());
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 200.0);
+  s.apply(message({}, cigi::IgMode::reset_standby));
+  EXPECT_FALSE(s.operating());
+  EXPECT_FALSE(s.ready());
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 1000.0);
+}
+
+TEST_F(IgSessionTest, AVisibilityNoAtmosphereGivesKeepsTheConditionsBefore) {
+  ConditionInputs base;
+  base.instrument.koschmieder_cutoff_enabled = true;  // FAA rule: at night only lights count
+  IgSession s(scene, icao, base);
+  s.apply(message({visibility(400.0f)}));
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 400.0);
+  // 500 km by night with the cut-off: even in clear air the edge lights fall below threshold
+  // first (sqrt(I / E_t) is about 100 km).
+  s.apply(message({visibility(500000.0f)}));
+  EXPECT_DOUBLE_EQ(s.conditions().rvr.value(), 400.0);
+  EXPECT_EQ(s.take_messages().size(), 1U);
+}
+
+}  // namespace
+}  // namespace caligo::host
