@@ -13,8 +13,7 @@ target_include_directories(caligo_host PUBLIC
 target_link_libraries(caligo_host
   PUBLIC caligo::core caligo::raster caligo::calligraphic caligo::protocol
   PRIVATE $<BUILD_INTERFACE:caligo::warnings>)
-# GeographicLib (Debian's libgeographiclib-dev): the scene's WGS-84 frame.
-find_path(GEOGRAPHICLIB_INCLUDE_DIR GeographicLib/LocalCartesian.hpp REQUIRED)
-find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
-target_include_directories(caligo_host SYSTEM PRIVATE ${GEOGRAPHICLIB_INCLUDE_DIR})
-target_link_libraries(caligo_host PRIVATE ${GEOGRAPHICLIB_LIBRARY})
+# GeographicLib (Debian's libgeographiclib-dev, by its pkg-config file): the scene's WGS-84 frame.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
+target_link_libraries(caligo_host PRIVATE PkgConfig::GEOGRAPHICLIB)

@@ -11,6 +11,8 @@ approach:  `caligo cigi-host` flies 5 km to touchdown and the roll-out (1200 ft,
 malformed: truncated datagrams, a wrong size field, CIGI 2, a bad byte-swap magic and random
            bytes between good host frames are counted in cigi_bad and skipped; every good frame
            is answered.
+free:      `caligo ig --sync free` draws on its own 60 Hz clock with the latest state while the host
+           sends at 20 Hz: more IG frames than host frames, each with the host frame it drew.
 channels:  three `caligo ig --channel 1|2|3` processes fed by one host, each driving its own
            `caligo projectord`: every light the one-process three-channel IG draws is drawn by
            exactly one channel process, and each projector draws fields.
@@ -178,21 +180,48 @@ def malformed():
         b"",                                                # empty
         ig_control(105) + bytes([0x0a, 0x00]) + bytes(30),  # a zero size
     ]
-    answered, sent_bad = 0, 0
+    def little(frame):  # the same host frame from a little-endian host
+        return (struct.pack("<BBBbBBHIII4x", 1, 24, 3, 0, 1 | (3 << 4), 0, 0x8000, frame, 0, 0) +
+                struct.pack("<BBHBBBxHHfffddd", 2, 48, 0, 1, 0, 255, 0, 0, 0.0, -3.0, 280.0,
+                            47.44, 8.62, 700.0))
+
+    answered, sent_bad, little_answered = 0, 0, 0
     for k in range(1, 41):
-        rx.sendto(ig_control(k) + entity(), ("127.0.0.1", port))
+        is_little = k % 4 == 0
+        rx.sendto(little(k) if is_little else ig_control(k) + entity(), ("127.0.0.1", port))
         data, _ = rx.recvfrom(2048)
-        answered += data[0] == 101 and struct.unpack(">I", data[16:20])[0] == k
+        fmt = "<I" if is_little else ">I"
+        ok = data[0] == 101 and struct.unpack(fmt, data[16:20])[0] == k
+        answered += ok
+        little_answered += ok and is_little and data[6:8] == b"\x00\x80"
         if k <= len(bad):
             rx.sendto(bad[k - 1], ("127.0.0.1", port))
             sent_bad += 1
     s = finish(ig, "ig")
     check(answered == 40, f"{answered} of 40 good host frames answered with their Start of Frame")
+    check(little_answered == 10, f"{little_answered} of 10 little-endian host frames answered in "
+          "their byte order")
     check(s["host_frames"] == 40 and s["ig_frames"] == 40, f"{s['ig_frames']} frames drawn")
     check(s["cigi_bad"] == sent_bad, f"cigi_bad {s['cigi_bad']} of {sent_bad} bad datagrams: "
           f"{s['bad_reasons']}")
     lines = log("ig")
     check(lines[-1]["cigi_bad"] == sent_bad, "the log counts them too")
+
+
+def free():
+    ig, port = start_ig("ig", "--channels", "1", "--sync", "free", "--rate", "60Hz",
+                        "--frames", "40")
+    h = cigi_host("--to", f"127.0.0.1:{port}", "--approach-from", "2km", "--rate", "20Hz",
+                  "--frames", "40")
+    s = finish(ig, "ig")
+    check(s["host_frames"] == 40, f"the IG read {s['host_frames']} of 40 host frames")
+    check(s["ig_frames"] >= 60, f"{s['ig_frames']} IG frames drawn at 60 Hz for 40 host frames "
+          "at 20 Hz (about 120)")
+    check(s["sof_sent"] >= s["ig_frames"], f"{s['sof_sent']} Start of Frame, one per IG frame")
+    check(h["sof_received"] >= s["ig_frames"], f"the host read {h['sof_received']} of them")
+    seen = [d["host_frame"] for d in log("ig")]
+    check(seen == sorted(seen) and len(set(seen)) >= 30,
+          f"each IG frame drew the latest host frame ({len(set(seen))} distinct, in order)")
 
 
 def channels():
@@ -269,7 +298,7 @@ def channels():
           "one-process view's)")
 
 
-{"approach": approach, "malformed": malformed, "channels": channels}[case]()
+{"approach": approach, "malformed": malformed, "free": free, "channels": channels}[case]()
 if failures:
     print(f"{len(failures)} checks failed")
     sys.exit(1)
