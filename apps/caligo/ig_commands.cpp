@@ -214,6 +214,7 @@ void add_ig(CLI::App& app) {
     Json out;
     out["host_frames"] = s.host_frames;
     out["ig_frames"] = s.ig_frames;
+    out["frames_skipped"] = s.frames_skipped;
     out["sof_sent"] = s.sof_sent;
     out["cigi_packets"] = s.cigi_packets;
     out["cigi_bad"] = s.cigi_bad;

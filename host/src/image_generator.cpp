@@ -428,7 +428,11 @@ IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster
     return options.host_frames > 0 && out.host_frames >= options.host_frames;
   };
   if (options.sync == SyncMode::host) {
-    // Each IG Control starts an IG frame: its Start of Frame at once, then the frame.
+    // Each IG Control starts an IG frame: its Start of Frame at once, then the frame — unless a
+    // newer datagram was already waiting when this one was read (the IG fell behind its host):
+    // then only the newest is drawn, so the lag stays one frame, and every host frame still gets
+    // its Start of Frame. (A datagram that comes after the Start of Frame is the host answering
+    // it, as a host in synchronous operation does.)
     while (!done()) {
       if (stop) {
         out.interrupted = true;
@@ -438,8 +442,13 @@ IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster
       if (!r) continue;
       const auto arrived = Clock::now();
       if (!take(*r)) continue;
+      const bool behind = socket.readable() && !done();
       ++ig_frame;
       send_start_of_frame(arrived);
+      if (behind) {
+        ++out.frames_skipped;
+        continue;
+      }
       draw();
     }
   } else {

@@ -113,6 +113,11 @@ std::optional<UdpSocket::Received> UdpSocket::receive(std::span<std::uint8_t> ou
   return r;
 }
 
+bool UdpSocket::readable() const {
+  pollfd p{fd_, POLLIN, 0};
+  return ::poll(&p, 1, 0) > 0 && (p.revents & POLLIN) != 0;
+}
+
 void UdpSocket::send_to(const UdpEndpoint& to, std::span<const std::uint8_t> bytes) {
   const sockaddr_in a = to_sockaddr(to);
   const ssize_t n =

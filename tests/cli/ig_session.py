@@ -13,6 +13,9 @@ malformed: truncated datagrams, a wrong size field, CIGI 2, a bad byte-swap magi
            is answered.
 free:      `caligo ig --sync free` draws on its own 60 Hz clock with the latest state while the host
            sends at 20 Hz: more IG frames than host frames, each with the host frame it drew.
+behind:    a host at 500 Hz against `caligo ig --sync host` paced by its projector's 60 Hz fields:
+           every host frame is answered, the frames that were already overtaken are not drawn,
+           and the last host frame is.
 channels:  three `caligo ig --channel 1|2|3` processes fed by one host, each driving its own
            `caligo projectord`: every light the one-process three-channel IG draws is drawn by
            exactly one channel process, and each projector draws fields.
@@ -107,11 +110,14 @@ def approach():
     check(s["cigi_bad"] == 0, "no datagram refused")
     sent = {d["host_frame"]: d for d in (json.loads(l) for l in open(host_log))}
     drawn = {d["host_frame"]: d for d in log("ig")}
-    check(len(drawn) == n, f"{len(drawn)} frames drawn, one per host frame")
+    # A host frame is drawn unless the next had already come (frames_skipped): with the host
+    # waiting for each Start of Frame that is rare.
+    check(len(drawn) + s["frames_skipped"] == n and s["frames_skipped"] < n // 100,
+          f"{len(drawn)} frames drawn, {s['frames_skipped']} answered but not drawn")
     worst_m = max(max(abs(drawn[k]["eye"][a] - sent[k]["eye"][a])
-                      for a in ("east_m", "north_m", "up_m")) for k in sent)
+                      for a in ("east_m", "north_m", "up_m")) for k in drawn)
     worst_deg = max(abs(drawn[k]["eye"]["heading_deg"] - sent[k]["eye"]["heading_deg"])
-                    for k in sent)
+                    for k in drawn)
     check(worst_m < 1e-6 and worst_deg < 1e-4,
           f"the IG's eye follows the entity: {worst_m:.1e} m, {worst_deg:.1e} deg at worst "
           "(yaw travels as a 32-bit float)")
@@ -187,6 +193,11 @@ def malformed():
 
     answered, sent_bad, little_answered = 0, 0, 0
     for k in range(1, 41):
+        # A bad datagram before the good frame (after it, it could reach the IG while the good
+        # one is being answered, and have it skip drawing for a newer one).
+        if k <= len(bad):
+            rx.sendto(bad[k - 1], ("127.0.0.1", port))
+            sent_bad += 1
         is_little = k % 4 == 0
         rx.sendto(little(k) if is_little else ig_control(k) + entity(), ("127.0.0.1", port))
         data, _ = rx.recvfrom(2048)
@@ -194,14 +205,12 @@ def malformed():
         ok = data[0] == 101 and struct.unpack(fmt, data[16:20])[0] == k
         answered += ok
         little_answered += ok and is_little and data[6:8] == b"\x00\x80"
-        if k <= len(bad):
-            rx.sendto(bad[k - 1], ("127.0.0.1", port))
-            sent_bad += 1
     s = finish(ig, "ig")
     check(answered == 40, f"{answered} of 40 good host frames answered with their Start of Frame")
     check(little_answered == 10, f"{little_answered} of 10 little-endian host frames answered in "
           "their byte order")
     check(s["host_frames"] == 40 and s["ig_frames"] == 40, f"{s['ig_frames']} frames drawn")
+    check(s["frames_skipped"] == 0, "none skipped (each was answered before the next was sent)")
     check(s["cigi_bad"] == sent_bad, f"cigi_bad {s['cigi_bad']} of {sent_bad} bad datagrams: "
           f"{s['bad_reasons']}")
     lines = log("ig")
@@ -222,6 +231,25 @@ def free():
     seen = [d["host_frame"] for d in log("ig")]
     check(seen == sorted(seen) and len(set(seen)) >= 30,
           f"each IG frame drew the latest host frame ({len(set(seen))} distinct, in order)")
+
+
+def behind():
+    pf = os.path.join(work, "projector.port")
+    d = subprocess.Popen([caligo, "projectord", "--listen", "127.0.0.1:0", "--port-file", pf,
+                          "--once"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ig, port = start_ig("ig", "--channels", "1", "--frames", "250", "--projector",
+                        f"tcp://127.0.0.1:{wait_file(pf, d)}")
+    h = cigi_host("--to", f"127.0.0.1:{port}", "--approach-from", "2km", "--rate", "500Hz",
+                  "--frames", "250")
+    s = finish(ig, "ig")
+    d.wait(timeout=10)
+    check(s["host_frames"] == 250 and s["sof_sent"] == 250 and h["frames_acknowledged"] == 250,
+          f"all 250 host frames answered ({s['sof_sent']} Start of Frame, "
+          f"{h['frames_acknowledged']} acknowledged)")
+    check(s["frames_skipped"] > 0 and s["ig_frames"] + s["frames_skipped"] == 250,
+          f"{s['ig_frames']} drawn, {s['frames_skipped']} overtaken and not drawn")
+    check(s["ig_frames"] < 125, "fewer than half drawn: the IG keeps up by drawing the newest")
+    check(log("ig")[-1]["host_frame"] == 250, "the last host frame is drawn")
 
 
 def channels():
@@ -287,7 +315,7 @@ def channels():
         missing += len(want ^ set(seen))
         frames_checked += 1
         lights_checked += len(want)
-    check(frames_checked == 120, f"{frames_checked} host frames compared")
+    check(frames_checked >= 100, f"{frames_checked} host frames compared (drawn by all four)")
     for c, p in zip((1, 2, 3), per):
         n = sum(len(d["light_ids"]["raster"]) + len(d["light_ids"]["calligraphic"])
                 for d in p.values())
@@ -298,7 +326,8 @@ def channels():
           "one-process view's)")
 
 
-{"approach": approach, "malformed": malformed, "free": free, "channels": channels}[case]()
+{"approach": approach, "malformed": malformed, "free": free, "behind": behind,
+ "channels": channels}[case]()
 if failures:
     print(f"{len(failures)} checks failed")
     sys.exit(1)

@@ -133,6 +133,8 @@ struct IgFrame {
 struct IgSummary {
   long long host_frames = 0;  // IG Controls received
   long long ig_frames = 0;    // frames drawn
+  // Host frames answered but not drawn: the next had already come (--sync host behind its host).
+  long long frames_skipped = 0;
   long long sof_sent = 0;
   std::uint64_t cigi_packets = 0;  // packets in the datagrams accepted
   std::uint64_t cigi_bad = 0;      // datagrams dropped

@@ -43,6 +43,8 @@ class UdpSocket {
     bool truncated = false;
   };
   std::optional<Received> receive(std::span<std::uint8_t> out, std::chrono::microseconds timeout);
+  // Whether a datagram is waiting (receive would not wait).
+  [[nodiscard]] bool readable() const;
   // Sends one datagram; std::runtime_error when the system refuses it.
   void send_to(const UdpEndpoint& to, std::span<const std::uint8_t> bytes);
   [[nodiscard]] UdpEndpoint local() const { return local_; }
