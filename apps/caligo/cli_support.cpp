@@ -68,4 +68,12 @@ const std::atomic<bool>& stop_on_signals() {
   return g_stop;
 }
 
+std::ofstream open_output(std::string_view option, const std::string& path) {
+  std::ofstream out;
+  if (path.empty()) return out;
+  out.open(path);
+  if (!out) throw UsageError(std::string(option) + ": cannot write " + path);
+  return out;
+}
+
 }  // namespace caligo::cli

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <fstream>
 
 #include <stdexcept>
 #include <string>
@@ -51,6 +52,10 @@ double parse_positive_number(std::string_view option, const std::string& text);
 // Prints `doc` as indented JSON when `json` is set, otherwise as aligned "key  value" lines
 // (nested objects flattened with dots), followed by a newline.
 void print_result(const Json& doc, bool json);
+
+// A file opened for writing, for `option` (an empty path: not opened); UsageError "OPTION: cannot
+// write PATH" when it cannot be.
+std::ofstream open_output(std::string_view option, const std::string& path);
 
 // SIGINT and SIGTERM set the flag this returns (a long-running command polls it and ends cleanly).
 const std::atomic<bool>& stop_on_signals();

@@ -154,20 +154,9 @@ void add_ig(CLI::App& app) {
         if (!f) throw UsageError("--port-file: cannot write " + args->port_file);
       }
     };
-    std::vector<std::unique_ptr<host::ProjectorLink>> links(channels);
-    for (std::size_t k = 0; k < args->projectors.size(); ++k) {
-      try {
-        links[k] = std::make_unique<host::ProjectorLink>(
-            open_projector("--projector", args->projectors[k]));
-      } catch (const host::LinkError& e) {
-        throw UsageError(std::string("--projector: ") + e.what());
-      }
-    }
-    std::ofstream log;
-    if (!args->log.empty()) {
-      log.open(args->log);
-      if (!log) throw UsageError("--log: cannot write " + args->log);
-    }
+    std::vector<std::unique_ptr<host::ProjectorLink>> links =
+        open_projector_links(args->projectors, channels);
+    std::ofstream log = open_output("--log", args->log);
     host::IgSessionOptions session_options;
     session_options.visibility_is =
         args->visibility_is == "rvr" ? host::VisibilityMeaning::rvr : host::VisibilityMeaning::mor;
@@ -357,11 +346,7 @@ void add_cigi_host(CLI::App& app) {
     }
     options.frames = args->frames;
     options.pace = args->pace == "sof" ? host::HostPace::start_of_frame : host::HostPace::realtime;
-    std::ofstream log;
-    if (!args->log.empty()) {
-      log.open(args->log);
-      if (!log) throw UsageError("--log: cannot write " + args->log);
-    }
+    std::ofstream log = open_output("--log", args->log);
     const host::SceneFrame frame(scene.origin);
     const std::atomic<bool>& stop = stop_on_signals();
     auto last_progress = Clock::now();

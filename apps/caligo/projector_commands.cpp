@@ -196,11 +196,7 @@ void add_projectord_command(CLI::App& app) {
       f << listener.port() << "\n";
       if (!f) throw UsageError("--port-file: cannot write " + args->port_file);
     }
-    std::ofstream log;
-    if (!args->log.empty()) {
-      log.open(args->log);
-      if (!log) throw UsageError("--log: cannot write " + args->log);
-    }
+    std::ofstream log = open_output("--log", args->log);
     const std::atomic<bool>& stop = stop_on_signals();
     firmware::ProjectorFirmware fw;
     const auto period = std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns);
@@ -368,6 +364,19 @@ void add_send_command(CLI::App& app) {
     out["conditions"] = conditions_json(setup);
     print_result(out, args->json);
   });
+}
+
+std::vector<std::unique_ptr<host::ProjectorLink>> open_projector_links(
+    const std::vector<std::string>& urls, std::size_t channels) {
+  std::vector<std::unique_ptr<host::ProjectorLink>> links(channels);
+  for (std::size_t k = 0; k < urls.size() && k < channels; ++k) {
+    try {
+      links[k] = std::make_unique<host::ProjectorLink>(open_projector("--projector", urls[k]));
+    } catch (const host::LinkError& e) {
+      throw UsageError(std::string("--projector: ") + e.what());
+    }
+  }
+  return links;
 }
 
 }  // namespace caligo::cli

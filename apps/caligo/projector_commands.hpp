@@ -2,9 +2,11 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
+#include "caligo/host/projector_link.hpp"
 #include "caligo/protocol/transport.hpp"
 
 namespace caligo::cli {
@@ -18,5 +20,10 @@ void add_send_command(CLI::App& app);
 // UsageError naming `option` when it is malformed or cannot be reached.
 std::unique_ptr<protocol::Transport> open_projector(const std::string& option,
                                                     const std::string& url);
+
+// A link to each --projector URL, in channel order, in `channels` slots (null where a channel has
+// none); UsageError naming the URL that does not answer.
+std::vector<std::unique_ptr<host::ProjectorLink>> open_projector_links(
+    const std::vector<std::string>& urls, std::size_t channels);
 
 }  // namespace caligo::cli

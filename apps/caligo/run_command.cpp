@@ -157,20 +157,9 @@ void add_run_command(CLI::App& app) {
     }
 
     // The projectors, one per channel in order.
-    std::vector<std::unique_ptr<host::ProjectorLink>> links(channels);
-    for (std::size_t k = 0; k < args->projectors.size(); ++k) {
-      try {
-        links[k] = std::make_unique<host::ProjectorLink>(
-            open_projector("--projector", args->projectors[k]));
-      } catch (const host::LinkError& e) {
-        throw UsageError(std::string("--projector: ") + e.what());
-      }
-    }
-    std::ofstream log;
-    if (!args->log.empty()) {
-      log.open(args->log);
-      if (!log) throw UsageError("--log: cannot write " + args->log);
-    }
+    std::vector<std::unique_ptr<host::ProjectorLink>> links =
+        open_projector_links(args->projectors, channels);
+    std::ofstream log = open_output("--log", args->log);
     if (!args->video_dir.empty()) {
       std::error_code ec;
       std::filesystem::create_directories(args->video_dir, ec);
