@@ -385,9 +385,18 @@ IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster
     return true;
   };
 
+  // Between frames drawn (Standby, a quiet host): each link's heartbeat and acknowledgements,
+  // so the projector's watchdog does not blank what the IG has not blanked itself.
+  const auto keep_links = [&] {
+    for (const auto& l : links) {
+      if (l && !l->failure()) l->poll(std::chrono::milliseconds(0));
+    }
+  };
+
   // One IG frame with the session's state.
   const auto draw = [&]() {
     if (!session.operating() || !session.ready()) {
+      keep_links();
       if (!session.operating() && !blanked && ig_frame > 0) {
         finish_links(links, true, options.finish_wait, out.link_errors);
         blanked = true;
@@ -438,8 +447,11 @@ IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster
         out.interrupted = true;
         break;
       }
-      const auto r = socket.receive(buf, std::chrono::milliseconds(50));
-      if (!r) continue;
+      const auto r = socket.receive(buf, std::chrono::milliseconds(20));
+      if (!r) {
+        keep_links();  // the host is quiet: the projectors still hear from us
+        continue;
+      }
       const auto arrived = Clock::now();
       if (!take(*r)) continue;
       const bool behind = socket.readable() && !done();

@@ -307,7 +307,7 @@ caligo_cli_test(scene_info_needs_subcommand 2 "subcommand" scene)
 caligo_cli_test(scene_info_missing_file 2 "--scene: /nonexistent\\.toml" scene info --scene /nonexistent.toml)
 
 # caligo ig: a CIGI host against the image generator on loopback (tests/cli/ig_session.py).
-foreach(case approach malformed free behind channels)
+foreach(case approach malformed free behind modes channels)
   add_test(NAME cli.ig_${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ig_session.py $<TARGET_FILE:caligo>
                    ${CMAKE_CURRENT_BINARY_DIR}/ig_${case} ${case})

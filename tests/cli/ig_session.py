@@ -16,6 +16,8 @@ free:      `caligo ig --sync free` draws on its own 60 Hz clock with the latest 
 behind:    a host at 500 Hz against `caligo ig --sync host` paced by its projector's 60 Hz fields:
            every host frame is answered, the frames that were already overtaken are not drawn,
            and the last host frame is.
+modes:     Operate draws, Standby draws nothing and blanks the projector, Operate again draws:
+           the IG mode obeyed, the projector's own log showing the blank and the unblank.
 channels:  three `caligo ig --channel 1|2|3` processes fed by one host, each driving its own
            `caligo projectord`: every light the one-process three-channel IG draws is drawn by
            exactly one channel process, and each projector draws fields.
@@ -252,6 +254,44 @@ def behind():
     check(log("ig")[-1]["host_frame"] == 250, "the last host frame is drawn")
 
 
+def modes():
+    pf = os.path.join(work, "projector.port")
+    plog = os.path.join(work, "projector.log")
+    d = subprocess.Popen([caligo, "projectord", "--listen", "127.0.0.1:0", "--port-file", pf,
+                          "--once", "--log", plog], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL)
+    ig, port = start_ig("ig", "--channels", "1", "--frames", "90", "--projector",
+                        f"tcp://127.0.0.1:{wait_file(pf, d)}")
+    rx = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    rx.bind(("127.0.0.1", 0))
+    rx.settimeout(2.0)
+    modes_seen = []
+    for k in range(1, 91):
+        mode = 0 if 31 <= k <= 60 else 1  # Reset/Standby in the middle
+        ig_control = struct.pack(">BBBbBBHIII4x", 1, 24, 3, 0, mode | (3 << 4), 0, 0x8000, k, 0, 0)
+        # 600 m out on the 28 approach (scene info's threshold, 3 degrees)
+        entity = struct.pack(">BBHBBBxHHfffddd", 2, 48, 0, 1, 0, 255, 0, 0, 0.0, -3.0, 280.0,
+                             47.44658, 8.58746, 461.7)
+        rx.sendto(ig_control + entity, ("127.0.0.1", port))
+        data, _ = rx.recvfrom(2048)
+        modes_seen.append(data[5] & 3)
+        time.sleep(0.02)
+    s = finish(ig, "ig")
+    d.wait(timeout=10)
+    check(s["host_frames"] == 90 and s["ig_frames"] == 60,
+          f"{s['ig_frames']} of 90 host frames drawn: the 30 in Standby are not")
+    check(modes_seen[:30] == [1] * 30 and modes_seen[30:60] == [0] * 30 and
+          modes_seen[60:] == [1] * 30, "Start of Frame reports Operate, Standby, Operate")
+    text = open(plog).read()
+    check(text.count("frame param_set") == 2,
+          f"the projector's log shows {text.count('frame param_set')} parameter frames: the "
+          "blank at Standby and the unblank at Operate")
+    check("watchdog blank" not in text, "no watchdog blank: the link kept its heartbeat")
+    lines = log("ig")
+    check([l["host_frame"] for l in lines] == list(range(1, 31)) + list(range(61, 91)),
+          "frames 1..30 and 61..90 drawn")
+
+
 def channels():
     daemons, ports = [], []
     for c in (1, 2, 3):
@@ -326,7 +366,7 @@ def channels():
           "one-process view's)")
 
 
-{"approach": approach, "malformed": malformed, "free": free, "behind": behind,
+{"approach": approach, "malformed": malformed, "free": free, "behind": behind, "modes": modes,
  "channels": channels}[case]()
 if failures:
     print(f"{len(failures)} checks failed")
