@@ -195,6 +195,8 @@ void add_ig(CLI::App& app) {
     try {
       s = host::run_image_generator(*hybrid, raster_only.get(), session, links, options, stop,
                                     on_frame);
+    } catch (const host::LinkError& e) {
+      throw UsageError(std::string("--projector: ") + e.what());
     } catch (const std::runtime_error& e) {
       throw UsageError(std::string("--cigi-port: ") + e.what());
     }

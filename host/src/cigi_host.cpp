@@ -66,6 +66,21 @@ std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const Scen
   e.pitch_deg = static_cast<float>(s.attitude.pitch_deg);
   e.roll_deg = static_cast<float>(s.attitude.roll_deg);
   cigi::append(d, e, script.order);
+  // The ownship's velocity over the next frame, in its local level frame (north, east, down):
+  // an IG running on its own clock moves it on between host frames.
+  {
+    const double dt = 1.0 / script.rate_hz;
+    const EyePoint next = trajectory.at(s.t_s + dt);
+    const SceneFrame here(
+        Observer{s.ownship.lat_deg, s.ownship.lon_deg, Metres(s.ownship.height_m)});
+    const auto enu = here.to_scene(frame.to_geodetic(next.east_m, next.north_m, next.up_m));
+    cigi::RateControl r;
+    r.entity_id = 0;
+    r.x_m_s = static_cast<float>(enu[1] / dt);
+    r.y_m_s = static_cast<float>(enu[0] / dt);
+    r.z_m_s = static_cast<float>(-enu[2] / dt);
+    cigi::append(d, r, script.order);
+  }
   const long long every = std::max(1LL, std::llround(script.rate_hz));
   if (k % every == 0) {
     cigi::ViewControl v;

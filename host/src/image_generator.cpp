@@ -73,7 +73,8 @@ std::vector<std::string> IgSession::take_messages() {
   return out;
 }
 
-void IgSession::apply(const cigi::DecodedMessage& message) {
+void IgSession::apply(const cigi::DecodedMessage& message, double now_s) {
+  now_s_ = now_s;
   for (const cigi::Packet& p : message.packets) apply(p);
   update_visibility();
 }
@@ -108,8 +109,10 @@ void IgSession::apply(const cigi::Packet& packet) {
     }
     if (e->entity_state == 2) {
       ownship_.reset();
+      ownship_rates_.reset();
     } else {
       ownship_ = *e;
+      ownship_at_s_ = now_s_;
     }
     ++applied_;
     return;
@@ -198,7 +201,26 @@ void IgSession::apply(const cigi::Packet& packet) {
     component(c->component_class, c->component_id, c->instance_id, c->component_state);
     return;
   }
-  // Rate Control, Environmental Region Control, View Definition: read, not used (docs/cigi.md).
+  if (const auto* r = std::get_if<cigi::RateControl>(&packet)) {
+    if (r->entity_id != 0 || r->apply_to_articulated_part) {
+      ++ignored_;
+      return;
+    }
+    for (const float x :
+         {r->x_m_s, r->y_m_s, r->z_m_s, r->roll_deg_s, r->pitch_deg_s, r->yaw_deg_s}) {
+      if (!std::isfinite(x) || std::fabs(x) > 1e4f) {
+        say("caligo: a Rate Control rate is not a finite number; ignored");
+        ++ignored_;
+        return;
+      }
+    }
+    // The rates run from where the ownship is now (ICD: until new rates are sent).
+    if (ownship_) ownship_at_s_ = now_s_;
+    ownship_rates_ = *r;
+    ++applied_;
+    return;
+  }
+  // Environmental Region Control, View Definition: read, not used (docs/cigi.md).
   ++ignored_;
 }
 
@@ -285,10 +307,28 @@ const Conditions& IgSession::conditions() {
   return conditions_;
 }
 
-EyePoint IgSession::eye() const {
+EyePoint IgSession::eye(std::optional<double> now_s) const {
   if (!ownship_) return {};
   const cigi::EntityControl& e = *ownship_;
-  return frame_.eye({e.lat_deg, e.lon_deg, e.alt_m}, {e.yaw_deg, e.pitch_deg, e.roll_deg}, view_);
+  const GeodeticPoint at{e.lat_deg, e.lon_deg, e.alt_m};
+  Attitude attitude{e.yaw_deg, e.pitch_deg, e.roll_deg};
+  const double dt = now_s && ownship_rates_ ? std::max(0.0, *now_s - ownship_at_s_) : 0.0;
+  if (dt == 0.0) return frame_.eye(at, attitude, view_);
+  const cigi::RateControl& r = *ownship_rates_;
+  // Angular rates as rates of yaw, pitch and roll (exact for the World/Parent system; for Local
+  // body rates, to first order in the attitude change).
+  attitude.yaw_deg += r.yaw_deg_s * dt;
+  attitude.pitch_deg = std::clamp(attitude.pitch_deg + r.pitch_deg_s * dt, -90.0, 90.0);
+  attitude.roll_deg += r.roll_deg_s * dt;
+  // Linear: the displacement as an offset from the entity's last position, in the body axes
+  // (Local) or in the local level frame (World/Parent: x north, y east, z down, which is the
+  // body frame of a level attitude heading north).
+  BodyOffset move;
+  move.x_m = r.x_m_s * dt, move.y_m = r.y_m_s * dt, move.z_m = r.z_m_s * dt;
+  const Attitude frame_of_rates =
+      r.coordinate_system ? Attitude{e.yaw_deg, e.pitch_deg, e.roll_deg} : Attitude{};
+  const EyePoint moved = frame_.eye(at, frame_of_rates, move);
+  return frame_.eye(frame_.to_geodetic(moved.east_m, moved.north_m, moved.up_m), attitude, view_);
 }
 
 void IgLoopOptions::validate() const {
@@ -375,7 +415,7 @@ IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster
       ++out.bad_reasons["an IG-to-host message sent to the IG"];
       return false;
     }
-    session.apply(message);
+    session.apply(message, seconds_since(start));
     out.cigi_packets += message.packets.size();
     out.cigi_skipped += static_cast<std::uint64_t>(message.skipped);
     host = protocol::UdpEndpoint{r.from.address,
@@ -405,7 +445,12 @@ IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster
     }
     if (blanked) {
       for (const auto& l : links) {
-        if (l && !l->failure()) l->set_parameter(protocol::Parameter::blank, 0);
+        if (!l || l->failure()) continue;
+        try {
+          l->set_parameter(protocol::Parameter::blank, 0);
+        } catch (const std::exception& e) {
+          out.link_errors.push_back(l->name() + ": unblank: " + e.what());
+        }
       }
       blanked = false;
     }
@@ -414,7 +459,9 @@ IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster
     IgFrame f;
     f.loop.number = out.ig_frames;
     f.loop.t_s = seconds_since(start);
-    f.loop.eye = session.eye();
+    // Free-running frames move the ownship on by its rates to the frame's time; a host-synced
+    // frame draws the host's frame as sent (and so the same bits for the same stream).
+    f.loop.eye = options.sync == SyncMode::free ? session.eye(seconds_since(start)) : session.eye();
     const Conditions& conditions = session.conditions();
     HostFrame frame = h.frame(conditions, f.loop.eye, ig_frame, previous ? &*previous : nullptr,
                               options.video, spare ? &*spare : nullptr);

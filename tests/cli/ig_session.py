@@ -187,6 +187,7 @@ def malformed():
         bytes(rng.randrange(256) for _ in range(64)),       # random
         b"",                                                # empty
         ig_control(105) + bytes([0x0a, 0x00]) + bytes(30),  # a zero size
+        bytes([24, 1]) + ig_control(106)[2:] + entity(),     # id and size bytes swapped
     ]
     def little(frame):  # the same host frame from a little-endian host
         return (struct.pack("<BBBbBBHIII4x", 1, 24, 3, 0, 1 | (3 << 4), 0, 0x8000, frame, 0, 0) +
@@ -230,9 +231,18 @@ def free():
           "at 20 Hz (about 120)")
     check(s["sof_sent"] >= s["ig_frames"], f"{s['sof_sent']} Start of Frame, one per IG frame")
     check(h["sof_received"] >= s["ig_frames"], f"the host read {h['sof_received']} of them")
-    seen = [d["host_frame"] for d in log("ig")]
+    lines = log("ig")
+    seen = [d["host_frame"] for d in lines]
     check(seen == sorted(seen) and len(set(seen)) >= 30,
           f"each IG frame drew the latest host frame ({len(set(seen))} distinct, in order)")
+    # The host's Rate Control moves the ownship on between its frames: every IG frame has an eye
+    # of its own, further along the approach (east on runway 28's approach is decreasing).
+    east = [d["eye"]["east_m"] for d in lines]
+    distinct = len(set(round(x, 6) for x in east))
+    check(distinct > 1.5 * len(set(seen)),
+          f"{distinct} distinct eye positions in {len(lines)} IG frames for {len(set(seen))} host "
+          "frames: the rates carry the eye between host frames")
+    check(all(b <= a + 1e-6 for a, b in zip(east, east[1:])), "the eye only moves on")
 
 
 def behind():

@@ -183,6 +183,44 @@ TEST_F(IgSessionTest, TheEyeIsTheOwnshipWithItsViewOffset) {
   EXPECT_EQ(s.take_messages().size(), 1U);
 }
 
+TEST_F(IgSessionTest, RatesMoveTheOwshipOnFromItsLastPosition) {
+  IgSession s(scene, icao, ConditionInputs{});
+  cigi::EntityControl e;
+  e.lat_deg = scene.origin.latitude_deg;
+  e.lon_deg = scene.origin.longitude_deg;
+  e.alt_m = scene.origin.elevation.value() + 100.0;
+  e.yaw_deg = 90.0f;  // heading east
+  cigi::RateControl world;
+  world.x_m_s = 10.0f;  // 10 m/s north whatever the heading
+  world.z_m_s = 2.0f;   // sinking 2 m/s
+  world.yaw_deg_s = 3.0f;
+  s.apply(message({e, world}), 5.0);
+  const EyePoint at = s.eye(5.0), later = s.eye(6.0);
+  EXPECT_NEAR(at.north_m, 0.0, 1e-6);
+  EXPECT_NEAR(later.north_m - at.north_m, 10.0, 1e-3);
+  EXPECT_NEAR(later.east_m - at.east_m, 0.0, 1e-3);
+  EXPECT_NEAR(later.up_m - at.up_m, -2.0, 1e-3);
+  EXPECT_NEAR(later.heading_deg, 93.0, 1e-4);
+  EXPECT_NEAR(s.eye().north_m, 0.0, 1e-6);  // no time given: the host's position as sent
+  // Local: x along the body, heading east.
+  cigi::RateControl local = world;
+  local.coordinate_system = true;
+  local.z_m_s = 0.0f;
+  local.yaw_deg_s = 0.0f;
+  s.apply(message({e, local}), 10.0);
+  const EyePoint moved = s.eye(12.0);
+  EXPECT_NEAR(moved.east_m, 20.0, 1e-3);
+  EXPECT_NEAR(moved.north_m, 0.0, 1e-3);
+  // Another entity's rates and an articulated part's are not the ownship's.
+  cigi::RateControl other = world;
+  other.entity_id = 4;
+  cigi::RateControl part = world;
+  part.apply_to_articulated_part = true;
+  const std::uint64_t ignored = s.ignored();
+  s.apply(message({other, part}), 12.0);
+  EXPECT_EQ(s.ignored(), ignored + 2);
+}
+
 TEST_F(IgSessionTest, ResetForgetsTheHostsStateAndStandbyDrawsNothing) {
   ConditionInputs base;
   base.rvr = Metres(1000.0);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -225,33 +226,43 @@ std::vector<std::uint8_t> datagram(const Packet& p, ByteOrder order) {
   return d;
 }
 
-TEST(Cigi, EveryPacketHasTheIcdBytesInBothByteOrders) {
-  for (const Case& c : cases()) {
-    SCOPED_TRACE(c.name);
-    const std::vector<std::uint8_t> big = bytes(c.big_endian);
-    EXPECT_EQ(size_of(c.packet), big.size());
-    std::vector<std::uint8_t> out;
-    append(out, c.packet, ByteOrder::big);
-    EXPECT_EQ(out, big);
-    out.clear();
-    append(out, c.packet, ByteOrder::little);
-    EXPECT_EQ(out, swapped(big, c.words));
+// One test per packet type: its bytes in both byte orders, and decoding them back.
+class CigiPacket : public ::testing::TestWithParam<std::size_t> {};
+
+TEST_P(CigiPacket, HasTheIcdBytesInBothByteOrders) {
+  const Case c = cases()[GetParam()];
+  const std::vector<std::uint8_t> big = bytes(c.big_endian);
+  EXPECT_EQ(size_of(c.packet), big.size());
+  std::vector<std::uint8_t> out;
+  append(out, c.packet, ByteOrder::big);
+  EXPECT_EQ(out, big);
+  out.clear();
+  append(out, c.packet, ByteOrder::little);
+  EXPECT_EQ(out, swapped(big, c.words));
+}
+
+TEST_P(CigiPacket, DecodesBackInBothByteOrders) {
+  const Case c = cases()[GetParam()];
+  for (const ByteOrder order : {ByteOrder::big, ByteOrder::little}) {
+    DecodedMessage m;
+    const DecodeResult r = decode(datagram(c.packet, order), m);
+    ASSERT_TRUE(r.ok) << to_string(r.error) << " at " << r.offset;
+    EXPECT_EQ(m.order, order);
+    ASSERT_FALSE(m.packets.empty());
+    EXPECT_EQ(m.packets.back(), c.packet);
+    EXPECT_EQ(m.skipped, 0);
   }
 }
 
-TEST(Cigi, EveryPacketDecodesBackInBothByteOrders) {
-  for (const Case& c : cases()) {
-    SCOPED_TRACE(c.name);
-    for (const ByteOrder order : {ByteOrder::big, ByteOrder::little}) {
-      DecodedMessage m;
-      const DecodeResult r = decode(datagram(c.packet, order), m);
-      ASSERT_TRUE(r.ok) << to_string(r.error) << " at " << r.offset;
-      EXPECT_EQ(m.order, order);
-      ASSERT_FALSE(m.packets.empty());
-      EXPECT_EQ(m.packets.back(), c.packet);
-      EXPECT_EQ(m.skipped, 0);
-    }
-  }
+INSTANTIATE_TEST_SUITE_P(Icd, CigiPacket, ::testing::Range<std::size_t>(0, 13),
+                         [](const ::testing::TestParamInfo<std::size_t>& param) {
+                           std::string name = cases()[param.param].name;
+                           name.erase(std::remove(name.begin(), name.end(), ' '), name.end());
+                           return name;
+                         });
+
+TEST(Cigi, EveryPacketTypeIsCovered) {
+  EXPECT_EQ(cases().size(), std::variant_size_v<Packet>);
 }
 
 TEST(Cigi, TheLeadingPacketsMagicTellsTheByteOrder) {

@@ -1,7 +1,8 @@
 // A small CIGI 3.3 host (`caligo cigi-host`): for tests, and for an instructor without a
 // simulator. Each host frame is one datagram: IG Control (operate, the frame number, the last IG
 // frame heard), the ownship's Entity Control along a trajectory (the eye's position and attitude
-// in the scene frame, turned into WGS-84 and the local level frame), and — on the first frame and
+// in the scene frame, turned into WGS-84 and the local level frame) and its Rate Control (the
+// velocity to the next frame's position, north/east/down), and — on the first frame and
 // once a second after — the environment: the eye's View Control (zero offsets), Celestial Sphere
 // Control (the date and time), Atmosphere Control (the visibility) and, when given, the light
 // step of every circuit (caligo's Component Control).

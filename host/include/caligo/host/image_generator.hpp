@@ -52,8 +52,9 @@ class IgSession {
   IgSession(const Scene& scene, const ThresholdModel& threshold, ConditionInputs base,
             IgSessionOptions options = {});
 
-  // A host message's packets, in order (the decoder has checked them).
-  void apply(const protocol::cigi::DecodedMessage& message);
+  // A host message's packets, in order (the decoder has checked them), received at `now_s` (the
+  // IG's clock, seconds; the time the ownship's rates run from).
+  void apply(const protocol::cigi::DecodedMessage& message, double now_s = 0.0);
 
   [[nodiscard]] protocol::cigi::IgMode mode() const { return mode_; }
   [[nodiscard]] bool operating() const;
@@ -61,7 +62,10 @@ class IgSession {
   [[nodiscard]] bool ready() const { return ownship_.has_value(); }
   [[nodiscard]] std::uint32_t host_frame() const { return host_frame_; }
   [[nodiscard]] std::int8_t database() const { return database_; }
-  [[nodiscard]] EyePoint eye() const;
+  // The eye; at `now_s`, later than the ownship's last Entity Control, moved on by its Rate
+  // Control (entity 0): linear rates in the local level frame (x north, y east, z down) or, with
+  // the Local coordinate system, in the body axes; angular rates added to yaw, pitch and roll.
+  [[nodiscard]] EyePoint eye(std::optional<double> now_s = std::nullopt) const;
   [[nodiscard]] const ConditionInputs& inputs() const { return inputs_; }
   // The conditions of the state (resolved again only when a setting changed). A setting that no
   // atmosphere gives keeps the conditions before it, and says so in a message.
@@ -90,6 +94,9 @@ class IgSession {
   std::uint32_t host_frame_ = 0;
   std::int8_t database_ = 0;
   std::optional<protocol::cigi::EntityControl> ownship_;
+  double ownship_at_s_ = 0.0;
+  std::optional<protocol::cigi::RateControl> ownship_rates_;
+  double now_s_ = 0.0;  // while a message is applied
   BodyOffset view_;
   std::optional<double> global_visibility_m_;
   std::optional<protocol::cigi::WeatherControl> ground_fog_;
