@@ -299,11 +299,9 @@ void add_cigi_host(CLI::App& app) {
     if (scene.runway_ends.empty()) throw UsageError("--scene: the scene has no runway to fly to");
     std::size_t end = 0;
     if (!args->runway.empty()) {
-      bool found = false;
-      for (std::size_t i = 0; i < scene.runway_ends.size(); ++i) {
-        if (scene.runway_ends[i].designator == args->runway) end = i, found = true;
-      }
+      const std::optional<std::size_t> found = find_runway_end(scene, args->runway);
       if (!found) throw UsageError("--runway: the scene has no runway end '" + args->runway + "'");
+      end = *found;
     }
     host::ApproachPath path;
     path.from_m = parse_option("--approach-from", args->approach_from, parse_length).value();
@@ -334,15 +332,11 @@ void add_cigi_host(CLI::App& app) {
     host::CigiHostOptions options;
     options.to.clear();
     for (const std::string& t : args->to) {
-      options.to.push_back(parse_option("--to", t, protocol::parse_udp_endpoint));
+      options.to.push_back(parse_option(
+          "--to", t, [](const std::string& s) { return protocol::parse_udp_endpoint(s); }));
     }
     try {
-      const std::size_t colon = args->listen.rfind(':');
-      if (colon != std::string::npos && args->listen.substr(colon + 1) == "0") {
-        options.listen = {protocol::parse_ipv4(args->listen.substr(0, colon)), 0};
-      } else {
-        options.listen = protocol::parse_udp_endpoint(args->listen);
-      }
+      options.listen = protocol::parse_udp_endpoint(args->listen, true);
     } catch (const std::invalid_argument& e) {
       throw UsageError(std::string("--listen: ") + e.what());
     }

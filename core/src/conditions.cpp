@@ -28,11 +28,9 @@ Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshol
   }
   Conditions c;
   if (!in.runway.empty()) {
-    bool found = false;
-    for (std::size_t i = 0; i < scene.runway_ends.size(); ++i) {
-      if (scene.runway_ends[i].designator == in.runway) c.runway_end = i, found = true;
-    }
-    if (!found) throw std::invalid_argument("the scene has no runway end '" + in.runway + "'");
+    const std::optional<std::size_t> end = find_runway_end(scene, in.runway);
+    if (!end) throw std::invalid_argument("the scene has no runway end '" + in.runway + "'");
+    c.runway_end = *end;
   }
   c.light_steps = in.light_steps;
   if (in.time) {

@@ -276,6 +276,13 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
 
 }  // namespace
 
+std::optional<std::size_t> find_runway_end(const Scene& scene, std::string_view designator) {
+  for (std::size_t i = 0; i < scene.runway_ends.size(); ++i) {
+    if (scene.runway_ends[i].designator == designator) return i;
+  }
+  return std::nullopt;
+}
+
 std::string_view to_string(ApproachSystem a) {
   switch (a) {
     case ApproachSystem::none:

@@ -21,11 +21,6 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-bool same_settings(const ConditionInputs& a, const ConditionInputs& b) {
-  return a.rvr.value() == b.rvr.value() && a.mor == b.mor && a.background == b.background &&
-         a.light_steps == b.light_steps && a.time == b.time;
-}
-
 // The instructor's settings at t over the base inputs; the sky moves on a second at a time.
 ConditionInputs inputs_at(const ConditionInputs& base, const ConditionTimeline& timeline,
                           double t) {
@@ -38,6 +33,11 @@ ConditionInputs inputs_at(const ConditionInputs& base, const ConditionTimeline& 
 }
 
 }  // namespace
+
+bool same_settings(const ConditionInputs& a, const ConditionInputs& b) {
+  return a.rvr.value() == b.rvr.value() && a.mor == b.mor && a.background == b.background &&
+         a.light_steps == b.light_steps && a.time == b.time;
+}
 
 void FrameLoopOptions::validate() const {
   if (!(rate_hz > 0.0 && rate_hz <= 1000.0)) {

@@ -19,11 +19,6 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-bool same_settings(const ConditionInputs& a, const ConditionInputs& b) {
-  return a.rvr.value() == b.rvr.value() && a.mor == b.mor && a.background == b.background &&
-         a.light_steps == b.light_steps && a.time == b.time;
-}
-
 double quantile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -268,11 +263,8 @@ void IgSession::update_visibility() {
     // atmosphere is homogeneous, so the layer's bounds only say whether the runway is in it.
     double runway_msl = scene_.origin.elevation.value();
     if (!scene_.runway_ends.empty()) {
-      std::size_t end = 0;
-      for (std::size_t i = 0; i < scene_.runway_ends.size(); ++i) {
-        if (scene_.runway_ends[i].designator == base_.runway) end = i;
-      }
-      runway_msl += scene_.runway_ends[end].elevation_m;
+      runway_msl +=
+          scene_.runway_ends[find_runway_end(scene_, base_.runway).value_or(0)].elevation_m;
     }
     const double base = ground_fog_->base_elevation_m;
     if (runway_msl >= base && runway_msl <= base + ground_fog_->thickness_m) {

@@ -43,7 +43,7 @@ std::string format_ipv4(std::uint32_t address) {
   return buf;
 }
 
-UdpEndpoint parse_udp_endpoint(const std::string& text) {
+UdpEndpoint parse_udp_endpoint(const std::string& text, bool allow_any_port) {
   const std::size_t colon = text.rfind(':');
   if (colon == std::string::npos) {
     throw std::invalid_argument("'" + text + "' is not HOST:PORT");
@@ -58,8 +58,9 @@ UdpEndpoint parse_udp_endpoint(const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (port.empty() || used != port.size() || p < 1 || p > 65535) {
-    throw std::invalid_argument("'" + text + "': the port must be 1..65535");
+  if (port.empty() || used != port.size() || p < (allow_any_port ? 0 : 1) || p > 65535) {
+    throw std::invalid_argument("'" + text + "': the port must be " +
+                                (allow_any_port ? "0..65535" : "1..65535"));
   }
   e.port = static_cast<std::uint16_t>(p);
   return e;

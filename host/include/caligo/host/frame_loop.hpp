@@ -61,6 +61,10 @@ struct LoopSummary {
 double send_fields(std::span<const std::unique_ptr<ProjectorLink>> links, const HostFrame& frame,
                    std::chrono::milliseconds wait);
 
+// Whether two inputs agree in every setting that changes during a run (RVR or MOR, background,
+// light steps, time): when they do, the conditions resolved for one serve the other.
+bool same_settings(const ConditionInputs& a, const ConditionInputs& b);
+
 // At the end of a run: each link blanked (`blank`, an interrupted run) or its last lists seen
 // drawn (at most `wait`); what failed, and the links that had failed, appended to `errors`.
 void finish_links(std::span<const std::unique_ptr<ProjectorLink>> links, bool blank,

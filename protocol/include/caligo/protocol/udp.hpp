@@ -20,8 +20,9 @@ struct UdpEndpoint {
 // "127.0.0.1" to an address (host order); std::invalid_argument naming the text.
 std::uint32_t parse_ipv4(const std::string& text);
 std::string format_ipv4(std::uint32_t address);
-// "HOST:PORT" with a dotted IPv4 host ("localhost" reads as 127.0.0.1) and a port 1..65535.
-UdpEndpoint parse_udp_endpoint(const std::string& text);
+// "HOST:PORT" with a dotted IPv4 host ("localhost" reads as 127.0.0.1) and a port 1..65535 (or
+// 0, any free port, when `allow_any_port`: an address to bind).
+UdpEndpoint parse_udp_endpoint(const std::string& text, bool allow_any_port = false);
 // 127.0.0.0/8.
 inline bool is_loopback(std::uint32_t address) {
   return (address >> 24) == 127;
