@@ -45,6 +45,7 @@ add_subdirectory(calligraphic)
 add_subdirectory(firmware_stubs)
 add_subdirectory(host)
 add_subdirectory(emulator)
+add_subdirectory(viewer)
 add_subdirectory(apps)
 include(CaligoInstall)
 

@@ -136,3 +136,24 @@ target_link_libraries(caligo_host_tests PRIVATE caligo::host caligo::firmware ca
 target_compile_definitions(caligo_host_tests PRIVATE CALIGO_EXE="$<TARGET_FILE:caligo>")
 add_dependencies(caligo_host_tests caligo)
 gtest_discover_tests(caligo_host_tests DISCOVERY_TIMEOUT 60)
+
+# The viewer: the GPU raster path against the CPU path, and the script parser. The GPU tests run
+# in a hidden GLFW window on an X server of their own (xvfb-run, Mesa's llvmpipe).
+add_executable(caligo_viewer_tests
+  viewer/gpu_raster_test.cpp
+  viewer/script_test.cpp
+)
+target_link_libraries(caligo_viewer_tests PRIVATE caligo::viewer caligo::emulator GTest::gtest_main
+                      caligo::warnings)
+target_compile_definitions(caligo_viewer_tests PRIVATE
+  CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+find_program(XVFB_RUN xvfb-run)
+if(XVFB_RUN)
+  add_test(NAME viewer.gpu_and_script COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1200x24"
+           $<TARGET_FILE:caligo_viewer_tests>)
+else()
+  # No X server to run on: the test fails (the test command installs xvfb).
+  add_test(NAME viewer.gpu_and_script COMMAND ${CMAKE_COMMAND} -E false)
+endif()
+set_tests_properties(viewer.gpu_and_script PROPERTIES TIMEOUT 900
+  ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")

@@ -148,11 +148,13 @@ const host::HybridHost& HybridEmulator::host(DrawMode mode) const {
 }
 
 EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoint& eye,
-                                      DrawMode mode, std::uint64_t frame_number) const {
+                                      DrawMode mode, std::uint64_t frame_number,
+                                      RasterVideoSource* source) const {
   const ModeState& m = *modes_[static_cast<int>(mode)];
   EmulatedFrame out;
   out.mode = mode;
-  host::HostFrame hf = m.host.frame(conditions, eye, frame_number);
+  host::HostFrame hf = m.host.frame(conditions, eye, frame_number, nullptr, source == nullptr);
+  const raster::RasterConditions rc = host::raster_conditions(conditions);
   out.schedule_s = hf.stage_s.schedule;
   out.counts = hf.schedule.counts;
 
@@ -163,6 +165,19 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
   for (std::size_t k = 0; k < hf.channels.size(); ++k) {
     const Channel& ch = m.host.channels()[k];
     host::HostChannel& hc = hf.channels[k];
+    if (source != nullptr) {
+      // The frame as the source draws it: the host's splats, no CPU video.
+      hc.raster.emplace(
+          raster::ChannelFrame{raster::HdrFrame(1, 1, ch.horizontal_fov_deg, ch.vertical_fov_deg),
+                               raster::HdrFrame(1, 1, ch.horizontal_fov_deg, ch.vertical_fov_deg),
+                               {},
+                               m.host.raster_splats(k, conditions, eye, hc.raster_lights),
+                               {}});
+      for (const raster::RasterSplat& sp : hc.raster->splats) {
+        ++hc.raster->raster_lights;
+        if (sp.clipped) ++hc.raster->clipped_lights;
+      }
+    }
     raster::ChannelFrame& rf = *hc.raster;
     std::unordered_map<std::uint32_t, const ScheduledLight*> by_id;
     for (const ScheduledLight& l : hc.raster_lights) by_id[l.id] = &l;
@@ -211,19 +226,32 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
     ce.firmware_s = seconds_since(t0);
     // The display: video to cd/m² (averaged over the eye's integration time), the beam added.
     t0 = std::chrono::steady_clock::now();
-    const auto integrate = [&](const raster::ChannelFrame& f, raster::HdrFrame& into) {
+    const std::size_t pixels = static_cast<std::size_t>(ch.width_px) * ch.height_px;
+    // Field k's video of frame f: the source's, else the CPU dither of its display frame.
+    const auto field_video = [&](const raster::ChannelFrame& f, int field_k,
+                                 std::vector<std::uint8_t>& video) {
+      const std::uint64_t field = frame_number + static_cast<std::uint64_t>(field_k);
+      video.resize(pixels);
+      if (source != nullptr) {
+        source->render(k, eye, rc, f.splats, field, video);
+      } else {
+        raster::dither_to_8bit(f.display.luminance(), f.display.width(), f.display.height(),
+                               display_.eotf, field, video);
+      }
+    };
+    const auto integrate = [&](raster::ChannelFrame& f, raster::HdrFrame& into) {
       if (options_.integration_fields == 1) {
+        if (source != nullptr) field_video(f, 0, f.video);
         decoder.decode(f.video, into.luminance(), options_.threads);
         return;
       }
-      std::vector<std::uint8_t> video(f.video.size());
+      std::vector<std::uint8_t> video(pixels);
       std::span<float> sum = into.luminance();
       std::fill(sum.begin(), sum.end(), 0.0f);
       for (int field_k = 0; field_k < options_.integration_fields; ++field_k) {
-        raster::dither_to_8bit(f.display.luminance(), f.display.width(), f.display.height(),
-                               display_.eotf, frame_number + static_cast<std::uint64_t>(field_k),
-                               video);
+        field_video(f, field_k, video);
         decoder.accumulate(video, sum, options_.threads);
+        if (field_k == 0 && source != nullptr) f.video = video;
       }
       const float scale = 1.0f / static_cast<float>(options_.integration_fields);
       for (float& v : sum) v *= scale;
@@ -239,7 +267,15 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
 
     if (options_.dark_frame) {
       t0 = std::chrono::steady_clock::now();
-      const raster::ChannelFrame dark = m.host.dark_frame(k, conditions, eye, frame_number);
+      raster::ChannelFrame dark =
+          source != nullptr ? raster::ChannelFrame{raster::HdrFrame(1, 1, ch.horizontal_fov_deg,
+                                                                    ch.vertical_fov_deg),
+                                                   raster::HdrFrame(1, 1, ch.horizontal_fov_deg,
+                                                                    ch.vertical_fov_deg),
+                                                   {},
+                                                   {},
+                                                   {}}
+                            : m.host.dark_frame(k, conditions, eye, frame_number);
       ce.dark =
           raster::HdrFrame(ch.width_px, ch.height_px, ch.horizontal_fov_deg, ch.vertical_fov_deg);
       integrate(dark, ce.dark);
@@ -254,6 +290,7 @@ EmulatedFrame HybridEmulator::emulate(const Conditions& conditions, const EyePoi
       DrawnLight d;
       d.id = id, d.kind = l.kind, d.path = path, d.channel = static_cast<std::uint16_t>(k);
       d.range_m = l.range_m, d.visibility = l.visibility_ratio;
+      d.illuminance_lx = l.illuminance_lx;
       return d;
     };
     for (const raster::RasterSplat& s : rf.splats) {

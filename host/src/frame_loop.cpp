@@ -21,7 +21,8 @@ double median(std::vector<double> v) {
   return v[v.size() / 2];
 }
 
-// The instructor's settings at t over the base inputs; the sky moves on a second at a time.
+}  // namespace
+
 ConditionInputs inputs_at(const ConditionInputs& base, const ConditionTimeline& timeline,
                           double t) {
   ConditionInputs in = base;
@@ -31,8 +32,6 @@ ConditionInputs inputs_at(const ConditionInputs& base, const ConditionTimeline& 
   if (base.time) in.time = UtcTime{base.time->unix_seconds + std::floor(t)};
   return in;
 }
-
-}  // namespace
 
 bool same_settings(const ConditionInputs& a, const ConditionInputs& b) {
   return a.rvr.value() == b.rvr.value() && a.mor == b.mor && a.background == b.background &&

@@ -205,6 +205,14 @@ FrameSchedule HybridHost::schedule(const Conditions& conditions, const EyePoint&
   return scheduler_.schedule(conditions.frame(eye));
 }
 
+std::vector<raster::RasterSplat> HybridHost::raster_splats(
+    std::size_t channel, const Conditions& conditions, const EyePoint& eye,
+    std::span<const ScheduledLight> raster_lights) const {
+  if (channel >= channels_.size()) throw std::invalid_argument("host: no such channel");
+  return renderer_.light_splats(channels_[channel], eye, raster_conditions(conditions),
+                                raster_lights);
+}
+
 raster::ChannelFrame HybridHost::dark_frame(std::size_t channel, const Conditions& conditions,
                                             const EyePoint& eye, std::uint64_t number) const {
   if (channel >= channels_.size()) throw std::invalid_argument("host: no such channel");

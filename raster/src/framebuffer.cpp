@@ -45,16 +45,16 @@ HdrFrame::HdrFrame(int width_px, int height_px, double horizontal_fov_deg, doubl
   luminance_.assign(static_cast<std::size_t>(width_px) * height_px, 0.0f);
 }
 
-Steradians HdrFrame::pixel_solid_angle(int x, int y) const {
+Steradians ImagePlane::pixel_solid_angle(int x, int y) const {
   // Pixel x spans u from -tan_h + 2 tan_h x / W; row y spans v downward from +tan_v.
-  const double du = 2.0 * tan_half_h_ / width_, dv = 2.0 * tan_half_v_ / height_;
-  const double u0 = -tan_half_h_ + x * du, u1 = u0 + du;
-  const double v1 = tan_half_v_ - y * dv, v0 = v1 - dv;
+  const double du = 2.0 * tan_half_horizontal / width_px, dv = 2.0 * tan_half_vertical / height_px;
+  const double u0 = -tan_half_horizontal + x * du, u1 = u0 + du;
+  const double v1 = tan_half_vertical - y * dv, v0 = v1 - dv;
   return Steradians(corner(u1, v1) - corner(u0, v1) - corner(u1, v0) + corner(u0, v0));
 }
 
-Radians HdrFrame::pixel_angle() const {
-  return Radians(2.0 * tan_half_h_ / width_);
+Radians ImagePlane::pixel_angle() const {
+  return Radians(2.0 * tan_half_horizontal / width_px);
 }
 
 Lux HdrFrame::excess_illuminance(CandelaPerM2 background) const {
@@ -105,7 +105,7 @@ PointSpreadProfile::PointSpreadProfile(double sigma_px, int radius_px)
   }
 }
 
-ProfileSet::ProfileSet(const HdrFrame& frame, Radians largest)
+ProfileSet::ProfileSet(const ImagePlane& frame, Radians largest)
     : pixel_angle_rad_(frame.pixel_angle().value()) {
   if (!(pixel_angle_rad_ > 0.0) || !std::isfinite(pixel_angle_rad_) || !(largest.value() > 0.0)) {
     throw std::invalid_argument("profiles: pixel angle and largest size must be > 0");
@@ -118,7 +118,7 @@ ProfileSet::ProfileSet(const HdrFrame& frame, Radians largest)
   }
   for (const PointSpreadProfile& p : profiles_) {
     centre_peak_per_lux_.push_back(
-        peak_luminance_per_lux(frame, frame.width() / 2 + 0.5, frame.height() / 2 + 0.5, p));
+        peak_luminance_per_lux(frame, frame.width_px / 2 + 0.5, frame.height_px / 2 + 0.5, p));
   }
 }
 
@@ -170,7 +170,7 @@ namespace {
 // gives the illuminance that landed.
 class Footprint {
  public:
-  Footprint(const HdrFrame& frame, double x_px, double y_px, const PointSpreadProfile& profile) {
+  Footprint(const ImagePlane& frame, double x_px, double y_px, const PointSpreadProfile& profile) {
     if (!std::isfinite(x_px) || !std::isfinite(y_px)) {
       throw std::invalid_argument("splat: position must be finite");
     }
@@ -187,14 +187,14 @@ class Footprint {
     interpolate(profile, x_px - fx, wx_, sx_);
     interpolate(profile, y_px - fy, wy_, sy_);
     // Columns and rows of the footprint inside the frame.
-    i0_ = std::clamp(-x0_, 0, n_), i1_ = std::clamp(frame.width() - x0_, i0_, n_);
-    j0_ = std::clamp(-y0_, 0, n_), j1_ = std::clamp(frame.height() - y0_, j0_, n_);
+    i0_ = std::clamp(-x0_, 0, n_), i1_ = std::clamp(frame.width_px - x0_, i0_, n_);
+    j0_ = std::clamp(-y0_, 0, n_), j1_ = std::clamp(frame.height_px - y0_, j0_, n_);
 
     // The image plane: u to the right, v up, one pixel du × dv.
-    du_ = 2.0 * frame.tan_half_horizontal() / frame.width();
-    dv_ = 2.0 * frame.tan_half_vertical() / frame.height();
-    const double u = -frame.tan_half_horizontal() + x_px * du_;
-    const double v = frame.tan_half_vertical() - y_px * dv_;
+    du_ = 2.0 * frame.tan_half_horizontal / frame.width_px;
+    dv_ = 2.0 * frame.tan_half_vertical / frame.height_px;
+    const double u = -frame.tan_half_horizontal + x_px * du_;
+    const double v = frame.tan_half_vertical - y_px * dv_;
     const double s = 1.0 + u * u + v * v;
     const double rs = 1.0 / std::sqrt(s), inv_s = rs * rs;  // one sqrt and one divide
     const double f = inv_s * rs, f5 = f * inv_s, f7 = f5 * inv_s;
@@ -223,17 +223,32 @@ class Footprint {
     std::vector<float> heap;
     float* ax = small.data();
     if (n_ > kSmall) heap.resize(n_), ax = heap.data();
-    for (int i = i0_; i < i1_; ++i) ax[i] = static_cast<float>(a * wx_[i]);
+    for (int i = i0_; i < i1_; ++i) ax[i] = column(a, i);
     if (i0_ < i1_ && j0_ < j1_) {
       const std::size_t first = static_cast<std::size_t>(y0_ + j0_) * frame.width() + (x0_ + i0_);
       add_rows(&l[first], frame.width(), ax + i0_, wy_ + j0_, i1_ - i0_, j1_ - j0_);
     }
-    if (i0_ == 0 && i1_ == n_ && j0_ == 0 && j1_ == n_) return a * norm_;
-    return a * weighted_solid_angle(i0_, i1_, j0_, j1_);
+    return landed(a);
+  }
+
+  // The same increments, for a renderer that adds them itself.
+  void increments(double a, SplatFootprint& out) const {
+    out.x0 = x0_ + i0_, out.y0 = y0_ + j0_;
+    out.column.clear(), out.row.clear();
+    if (!(i0_ < i1_ && j0_ < j1_)) return;
+    for (int i = i0_; i < i1_; ++i) out.column.push_back(column(a, i));
+    for (int j = j0_; j < j1_; ++j) out.row.push_back(static_cast<float>(wy_[j]));
+    out.landed = Lux(landed(a));
   }
 
  private:
   static constexpr int kSmall = 64;
+
+  [[nodiscard]] float column(double a, int i) const { return static_cast<float>(a * wx_[i]); }
+  [[nodiscard]] double landed(double a) const {
+    if (i0_ == 0 && i1_ == n_ && j0_ == 0 && j1_ == n_) return a * norm_;
+    return a * weighted_solid_angle(i0_, i1_, j0_, j1_);
+  }
 
   // The weights and their sums Σ w i^k at sub-pixel phase `f` in [0, 1), between table phases.
   static void interpolate(const PointSpreadProfile& p, double f, double* w, double* sums) {
@@ -288,7 +303,7 @@ class Footprint {
 
 }  // namespace
 
-double peak_luminance_per_lux(const HdrFrame& frame, double x_px, double y_px,
+double peak_luminance_per_lux(const ImagePlane& frame, double x_px, double y_px,
                               const PointSpreadProfile& profile) {
   const Footprint fp(frame, x_px, y_px, profile);
   if (!(fp.norm() > 0.0)) return 0.0;
@@ -300,9 +315,20 @@ Lux splat(HdrFrame& frame, double x_px, double y_px, Lux illuminance,
   if (!std::isfinite(illuminance.value()) || illuminance.value() < 0.0) {
     throw std::invalid_argument("splat: position and illuminance must be finite, illuminance >= 0");
   }
-  const Footprint fp(frame, x_px, y_px, profile);
+  const Footprint fp(frame.plane(), x_px, y_px, profile);
   if (!(fp.norm() > 0.0)) return Lux(0.0);
   return Lux(fp.add(frame, illuminance.value() / fp.norm()));  // ΔL = A w, Σ A w Ω = E
+}
+
+SplatFootprint splat_footprint(const ImagePlane& plane, double x_px, double y_px, Lux illuminance,
+                               const PointSpreadProfile& profile) {
+  if (!std::isfinite(illuminance.value()) || illuminance.value() < 0.0) {
+    throw std::invalid_argument("splat: position and illuminance must be finite, illuminance >= 0");
+  }
+  SplatFootprint out;
+  const Footprint fp(plane, x_px, y_px, profile);
+  if (fp.norm() > 0.0) fp.increments(illuminance.value() / fp.norm(), out);
+  return out;
 }
 
 }  // namespace caligo::raster

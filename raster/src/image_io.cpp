@@ -58,6 +58,21 @@ void write_png_gray8(const std::string& path, int width, int height,
   }
 }
 
+void write_png_rgb8(const std::string& path, int width, int height,
+                    std::span<const std::uint8_t> pixels) {
+  check_size("PNG " + path, width, height);
+  if (pixels.size() != 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
+    throw ImageError("PNG " + path + ": pixel count does not match the size");
+  }
+  PngImage png;
+  png.image.width = static_cast<png_uint_32>(width);
+  png.image.height = static_cast<png_uint_32>(height);
+  png.image.format = PNG_FORMAT_RGB;
+  if (!png_image_write_to_file(&png.image, path.c_str(), 0, pixels.data(), 0, nullptr)) {
+    throw ImageError("PNG " + path + ": cannot write: " + png.message());
+  }
+}
+
 Gray8Image read_png_gray8(const std::string& path) {
   std::ifstream file(path, std::ios::binary);
   if (!file) throw ImageError("PNG " + path + ": cannot open the file");

@@ -150,6 +150,66 @@ std::vector<double> RasterRenderer::overlay_backgrounds(
   return out;
 }
 
+template <class Background>
+void RasterRenderer::targets(const ImagePlane& plane, std::span<const ScheduledLight> lights,
+                             const ProfileSet& profiles, Background&& background,
+                             std::vector<RasterSplat>& splats,
+                             std::vector<const PointSpreadProfile*>* chosen) const {
+  const int cx = plane.width_px / 2, cy = plane.height_px / 2;
+  const double centre_omega = plane.pixel_solid_angle(cx, cy).value();
+  splats.reserve(lights.size());
+  if (chosen != nullptr) chosen->reserve(lights.size());
+  for (const ScheduledLight& l : lights) {
+    const double x = l.screen_x_px, y = l.screen_y_px;
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(l.visibility_ratio) ||
+        l.visibility_ratio < 0.0f || !std::isfinite(l.illuminance_lx) || l.illuminance_lx < 0.0f) {
+      throw std::invalid_argument("raster: light " + std::to_string(l.id) +
+                                  " has a non-finite position, visibility or illuminance");
+    }
+    const auto [ix, iy] = light_pixel(x, y, plane.width_px, plane.height_px);
+    const double b_d = background(ix, iy);
+    const double peak_scale = centre_omega / plane.pixel_solid_angle(ix, iy).value();
+    const RasterLightTarget t = raster_light_target(
+        l.visibility_ratio, arc_minutes(l.angular_size_arcmin), CandelaPerM2(b_d), threshold_,
+        profiles, display_.eotf, kDefaultVisibilityKnee, peak_scale, compression_top_);
+    splats.push_back({l.id, x, y, t.profile->sigma_px(), t.profile->radius_px(), b_d,
+                      t.illuminance.value(), t.clipped});
+    if (chosen != nullptr) chosen->push_back(t.profile);
+  }
+}
+
+std::vector<RasterSplat> RasterRenderer::light_splats(
+    const Channel& channel, const EyePoint& eye, const RasterConditions& conditions,
+    std::span<const ScheduledLight> lights) const {
+  conditions.validate();
+  check_channel(channel);
+  std::vector<RasterSplat> out;
+  if (lights.empty()) return out;
+  const ImagePlane plane = ImagePlane::of(channel.width_px, channel.height_px,
+                                          channel.horizontal_fov_deg, channel.vertical_fov_deg);
+  std::vector<PixelAt> at;
+  at.reserve(lights.size());
+  for (const ScheduledLight& l : lights) {
+    if (!std::isfinite(l.screen_x_px) || !std::isfinite(l.screen_y_px)) continue;  // refused below
+    const auto [ix, iy] =
+        light_pixel(l.screen_x_px, l.screen_y_px, channel.width_px, channel.height_px);
+    at.push_back({ix, iy});
+  }
+  std::vector<float> scene(at.size());
+  surfaces_.pixels(plane, channel_basis(eye, channel), eye,
+                   {conditions.ambient, conditions.background, conditions.sigma}, at, scene,
+                   samples_);
+  const auto s = static_cast<float>(tone_map_scale(tone_map_, conditions.ambient));
+  const double black = display_.eotf.black().value();
+  const auto b2 = static_cast<float>(black * black);
+  std::size_t k = 0;
+  const ProfileSet profiles(plane);
+  targets(
+      plane, lights, profiles,
+      [&](int, int) { return background_of(toe_scaled_pixel(scene[k++], s, b2)); }, out, nullptr);
+  return out;
+}
+
 ChannelFrame RasterRenderer::render(const Channel& channel, const EyePoint& eye,
                                     const RasterConditions& conditions,
                                     std::span<const ScheduledLight> lights,
@@ -205,34 +265,14 @@ void RasterRenderer::render_into(ChannelFrame& out, const Channel& channel, cons
   // no light's background includes another light.
   t0 = std::chrono::steady_clock::now();
   const ProfileSet profiles(out.display);
-  const int cx = out.display.width() / 2, cy = out.display.height() / 2;
-  const double centre_omega = out.display.pixel_solid_angle(cx, cy).value();
-  struct Pending {
-    double x, y;
-    const PointSpreadProfile* profile;
-    Lux display_e, scene_e;
-  };
-  std::vector<Pending> pending;
-  pending.reserve(lights.size());
-  out.splats.reserve(lights.size());
-  for (const ScheduledLight& l : lights) {
-    const double x = l.screen_x_px, y = l.screen_y_px;
-    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(l.visibility_ratio) ||
-        l.visibility_ratio < 0.0f || !std::isfinite(l.illuminance_lx) || l.illuminance_lx < 0.0f) {
-      throw std::invalid_argument("raster: light " + std::to_string(l.id) +
-                                  " has a non-finite position, visibility or illuminance");
-    }
-    const auto [ix, iy] = light_pixel(x, y, out.display.width(), out.display.height());
-    const double b_d = background_of(out.display.at(ix, iy));
-    const double peak_scale = centre_omega / out.display.pixel_solid_angle(ix, iy).value();
-    const RasterLightTarget t = raster_light_target(
-        l.visibility_ratio, arc_minutes(l.angular_size_arcmin), CandelaPerM2(b_d), threshold_,
-        profiles, display_.eotf, kDefaultVisibilityKnee, peak_scale, compression_top_);
-    pending.push_back({x, y, t.profile, t.illuminance, Lux(l.illuminance_lx)});
-    out.splats.push_back({l.id, x, y, t.profile->sigma_px(), t.profile->radius_px(), b_d,
-                          t.illuminance.value(), t.clipped});
+  std::vector<const PointSpreadProfile*> chosen;
+  targets(
+      out.display.plane(), lights, profiles,
+      [&out](int ix, int iy) { return background_of(out.display.at(ix, iy)); }, out.splats,
+      &chosen);
+  for (const RasterSplat& sp : out.splats) {
     ++out.raster_lights;
-    if (t.clipped) ++out.clipped_lights;
+    if (sp.clipped) ++out.clipped_lights;
   }
   out.overlay_background_cd_m2.reserve(overlay.size());
   for (const ScheduledLight& l : overlay) {
@@ -241,9 +281,10 @@ void RasterRenderer::render_into(ChannelFrame& out, const Channel& channel, cons
         light_pixel(l.screen_x_px, l.screen_y_px, out.display.width(), out.display.height());
     out.overlay_background_cd_m2.push_back(background_of(out.display.at(ix, iy)));
   }
-  for (const Pending& p : pending) {
-    splat(out.display, p.x, p.y, p.display_e, *p.profile);
-    splat(out.scene, p.x, p.y, p.scene_e, *p.profile);
+  for (std::size_t k = 0; k < lights.size(); ++k) {
+    const RasterSplat& sp = out.splats[k];
+    splat(out.display, sp.x_px, sp.y_px, Lux(sp.target_lx), *chosen[k]);
+    splat(out.scene, sp.x_px, sp.y_px, Lux(lights[k].illuminance_lx), *chosen[k]);
   }
   out.lights_s = seconds_since(t0);
 

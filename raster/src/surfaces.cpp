@@ -89,6 +89,11 @@ void check_unit(double v, const char* name) {
 
 }  // namespace
 
+std::span<const std::uint8_t, 65> runway_glyph_rows() {
+  static_assert(sizeof(kGlyphs) == 65, "the glyph rows are one contiguous table");
+  return std::span<const std::uint8_t, 65>(kGlyphs.front().data(), 65);
+}
+
 void SurfaceMaterials::validate() const {
   check_unit(ground, "ground");
   check_unit(runway, "runway");

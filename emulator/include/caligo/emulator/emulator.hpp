@@ -52,7 +52,8 @@ struct DrawnLight {
   DisplayPath path = DisplayPath::raster;
   std::uint16_t channel = 0;
   double range_m = 0.0;
-  double visibility = 0.0;  // real-world V = E / E_t(B)
+  double visibility = 0.0;      // real-world V = E / E_t(B)
+  double illuminance_lx = 0.0;  // real-world E at the eye
   double x_px = 0.0, y_px = 0.0;
   double sigma_px = 0.0;
   int radius_px = 0;
@@ -87,6 +88,19 @@ struct EmulatedFrame {
   double schedule_s = 0.0;
 };
 
+// Who renders a channel's raster video when not the host's CPU path: the viewer's GPU raster
+// path. Given the frame's eye and conditions and the raster lights' splats (positions, profiles
+// and targets, from the host), it writes the 8-bit video of field `field` (the dither's temporal
+// step), row-major from the top-left, the display's resolution.
+class RasterVideoSource {
+ public:
+  virtual ~RasterVideoSource() = default;
+  virtual void render(std::size_t channel, const EyePoint& eye,
+                      const raster::RasterConditions& conditions,
+                      std::span<const raster::RasterSplat> splats, std::uint64_t field,
+                      std::span<std::uint8_t> video) = 0;
+};
+
 struct EmulatorOptions {
   // Lights down to this fraction of threshold are drawn, so that the display — not the
   // scheduler's cull — decides which are seen.
@@ -110,8 +124,12 @@ class HybridEmulator {
   HybridEmulator(const HybridEmulator&) = delete;
   HybridEmulator& operator=(const HybridEmulator&) = delete;
 
+  // `video`: the raster video from there instead of the host's CPU raster frame (the host then
+  // makes the frame without video and gives the source its splats); each field of the eye's
+  // integration time and the dark frame's are asked for in turn.
   [[nodiscard]] EmulatedFrame emulate(const Conditions& conditions, const EyePoint& eye,
-                                      DrawMode mode, std::uint64_t frame_number = 0) const;
+                                      DrawMode mode, std::uint64_t frame_number = 0,
+                                      RasterVideoSource* video = nullptr) const;
 
   [[nodiscard]] const std::vector<Channel>& channels() const { return channels_; }
   [[nodiscard]] const raster::DisplayProfile& display() const { return display_; }

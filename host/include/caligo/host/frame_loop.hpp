@@ -61,6 +61,11 @@ struct LoopSummary {
 double send_fields(std::span<const std::unique_ptr<ProjectorLink>> links, const HostFrame& frame,
                    std::chrono::milliseconds wait);
 
+// The instructor's settings at t (seconds from the start) over the base inputs: the timeline's
+// RVR, background and light step where it gives them; the sky moves on a second at a time.
+ConditionInputs inputs_at(const ConditionInputs& base, const ConditionTimeline& timeline,
+                          double t_s);
+
 // Whether two inputs agree in every setting that changes during a run (RVR or MOR, background,
 // light steps, time): when they do, the conditions resolved for one serve the other.
 bool same_settings(const ConditionInputs& a, const ConditionInputs& b);

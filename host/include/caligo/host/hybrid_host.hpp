@@ -103,6 +103,13 @@ class HybridHost {
                                 std::uint64_t number, const HostFrame* previous = nullptr,
                                 bool video = true, HostFrame* recycle = nullptr) const;
 
+  // The splats of a channel's raster lights (a frame's `raster_lights`) as `frame` with video
+  // makes them (`raster->splats`, the same bits), without rendering the frame: what a raster
+  // renderer elsewhere (the viewer's GPU path) draws.
+  [[nodiscard]] std::vector<raster::RasterSplat> raster_splats(
+      std::size_t channel, const Conditions& conditions, const EyePoint& eye,
+      std::span<const ScheduledLight> raster_lights) const;
+
   // The frame's schedule alone (step 1, with this host's channels and their budgets).
   [[nodiscard]] FrameSchedule schedule(const Conditions& conditions, const EyePoint& eye) const;
 
@@ -118,6 +125,7 @@ class HybridHost {
   }
   [[nodiscard]] const ThresholdModel& threshold() const { return threshold_; }
   [[nodiscard]] const LightpointScheduler& scheduler() const { return scheduler_; }
+  [[nodiscard]] const raster::RasterRenderer& renderer() const { return renderer_; }
 
  private:
   std::vector<Channel> channels_;

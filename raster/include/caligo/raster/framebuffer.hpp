@@ -17,6 +17,11 @@ struct ImagePlane {
   // std::invalid_argument outside 1..16384 pixels or (0, 170) degrees.
   static ImagePlane of(int width_px, int height_px, double horizontal_fov_deg,
                        double vertical_fov_deg);
+  // Exact solid angle of pixel (x, y): the rectangle's corners in the image plane at unit
+  // distance, through Ω = Σ ± atan(uv / sqrt(1 + u² + v²)). Any (x, y), outside the frame too.
+  [[nodiscard]] Steradians pixel_solid_angle(int x, int y) const;
+  // Angular size of one pixel at the centre (radians per pixel, horizontally).
+  [[nodiscard]] Radians pixel_angle() const;
 };
 
 // Linear luminance per pixel (cd/m², row-major from the top-left), with each pixel's solid angle
@@ -35,15 +40,16 @@ class HdrFrame {
   [[nodiscard]] float at(int x, int y) const {
     return luminance_[static_cast<std::size_t>(y) * width_ + x];
   }
-  // Exact solid angle of pixel (x, y): the rectangle's corners in the image plane at unit
-  // distance, through Ω = Σ ± atan(uv / sqrt(1 + u² + v²)). Any (x, y), outside the frame too.
-  [[nodiscard]] Steradians pixel_solid_angle(int x, int y) const;
+  // The plane's (ImagePlane::pixel_solid_angle).
+  [[nodiscard]] Steradians pixel_solid_angle(int x, int y) const {
+    return plane().pixel_solid_angle(x, y);
+  }
   // Half the image plane's width and height at unit distance: tan(fov / 2).
   [[nodiscard]] double tan_half_horizontal() const { return tan_half_h_; }
   [[nodiscard]] double tan_half_vertical() const { return tan_half_v_; }
   [[nodiscard]] ImagePlane plane() const { return {width_, height_, tan_half_h_, tan_half_v_}; }
   // Angular size of one pixel at the centre of the frame (radians per pixel, horizontally).
-  [[nodiscard]] Radians pixel_angle() const;
+  [[nodiscard]] Radians pixel_angle() const { return plane().pixel_angle(); }
   // Illuminance at the eye from everything above `background` in the frame: Σ (L - B) Ω, with
   // every pixel's exact solid angle.
   [[nodiscard]] Lux excess_illuminance(CandelaPerM2 background) const;
@@ -92,7 +98,9 @@ class PointSpreadProfile {
 // lux delivered at the frame's centre (the raster ceiling's scale).
 class ProfileSet {
  public:
-  explicit ProfileSet(const HdrFrame& frame, Radians largest = arc_minutes(5.0));
+  explicit ProfileSet(const ImagePlane& plane, Radians largest = arc_minutes(5.0));
+  explicit ProfileSet(const HdrFrame& frame, Radians largest = arc_minutes(5.0))
+      : ProfileSet(frame.plane(), largest) {}
   [[nodiscard]] const std::vector<PointSpreadProfile>& profiles() const { return profiles_; }
   // The profile whose size is nearest the light's angular size (never above the largest).
   [[nodiscard]] const PointSpreadProfile& select(Radians angular_size) const;
@@ -115,7 +123,19 @@ Lux splat(HdrFrame& frame, double x_px, double y_px, Lux illuminance,
 
 // The luminance (cd/m²) that a splat of 1 lx at (x_px, y_px) adds to its brightest pixel: with
 // the display's headroom above the background, the raster ceiling of that profile there.
-double peak_luminance_per_lux(const HdrFrame& frame, double x_px, double y_px,
+double peak_luminance_per_lux(const ImagePlane& plane, double x_px, double y_px,
                               const PointSpreadProfile& profile);
+
+// A splat as `splat` adds it, for a renderer that adds it elsewhere (the viewer's GPU raster
+// path): the pixel (x0 + i, y0 + j) of the footprint inside the frame gains row[j] · column[i],
+// both single precision and that one multiply (the increments `splat` forms), for i < columns,
+// j < rows. `landed` is the illuminance the part inside delivers (as `splat` returns it).
+struct SplatFootprint {
+  int x0 = 0, y0 = 0;  // the first pixel inside the frame
+  std::vector<float> column, row;
+  Lux landed{0.0};
+};
+SplatFootprint splat_footprint(const ImagePlane& plane, double x_px, double y_px, Lux illuminance,
+                               const PointSpreadProfile& profile);
 
 }  // namespace caligo::raster

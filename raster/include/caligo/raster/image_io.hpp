@@ -27,6 +27,10 @@ struct Gray8Image {
 // 8-bit greyscale PNG; errors name the file (ImageError).
 void write_png_gray8(const std::string& path, int width, int height,
                      std::span<const std::uint8_t> pixels);
+// 8-bit RGB PNG (3 bytes a pixel, row-major from the top-left): a screenshot.
+void write_png_rgb8(const std::string& path, int width, int height,
+                    std::span<const std::uint8_t> pixels);
+
 // Any PNG, converted to 8-bit greyscale by libpng (colour as its luminance), at most 16384 pixels
 // a side.
 Gray8Image read_png_gray8(const std::string& path);

@@ -112,7 +112,22 @@ class RasterRenderer {
       const Channel& channel, const EyePoint& eye, const RasterConditions& conditions,
       std::span<const ScheduledLight> overlay) const;
 
+  // The splats `render` makes for `lights` — each light's position, profile, displayed
+  // background and target, the same bits — without rendering the frame: the surfaces at the
+  // lights' pixels alone, as for `overlay_backgrounds`. What a renderer elsewhere (the viewer's
+  // GPU raster path) draws.
+  [[nodiscard]] std::vector<RasterSplat> light_splats(const Channel& channel, const EyePoint& eye,
+                                                      const RasterConditions& conditions,
+                                                      std::span<const ScheduledLight> lights) const;
+
+  // The tone map's scale for `conditions` and the display's black: the display frame's surfaces
+  // are toe(s · L, black) of the scene-referred ones (scene_to_display).
+  [[nodiscard]] double scale(const RasterConditions& conditions) const {
+    return tone_map_scale(tone_map_, conditions.ambient);
+  }
+
   [[nodiscard]] const DisplayProfile& display() const { return display_; }
+  [[nodiscard]] const SurfaceRenderer& surfaces() const { return surfaces_; }
   [[nodiscard]] int samples() const { return samples_; }
   [[nodiscard]] const IlluminanceToneMap& tone_map() const { return tone_map_; }
 
@@ -125,6 +140,12 @@ class RasterRenderer {
   std::optional<Lux> compression_top_;
 
   void check_channel(const Channel& channel) const;
+  // The target of each light against the displayed surfaces `background(ix, iy)` at its pixel.
+  template <class Background>
+  void targets(const ImagePlane& plane, std::span<const ScheduledLight> lights,
+               const ProfileSet& profiles, Background&& background,
+               std::vector<RasterSplat>& splats,
+               std::vector<const PointSpreadProfile*>* chosen) const;
 };
 
 }  // namespace caligo::raster

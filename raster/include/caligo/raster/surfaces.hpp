@@ -13,6 +13,7 @@
 // in docs/surfaces.md; each landing end paints its own half of the runway.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -53,8 +54,20 @@ struct PixelAt {
   int x = 0, y = 0;
 };
 
+// The runway designation glyphs the markings paint: 0-9, then L, C, R (the glyph indices of
+// RunwayHalf), 3 × 5 blocks, five rows each from the top, bit 2 the left column.
+std::span<const std::uint8_t, 65> runway_glyph_rows();
+
 class SurfaceRenderer {
  public:
+  struct RunwayHalf {            // one landing end's half of a runway
+    double east_m, north_m;      // threshold
+    double along[2], across[2];  // unit vectors (east, north): landing direction, to its right
+    double length_m, width_m;
+    int letter = -1;          // side letter glyph (L, C, R) or -1
+    std::vector<int> number;  // designation digits, left to right
+  };
+
   // The runways are taken from the scene's landing ends; the ground plane lies at the first
   // end's elevation (0 m without runways).
   explicit SurfaceRenderer(const Scene& scene, SurfaceMaterials materials = {},
@@ -80,15 +93,13 @@ class SurfaceRenderer {
   [[nodiscard]] double ground_reflectance(double east_m, double north_m) const;
 
   [[nodiscard]] double ground_elevation_m() const { return ground_up_m_; }
+  // What a renderer elsewhere (the viewer's GPU path) needs to draw the same surfaces: the
+  // runway halves in the order they are tested (the first that holds a point paints it).
+  [[nodiscard]] const std::vector<RunwayHalf>& runway_halves() const { return halves_; }
+  [[nodiscard]] const SurfaceMaterials& materials() const { return materials_; }
+  [[nodiscard]] std::size_t targets() const { return targets_.size(); }
 
  private:
-  struct RunwayHalf {            // one landing end's half of a runway
-    double east_m, north_m;      // threshold
-    double along[2], across[2];  // unit vectors (east, north): landing direction, to its right
-    double length_m, width_m;
-    int letter = -1;          // side letter glyph (L, C, R) or -1
-    std::vector<int> number;  // designation digits, left to right
-  };
   [[nodiscard]] double marking_or_runway(const RunwayHalf& h, double a, double c) const;
   struct Rays;
   // Shades rays 0..n-1 of `rays` (their directions set) into rays.out.

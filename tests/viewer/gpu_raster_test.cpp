@@ -1,0 +1,146 @@
+// The GPU raster path against the CPU path, the reference: the same inputs (default airport,
+// CAT II, night and day, three display profiles) must give the same 8-bit video — at least
+// 99.9 % of pixels identical and none more than one code apart — and the verifier must measure
+// the same delivered visibility V_d of every light seen on the two composites (within 2 %).
+// Runs under xvfb-run with Mesa's llvmpipe (tests/CMakeLists.txt).
+#include "caligo/viewer/gpu_raster.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "caligo/calligraphic/projector.hpp"
+#include "caligo/core/conditions.hpp"
+#include "caligo/core/scene.hpp"
+#include "caligo/core/threshold.hpp"
+#include "caligo/core/time.hpp"
+#include "caligo/emulator/verifier.hpp"
+#include "caligo/host/hybrid_host.hpp"
+#include "caligo/raster/display.hpp"
+#include "caligo/viewer/gl_window.hpp"
+
+namespace caligo::viewer {
+namespace {
+
+std::string data(const char* name) {
+  return std::string(CALIGO_TEST_DATA_DIR) + "/" + name;
+}
+
+// One hidden window for the whole suite (GLFW is initialised once).
+GlWindow& window() {
+  static GlWindow w(WindowOptions{64, 64, false, "caligo tests"});
+  return w;
+}
+
+struct Case {
+  const char* display;  // "default" or a file in tests/data
+  bool day;
+};
+
+raster::DisplayProfile display_of(const Case& c) {
+  return std::string(c.display) == "default" ? raster::default_display()
+                                             : raster::load_display(data(c.display));
+}
+
+ConditionInputs cat_ii(bool day) {
+  ConditionInputs in;
+  in.rvr = feet(1200.0);  // CAT II: RVR not below 350 m (1200 ft)
+  in.time = parse_iso8601(day ? "2026-06-21T11:00:00Z" : "2026-12-16T23:00:00Z");
+  return in;
+}
+
+class GpuAgainstCpu : public ::testing::TestWithParam<Case> {};
+
+TEST_P(GpuAgainstCpu, VideoIsTheCpuVideoToWithinOneCodeAtOnePixelInAThousand) {
+  GlWindow& w = window();
+  std::printf("OpenGL: %s, %s\n", w.renderer().c_str(), w.version().c_str());
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  const raster::DisplayProfile display = display_of(GetParam());
+  // Raster-only (no projector): every light the scheduler draws is splatted on the video.
+  const host::HybridHost host(scene, raster::display_channels(display, 3), display, std::nullopt,
+                              icao);
+  const Conditions c = resolve_conditions(scene, icao, cat_ii(GetParam().day));
+  const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+  const host::HostFrame cpu = host.frame(c, eye, 7);
+  GpuRasterPath gpu(host.renderer(), host.channels());
+  const raster::RasterConditions rc = host::raster_conditions(c);
+  std::size_t pixels = 0, differ = 0, far_apart = 0, lit = 0;
+  for (std::size_t k = 0; k < cpu.channels.size(); ++k) {
+    const raster::ChannelFrame& f = *cpu.channels[k].raster;
+    lit += f.splats.size();
+    std::vector<std::uint8_t> video(f.video.size());
+    gpu.render(k, eye, rc, f.splats, 7, video);
+    for (std::size_t i = 0; i < video.size(); ++i) {
+      const int d = std::abs(static_cast<int>(video[i]) - static_cast<int>(f.video[i]));
+      differ += d != 0;
+      far_apart += d > 1;
+    }
+    pixels += video.size();
+  }
+  std::printf(
+      "%s %s: %zu of %zu pixels differ (%.4f %%), %zu by more than one code; %zu raster "
+      "lights\n",
+      GetParam().display, GetParam().day ? "day" : "night", differ, pixels,
+      100.0 * static_cast<double>(differ) / static_cast<double>(pixels), far_apart, lit);
+  EXPECT_GT(lit, 0u);
+  EXPECT_LE(static_cast<double>(differ), 1e-3 * static_cast<double>(pixels));
+  EXPECT_EQ(far_apart, 0u);
+}
+
+TEST_P(GpuAgainstCpu, TheVerifierMeasuresTheSameVdOnBothComposites) {
+  window();
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  const raster::DisplayProfile display = display_of(GetParam());
+  const emulator::HybridEmulator emu(scene, raster::display_channels(display, 3), display,
+                                     calligraphic::default_projector(), icao);
+  const Conditions c = resolve_conditions(scene, icao, cat_ii(GetParam().day));
+  const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+  // Raster-only: every light on the GPU's video (mixed puts most of them on the beam at night).
+  for (const emulator::DrawMode mode : {emulator::DrawMode::raster, emulator::DrawMode::mixed}) {
+    SCOPED_TRACE(std::string(emulator::to_string(mode)));
+    GpuRasterPath gpu(emu.host(mode).renderer(), emu.channels());
+    const emulator::ModeVerification on_cpu =
+        emulator::verify_mode(emu.emulate(c, eye, mode, 3), icao);
+    const emulator::ModeVerification on_gpu =
+        emulator::verify_mode(emu.emulate(c, eye, mode, 3, &gpu), icao);
+    ASSERT_EQ(on_cpu.lights.size(), on_gpu.lights.size());
+    int compared = 0;
+    double worst = 0.0;
+    for (std::size_t i = 0; i < on_cpu.lights.size(); ++i) {
+      const emulator::LightMeasurement &a = on_cpu.lights[i], &b = on_gpu.lights[i];
+      ASSERT_EQ(a.id, b.id);
+      if (!a.seen || !a.resolved) continue;
+      ++compared;
+      const double e =
+          std::fabs(b.display_visibility - a.display_visibility) / a.display_visibility;
+      worst = std::max(worst, e);
+      EXPECT_LE(e, 0.02) << "light " << a.id << " V_d " << a.display_visibility << " (CPU) vs "
+                         << b.display_visibility << " (GPU)";
+    }
+    std::printf("%s %s %s: %d lights seen, worst V_d difference %.4f %%\n", GetParam().display,
+                GetParam().day ? "day" : "night", std::string(emulator::to_string(mode)).c_str(),
+                compared, 100.0 * worst);
+    EXPECT_GT(compared, 10);
+    EXPECT_EQ(on_cpu.rvr_seen_m, on_gpu.rvr_seen_m);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Displays, GpuAgainstCpu,
+                         ::testing::Values(Case{"default", false}, Case{"default", true},
+                                           Case{"hybrid_raised_black.toml", false},
+                                           Case{"hybrid_raised_black.toml", true},
+                                           Case{"small_display.toml", false},
+                                           Case{"small_display.toml", true}),
+                         [](const ::testing::TestParamInfo<Case>& i) {
+                           std::string n = i.param.display;
+                           n = n.substr(0, n.find('.'));
+                           return n + (i.param.day ? "_day" : "_night");
+                         });
+
+}  // namespace
+}  // namespace caligo::viewer

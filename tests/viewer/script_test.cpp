@@ -1,0 +1,95 @@
+// The viewer script's grammar (docs/viewer.md): every action with its arguments, and the
+// errors a bad line gets, naming the file and line.
+#include "caligo/viewer/script.hpp"
+
+#include <gtest/gtest.h>
+
+namespace caligo::viewer {
+namespace {
+
+TEST(ViewerScript, ReadsEveryAction) {
+  const Script s = parse_script(R"(# a session
+0 rvr 1800ft
+0s mode raster
+0.5 eye 10,-300.5,5
+1 heading 270    # west
+1 pitch -2.5
+1 forward 100m
+1 forward -50ft
+1 climb 3m
+2 step approach=5,edge=4
+2 background 0.5
+2 time 2026-12-16T22:00:00Z
+3 channel all
+3 channel 2
+3 view visibility
+4 pick 960.5 540 1
+4 pick 10 20
+5 screenshot out/a.png
+6 play
+6 seek 12.5
+7 pause
+8 quit
+)",
+                                "t.script");
+  ASSERT_EQ(s.actions.size(), 21u);
+  EXPECT_EQ(s.actions[0].kind, ActionKind::rvr);
+  EXPECT_DOUBLE_EQ(s.actions[0].value, 1800 * 0.3048);
+  EXPECT_EQ(s.actions[0].line, 2);
+  EXPECT_EQ(s.actions[1].mode, emulator::DrawMode::raster);
+  EXPECT_DOUBLE_EQ(s.actions[2].north_m, -300.5);
+  EXPECT_DOUBLE_EQ(s.actions[2].up_m, 5.0);
+  EXPECT_DOUBLE_EQ(s.actions[3].value, 270.0);
+  EXPECT_DOUBLE_EQ(s.actions[5].value, 100.0);
+  EXPECT_DOUBLE_EQ(s.actions[6].value, -50 * 0.3048);
+  EXPECT_EQ(s.actions[8].text, "approach=5,edge=4");
+  EXPECT_EQ(s.actions[10].time->unix_seconds, 1797458400.0);
+  EXPECT_EQ(s.actions[11].channel, -1);
+  EXPECT_EQ(s.actions[12].channel, 2);
+  EXPECT_TRUE(s.actions[13].visibility_view);
+  EXPECT_DOUBLE_EQ(s.actions[14].x_px, 960.5);
+  EXPECT_EQ(s.actions[14].channel, 1);
+  EXPECT_EQ(s.actions[15].channel, 0);
+  EXPECT_EQ(s.actions[16].text, "out/a.png");
+  EXPECT_DOUBLE_EQ(s.actions[18].value, 12.5);
+  EXPECT_EQ(s.actions[20].kind, ActionKind::quit);
+}
+
+void expect_error(const char* text, const char* message) {
+  try {
+    (void)parse_script(text, "bad.script");
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const ScriptError& e) {
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos)
+        << e.what() << " lacks: " << message;
+  }
+}
+
+TEST(ViewerScript, RefusesBadLinesNamingTheLine) {
+  expect_error("0 rvr 1800ft\nsoon rvr 700ft\n", "bad.script:2: 'soon' is not a time");
+  expect_error("2 rvr 1800ft\n1 rvr 700ft\n", "bad.script:2: time 1 is before");
+  expect_error("0 zoom 2\n", "bad.script:1: unknown action 'zoom'");
+  expect_error("0 rvr\n", "bad.script:1: rvr takes 1 argument(s), not 0");
+  expect_error("0 rvr 700 ft\n", "rvr takes 1 argument(s), not 2");
+  expect_error("0 rvr 700furlongs\n", "bad.script:1: unknown unit 'furlongs'");
+  expect_error("0 eye 1,2\n", "eye needs E,N,U");
+  expect_error("0 eye 1,2,x\n", "'x' is not a number");
+  expect_error("0 pitch 120\n", "pitch must lie in -89..89");
+  expect_error("0 channel -1\n", "channel must be");
+  expect_error("0 channel 1.5\n", "channel must be");
+  expect_error("0 view heat\n", "view must be 'display' or 'visibility'");
+  expect_error("0 pick 1\n", "pick takes 2..3 argument(s)");
+  expect_error("0 mode vector\n", "bad.script:1:");
+  expect_error("0 background -1\n", "background must be > 0");
+  expect_error("0 time yesterday\n", "bad.script:1:");
+  expect_error("0 seek -2\n", "seek must be >= 0");
+  expect_error("0\n", "a time needs an action");
+  expect_error("1e9 quit\n", "not a time in seconds");
+}
+
+TEST(ViewerScript, AnUnreadableFileIsNamed) {
+  EXPECT_THROW((void)load_script("/nonexistent/session.script"), ScriptError);
+}
+
+}  // namespace
+}  // namespace caligo::viewer

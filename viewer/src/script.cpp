@@ -1,0 +1,199 @@
+#include "caligo/viewer/script.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace caligo::viewer {
+namespace {
+
+struct Kind {
+  std::string_view name;
+  ActionKind kind;
+  int min_args, max_args;
+};
+constexpr Kind kKinds[] = {
+    {"rvr", ActionKind::rvr, 1, 1},
+    {"time", ActionKind::time, 1, 1},
+    {"background", ActionKind::background, 1, 1},
+    {"step", ActionKind::step, 1, 1},
+    {"mode", ActionKind::mode, 1, 1},
+    {"eye", ActionKind::eye, 1, 1},
+    {"heading", ActionKind::heading, 1, 1},
+    {"pitch", ActionKind::pitch, 1, 1},
+    {"forward", ActionKind::forward, 1, 1},
+    {"climb", ActionKind::climb, 1, 1},
+    {"channel", ActionKind::channel, 1, 1},
+    {"view", ActionKind::view, 1, 1},
+    {"pick", ActionKind::pick, 2, 3},
+    {"screenshot", ActionKind::screenshot, 1, 1},
+    {"play", ActionKind::play, 0, 0},
+    {"pause", ActionKind::pause, 0, 0},
+    {"seek", ActionKind::seek, 1, 1},
+    {"quit", ActionKind::quit, 0, 0},
+};
+
+[[noreturn]] void fail(const std::string& name, int line, const std::string& what) {
+  throw ScriptError(name + ":" + std::to_string(line) + ": " + what);
+}
+
+std::optional<double> number(std::string_view s) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+std::string_view to_string(ActionKind kind) {
+  for (const Kind& k : kKinds) {
+    if (k.kind == kind) return k.name;
+  }
+  return "?";
+}
+
+Script parse_script(std::string_view text, const std::string& name) {
+  Script script;
+  script.name = name;
+  std::istringstream in{std::string(text)};
+  std::string raw;
+  int line = 0;
+  double last_t = 0.0;
+  while (std::getline(in, raw)) {
+    ++line;
+    if (const auto hash = raw.find('#'); hash != std::string::npos) raw.resize(hash);
+    std::istringstream words(raw);
+    std::vector<std::string> w;
+    for (std::string s; words >> s;) w.push_back(s);
+    if (w.empty()) continue;
+    std::string t_text = w[0];
+    if (!t_text.empty() && t_text.back() == 's') t_text.pop_back();
+    const auto t = number(t_text);
+    if (!t || *t < 0.0 || *t > 1e6) {
+      fail(name, line, "'" + w[0] + "' is not a time in seconds (0..1e6), e.g. 0 or 2.5s");
+    }
+    if (*t < last_t) fail(name, line, "time " + w[0] + " is before the action above it");
+    last_t = *t;
+    if (w.size() < 2) fail(name, line, "a time needs an action after it");
+    const Kind* kind = nullptr;
+    for (const Kind& k : kKinds) {
+      if (k.name == w[1]) kind = &k;
+    }
+    if (kind == nullptr) {
+      std::string names;
+      for (const Kind& k : kKinds) names += (names.empty() ? "" : ", ") + std::string(k.name);
+      fail(name, line, "unknown action '" + w[1] + "' (one of: " + names + ")");
+    }
+    const int args = static_cast<int>(w.size()) - 2;
+    if (args < kind->min_args || args > kind->max_args) {
+      fail(name, line,
+           std::string(kind->name) + " takes " + std::to_string(kind->min_args) +
+               (kind->max_args != kind->min_args ? ".." + std::to_string(kind->max_args) : "") +
+               " argument(s), not " + std::to_string(args));
+    }
+    ScriptAction a;
+    a.t_s = *t, a.kind = kind->kind, a.line = line;
+    const std::string arg = args > 0 ? w[2] : "";
+    const auto need_number = [&](const std::string& s, const char* what) {
+      const auto v = number(s);
+      if (!v) fail(name, line, "'" + s + "' is not a number (" + what + ")");
+      return *v;
+    };
+    try {
+      switch (a.kind) {
+        case ActionKind::rvr:
+          a.value = parse_length(arg).value();
+          break;
+        case ActionKind::time:
+          a.time = parse_iso8601(arg);
+          break;
+        case ActionKind::background:
+          a.value = need_number(arg, "cd/m2");
+          if (!(a.value > 0.0)) fail(name, line, "background must be > 0 cd/m2");
+          break;
+        case ActionKind::step:
+        case ActionKind::screenshot:
+          a.text = arg;
+          break;
+        case ActionKind::mode:
+          a.mode = emulator::parse_draw_mode(arg);
+          break;
+        case ActionKind::eye: {
+          double v[3];
+          std::size_t at = 0;
+          for (int k = 0; k < 3; ++k) {
+            const std::size_t comma = arg.find(',', at);
+            if ((k < 2) != (comma != std::string::npos)) {
+              fail(name, line, "eye needs E,N,U in metres, e.g. 0,-300,5");
+            }
+            v[k] = need_number(
+                arg.substr(at, comma == std::string::npos ? std::string::npos : comma - at),
+                "metres");
+            at = comma + 1;
+          }
+          a.east_m = v[0], a.north_m = v[1], a.up_m = v[2];
+          break;
+        }
+        case ActionKind::heading:
+        case ActionKind::pitch:
+          a.value = need_number(arg, "degrees");
+          if (a.kind == ActionKind::pitch && std::fabs(a.value) > 89.0) {
+            fail(name, line, "pitch must lie in -89..89 degrees");
+          }
+          break;
+        case ActionKind::forward:
+        case ActionKind::climb: {
+          const bool negative = !arg.empty() && arg[0] == '-';
+          const double m = parse_length(negative ? arg.substr(1) : arg).value();
+          a.value = negative ? -m : m;
+          break;
+        }
+        case ActionKind::channel:
+          if (arg == "all") break;
+          a.channel = static_cast<int>(need_number(arg, "channel"));
+          if (a.channel < 0 || std::to_string(a.channel) != arg) {
+            fail(name, line, "channel must be a channel number (0, 1, ...) or 'all'");
+          }
+          break;
+        case ActionKind::view:
+          if (arg != "display" && arg != "visibility") {
+            fail(name, line, "view must be 'display' or 'visibility'");
+          }
+          a.visibility_view = arg == "visibility";
+          break;
+        case ActionKind::pick:
+          a.x_px = need_number(w[2], "pixels");
+          a.y_px = need_number(w[3], "pixels");
+          a.channel = args == 3 ? static_cast<int>(need_number(w[4], "channel")) : 0;
+          if (a.channel < 0) fail(name, line, "channel must be 0 or more");
+          break;
+        case ActionKind::seek:
+          a.value = need_number(arg, "seconds");
+          if (a.value < 0.0) fail(name, line, "seek must be >= 0 s");
+          break;
+        case ActionKind::play:
+        case ActionKind::pause:
+        case ActionKind::quit:
+          break;
+      }
+    } catch (const ScriptError&) {
+      throw;
+    } catch (const std::exception& e) {
+      fail(name, line, e.what());
+    }
+    script.actions.push_back(std::move(a));
+  }
+  return script;
+}
+
+Script load_script(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw ScriptError(path + ": cannot read the script file");
+  std::ostringstream s;
+  s << f.rdbuf();
+  return parse_script(s.str(), path);
+}
+
+}  // namespace caligo::viewer
