@@ -20,6 +20,7 @@
 #include "scene_command.hpp"
 #include "schedule_command.hpp"
 #include "sky_command.hpp"
+#include "view_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace caligo::cli;
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   add_emulate_command(app);
   add_check_command(app);
   add_demo_command(app);
+  add_view_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -323,3 +323,38 @@ caligo_cli_test(ig_channel_out_of_layout 2 "--channel: 3 of 2 channels" ig --cha
 caligo_cli_test(ig_refuses_an_eye 2 "--eye: the host places the eye" ig --eye-distance 1km)
 caligo_cli_test(cigi_host_bad_to 2 "--to: 'nowhere' is not HOST:PORT" cigi-host --to nowhere --frames 1)
 caligo_cli_test(cigi_host_help 0 "--to.*--approach-from.*--visibility.*--time.*--pace" cigi-host --help)
+
+# caligo view: scripted sessions in a hidden window on an X server of their own (xvfb-run, Mesa's
+# llvmpipe), and the errors without one. No xvfb-run: the tests fail (the test command installs
+# it).
+find_program(XVFB_RUN xvfb-run)
+foreach(case session errors)
+  if(XVFB_RUN)
+    add_test(NAME cli.view_${case}
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1200x24" /usr/bin/python3
+                     ${CMAKE_CURRENT_SOURCE_DIR}/view_session.py $<TARGET_FILE:caligo>
+                     ${CMAKE_CURRENT_BINARY_DIR}/view_${case} ${case})
+  else()
+    add_test(NAME cli.view_${case} COMMAND ${CMAKE_COMMAND} -E false)
+  endif()
+  set_tests_properties(cli.view_${case} PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endforeach()
+add_test(NAME cli.view_no_display
+         COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+                 ${EXPECT} 2 "no display to open a window on.*xvfb-run" -- $<TARGET_FILE:caligo>
+                 view --offscreen)
+if(XVFB_RUN)
+  # A GL that offers less than 3.3 (Mesa told to report 3.0): a clear error, exit 2.
+  add_test(NAME cli.view_old_gl
+           COMMAND ${CMAKE_COMMAND} -E env MESA_GL_VERSION_OVERRIDE=3.0 MESA_GLSL_VERSION_OVERRIDE=130
+                   ${XVFB_RUN} -a ${EXPECT} 2 "no OpenGL 3.3 core context.*needs OpenGL 3.3" --
+                   $<TARGET_FILE:caligo> view --offscreen)
+else()
+  add_test(NAME cli.view_old_gl COMMAND ${CMAKE_COMMAND} -E false)
+endif()
+set_tests_properties(cli.view_no_display cli.view_old_gl PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+caligo_cli_test(view_help 0 "--display.*--timeline.*--mode.*--offscreen.*--script.*--screenshot"
+  view --help)
+caligo_cli_test(view_bad_script 2 "--script: /nonexistent\\.script: cannot read"
+  view --script /nonexistent.script)
+caligo_cli_test(view_bad_window 2 "--window: must be WIDTHxHEIGHT" view --window big)

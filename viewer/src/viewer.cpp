@@ -521,6 +521,8 @@ struct Viewer::State {
           e.pick = last_pick;
           break;
         case ActionKind::screenshot:
+          // Twice: Dear ImGui lays a window out from the frame before (its size, new content).
+          draw();
           draw();
           e = screenshot(a.text);
           break;
