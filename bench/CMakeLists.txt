@@ -50,3 +50,8 @@ target_link_libraries(caligo_host_bench PRIVATE caligo::host benchmark::benchmar
 
 add_executable(caligo_cigi_bench cigi_bench.cpp)
 target_link_libraries(caligo_cigi_bench PRIVATE caligo::host benchmark::benchmark caligo::warnings)
+
+# The GPU raster path against the CPU path (run under an X server: xvfb-run, or a real display).
+add_executable(caligo_viewer_bench viewer_bench.cpp)
+target_link_libraries(caligo_viewer_bench PRIVATE caligo::viewer caligo::host benchmark::benchmark
+                                                  caligo::warnings)

@@ -3,7 +3,8 @@
 # as a regression test, so a crash once found stays fixed. The corpora are kept minimal with
 # `<target> -merge=1 NEW_DIR tests/fuzz/corpus/<target>` (see tests/fuzz/README.md).
 set(CALIGO_FUZZ_TARGETS fuzz_units fuzz_threshold_calibration fuzz_time fuzz_scene fuzz_display
-    fuzz_png fuzz_ilda fuzz_projector fuzz_frame fuzz_can fuzz_timeline fuzz_cigi)
+    fuzz_png fuzz_ilda fuzz_projector fuzz_frame fuzz_can fuzz_timeline fuzz_cigi
+    fuzz_viewer_script)
 
 foreach(target IN LISTS CALIGO_FUZZ_TARGETS)
   if(CALIGO_FUZZ)
@@ -24,3 +25,4 @@ foreach(target IN LISTS CALIGO_FUZZ_TARGETS)
   target_link_libraries(${target} PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::protocol
                                           caligo::host caligo::warnings)
 endforeach()
+target_link_libraries(fuzz_viewer_script PRIVATE caligo::viewer)
