@@ -3,9 +3,11 @@ add_library(caligo_core
   src/conditions.cpp
   src/display_mapping.cpp
   src/ephemeris.cpp
+  src/file_history.cpp
   src/illumination.cpp
   src/time.cpp
   src/instrument.cpp
+  src/light_overrides.cpp
   src/lightpoint.cpp
   src/scene.cpp
   src/scheduler.cpp

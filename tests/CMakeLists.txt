@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(caligo_core_tests
   core/atmosphere_test.cpp
   core/display_mapping_test.cpp
+  core/light_overrides_test.cpp
   core/dusk_test.cpp
   core/ephemeris_test.cpp
   core/illumination_test.cpp
@@ -143,8 +144,9 @@ add_executable(caligo_viewer_tests
   viewer/gpu_raster_test.cpp
   viewer/script_test.cpp
 )
-target_link_libraries(caligo_viewer_tests PRIVATE caligo::viewer caligo::emulator GTest::gtest_main
-                      caligo::warnings)
+find_package(OpenGL REQUIRED)
+target_link_libraries(caligo_viewer_tests PRIVATE caligo::viewer caligo::emulator OpenGL::GL
+                      GTest::gtest_main caligo::warnings)
 target_compile_definitions(caligo_viewer_tests PRIVATE
   CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 find_program(XVFB_RUN xvfb-run)

@@ -23,6 +23,7 @@ string(APPEND shader_text "  throw ViewerError(\"view: no shader named \" + std:
 file(CONFIGURE OUTPUT ${shader_cpp} CONTENT "${shader_text}" @ONLY)
 
 add_library(caligo_viewer
+  src/gl_objects.cpp
   src/gl_window.cpp
   src/gpu_raster.cpp
   src/script.cpp

@@ -1,5 +1,7 @@
 #include "condition_args.hpp"
 
+#include "caligo/core/light_overrides.hpp"
+
 #include <cmath>
 #include <sstream>
 
@@ -8,6 +10,9 @@ namespace caligo::cli {
 void ConditionArgs::add(CLI::App& cmd) {
   cmd.add_option("--scene", scene, "scene file (TOML, docs/scene-format.md) or 'default'")
       ->capture_default_str();
+  cmd.add_option("--light-overrides", light_overrides,
+                 "light properties refined over the scene's, by kind and by light id (TOML, "
+                 "docs/light-overrides.md; `caligo view` saves them)");
   cmd.add_option("--rvr", rvr, "runway visual range set by the instructor (m, ft)")
       ->capture_default_str();
   cmd.add_option("--background", background,
@@ -98,9 +103,19 @@ Scene scene_from_option(const std::string& option_value) {
   }
 }
 
+Scene scene_from_options(const std::string& scene_option, const std::string& overrides_option) {
+  Scene scene = scene_from_option(scene_option);
+  if (overrides_option.empty()) return scene;
+  try {
+    return apply_light_overrides(scene, load_light_overrides(overrides_option));
+  } catch (const std::exception& e) {  // LightOverridesError, or a value a light cannot take
+    throw UsageError(std::string("--light-overrides: ") + e.what());
+  }
+}
+
 PipelineSetup ConditionArgs::resolve() const {
   PipelineSetup p;
-  p.scene = scene_from_option(scene);
+  p.scene = scene_from_options(scene, light_overrides);
   p.threshold = threshold.build();
   p.inputs = inputs(p.scene);
   p.rvr_m = p.inputs.rvr.value();

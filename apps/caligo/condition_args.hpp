@@ -31,6 +31,7 @@ struct PipelineSetup {
 
 struct ConditionArgs {
   std::string scene = "default";
+  std::string light_overrides;  // a light-overrides TOML applied to the scene
   std::string rvr = "1200ft";
   std::string background;
   std::string runway;
@@ -50,6 +51,8 @@ struct ConditionArgs {
 
 // The scene a --scene option names: a TOML file or "default"; errors become UsageError.
 Scene scene_from_option(const std::string& option_value);
+// That scene with a --light-overrides file applied (none: as it is); errors become UsageError.
+Scene scene_from_options(const std::string& scene_option, const std::string& overrides_option);
 
 // resolve_conditions with its errors as the options that caused them.
 Conditions resolve_or_usage(const Scene& scene, const ThresholdModel& threshold,

@@ -128,21 +128,12 @@ Json emulation_json(const emulator::EmulatedFrame& f) {
   return out;
 }
 
-Json farthest_json(const emulator::ModeVerification& m) {
-  Json far;
-  for (int k = 0; k < kLightKindCount; ++k) {
-    far[std::string(to_string(static_cast<LightKind>(k)))] =
-        m.farthest_seen_m[static_cast<std::size_t>(k)];
-  }
-  return far;
-}
-
 Json verification_json(const emulator::Verification& v) {
   Json modes;
   for (std::size_t i = 0; i < v.modes.size(); ++i) {
     const emulator::ModeVerification& m = v.modes[i];
     modes[std::string(emulator::to_string(m.mode))] = {
-        {"farthest_visible_m", farthest_json(m)},
+        {"farthest_visible_m", farthest_json(m.farthest_seen_m)},
         {"rvr_seen_m", m.rvr_seen_m},
         {"lights_drawn", m.lights_drawn},
         {"lights_seen", m.lights_seen},
@@ -172,13 +163,6 @@ Json verification_json(const emulator::Verification& v) {
   return out;
 }
 
-void write_text(const std::string& path, const std::string& text, const std::string& what) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw UsageError(what + ": cannot write " + path);
-}
-
 std::vector<std::pair<std::string, std::unique_ptr<ThresholdModel>>> report_curves(
     const PipelineSetup& setup) {
   std::vector<std::pair<std::string, std::unique_ptr<ThresholdModel>>> c;
@@ -203,6 +187,41 @@ emulator::ReportInput report_input(
 }
 
 }  // namespace
+
+void write_text(const std::string& path, const std::string& text, const std::string& what) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) throw UsageError(what + ": cannot write " + path);
+}
+
+Json measurements_json(const emulator::ModeVerification& m) {
+  Json lights = Json::array();
+  for (const emulator::LightMeasurement& l : m.lights) {
+    lights.push_back({{"id", l.id},
+                      {"kind", std::string(to_string(l.kind))},
+                      {"path", std::string(to_string(l.path))},
+                      {"channel", l.channel},
+                      {"range_m", l.range_m},
+                      {"visibility", l.visibility},
+                      {"delivered_lx", l.delivered_lx},
+                      {"background_cd_m2", l.background_cd_m2},
+                      {"display_threshold_lx", l.display_threshold_lx},
+                      {"display_visibility", l.display_visibility},
+                      {"resolved", l.resolved},
+                      {"seen", l.seen}});
+  }
+  return lights;
+}
+
+Json farthest_json(const std::array<double, kLightKindCount>& farthest_m) {
+  Json far;
+  for (int k = 0; k < kLightKindCount; ++k) {
+    far[std::string(to_string(static_cast<LightKind>(k)))] =
+        farthest_m[static_cast<std::size_t>(k)];
+  }
+  return far;
+}
 
 void add_emulate_command(CLI::App& app) {
   struct Args {
@@ -258,7 +277,7 @@ void add_check_command(CLI::App& app) {
   struct Args {
     ConditionArgs conditions;
     std::string display = "default";
-    std::string report;
+    std::string report, dump_lights;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -270,12 +289,21 @@ void add_check_command(CLI::App& app) {
   cmd->add_option("--display", args->display, "display file or 'default' (as emulate)")
       ->capture_default_str();
   cmd->add_option("--report", args->report, "write the report as a self-contained HTML page");
+  cmd->add_option("--dump-lights", args->dump_lights,
+                  "write every light's measurement in every mode as JSON (docs/emulator.md)");
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
     const auto emu = make_emulator(setup, args->display, args->conditions.channels);
     const emulator::Verification v =
         emulator::verify(*emu, setup.conditions, setup.eye, setup.rvr_m);
+    if (!args->dump_lights.empty()) {
+      Json modes = Json::object();
+      for (const emulator::ModeVerification& m : v.modes) {
+        modes[std::string(emulator::to_string(m.mode))] = measurements_json(m);
+      }
+      write_text(args->dump_lights, modes.dump(1) + "\n", "--dump-lights");
+    }
     if (!args->report.empty()) {
       const auto curves = report_curves(setup);
       emulator::ReportInput r = report_input(setup, *emu, curves);
@@ -297,7 +325,7 @@ void add_demo_command(CLI::App& app) {
   struct Args {
     std::string out = "caligo-demo";
     std::string display = "default";
-    std::string threshold = "icao", calibration;
+    std::string threshold = "icao", calibration, light_overrides;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -316,6 +344,8 @@ void add_demo_command(CLI::App& app) {
       ->check(CLI::IsMember({"faa", "icao", "custom", "blackwell"}));
   cmd->add_option("--calibration", args->calibration,
                   "TOML calibration of the custom threshold (docs/threshold-calibration.md)");
+  cmd->add_option("--light-overrides", args->light_overrides,
+                  "light properties refined over the scene's (TOML, docs/light-overrides.md)");
   cmd->add_flag("--json", args->json, "print the summary as JSON instead of the table");
   cmd->callback([args] {
     struct Case {
@@ -359,6 +389,9 @@ void add_demo_command(CLI::App& app) {
       std::vector<std::string> words{"demo",         "--rvr",       c.rvr,
                                      "--background", c.background,  "--eye-distance",
                                      "0m",           "--threshold", args->threshold};
+      if (!args->light_overrides.empty()) {
+        words.insert(words.end(), {"--light-overrides", args->light_overrides});
+      }
       if (!args->calibration.empty()) {
         words.insert(words.end(), {"--calibration", args->calibration});
       }

@@ -4,15 +4,18 @@
 #include "view_command.hpp"
 
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
+#include "caligo/core/light_overrides.hpp"
 #include "caligo/host/timeline.hpp"
 #include "caligo/raster/image_io.hpp"
 #include "caligo/viewer/viewer.hpp"
 #include "cli_support.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
+#include "emulate_commands.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -25,6 +28,7 @@ struct ViewArgs {
   bool offscreen = false;
   int fields = 8;
   std::string window = "1600x900";
+  std::string author;
 };
 
 Json overlay_json(const viewer::Overlay& o) {
@@ -33,12 +37,7 @@ Json overlay_json(const viewer::Overlay& o) {
   j["mode"] = std::string(emulator::to_string(o.mode));
   j["rvr_set_m"] = o.rvr_set_m;
   j["rvr_seen_m"] = o.rvr_seen_m;
-  Json far = Json::object();
-  for (int k = 0; k < kLightKindCount; ++k) {
-    const double m = o.farthest_seen_m[static_cast<std::size_t>(k)];
-    if (m > 0.0) far[std::string(to_string(static_cast<LightKind>(k)))] = m;
-  }
-  j["farthest_seen_m"] = far;
+  j["farthest_seen_m"] = farthest_json(o.farthest_seen_m);
   j["lights_drawn"] = o.lights_drawn;
   j["lights_seen"] = o.lights_seen;
   j["raster_lights"] = o.raster_lights;
@@ -103,6 +102,9 @@ void add_view_command(CLI::App& app) {
                   "timed UI actions to run (docs/viewer.md); each one's result as a JSON line");
   cmd->add_option("--screenshot", args->screenshot,
                   "write the window as PNG when the session ends");
+  cmd->add_option("--author", args->author,
+                  "who refines: recorded in the [history] of the threshold and light files saved "
+                  "(default: $USER)");
   cmd->callback([args] {
     viewer::ViewerSetup setup;
     PipelineSetup pipeline = args->conditions.resolve();
@@ -132,7 +134,21 @@ void add_view_command(CLI::App& app) {
       throw UsageError("--window: must be WIDTHxHEIGHT, 16..16384 pixels a side, e.g. 1600x900");
     }
     window.visible = !args->offscreen;
-    setup.scene = pipeline.scene;
+    // The scene as loaded and the overrides apart: the light tool edits them over the scene.
+    setup.scene = scene_from_option(args->conditions.scene);
+    setup.scene_name = args->conditions.scene;
+    if (!args->conditions.light_overrides.empty()) {
+      try {
+        setup.overrides = load_light_overrides(args->conditions.light_overrides);
+      } catch (const LightOverridesError& e) {
+        throw UsageError(std::string("--light-overrides: ") + e.what());
+      }
+    }
+    setup.author = args->author;
+    if (setup.author.empty()) {
+      const char* user = std::getenv("USER");
+      setup.author = user != nullptr ? user : "caligo view";
+    }
     setup.display = display_from_option(args->display);
     setup.projector = projector_from_option(args->display);
     setup.threshold = pipeline.threshold.get();
@@ -144,30 +160,34 @@ void add_view_command(CLI::App& app) {
       viewer::Viewer v(std::move(setup), window);
       std::fprintf(stderr, "caligo view: OpenGL %s on %s\n", v.window().version().c_str(),
                    v.window().renderer().c_str());
-      v.run(script, [](const viewer::ViewerEvent& e) {
-        Json j;
-        j["t_s"] = e.t_s;
-        j["line"] = e.line;
-        j["action"] = std::string(viewer::to_string(e.kind));
-        if (e.pick) j["pick"] = pick_json(*e.pick);
-        if (!e.path.empty()) {
-          j["screenshot"] = e.path;
-          j["width_px"] = e.width_px;
-          j["height_px"] = e.height_px;
-        }
-        j["overlay"] = overlay_json(e.overlay);
-        std::cout << j.dump() << "\n" << std::flush;
-      });
-      if (!args->screenshot.empty()) {
-        viewer::Script last{"--screenshot", {}};
-        viewer::ScriptAction a;
-        a.kind = viewer::ActionKind::screenshot, a.text = args->screenshot;
-        last.actions.push_back(a);
-        v.run(last, [](const viewer::ViewerEvent& e) {
-          std::fprintf(stderr, "caligo view: wrote %s (%d x %d)\n", e.path.c_str(), e.width_px,
-                       e.height_px);
-        });
-      }
+      v.run(
+          script,
+          [](const viewer::ViewerEvent& e) {
+            Json j;
+            j["t_s"] = e.t_s;
+            j["line"] = e.line;
+            j["action"] = std::string(viewer::to_string(e.kind));
+            if (e.pick) j["pick"] = pick_json(*e.pick);
+            if (!e.path.empty() && e.width_px > 0) {
+              j["screenshot"] = e.path;
+              j["width_px"] = e.width_px;
+              j["height_px"] = e.height_px;
+            }
+            if (!e.error.empty()) j["error"] = e.error;
+            if (!e.path.empty() && e.width_px == 0 && e.verification == nullptr) {
+              j["file"] = e.path;
+            }
+            if (e.verification != nullptr) {
+              Json modes;
+              modes[std::string(emulator::to_string(e.verification->mode))] =
+                  measurements_json(*e.verification);
+              write_text(e.path, modes.dump(1) + "\n", "dump-lights");
+              j["lights"] = e.path;
+            }
+            j["overlay"] = overlay_json(e.overlay);
+            std::cout << j.dump() << "\n" << std::flush;
+          },
+          args->screenshot);
     } catch (const viewer::ViewerError& e) {
       throw UsageError(e.what());
     } catch (const viewer::ScriptError& e) {

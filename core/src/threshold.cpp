@@ -124,9 +124,10 @@ Lux CustomThreshold::threshold(CandelaPerM2 background, std::optional<Radians>) 
 CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::string source_name) {
   const toml_support::Reader<CalibrationError> in(source_name);
   const toml::table doc = in.parse(toml_text);
-  in.refuse_unknown_keys(doc, {"format", "version", "label", "point"});
+  in.refuse_unknown_keys(doc, {"format", "version", "label", "history", "point"});
   in.require_header(doc, "caligo.threshold-calibration");
   const std::string label = in.optional_string(doc, "label").value_or("custom");
+  FileHistory history = read_history(in, doc);
   const toml::node* pts = doc.get("point");
   if (pts == nullptr || !pts->is_array_of_tables()) {
     throw CalibrationError(source_name + ": needs [[point]] tables (at least two)");
@@ -147,10 +148,23 @@ CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::str
     throw CalibrationError(source_name + ": needs at least two [[point]] tables");
   }
   try {
-    return CustomThreshold(std::move(points), label);
+    CustomThreshold curve(std::move(points), label);
+    curve.set_history(std::move(history));
+    return curve;
   } catch (const std::invalid_argument& e) {
     throw CalibrationError(source_name + ": " + e.what());
   }
+}
+
+std::string threshold_calibration_toml(const CustomThreshold& curve) {
+  std::string out = "format = \"caligo.threshold-calibration\"\nversion = 1\n";
+  out += "label = " + toml_string(curve.label()) + "\n";
+  if (!curve.history().empty()) out += "\n" + history_toml(curve.history());
+  for (const ThresholdPoint& p : curve.points()) {
+    out += "\n[[point]]\nlog10_background_cd_m2 = " + toml_number(p.log10_background_cd_m2) +
+           "\nlog10_threshold_lx = " + toml_number(p.log10_threshold_lx) + "\n";
+  }
+  return out;
 }
 
 CustomThreshold load_threshold_calibration(const std::string& path) {

@@ -328,7 +328,7 @@ caligo_cli_test(cigi_host_help 0 "--to.*--approach-from.*--visibility.*--time.*-
 # llvmpipe), and the errors without one. No xvfb-run: the tests fail (the test command installs
 # it).
 find_program(XVFB_RUN xvfb-run)
-foreach(case session errors)
+foreach(case session timeline refine errors)
   if(XVFB_RUN)
     add_test(NAME cli.view_${case}
              COMMAND ${XVFB_RUN} -a -s "-screen 0 1920x1200x24" /usr/bin/python3

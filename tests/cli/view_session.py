@@ -5,6 +5,14 @@ llvmpipe). Cases:
            edge-light spacing (60 m) of 549 m, then of 213 m; a pick at the screen position
            `caligo schedule` gives an edge light returns that light's id, kind and real-world V,
            with its measured V_d; the screenshots are PNGs of the window's size, not blank
+  timeline a condition timeline played, paused, sought: the RVR set follows it (interpolated
+           between its keyframes); `mode raster` puts every light on the video; one channel
+           shown alone
+  refine   the threshold tool and the light tool (the paper's Figs. 9 and 8): a control point
+           moved, the edge lights' candela raised, a non-monotone edit refused, both files saved;
+           `caligo check` with those files measures the same V_d light by light (0.1 %); a
+           malformed file is refused in the window (the curve kept) and at the command line
+           (exit 2) with the same message; save -> load -> save gives the same bytes but the time
   errors   a bad script line, a channel there is not: exit 2 naming file:line
     view_session.py CALIGO OUT_DIR CASE"""
 import json
@@ -120,6 +128,120 @@ if case == "session":
             check(len(values) > 8 and lit > 20,
                   f"{os.path.basename(shot)} shows lights ({len(values)} levels, {lit} bright "
                   "pixels right of the panel)")
+elif case == "timeline":
+    timeline = os.path.join(out, "timeline.toml")
+    with open(timeline, "w") as f:
+        f.write('[[keyframe]]\nt = "0s"\nrvr = "1800ft"\n\n[[keyframe]]\nt = "10s"\nrvr = "700ft"\n')
+    shot = os.path.join(out, "centre-raster.png")
+    r = view(f"""0 play
+5 pause
+6 seek 10
+6 mode raster
+7 channel 1
+7 screenshot {shot}
+""", "timeline.script", "--timeline", timeline, "--window", "800x450")
+    print(r.stderr.strip())
+    check(r.returncode == 0, f"exit 0 (got {r.returncode})")
+    events = [json.loads(l) for l in r.stdout.splitlines() if l.startswith("{")]
+    check(len(events) == 6, f"one line a script action ({len(events)})")
+    if len(events) == 6:
+        half = (1800 + 700) / 2 * 0.3048
+        o = events[1]["overlay"]
+        check(abs(events[1]["t_s"] - 5.0) < 1e-9, f"paused at t = {events[1]['t_s']} s")
+        check(abs(o["rvr_set_m"] - half) < 0.01,
+              f"RVR set at 5 s {o['rvr_set_m']:.2f} m: halfway, {half:.2f} m")
+        o = events[2]["overlay"]
+        check(abs(o["rvr_set_m"] - 700 * 0.3048) < 0.01, f"after seek 10: {o['rvr_set_m']:.2f} m")
+        o0, o = events[2]["overlay"], events[3]["overlay"]
+        check(o0["calligraphic_lights"] > 0 and o0["mode"] == "mixed",
+              f"mixed: {o0['calligraphic_lights']} lights on the beam")
+        check(o["mode"] == "raster" and o["calligraphic_lights"] == 0 and o["raster_lights"] > 0,
+              f"raster: {o['raster_lights']} raster lights, {o['calligraphic_lights']} on the beam")
+        check(abs(o["farthest_seen_m"].get("edge", 0) - 700 * 0.3048) <= 60.0,
+              f"raster: farthest seen edge light {o['farthest_seen_m'].get('edge', 0):.1f} m")
+        w, h, rows = png_rgb(shot)
+        check((w, h) == (800, 450), f"{w} x {h}")
+elif case == "refine":
+    t1, l1 = os.path.join(out, "threshold.toml"), os.path.join(out, "lights.toml")
+    t2, l2 = os.path.join(out, "threshold-again.toml"), os.path.join(out, "lights-again.toml")
+    d1, d2 = os.path.join(out, "viewer-lights.json"), os.path.join(out, "viewer-lights-2.json")
+    bad = os.path.join(out, "bad-threshold.toml")
+    with open(bad, "w") as f:
+        f.write('format = "caligo.threshold-calibration"\nversion = 1\n\n[[point]]\n'
+                'log10_background_cd_m2 = 0.0\nlog10_treshold_lx = -5.0\n')
+    # Point 3 (log10 B = -2) raised: the curve changes over the night's backgrounds (the scene's
+    # 1e-3 cd/m2, the display's 0.02 cd/m2 black), so both the instrument and V_d follow it.
+    r = view(f"""0 threshold-point 3 -2 -5.8
+0 light edge candela 20000
+1 threshold-point 4 0.5 -5.5
+1 save-threshold {t1}
+1 save-lights {l1}
+1 dump-lights {d1}
+2 load-threshold {bad}
+2 dump-lights {d2}
+3 load-threshold {t1}
+3 load-lights {l1}
+3 save-threshold {t2}
+3 save-lights {l2}
+""", "refine.script", "--window", "800x450", "--author", "test")
+    print(r.stderr.strip())
+    check(r.returncode == 0, f"exit 0 (got {r.returncode})")
+    events = [json.loads(l) for l in r.stdout.splitlines() if l.startswith("{")]
+    check(len(events) == 12, f"one line a script action ({len(events)})")
+    if len(events) == 12:
+        rvr = 1200 * 0.3048
+        check(all(abs(e["overlay"]["rvr_set_m"] - rvr) < 0.01 for e in events),
+              "the RVR set stays through every edit (the instrument follows the curve)")
+        check("error" not in events[0] and "error" not in events[1], "the edits applied")
+        e = events[2].get("error", "")
+        check(e.startswith("refused:") and "control point 5 does not increase" in e,
+              f"a non-monotone edit refused: {e}")
+        e = events[6].get("error", "")
+        check(bad + ":6:" in e and "log10_treshold_lx" in e, f"a malformed file refused: {e}")
+        same = json.load(open(d1))["mixed"] == json.load(open(d2))["mixed"]
+        check(same, "the curve kept after the malformed file (the same V_d, light by light)")
+        r2 = subprocess.run([caligo, "check", "--threshold", "custom", "--calibration", bad],
+                            capture_output=True, text=True)
+        check(r2.returncode == 2 and e in r2.stderr,
+              f"the same file at the command line: exit {r2.returncode}, {r2.stderr.strip()}")
+        for a, b in ((t1, t2), (l1, l2)):
+            x = [l for l in open(a) if not l.startswith("time = ")]
+            y = [l for l in open(b) if not l.startswith("time = ")]
+            check(x == y, f"save -> load -> save: {os.path.basename(b)} is "
+                  f"{os.path.basename(a)} but the time")
+        text = open(t1).read()
+        check('author = "test"' in text and "point 3: (-2, " in text and "[history]" in text,
+              "the curve's history: author and the edit")
+        check("edge: intensity_cd 10000 -> 20000" in open(l1).read(), "the lights' history")
+    checked = os.path.join(out, "check-lights.json")
+    r = subprocess.run([caligo, "check", "--threshold", "custom", "--calibration", t1,
+                        "--light-overrides", l1, "--dump-lights", checked, "--json"],
+                       capture_output=True, text=True, timeout=600)
+    check(r.returncode in (0, 1), f"caligo check ran (exit {r.returncode}) {r.stderr.strip()}")
+    if os.path.exists(checked) and os.path.exists(d1):
+        viewer_lights = {l["id"]: l for l in json.load(open(d1))["mixed"]}
+        check_lights = {l["id"]: l for l in json.load(open(checked))["mixed"]}
+        check(set(viewer_lights) == set(check_lights),
+              f"the same lights ({len(viewer_lights)} and {len(check_lights)})")
+        worst, seen = 0.0, 0
+        for i, v in viewer_lights.items():
+            c = check_lights.get(i)
+            if c is None or not v["seen"]:
+                continue
+            seen += 1
+            worst = max(worst, abs(v["display_visibility"] - c["display_visibility"]) /
+                        v["display_visibility"])
+        check(seen > 10 and worst <= 1e-3,
+              f"check's V_d is the viewer's: {seen} lights seen, worst {100 * worst:.4f} %")
+        # The files made a difference: without them (ICAO, the scene's candela) V_d is another.
+        plain = os.path.join(out, "check-plain.json")
+        subprocess.run([caligo, "check", "--dump-lights", plain], capture_output=True, timeout=600)
+        plain_lights = {l["id"]: l for l in json.load(open(plain))["mixed"]}
+        changed = [i for i, l in check_lights.items() if l["kind"] == "edge" and l["seen"] and
+                   i in plain_lights and abs(l["display_visibility"] -
+                   plain_lights[i]["display_visibility"]) > 0.05 * l["display_visibility"]]
+        check(len(changed) > 10, f"{len(changed)} edge lights' V_d moved by more than 5 % from "
+              "the unrefined display's")
 elif case == "errors":
     r = view("0 rvr 700ft\n1 zoom 2\n", "bad.script")
     check(r.returncode == 2, f"a bad line: exit 2 (got {r.returncode})")
@@ -130,6 +252,14 @@ elif case == "errors":
     r = view("0 step edge=9\n", "step.script")
     check(r.returncode == 2 and "step.script:1: step:" in r.stderr,
           f"a step that is not 1..5: exit 2 naming the line ({r.returncode}: {r.stderr.strip()})")
+    # Without a script: one frame, the screenshot, exit 0.
+    shot = os.path.join(out, "one-frame.png")
+    r = subprocess.run([caligo, "view", "--offscreen", "--screenshot", shot, "--window", "640x360",
+                        "--channels", "1"], capture_output=True, text=True, timeout=600)
+    check(r.returncode == 0, f"--offscreen --screenshot: exit 0 ({r.returncode}: {r.stderr.strip()})")
+    if r.returncode == 0:
+        w, h, rows = png_rgb(shot)
+        check((w, h) == (640, 360), f"one frame written, {w} x {h}")
 else:
     print("unknown case " + case)
     sys.exit(2)

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <map>
 
+#include <GL/gl.h>
 #include <gtest/gtest.h>
 
 #include "caligo/calligraphic/projector.hpp"
@@ -128,6 +129,35 @@ TEST_P(GpuAgainstCpu, TheVerifierMeasuresTheSameVdOnBothComposites) {
     EXPECT_GT(compared, 10);
     EXPECT_EQ(on_cpu.rvr_seen_m, on_gpu.rvr_seen_m);
   }
+}
+
+TEST(GlErrors, AnErrorOpenGlHoldsIsReportedNamingWhereAndThenCleared) {
+  window();
+  glEnable(0xFFFF);  // not a capability: GL_INVALID_ENUM (0x0500)
+  try {
+    check_gl("in the test");
+    ADD_FAILURE() << "no error reported";
+  } catch (const ViewerError& e) {
+    EXPECT_STREQ(e.what(), "view: OpenGL error 0x0500 in the test");
+  }
+  EXPECT_NO_THROW(check_gl("after it"));
+}
+
+TEST(GpuRasterPath, RefusesAChannelItDoesNotHaveAndAVideoBufferOfTheWrongSize) {
+  window();
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  const raster::DisplayProfile display = raster::load_display(data("small_display.toml"));
+  const host::HybridHost host(scene, raster::display_channels(display, 1), display, std::nullopt,
+                              icao);
+  GpuRasterPath gpu(host.renderer(), host.channels());
+  const Conditions c = resolve_conditions(scene, icao, cat_ii(false));
+  const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+  std::vector<std::uint8_t> video(320 * 200), small(10);
+  EXPECT_THROW(gpu.render(1, eye, host::raster_conditions(c), {}, 0, video), ViewerError);
+  EXPECT_THROW(gpu.video(0, 0, video), ViewerError);  // nothing drawn yet
+  EXPECT_THROW(gpu.render(0, eye, host::raster_conditions(c), {}, 0, small), ViewerError);
+  EXPECT_NO_THROW(gpu.render(0, eye, host::raster_conditions(c), {}, 0, video));
 }
 
 INSTANTIATE_TEST_SUITE_P(Displays, GpuAgainstCpu,

@@ -87,6 +87,42 @@ TEST(ViewerScript, RefusesBadLinesNamingTheLine) {
   expect_error("1e9 quit\n", "not a time in seconds");
 }
 
+TEST(ViewerScript, ReadsTheRefinementActions) {
+  const Script s = parse_script(R"(0 threshold-point 4 0 -5.2
+0 threshold-add 0.5 -5.1
+0 threshold-remove 2
+1 light edge candela 20000
+1 light id=16 beam-h 12.5
+2 undo
+2 redo
+3 save-threshold t.toml
+3 save-lights l.toml
+3 load-threshold t.toml
+3 load-lights l.toml
+3 dump-lights d.json
+)",
+                                "r.script");
+  ASSERT_EQ(s.actions.size(), 12u);
+  EXPECT_EQ(s.actions[0].kind, ActionKind::threshold_point);
+  EXPECT_EQ(s.actions[0].point, 4);
+  EXPECT_DOUBLE_EQ(s.actions[0].log10_threshold, -5.2);
+  EXPECT_DOUBLE_EQ(s.actions[1].log10_background, 0.5);
+  EXPECT_EQ(s.actions[2].point, 2);
+  EXPECT_EQ(s.actions[3].text, "edge");
+  EXPECT_EQ(s.actions[3].property, "candela");
+  EXPECT_DOUBLE_EQ(s.actions[3].value, 20000.0);
+  EXPECT_TRUE(s.actions[4].by_id);
+  EXPECT_EQ(s.actions[4].light_id, 16u);
+  EXPECT_EQ(s.actions[5].kind, ActionKind::undo);
+  EXPECT_EQ(s.actions[11].text, "d.json");
+  expect_error("0 light runway candela 5\n", "bad.script:1:");
+  expect_error("0 light edge colour 5\n", "light property must be candela, lens, beam-h or beam-v");
+  expect_error("0 light edge candela -5\n", "must be > 0");
+  expect_error("0 light id=x candela 5\n", "'x' is not a number");
+  expect_error("0 threshold-point 0 0 0\n", "a control point is a number 1, 2");
+  expect_error("0 threshold-point 1 0\n", "threshold-point takes 3 argument(s), not 2");
+}
+
 TEST(ViewerScript, AnUnreadableFileIsNamed) {
   EXPECT_THROW((void)load_script("/nonexistent/session.script"), ScriptError);
 }

@@ -12,7 +12,7 @@
 #include "caligo/raster/framebuffer.hpp"
 #include "caligo/viewer/gl_window.hpp"
 #include "gl.hpp"
-#include "shaders.hpp"
+#include "gl_objects.hpp"
 
 namespace caligo::viewer {
 namespace {
@@ -23,67 +23,6 @@ double seconds_since(Clock::time_point t0) {
 }
 
 constexpr int kMaxHalves = 16;  // surfaces.frag's kMaxHalves
-
-GLuint compile(GLenum type, std::string_view name) {
-  const std::string_view text = shader_source(name);
-  const GLuint s = glCreateShader(type);
-  const char* src = text.data();
-  const auto len = static_cast<GLint>(text.size());
-  glShaderSource(s, 1, &src, &len);
-  glCompileShader(s);
-  GLint ok = GL_FALSE;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    char log[2048] = {};
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    glDeleteShader(s);
-    throw ViewerError("view: shader " + std::string(name) + " does not compile: " + log);
-  }
-  return s;
-}
-
-GLuint program(std::string_view vertex, std::string_view fragment) {
-  const GLuint vs = compile(GL_VERTEX_SHADER, vertex), fs = compile(GL_FRAGMENT_SHADER, fragment);
-  const GLuint p = glCreateProgram();
-  glAttachShader(p, vs);
-  glAttachShader(p, fs);
-  glLinkProgram(p);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = GL_FALSE;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) {
-    char log[2048] = {};
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    glDeleteProgram(p);
-    throw ViewerError("view: shaders " + std::string(vertex) + " + " + std::string(fragment) +
-                      " do not link: " + log);
-  }
-  return p;
-}
-
-GLuint texture_2d(GLint internal, int w, int h, GLenum format, GLenum type) {
-  GLuint t = 0;
-  glGenTextures(1, &t);
-  glBindTexture(GL_TEXTURE_2D, t);
-  glTexImage2D(GL_TEXTURE_2D, 0, internal, w, h, 0, format, type, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  return t;
-}
-
-GLuint framebuffer_of(GLuint texture) {
-  GLuint f = 0;
-  glGenFramebuffers(1, &f);
-  glBindFramebuffer(GL_FRAMEBUFFER, f);
-  glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture, 0);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    throw ViewerError("view: this OpenGL cannot render into a float or integer target");
-  }
-  return f;
-}
 
 bool same_eye(const EyePoint& a, const EyePoint& b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
@@ -375,10 +314,10 @@ GpuRasterPath::GpuRasterPath(const raster::RasterRenderer& renderer, std::vector
   Impl& m = *impl_;
   glGenVertexArrays(1, &m.vao);
   glBindVertexArray(m.vao);
-  m.surfaces_prog = program("fullscreen.vert", "surfaces.frag");
+  m.surfaces_prog = build_program("fullscreen.vert", "surfaces.frag");
   m.reals = std::make_unique<RealUniforms>(m.surfaces_prog);
-  m.splat_prog = program("splat.vert", "splat.frag");
-  m.video_prog = program("fullscreen.vert", "video.frag");
+  m.splat_prog = build_program("splat.vert", "splat.frag");
+  m.video_prog = build_program("fullscreen.vert", "video.frag");
   // The light of every code, as the CPU's dither tables hold it (single precision).
   std::array<float, 256> light{};
   const raster::Eotf& eotf = renderer.display().eotf;
@@ -389,7 +328,7 @@ GpuRasterPath::GpuRasterPath(const raster::RasterRenderer& renderer, std::vector
   glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTexParameteri(GL_TEXTURE_1D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   m.threshold_tex =
-      texture_2d(GL_R32F, raster::kBlueNoiseSize, raster::kBlueNoiseSize, GL_RED, GL_FLOAT);
+      make_texture_2d(GL_R32F, raster::kBlueNoiseSize, raster::kBlueNoiseSize, GL_RED, GL_FLOAT);
   glGenBuffers(1, &m.footprint_buf);
   glGenBuffers(1, &m.weight_buf);
   glGenTextures(1, &m.footprint_tex);
@@ -400,9 +339,9 @@ GpuRasterPath::GpuRasterPath(const raster::RasterRenderer& renderer, std::vector
     t.plane =
         raster::ImagePlane::of(c.width_px, c.height_px, c.horizontal_fov_deg, c.vertical_fov_deg);
     t.profiles = std::make_unique<raster::ProfileSet>(t.plane);
-    t.surfaces_tex = texture_2d(GL_R32F, t.width, t.height, GL_RED, GL_FLOAT);
-    t.display_tex = texture_2d(GL_R32F, t.width, t.height, GL_RED, GL_FLOAT);
-    t.code_tex = texture_2d(GL_R8UI, t.width, t.height, GL_RED_INTEGER, GL_UNSIGNED_BYTE);
+    t.surfaces_tex = make_texture_2d(GL_R32F, t.width, t.height, GL_RED, GL_FLOAT);
+    t.display_tex = make_texture_2d(GL_R32F, t.width, t.height, GL_RED, GL_FLOAT);
+    t.code_tex = make_texture_2d(GL_R8UI, t.width, t.height, GL_RED_INTEGER, GL_UNSIGNED_BYTE);
     t.surfaces_fbo = framebuffer_of(t.surfaces_tex);
     t.display_fbo = framebuffer_of(t.display_tex);
     t.code_fbo = framebuffer_of(t.code_tex);

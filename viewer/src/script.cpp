@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "caligo/core/lightpoint.hpp"
+
 namespace caligo::viewer {
 namespace {
 
@@ -32,6 +34,17 @@ constexpr Kind kKinds[] = {
     {"pause", ActionKind::pause, 0, 0},
     {"seek", ActionKind::seek, 1, 1},
     {"quit", ActionKind::quit, 0, 0},
+    {"threshold-point", ActionKind::threshold_point, 3, 3},
+    {"threshold-add", ActionKind::threshold_add, 2, 2},
+    {"threshold-remove", ActionKind::threshold_remove, 1, 1},
+    {"light", ActionKind::light, 3, 3},
+    {"undo", ActionKind::undo, 0, 0},
+    {"redo", ActionKind::redo, 0, 0},
+    {"save-threshold", ActionKind::save_threshold, 1, 1},
+    {"save-lights", ActionKind::save_lights, 1, 1},
+    {"load-threshold", ActionKind::load_threshold, 1, 1},
+    {"load-lights", ActionKind::load_lights, 1, 1},
+    {"dump-lights", ActionKind::dump_lights, 1, 1},
 };
 
 [[noreturn]] void fail(const std::string& name, int line, const std::string& what) {
@@ -176,6 +189,53 @@ Script parse_script(std::string_view text, const std::string& name) {
         case ActionKind::play:
         case ActionKind::pause:
         case ActionKind::quit:
+        case ActionKind::undo:
+        case ActionKind::redo:
+          break;
+        case ActionKind::threshold_point:
+        case ActionKind::threshold_remove: {
+          const double k = need_number(arg, "a control point, from 1");
+          if (!(k >= 1.0 && k <= 1000.0 && k == std::floor(k))) {
+            fail(name, line, "a control point is a number 1, 2, ... (from the lowest B)");
+          }
+          a.point = static_cast<int>(k);
+          if (a.kind == ActionKind::threshold_remove) break;
+          a.log10_background = need_number(w[3], "log10 cd/m2");
+          a.log10_threshold = need_number(w[4], "log10 lx");
+          break;
+        }
+        case ActionKind::threshold_add:
+          a.log10_background = need_number(w[2], "log10 cd/m2");
+          a.log10_threshold = need_number(w[3], "log10 lx");
+          break;
+        case ActionKind::light: {
+          if (arg.rfind("id=", 0) == 0) {
+            const double id = need_number(arg.substr(3), "a light id");
+            if (!(id >= 0.0 && id <= 4294967295.0 && id == std::floor(id))) {
+              fail(name, line, "a light id is id=0, id=1, ...");
+            }
+            a.by_id = true, a.light_id = static_cast<std::uint32_t>(id);
+          } else {
+            (void)parse_light_kind(arg);  // refused here, naming the kinds
+            a.text = arg;
+          }
+          a.property = w[3];
+          if (a.property != "candela" && a.property != "lens" && a.property != "beam-h" &&
+              a.property != "beam-v") {
+            fail(name, line, "light property must be candela, lens, beam-h or beam-v");
+          }
+          a.value = need_number(w[4], a.property == "candela" ? "cd"
+                                      : a.property == "lens"  ? "metres"
+                                                              : "degrees");
+          if (!(a.value > 0.0)) fail(name, line, "a light property must be > 0");
+          break;
+        }
+        case ActionKind::save_threshold:
+        case ActionKind::save_lights:
+        case ActionKind::load_threshold:
+        case ActionKind::load_lights:
+        case ActionKind::dump_lights:
+          a.text = arg;
           break;
       }
     } catch (const ScriptError&) {

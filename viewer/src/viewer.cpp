@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
+#include <fstream>
 #include <thread>
 
 #define GLFW_INCLUDE_NONE
@@ -17,7 +19,7 @@
 #include "caligo/raster/image_io.hpp"
 #include "caligo/viewer/gpu_raster.hpp"
 #include "gl.hpp"
-#include "shaders.hpp"
+#include "gl_objects.hpp"
 
 namespace caligo::viewer {
 namespace {
@@ -25,46 +27,27 @@ namespace {
 using Clock = std::chrono::steady_clock;
 constexpr double kDeg = kPi / 180.0;
 
-GLuint compile_program(std::string_view vs_name, std::string_view fs_name) {
-  const auto one = [](GLenum type, std::string_view name) {
-    const std::string_view text = shader_source(name);
-    const GLuint s = glCreateShader(type);
-    const char* src = text.data();
-    const auto len = static_cast<GLint>(text.size());
-    glShaderSource(s, 1, &src, &len);
-    glCompileShader(s);
-    GLint ok = GL_FALSE;
-    glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-    if (ok != GL_TRUE) {
-      char log[2048] = {};
-      glGetShaderInfoLog(s, sizeof log, nullptr, log);
-      throw ViewerError("view: shader " + std::string(name) + " does not compile: " + log);
-    }
-    return s;
-  };
-  const GLuint vs = one(GL_VERTEX_SHADER, vs_name), fs = one(GL_FRAGMENT_SHADER, fs_name);
-  const GLuint p = glCreateProgram();
-  glAttachShader(p, vs);
-  glAttachShader(p, fs);
-  glLinkProgram(p);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = GL_FALSE;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (ok != GL_TRUE) throw ViewerError("view: the preview shaders do not link");
-  return p;
+std::string utc_now() {
+  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
 }
 
-GLuint float_texture(int w, int h) {
-  GLuint t = 0;
-  glGenTextures(1, &t);
-  glBindTexture(GL_TEXTURE_2D, t);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R32F, w, h, 0, GL_RED, GL_FLOAT, nullptr);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  return t;
+// Writes `text` to `path`; the error, or "" when written.
+std::string write_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  if (f) f << text;
+  if (!f) return path + ": cannot write the file";
+  return "";
+}
+
+std::string number_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 }  // namespace
@@ -72,7 +55,22 @@ GLuint float_texture(int w, int h) {
 struct Viewer::State {
   ViewerSetup setup;
   GlWindow window;
-  emulator::HybridEmulator emulator;
+  // The refinement state: the light properties over the scene, the threshold curve once the
+  // tool edited it (else the setup's model), the edits to undo and redo.
+  LightOverrides overrides;
+  std::unique_ptr<CustomThreshold> curve;
+  const ThresholdModel* threshold = nullptr;
+  struct Edit {
+    std::optional<std::vector<ThresholdPoint>> points;  // the curve before (none: the model)
+    LightOverrides overrides;
+    std::string what;
+  };
+  std::vector<Edit> undo_stack, redo_stack;
+  std::vector<std::string> curve_changes, light_changes;
+  std::string threshold_baseline;
+  Overlay before;   // the overlay before the last edit
+  Scene scene_now;  // the scene with the overrides applied
+  std::unique_ptr<emulator::HybridEmulator> emulator;
   std::unique_ptr<GpuRasterPath> gpu;
   GLuint vao = 0, preview_prog = 0;
   std::vector<GLuint> luminance_tex, visibility_tex;
@@ -100,19 +98,27 @@ struct Viewer::State {
   State(ViewerSetup s, const WindowOptions& w)
       : setup(std::move(s)),
         window(w),
-        emulator(setup.scene, raster::display_channels(setup.display, setup.channels),
-                 setup.display, setup.projector, *setup.threshold, emulator_options(setup)),
+        overrides(setup.overrides),
         base(setup.inputs),
         eye(setup.eye),
         mode(setup.mode) {
-    // Every mode's host renders its surfaces alike (the modes differ in their lights, which the
-    // GPU path is given): one GPU path serves them all.
-    gpu = std::make_unique<GpuRasterPath>(emulator.host(mode).renderer(), emulator.channels());
+    threshold = setup.threshold;
+    threshold_baseline = std::string(setup.threshold->name());
+    if (const auto* c = dynamic_cast<const CustomThreshold*>(setup.threshold)) {
+      curve = std::make_unique<CustomThreshold>(*c);
+      threshold = curve.get();
+      threshold_baseline = c->history().baseline.empty() ? c->label() : c->history().baseline;
+      curve_changes = c->history().changes;
+    }
+    light_changes = overrides.history.changes;
+    rebuild();
     glGenVertexArrays(1, &vao);
-    preview_prog = compile_program("preview.vert", "preview.frag");
-    for (const Channel& c : emulator.channels()) {
-      luminance_tex.push_back(float_texture(c.width_px, c.height_px));
-      visibility_tex.push_back(float_texture(c.width_px, c.height_px));
+    preview_prog = build_program("preview.vert", "preview.frag");
+    for (const Channel& c : emulator->channels()) {
+      luminance_tex.push_back(
+          make_texture_2d(GL_R32F, c.width_px, c.height_px, GL_RED, GL_FLOAT, GL_LINEAR));
+      visibility_tex.push_back(
+          make_texture_2d(GL_R32F, c.width_px, c.height_px, GL_RED, GL_FLOAT, GL_LINEAR));
     }
     IMGUI_CHECKVERSION();
     ImGui::CreateContext();
@@ -143,15 +149,28 @@ struct Viewer::State {
     return o;
   }
 
+  // The emulator of the current scene (the overrides applied) and threshold model, and its GPU
+  // path: every mode's host renders its surfaces alike (the modes differ in their lights, which
+  // the GPU path is given), so one serves them all.
+  void rebuild() {
+    gpu.reset();  // it refers to the emulator's renderer
+    scene_now = apply_light_overrides(setup.scene, overrides);
+    emulator = std::make_unique<emulator::HybridEmulator>(
+        scene_now, raster::display_channels(setup.display, setup.channels), setup.display,
+        setup.projector, *threshold, emulator_options(setup));
+    gpu = std::make_unique<GpuRasterPath>(emulator->host(mode).renderer(), emulator->channels());
+    dirty = true;
+  }
+
   // Recomputes the frame when something it depends on changed. Throws what resolve_conditions
   // throws for a setting no atmosphere gives.
   void update() {
     if (!dirty) return;
     const auto t0 = Clock::now();
     const ConditionInputs in = host::inputs_at(base, setup.timeline, t_s);
-    conditions = resolve_conditions(setup.scene, *setup.threshold, in);
-    frame = emulator.emulate(conditions, eye, mode, frame_number, gpu.get());
-    verification = emulator::verify_mode(frame, *setup.threshold);
+    conditions = resolve_conditions(scene_now, *threshold, in);
+    frame = emulator->emulate(conditions, eye, mode, frame_number, gpu.get());
+    verification = emulator::verify_mode(frame, *threshold);
     overlay = Overlay{};
     overlay.t_s = t_s;
     overlay.rvr_set_m = conditions.rvr.value();
@@ -193,6 +212,173 @@ struct Viewer::State {
     dirty = false;
   }
 
+  // --- Refinement (the paper's Figs. 8 and 9) ---------------------------------------------
+
+  // The curve the threshold tool edits: the setup's custom one, or one started through the
+  // setup's model, sampled a decade apart (the display is then calibrated to it).
+  void ensure_curve() {
+    if (curve) return;
+    std::vector<ThresholdPoint> points;
+    for (int x = -4; x <= 4; ++x) {
+      points.push_back(
+          {static_cast<double>(x),
+           std::log10(setup.threshold->threshold(CandelaPerM2(std::pow(10.0, x))).value())});
+    }
+    const std::string name(setup.threshold->name());
+    curve = std::make_unique<CustomThreshold>(std::move(points), "refined from " + name);
+    threshold_baseline = name + " sampled at log10 B = -4..4 cd/m2";
+    threshold = curve.get();
+    rebuild();
+  }
+
+  Edit current(std::string what) const {
+    Edit e;
+    if (curve) e.points = curve->points();
+    e.overrides = overrides;
+    e.what = std::move(what);
+    return e;
+  }
+
+  // A new curve: refused (the message returned, the curve kept) when not monotone in B.
+  std::string edit_curve(std::vector<ThresholdPoint> points, const std::string& what) {
+    ensure_curve();
+    Edit was = current(what);
+    try {
+      curve->set_points(std::move(points));
+    } catch (const std::invalid_argument& e) {
+      return std::string("refused: ") + e.what();
+    }
+    undo_stack.push_back(std::move(was));
+    redo_stack.clear();
+    before = overlay;
+    curve_changes.push_back(what);
+    dirty = true;
+    return "";
+  }
+
+  // New light properties: refused when a light cannot take them.
+  std::string edit_lights(LightOverrides next, const std::string& what) {
+    try {
+      (void)apply_light_overrides(setup.scene, next);
+    } catch (const std::invalid_argument& e) {
+      return std::string("refused: ") + e.what();
+    }
+    undo_stack.push_back(current(what));
+    redo_stack.clear();
+    before = overlay;
+    next.history = overrides.history;
+    overrides = std::move(next);
+    light_changes.push_back(what);
+    rebuild();
+    return "";
+  }
+
+  void restore(const Edit& e) {
+    if (e.points) {
+      ensure_curve();
+      curve->set_points(*e.points);
+    }
+    overrides = e.overrides;
+    rebuild();
+  }
+
+  std::string undo() {
+    if (undo_stack.empty()) return "nothing to undo";
+    Edit e = std::move(undo_stack.back());
+    undo_stack.pop_back();
+    redo_stack.push_back(current(e.what));
+    before = overlay;
+    restore(e);
+    (e.points ? curve_changes : light_changes).push_back("undo: " + e.what);
+    return "";
+  }
+
+  std::string redo() {
+    if (redo_stack.empty()) return "nothing to redo";
+    Edit e = std::move(redo_stack.back());
+    redo_stack.pop_back();
+    undo_stack.push_back(current(e.what));
+    before = overlay;
+    restore(e);
+    (e.points ? curve_changes : light_changes).push_back("redo: " + e.what);
+    return "";
+  }
+
+  // The light properties `light KIND|#ID PROPERTY VALUE` sets.
+  std::string edit_light_property(bool by_id, std::uint32_t id, LightKind kind,
+                                  const std::string& property, double value) {
+    LightOverrides next = overrides;
+    LightProperties& p = by_id ? next.by_id[id] : next.by_kind[kind];
+    const char* key = property == "candela"  ? "intensity_cd"
+                      : property == "lens"   ? "lens_diameter_m"
+                      : property == "beam-h" ? "beam_horizontal_deg"
+                                             : "beam_vertical_deg";
+    std::optional<double>& field = property == "candela"  ? p.intensity_cd
+                                   : property == "lens"   ? p.lens_diameter_m
+                                   : property == "beam-h" ? p.beam_horizontal_deg
+                                                          : p.beam_vertical_deg;
+    // The value it had: the scene's (with the overrides) at the first light it reaches.
+    double was = 0.0;
+    for (const LightPoint& l : scene_now.lights) {
+      if (by_id ? l.id != id : l.kind != kind) continue;
+      const LightDefinition& d = scene_now.definitions.at(l.definition);
+      was = property == "candela"  ? d.intensity.value()
+            : property == "lens"   ? d.lens_diameter.value()
+            : property == "beam-h" ? d.beam.main_horizontal_deg
+                                   : d.beam.main_vertical_deg;
+      break;
+    }
+    field = value;
+    const std::string who = by_id ? "light " + std::to_string(id) : std::string(to_string(kind));
+    return edit_lights(std::move(next),
+                       who + ": " + key + " " + number_text(was) + " -> " + number_text(value));
+  }
+
+  std::string save_threshold(const std::string& path) {
+    ensure_curve();
+    CustomThreshold c = *curve;
+    c.set_history({threshold_baseline, setup.author, utc_now(), curve_changes});
+    return write_file(path, threshold_calibration_toml(c));
+  }
+
+  std::string save_lights(const std::string& path) const {
+    LightOverrides o = overrides;
+    o.history = {o.history.baseline.empty() ? "scene " + setup.scene_name : o.history.baseline,
+                 setup.author, utc_now(), light_changes};
+    return write_file(path, light_overrides_toml(o));
+  }
+
+  std::string load_threshold(const std::string& path) {
+    try {
+      CustomThreshold c = load_threshold_calibration(path);
+      undo_stack.push_back(current("load " + path));
+      redo_stack.clear();
+      before = overlay;
+      threshold_baseline = c.history().baseline.empty() ? path : c.history().baseline;
+      curve_changes = c.history().changes;
+      curve = std::make_unique<CustomThreshold>(std::move(c));
+      threshold = curve.get();
+      rebuild();
+      return "";
+    } catch (const CalibrationError& e) {
+      return e.what();  // the curve stays as it was
+    }
+  }
+
+  std::string load_lights(const std::string& path) {
+    try {
+      LightOverrides o = load_light_overrides(path);
+      const std::vector<std::string> changes = o.history.changes;
+      const std::string refused = edit_lights(o, "load " + path);
+      if (!refused.empty()) return path + ": " + refused;
+      overrides.history = o.history;
+      light_changes = changes;
+      return "";
+    } catch (const LightOverridesError& e) {
+      return e.what();
+    }
+  }
+
   const emulator::DrawnLight* drawn(int channel_index, std::uint32_t id) const {
     if (channel_index < 0 || static_cast<std::size_t>(channel_index) >= frame.channels.size()) {
       return nullptr;
@@ -229,14 +415,14 @@ struct Viewer::State {
     p.distance_px = best;
     p.sigma_px = found_d->sigma_px, p.radius_px = found_d->radius_px;
     p.illuminance_lx = found_d->illuminance_lx;
-    const Channel& ch = emulator.channels()[static_cast<std::size_t>(channel_index)];
+    const Channel& ch = emulator->channels()[static_cast<std::size_t>(channel_index)];
     const double arcmin_per_px = ch.horizontal_fov_deg * 60.0 / ch.width_px;
     p.fwhm_arcmin = 2.3548200450309493 * found_d->sigma_px * arcmin_per_px;
     if (found_d->path == DisplayPath::calligraphic) {
       for (const calligraphic::FieldPoint& fp :
            frame.channels[static_cast<std::size_t>(channel_index)].field.points) {
         if (fp.light_id == found->id) {
-          p.dwell_s = fp.beam.dwell_quanta * emulator.projector(mode).dwell_quantum_s;
+          p.dwell_s = fp.beam.dwell_quanta * emulator->projector(mode).dwell_quantum_s;
         }
       }
     }
@@ -246,9 +432,9 @@ struct Viewer::State {
   // The channels' rectangles in the window's framebuffer (x, y from the bottom-left, w, h).
   std::vector<std::array<int, 4>> layout(int fb_w, int fb_h) const {
     std::vector<std::array<int, 4>> out;
-    const auto n = static_cast<int>(emulator.channels().size());
+    const auto n = static_cast<int>(emulator->channels().size());
     const int shown = channel < 0 ? n : 1;
-    const Channel& c = emulator.channels().front();
+    const Channel& c = emulator->channels().front();
     const double aspect = static_cast<double>(c.width_px) / c.height_px;
     int w = fb_w / shown, h = static_cast<int>(w / aspect);
     if (h > fb_h) h = fb_h, w = static_cast<int>(h * aspect);
@@ -294,7 +480,7 @@ struct Viewer::State {
       if (r[2] <= 0) continue;
       const double top = fb_h - (r[1] + r[3]);
       if (x < r[0] || x >= r[0] + r[2] || y < top || y >= top + r[3]) continue;
-      const Channel& c = emulator.channels()[k];
+      const Channel& c = emulator->channels()[k];
       last_pick =
           pick(static_cast<int>(k), (x - r[0]) * c.width_px / r[2], (y - top) * c.height_px / r[3]);
       return;
@@ -324,7 +510,7 @@ struct Viewer::State {
     int ch = channel + 1;
     std::string names = "all side by side";
     names.push_back('\0');
-    for (const Channel& c : emulator.channels()) names += c.name + '\0';
+    for (const Channel& c : emulator->channels()) names += c.name + '\0';
     names.push_back('\0');
     if (ImGui::Combo("channels", &ch, names.c_str())) channel = ch - 1;
     ImGui::Checkbox("false colour V_d", &visibility_view);
@@ -377,13 +563,208 @@ struct Viewer::State {
     ImGui::End();
   }
 
+  // The threshold tool (the paper's Fig. 9): log E_t against log B, the FAA, ICAO and Blackwell
+  // curves for reference, the current background marked, the control points dragged (a drag
+  // that would not keep the curve monotone in B is refused with a message), added, removed.
+  char threshold_path[256] = "threshold.toml";
+  char lights_path[256] = "lights.toml";
+  int dragged = -1, selected = -1;
+  ThresholdPoint drag_to{};
+  std::string tool_message;
+
+  void threshold_panel() {
+    ImGui::SetNextWindowPos(ImVec2(8, 330), ImGuiCond_FirstUseEver);
+    ImGui::Begin("threshold curve (Fig. 9)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    constexpr double x0 = -5.0, x1 = 5.0, y0 = -8.0, y1 = -2.0;
+    const ImVec2 size(380.0f, 220.0f);
+    const ImVec2 p0 = ImGui::GetCursorScreenPos();
+    ImGui::InvisibleButton("plot", size);
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const auto at = [&](double x, double y) {
+      return ImVec2(p0.x + static_cast<float>((x - x0) / (x1 - x0)) * size.x,
+                    p0.y + static_cast<float>(1.0 - (y - y0) / (y1 - y0)) * size.y);
+    };
+    dl->AddRectFilled(p0, ImVec2(p0.x + size.x, p0.y + size.y), IM_COL32(18, 18, 22, 255));
+    for (int x = -5; x <= 5; ++x) dl->AddLine(at(x, y0), at(x, y1), IM_COL32(45, 45, 50, 255));
+    for (int y = -8; y <= -2; ++y) dl->AddLine(at(x0, y), at(x1, y), IM_COL32(45, 45, 50, 255));
+    const auto plot = [&](const ThresholdModel& m, ImU32 colour, float width) {
+      ImVec2 last{};
+      for (int i = 0; i <= 100; ++i) {
+        const double x = x0 + (x1 - x0) * i / 100.0;
+        const double y = std::log10(m.threshold(CandelaPerM2(std::pow(10.0, x))).value());
+        const ImVec2 p = at(x, std::clamp(y, y0, y1));
+        if (i > 0) dl->AddLine(last, p, colour, width);
+        last = p;
+      }
+    };
+    static const FaaThreshold faa;
+    static const IcaoThreshold icao;
+    static const BlackwellThreshold blackwell;
+    plot(faa, IM_COL32(90, 160, 255, 255), 1.0f);
+    plot(icao, IM_COL32(90, 220, 120, 255), 1.0f);
+    plot(blackwell, IM_COL32(230, 160, 60, 255), 1.0f);
+    plot(*threshold, IM_COL32(255, 255, 255, 255), 2.0f);
+    const double xb = std::log10(std::max(conditions.background.value(), 1e-12));
+    dl->AddLine(at(xb, y0), at(xb, y1), IM_COL32(255, 80, 80, 200), 1.0f);
+    if (curve) {
+      const std::vector<ThresholdPoint>& pts = curve->points();
+      for (int k = 0; k < static_cast<int>(pts.size()); ++k) {
+        const ThresholdPoint& p = k == dragged ? drag_to : pts[static_cast<std::size_t>(k)];
+        const ImVec2 c = at(p.log10_background_cd_m2, p.log10_threshold_lx);
+        ImGui::SetCursorScreenPos(ImVec2(c.x - 6.0f, c.y - 6.0f));
+        ImGui::PushID(k);
+        ImGui::InvisibleButton("point", ImVec2(12.0f, 12.0f));
+        if (ImGui::IsItemActivated())
+          dragged = k, selected = k, drag_to = pts[static_cast<std::size_t>(k)];
+        if (ImGui::IsItemActive() && dragged == k) {
+          const ImVec2 m = ImGui::GetIO().MousePos;
+          drag_to.log10_background_cd_m2 = x0 + (m.x - p0.x) / size.x * (x1 - x0);
+          drag_to.log10_threshold_lx = y0 + (1.0 - (m.y - p0.y) / size.y) * (y1 - y0);
+        }
+        if (ImGui::IsItemDeactivated() && dragged == k) {
+          std::vector<ThresholdPoint> moved = pts;
+          const ThresholdPoint was = moved[static_cast<std::size_t>(k)];
+          moved[static_cast<std::size_t>(k)] = drag_to;
+          tool_message =
+              edit_curve(std::move(moved), "point " + std::to_string(k + 1) + ": (" +
+                                               number_text(was.log10_background_cd_m2) + ", " +
+                                               number_text(was.log10_threshold_lx) + ") -> (" +
+                                               number_text(drag_to.log10_background_cd_m2) + ", " +
+                                               number_text(drag_to.log10_threshold_lx) + ")");
+          dragged = -1;
+        }
+        ImGui::PopID();
+        dl->AddCircleFilled(
+            c, 4.0f, k == selected ? IM_COL32(255, 220, 0, 255) : IM_COL32(255, 255, 255, 255));
+      }
+      ImGui::SetCursorScreenPos(ImVec2(p0.x, p0.y + size.y + 4.0f));
+    }
+    ImGui::TextColored(ImVec4(0.35f, 0.63f, 1.0f, 1.0f), "FAA");
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(0.35f, 0.86f, 0.47f, 1.0f), "ICAO");
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(0.9f, 0.63f, 0.24f, 1.0f), "Blackwell");
+    ImGui::SameLine();
+    ImGui::Text("this display: %s   B = %.3g cd/m2 (red)", std::string(threshold->name()).c_str(),
+                conditions.background.value());
+    ImGui::Text("log10 B -5..5 (x), log10 E_t -8..-2 lx (y)");
+    // The instrument follows the curve: the RVR set stays, sigma (what the pilot sees) changes.
+    ImGui::Text("RVR set %.0f m stays; sigma %.5f /m (%s)   before the last edit: seen %.0f m",
+                conditions.rvr.value(), conditions.extinction.sigma.value(),
+                conditions.extinction.governing == GoverningLaw::allard ? "Allard" : "Koschmieder",
+                before.rvr_seen_m);
+    if (ImGui::Button("start a curve here") && !curve) ensure_curve();
+    ImGui::SameLine();
+    if (ImGui::Button("add at B") && curve) {
+      std::vector<ThresholdPoint> pts = curve->points();
+      const double y = std::log10(threshold->threshold(conditions.background).value());
+      auto it = pts.begin();
+      while (it != pts.end() && it->log10_background_cd_m2 < xb) ++it;
+      pts.insert(it, {xb, y});
+      tool_message = edit_curve(std::move(pts),
+                                "point added at (" + number_text(xb) + ", " + number_text(y) + ")");
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("remove") && curve && selected >= 0 &&
+        selected < static_cast<int>(curve->points().size())) {
+      std::vector<ThresholdPoint> pts = curve->points();
+      pts.erase(pts.begin() + selected);
+      tool_message =
+          edit_curve(std::move(pts), "point " + std::to_string(selected + 1) + " removed");
+      selected = -1;
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("undo")) tool_message = undo();
+    ImGui::SameLine();
+    if (ImGui::Button("redo")) tool_message = redo();
+    ImGui::InputText("##threshold file", threshold_path, sizeof threshold_path);
+    ImGui::SameLine();
+    if (ImGui::Button("save curve")) tool_message = save_threshold(threshold_path);
+    ImGui::SameLine();
+    if (ImGui::Button("load curve")) tool_message = load_threshold(threshold_path);
+    ImGui::End();
+  }
+
+  // The light-property tool (the paper's Fig. 8): per kind, and for the picked light, the
+  // candela rating, lens size and main-beam spreads; the farthest seen before and after.
+  void lights_panel() {
+    ImGui::SetNextWindowPos(ImVec2(420, 330), ImGuiCond_FirstUseEver);
+    ImGui::Begin("light properties (Fig. 8)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    const auto editor = [&](bool by_id, std::uint32_t id, LightKind kind, const LightPoint& l) {
+      const LightDefinition& d = scene_now.definitions.at(l.definition);
+      float values[4] = {static_cast<float>(d.intensity.value()),
+                         static_cast<float>(d.lens_diameter.value()),
+                         static_cast<float>(d.beam.main_horizontal_deg),
+                         static_cast<float>(d.beam.main_vertical_deg)};
+      const char* names[4] = {"cd", "lens m", "beam h deg", "beam v deg"};
+      const char* properties[4] = {"candela", "lens", "beam-h", "beam-v"};
+      for (int i = 0; i < 4; ++i) {
+        ImGui::SameLine();
+        ImGui::SetNextItemWidth(80.0f);
+        const std::string label =
+            std::string(names[i]) + "##" +
+            std::to_string(by_id ? id : 1000000u + static_cast<unsigned>(kind));
+        if (ImGui::InputFloat(label.c_str(), &values[i], 0.0f, 0.0f, "%.4g",
+                              ImGuiInputTextFlags_EnterReturnsTrue)) {
+          tool_message = edit_light_property(by_id, id, kind, properties[i], values[i]);
+        }
+      }
+    };
+    for (int k = 0; k < kLightKindCount; ++k) {
+      const auto kind = static_cast<LightKind>(k);
+      const auto first = std::find_if(scene_now.lights.begin(), scene_now.lights.end(),
+                                      [kind](const LightPoint& l) { return l.kind == kind; });
+      if (first == scene_now.lights.end()) continue;
+      ImGui::Text("%-12s seen %5.0f -> %5.0f m", std::string(to_string(kind)).c_str(),
+                  before.farthest_seen_m[static_cast<std::size_t>(k)],
+                  overlay.farthest_seen_m[static_cast<std::size_t>(k)]);
+      editor(false, 0, kind, *first);
+    }
+    if (last_pick && last_pick->found) {
+      const std::uint32_t id = last_pick->light.id;
+      const auto l = std::find_if(scene_now.lights.begin(), scene_now.lights.end(),
+                                  [id](const LightPoint& p) { return p.id == id; });
+      if (l != scene_now.lights.end()) {
+        ImGui::Separator();
+        ImGui::Text("picked light %u (%s): E %.3g lx, V %.3g, V_d %.3g", id,
+                    std::string(to_string(l->kind)).c_str(), last_pick->illuminance_lx,
+                    last_pick->light.visibility, last_pick->light.display_visibility);
+        editor(true, id, l->kind, *l);
+      }
+    }
+    ImGui::InputText("##lights file", lights_path, sizeof lights_path);
+    ImGui::SameLine();
+    if (ImGui::Button("save lights")) tool_message = save_lights(lights_path);
+    ImGui::SameLine();
+    if (ImGui::Button("load lights")) tool_message = load_lights(lights_path);
+    if (!tool_message.empty())
+      ImGui::TextColored(ImVec4(1.0f, 0.5f, 0.3f, 1.0f), "%s", tool_message.c_str());
+    ImGui::End();
+  }
+
   double timeline_duration() const {
     if (setup.timeline.duration_s) return *setup.timeline.duration_s;
     return setup.timeline.keys.empty() ? 0.0 : setup.timeline.keys.back().t_s;
   }
 
-  // Keys: W/S forward and back (10 m, shift 100 m), A/D heading, R/F up and down (1 m),
-  // arrows up/down pitch, space play/pause, V false colour, 0 all channels, 1-9 one channel.
+  // Mouse: right-drag turns the eye (0.1 degree a pixel), the wheel moves it along its heading
+  // (10 m a notch). Keys: W/S forward and back (10 m, shift 100 m), A/D heading, R/F up and
+  // down (1 m), arrows up/down pitch, space play/pause, V false colour, 0 all channels, 1-9 one.
+  void mouse() {
+    const ImGuiIO& io = ImGui::GetIO();
+    if (io.WantCaptureMouse) return;
+    if (ImGui::IsMouseDragging(ImGuiMouseButton_Right)) {
+      const ImVec2 d = ImGui::GetMouseDragDelta(ImGuiMouseButton_Right);
+      ImGui::ResetMouseDragDelta(ImGuiMouseButton_Right);
+      if (d.x != 0.0f || d.y != 0.0f) {
+        eye.heading_deg = std::fmod(eye.heading_deg + 0.1 * d.x + 360.0, 360.0);
+        eye.pitch_deg = std::clamp(eye.pitch_deg - 0.1 * d.y, -89.0, 89.0);
+        dirty = true;
+      }
+    }
+    if (io.MouseWheel != 0.0f) move_forward(10.0 * io.MouseWheel);
+  }
+
   void keys() {
     GLFWwindow* w = window.handle();
     if (ImGui::GetIO().WantCaptureKeyboard) return;
@@ -404,7 +785,7 @@ struct Viewer::State {
     if (pressed(GLFW_KEY_V)) visibility_view = !visibility_view;
     if (pressed(GLFW_KEY_0)) channel = -1;
     for (int k = 1; k <= 9; ++k) {
-      if (pressed(GLFW_KEY_0 + k) && k <= static_cast<int>(emulator.channels().size()))
+      if (pressed(GLFW_KEY_0 + k) && k <= static_cast<int>(emulator->channels().size()))
         channel = k - 1;
     }
   }
@@ -431,7 +812,10 @@ struct Viewer::State {
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
     panel();
+    threshold_panel();
+    lights_panel();
     keys();
+    mouse();
     if (ImGui::IsMouseClicked(0) && !ImGui::GetIO().WantCaptureMouse) {
       const ImVec2 pos = ImGui::GetMousePos();
       int win_w = 0, win_h = 0;
@@ -503,9 +887,9 @@ struct Viewer::State {
           eye.up_m += a.value, dirty = true;
           break;
         case ActionKind::channel:
-          if (a.channel >= static_cast<int>(emulator.channels().size())) {
+          if (a.channel >= static_cast<int>(emulator->channels().size())) {
             throw ScriptError(where() + "there is no channel " + std::to_string(a.channel) +
-                              " (the display has " + std::to_string(emulator.channels().size()) +
+                              " (the display has " + std::to_string(emulator->channels().size()) +
                               ")");
           }
           channel = a.channel;
@@ -514,7 +898,7 @@ struct Viewer::State {
           visibility_view = a.visibility_view;
           break;
         case ActionKind::pick:
-          if (a.channel >= static_cast<int>(emulator.channels().size())) {
+          if (a.channel >= static_cast<int>(emulator->channels().size())) {
             throw ScriptError(where() + "there is no channel " + std::to_string(a.channel));
           }
           last_pick = pick(a.channel, a.x_px, a.y_px);
@@ -536,6 +920,64 @@ struct Viewer::State {
           t_s = a.value, dirty = true;
           break;
         case ActionKind::quit:
+          break;
+        case ActionKind::threshold_point:
+        case ActionKind::threshold_remove:
+        case ActionKind::threshold_add: {
+          ensure_curve();
+          std::vector<ThresholdPoint> points = curve->points();
+          const auto n = static_cast<int>(points.size());
+          if (a.kind != ActionKind::threshold_add && a.point > n) {
+            throw ScriptError(where() + "the curve has control points 1.." + std::to_string(n));
+          }
+          std::string what;
+          if (a.kind == ActionKind::threshold_point) {
+            ThresholdPoint& p = points[static_cast<std::size_t>(a.point - 1)];
+            what = "point " + std::to_string(a.point) + ": (" +
+                   number_text(p.log10_background_cd_m2) + ", " +
+                   number_text(p.log10_threshold_lx) + ") -> (" + number_text(a.log10_background) +
+                   ", " + number_text(a.log10_threshold) + ")";
+            p = {a.log10_background, a.log10_threshold};
+          } else if (a.kind == ActionKind::threshold_remove) {
+            what = "point " + std::to_string(a.point) + " removed";
+            points.erase(points.begin() + (a.point - 1));
+          } else {
+            // In its place by B: the others keep their order.
+            auto at = points.begin();
+            while (at != points.end() && at->log10_background_cd_m2 < a.log10_background) ++at;
+            what = "point added at (" + number_text(a.log10_background) + ", " +
+                   number_text(a.log10_threshold) + ")";
+            points.insert(at, {a.log10_background, a.log10_threshold});
+          }
+          e.error = edit_curve(std::move(points), what);
+          break;
+        }
+        case ActionKind::light:
+          e.error = edit_light_property(a.by_id, a.light_id,
+                                        a.by_id ? LightKind::other : parse_light_kind(a.text),
+                                        a.property, a.value);
+          break;
+        case ActionKind::undo:
+          e.error = undo();
+          break;
+        case ActionKind::redo:
+          e.error = redo();
+          break;
+        case ActionKind::save_threshold:
+          e.error = save_threshold(a.text), e.path = a.text;
+          break;
+        case ActionKind::save_lights:
+          e.error = save_lights(a.text), e.path = a.text;
+          break;
+        case ActionKind::load_threshold:
+          e.error = load_threshold(a.text), e.path = a.text;
+          break;
+        case ActionKind::load_lights:
+          e.error = load_lights(a.text), e.path = a.text;
+          break;
+        case ActionKind::dump_lights:
+          update();
+          e.path = a.text, e.verification = &verification;
           break;
       }
       update();
@@ -565,6 +1007,10 @@ const GlWindow& Viewer::window() const {
   return s_->window;
 }
 
+const ThresholdModel& Viewer::threshold() const {
+  return *s_->threshold;
+}
+
 Pick Viewer::pick(int channel, double x_px, double y_px) {
   return s_->pick(channel, x_px, y_px);
 }
@@ -575,7 +1021,8 @@ const Overlay& Viewer::overlay() {
 }
 
 void Viewer::run(const std::optional<Script>& script,
-                 const std::function<void(const ViewerEvent&)>& on_event) {
+                 const std::function<void(const ViewerEvent&)>& on_event,
+                 const std::string& screenshot_at_end) {
   State& s = *s_;
   GLFWwindow* w = s.window.handle();
   const bool offscreen = !s.window.visible();
@@ -611,6 +1058,11 @@ void Viewer::run(const std::optional<Script>& script,
     s.draw();
     glfwSwapBuffers(w);
     if (!s.playing && !s.dirty) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!screenshot_at_end.empty()) {
+    ScriptAction a;
+    a.kind = ActionKind::screenshot, a.text = screenshot_at_end;
+    s.apply(a, on_event, "--screenshot");
   }
 }
 

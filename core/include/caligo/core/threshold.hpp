@@ -21,6 +21,7 @@
 #include <string_view>
 #include <vector>
 
+#include "caligo/core/file_history.hpp"
 #include "caligo/core/units.hpp"
 
 namespace caligo {
@@ -87,19 +88,27 @@ class CustomThreshold final : public ThresholdModel {
 
   [[nodiscard]] const std::vector<ThresholdPoint>& points() const { return points_; }
   [[nodiscard]] const std::string& label() const { return label_; }
-  // Run-time adjustment (the paper's threshold tool): replace the curve, re-validated.
+  // Run-time adjustment (the paper's threshold tool): replace the curve, re-validated (the
+  // curve stays as it was when the new points are refused).
   void set_points(std::vector<ThresholdPoint> points);
+  // What the curve was made from and when (a calibration file's [history] table).
+  [[nodiscard]] const FileHistory& history() const { return history_; }
+  void set_history(FileHistory h) { history_ = std::move(h); }
 
  private:
   std::vector<ThresholdPoint> points_;
   std::vector<double> slopes_;  // Hermite tangents d(log10 E_t)/d(log10 B) at each point
   std::string label_;
+  FileHistory history_;
 };
 
 // Parse a calibration file's text (format: docs/threshold-calibration.md). `source_name` is
 // used in messages, which name the file, line and key of the problem. Throws CalibrationError.
 CustomThreshold parse_threshold_calibration(std::string_view toml_text, std::string source_name);
 CustomThreshold load_threshold_calibration(const std::string& path);
+// The calibration file of a curve (its label, history and points, numbers in their shortest
+// exact form): parse → write gives back the bytes written.
+std::string threshold_calibration_toml(const CustomThreshold& curve);
 
 class CalibrationError : public std::runtime_error {
  public:

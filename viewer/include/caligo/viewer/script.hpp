@@ -45,6 +45,18 @@ enum class ActionKind : std::uint8_t {
   pause,       // pause               it stops
   seek,        // seek SECONDS        timeline time
   quit,        // quit                ends the session (the last action ends it too)
+  // The refinement tools (the paper's Figs. 8 and 9):
+  threshold_point,   // threshold-point K LOG_B LOG_E   move control point K (from 1)
+  threshold_add,     // threshold-add LOG_B LOG_E       a control point more
+  threshold_remove,  // threshold-remove K
+  light,             // light KIND|id=ID PROPERTY VALUE   candela, lens (m), beam-h, beam-v (deg)
+  undo,              // undo                            the last edit
+  redo,              // redo
+  save_threshold,    // save-threshold PATH             the curve as a calibration TOML
+  save_lights,       // save-lights PATH                the light properties as overrides TOML
+  load_threshold,    // load-threshold PATH
+  load_lights,       // load-lights PATH
+  dump_lights,       // dump-lights PATH                every light's measurement as JSON
 };
 std::string_view to_string(ActionKind kind);
 
@@ -60,6 +72,11 @@ struct ScriptAction {
   std::optional<UtcTime> time;               // time
   emulator::DrawMode mode = emulator::DrawMode::mixed;
   bool visibility_view = false;  // view
+  int point = 1;                 // threshold-point, threshold-remove: from 1, lowest B first
+  double log10_background = 0.0, log10_threshold = 0.0;  // threshold-point, threshold-add
+  std::string property;                                  // light: candela, lens, beam-h, beam-v
+  bool by_id = false;                                    // light: id=ID (else a kind, in `text`)
+  std::uint32_t light_id = 0;
 };
 
 struct Script {

@@ -18,6 +18,7 @@
 
 #include "caligo/calligraphic/projector.hpp"
 #include "caligo/core/conditions.hpp"
+#include "caligo/core/light_overrides.hpp"
 #include "caligo/core/scene.hpp"
 #include "caligo/core/threshold.hpp"
 #include "caligo/core/view.hpp"
@@ -31,11 +32,17 @@
 namespace caligo::viewer {
 
 struct ViewerSetup {
-  Scene scene;
+  Scene scene;                         // as loaded, before `overrides`
+  LightOverrides overrides;            // the light properties refined over it (--light-overrides)
+  std::string scene_name = "default";  // the files' [history] baseline
+  std::string author;                  // recorded in the files saved
   raster::DisplayProfile display;
   calligraphic::CalligraphicProjector projector;
-  const ThresholdModel* threshold = nullptr;  // must outlive the viewer
-  ConditionInputs inputs;                     // the instructor's settings at the start
+  // Must outlive the viewer. A custom curve is copied and refined; another model is used as it
+  // is until the threshold tool first edits it, which starts a custom curve through it
+  // (sampled at log10 B = -4..4).
+  const ThresholdModel* threshold = nullptr;
+  ConditionInputs inputs;  // the instructor's settings at the start
   EyePoint eye;
   int channels = 3;
   host::ConditionTimeline timeline;  // played from t = 0 (empty: the settings stay)
@@ -76,8 +83,13 @@ struct ViewerEvent {
   double t_s = 0.0;
   Overlay overlay;
   std::optional<Pick> pick;
-  std::string path;  // screenshot
+  std::string path;  // screenshot, save-*, load-*, dump-lights
   int width_px = 0, height_px = 0;
+  // An edit refused (a non-monotone curve) or a file that would not load: the message (the
+  // file's "file:line: key ..."); the session goes on with what it had.
+  std::string error;
+  // dump-lights: the current frame's measurements (valid during the callback).
+  const emulator::ModeVerification* verification = nullptr;
 };
 
 class Viewer {
@@ -88,17 +100,21 @@ class Viewer {
   Viewer(const Viewer&) = delete;
   Viewer& operator=(const Viewer&) = delete;
 
-  // Until the window is closed, a `quit`, or (with a script) its last action. ScriptError for an
-  // action that cannot be done (an RVR no atmosphere gives, a channel there is not), naming the
-  // script's line; ViewerError for a GL error.
+  // Until the window is closed, a `quit`, or (with a script) its last action; hidden and without
+  // a script, one frame. Then, given `screenshot_at_end`, the window as PNG there (its event
+  // reported). ScriptError for an action that cannot be done (an RVR no atmosphere gives, a
+  // channel there is not), naming the script's line; ViewerError for a GL error.
   void run(const std::optional<Script>& script,
-           const std::function<void(const ViewerEvent&)>& on_event);
+           const std::function<void(const ViewerEvent&)>& on_event,
+           const std::string& screenshot_at_end = {});
 
   // The light nearest display pixel (x, y) of `channel` within its footprint (found = false
   // when none); the current frame's.
   [[nodiscard]] Pick pick(int channel, double x_px, double y_px);
   [[nodiscard]] const Overlay& overlay();
   [[nodiscard]] const GlWindow& window() const;
+  // The threshold model the display is calibrated to now (the refined curve once edited).
+  [[nodiscard]] const ThresholdModel& threshold() const;
 
  private:
   struct State;
