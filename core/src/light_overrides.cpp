@@ -95,26 +95,39 @@ Scene apply_light_overrides(const Scene& scene, const LightOverrides& o) {
     }
   }
   Scene out = scene;
-  // One new definition per (original definition, properties), in the order lights first need it.
+  // One new definition per (original definition, properties), in the order first needed.
   std::vector<std::pair<std::uint32_t, LightProperties>> made;
-  for (LightPoint& l : out.lights) {
-    const LightProperties p = o.of(l.kind, l.id);
-    if (p.empty()) continue;
+  const auto refined = [&](std::uint32_t definition, const LightProperties& p,
+                           const std::string& who) {
     std::size_t k = 0;
-    while (k < made.size() && !(made[k].first == l.definition && made[k].second == p)) ++k;
+    while (k < made.size() && !(made[k].first == definition && made[k].second == p)) ++k;
     if (k == made.size()) {
-      LightDefinition d = with(scene.definitions.at(l.definition), p);
+      LightDefinition d = with(scene.definitions.at(definition), p);
       d.name += " (refined)";
       try {
         d.validate();
       } catch (const std::invalid_argument& e) {
-        throw std::invalid_argument("light overrides: " + std::string(to_string(l.kind)) +
-                                    " light " + std::to_string(l.id) + ": " + e.what());
+        throw std::invalid_argument("light overrides: " + who + ": " + e.what());
       }
       out.definitions.push_back(std::move(d));
-      made.emplace_back(l.definition, p);
+      made.emplace_back(definition, p);
     }
-    l.definition = static_cast<std::uint32_t>(scene.definitions.size() + k);
+    return static_cast<std::uint32_t>(scene.definitions.size() + k);
+  };
+  for (LightPoint& l : out.lights) {
+    const LightProperties p = o.of(l.kind, l.id);
+    if (p.empty()) continue;
+    l.definition =
+        refined(l.definition, p, std::string(to_string(l.kind)) + " light " + std::to_string(l.id));
+  }
+  // The RVR instrument assumes each end's edge lights as their kind is set (not one light's
+  // own): it follows a refined edge rating.
+  if (const auto edge = o.by_kind.find(LightKind::edge); edge != o.by_kind.end()) {
+    for (RunwayEnd& end : out.runway_ends) {
+      if (end.edge_definition) {
+        end.edge_definition = refined(*end.edge_definition, edge->second, "edge lights");
+      }
+    }
   }
   return out;
 }

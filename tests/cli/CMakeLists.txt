@@ -353,6 +353,11 @@ else()
   add_test(NAME cli.view_old_gl COMMAND ${CMAKE_COMMAND} -E false)
 endif()
 set_tests_properties(cli.view_no_display cli.view_old_gl PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# --light-overrides on a pipeline command: the instrument assumes the refined edge lights.
+caligo_cli_test(light_overrides_instrument 0 "\"instrument_light_cd\": 20000\\.0"
+  schedule --json --light-overrides ${DATA}/lights_edge_20kcd.toml)
+caligo_cli_test(light_overrides_missing 2 "--light-overrides: /nonexistent\\.toml: cannot open"
+  schedule --light-overrides /nonexistent.toml)
 caligo_cli_test(view_help 0 "--display.*--timeline.*--mode.*--offscreen.*--script.*--screenshot"
   view --help)
 caligo_cli_test(view_bad_script 2 "--script: /nonexistent\\.script: cannot read"

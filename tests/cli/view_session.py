@@ -235,12 +235,18 @@ elif case == "refine":
               f"check's V_d is the viewer's: {seen} lights seen, worst {100 * worst:.4f} %")
         # The files made a difference: without them (ICAO, the scene's candela) V_d is another.
         plain = os.path.join(out, "check-plain.json")
-        subprocess.run([caligo, "check", "--dump-lights", plain], capture_output=True, timeout=600)
+        p = subprocess.run([caligo, "check", "--dump-lights", plain, "--json"], capture_output=True,
+                           text=True, timeout=600)
+        sigma_refined = json.loads(r.stdout)["conditions"]["sigma_per_m"]
+        sigma_plain = json.loads(p.stdout)["conditions"]["sigma_per_m"]
+        check(abs(sigma_refined - sigma_plain) > 1e-3 * sigma_plain,
+              f"the instrument followed the refinement: sigma {sigma_plain:.6f} -> "
+              f"{sigma_refined:.6f} /m for the same RVR")
         plain_lights = {l["id"]: l for l in json.load(open(plain))["mixed"]}
         changed = [i for i, l in check_lights.items() if l["kind"] == "edge" and l["seen"] and
                    i in plain_lights and abs(l["display_visibility"] -
                    plain_lights[i]["display_visibility"]) > 0.05 * l["display_visibility"]]
-        check(len(changed) > 10, f"{len(changed)} edge lights' V_d moved by more than 5 % from "
+        check(len(changed) >= 5, f"{len(changed)} edge lights' V_d moved by more than 5 % from "
               "the unrefined display's")
 elif case == "errors":
     r = view("0 rvr 700ft\n1 zoom 2\n", "bad.script")

@@ -42,6 +42,12 @@ TEST(LightOverrides, AKindsPropertiesReachEveryLightOfItAndNoOther) {
     }
   }
   EXPECT_GT(edges, 10);
+  // The RVR instrument assumes the refined edge rating.
+  for (const RunwayEnd& e : out.runway_ends) {
+    if (e.edge_definition) {
+      EXPECT_EQ(out.definitions.at(*e.edge_definition).intensity.value(), 20000.0);
+    }
+  }
   // Lights that shared a definition share the refined one: one more definition per original.
   EXPECT_LT(out.definitions.size(), scene.definitions.size() + 4);
 }

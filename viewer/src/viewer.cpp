@@ -68,8 +68,9 @@ struct Viewer::State {
   std::vector<Edit> undo_stack, redo_stack;
   std::vector<std::string> curve_changes, light_changes;
   std::string threshold_baseline;
-  Overlay before;   // the overlay before the last edit
-  Scene scene_now;  // the scene with the overrides applied
+  Overlay before;                   // the overlay before the last edit
+  std::optional<Pick> pick_before;  // and the picked light then
+  Scene scene_now;                  // the scene with the overrides applied
   std::unique_ptr<emulator::HybridEmulator> emulator;
   std::unique_ptr<GpuRasterPath> gpu;
   GLuint vao = 0, preview_prog = 0;
@@ -210,6 +211,8 @@ struct Viewer::State {
     check_gl("uploading the emulated frame");
     overlay.emulate_s = std::chrono::duration<double>(Clock::now() - t0).count();
     dirty = false;
+    // The picked light as this frame shows it (an edit's effect on it).
+    if (last_pick) last_pick = pick_now(last_pick->channel, last_pick->x_px, last_pick->y_px);
   }
 
   // --- Refinement (the paper's Figs. 8 and 9) ---------------------------------------------
@@ -250,7 +253,7 @@ struct Viewer::State {
     }
     undo_stack.push_back(std::move(was));
     redo_stack.clear();
-    before = overlay;
+    before = overlay, pick_before = last_pick;
     curve_changes.push_back(what);
     dirty = true;
     return "";
@@ -265,7 +268,7 @@ struct Viewer::State {
     }
     undo_stack.push_back(current(what));
     redo_stack.clear();
-    before = overlay;
+    before = overlay, pick_before = last_pick;
     next.history = overrides.history;
     overrides = std::move(next);
     light_changes.push_back(what);
@@ -287,7 +290,7 @@ struct Viewer::State {
     Edit e = std::move(undo_stack.back());
     undo_stack.pop_back();
     redo_stack.push_back(current(e.what));
-    before = overlay;
+    before = overlay, pick_before = last_pick;
     restore(e);
     (e.points ? curve_changes : light_changes).push_back("undo: " + e.what);
     return "";
@@ -298,7 +301,7 @@ struct Viewer::State {
     Edit e = std::move(redo_stack.back());
     redo_stack.pop_back();
     undo_stack.push_back(current(e.what));
-    before = overlay;
+    before = overlay, pick_before = last_pick;
     restore(e);
     (e.points ? curve_changes : light_changes).push_back("redo: " + e.what);
     return "";
@@ -353,7 +356,7 @@ struct Viewer::State {
       CustomThreshold c = load_threshold_calibration(path);
       undo_stack.push_back(current("load " + path));
       redo_stack.clear();
-      before = overlay;
+      before = overlay, pick_before = last_pick;
       threshold_baseline = c.history().baseline.empty() ? path : c.history().baseline;
       curve_changes = c.history().changes;
       curve = std::make_unique<CustomThreshold>(std::move(c));
@@ -392,6 +395,11 @@ struct Viewer::State {
 
   Pick pick(int channel_index, double x, double y) {
     update();
+    return pick_now(channel_index, x, y);
+  }
+
+  // The pick in the current frame, as it is.
+  Pick pick_now(int channel_index, double x, double y) const {
     Pick p;
     p.channel = channel_index, p.x_px = x, p.y_px = y;
     if (channel_index < 0 || static_cast<std::size_t>(channel_index) >= frame.channels.size()) {
@@ -573,7 +581,9 @@ struct Viewer::State {
   std::string tool_message;
 
   void threshold_panel() {
+    // The tools start folded, so that the display stays in view (a click on the title opens them).
     ImGui::SetNextWindowPos(ImVec2(8, 330), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
     ImGui::Begin("threshold curve (Fig. 9)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     constexpr double x0 = -5.0, x1 = 5.0, y0 = -8.0, y1 = -2.0;
     const ImVec2 size(380.0f, 220.0f);
@@ -688,7 +698,8 @@ struct Viewer::State {
   // The light-property tool (the paper's Fig. 8): per kind, and for the picked light, the
   // candela rating, lens size and main-beam spreads; the farthest seen before and after.
   void lights_panel() {
-    ImGui::SetNextWindowPos(ImVec2(420, 330), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowPos(ImVec2(8, 360), ImGuiCond_FirstUseEver);
+    ImGui::SetNextWindowCollapsed(true, ImGuiCond_FirstUseEver);
     ImGui::Begin("light properties (Fig. 8)", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
     const auto editor = [&](bool by_id, std::uint32_t id, LightKind kind, const LightPoint& l) {
       const LightDefinition& d = scene_now.definitions.at(l.definition);
@@ -729,6 +740,11 @@ struct Viewer::State {
         ImGui::Text("picked light %u (%s): E %.3g lx, V %.3g, V_d %.3g", id,
                     std::string(to_string(l->kind)).c_str(), last_pick->illuminance_lx,
                     last_pick->light.visibility, last_pick->light.display_visibility);
+        if (pick_before && pick_before->found && pick_before->light.id == id) {
+          ImGui::Text("  before the last edit: E %.3g lx, V %.3g, V_d %.3g",
+                      pick_before->illuminance_lx, pick_before->light.visibility,
+                      pick_before->light.display_visibility);
+        }
         editor(true, id, l->kind, *l);
       }
     }
