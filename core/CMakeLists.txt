@@ -4,6 +4,7 @@ add_library(caligo_core
   src/display_mapping.cpp
   src/ephemeris.cpp
   src/file_history.cpp
+  src/fog_profile.cpp
   src/illumination.cpp
   src/time.cpp
   src/instrument.cpp
