@@ -12,15 +12,14 @@ namespace {
 
 using Reader = toml_support::Reader<LightOverridesError>;
 
-LightProperties read_properties(const Reader& in, const toml::table& t,
-                                std::initializer_list<std::string_view> extra_keys) {
-  std::vector<std::string_view> known{"intensity_cd", "lens_diameter_m", "beam_horizontal_deg",
-                                      "beam_vertical_deg"};
-  known.insert(known.end(), extra_keys.begin(), extra_keys.end());
-  for (const auto& [key, node] : t) {
-    if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
-      in.fail(node, key.str(), "is not part of the format");
-    }
+// A [kind.KIND] table's properties, or (`light`) a [[light]] table's, which also holds its id.
+LightProperties read_properties(const Reader& in, const toml::table& t, bool light) {
+  if (light) {
+    in.refuse_unknown_keys(
+        t, {"id", "intensity_cd", "lens_diameter_m", "beam_horizontal_deg", "beam_vertical_deg"});
+  } else {
+    in.refuse_unknown_keys(
+        t, {"intensity_cd", "lens_diameter_m", "beam_horizontal_deg", "beam_vertical_deg"});
   }
   LightProperties p;
   const auto positive = [&](std::string_view key, double hi) -> std::optional<double> {
@@ -150,7 +149,7 @@ LightOverrides parse_light_overrides(std::string_view text, const std::string& s
       } catch (const std::invalid_argument& e) {
         in.fail(node, key.str(), e.what());
       }
-      o.by_kind[kind] = read_properties(in, *t, {});
+      o.by_kind[kind] = read_properties(in, *t, false);
     }
   }
   in.each_table(doc, "light", [&](const toml::table& t) {
@@ -161,7 +160,7 @@ LightOverrides parse_light_overrides(std::string_view text, const std::string& s
     }
     const auto key = static_cast<std::uint32_t>(id);
     if (o.by_id.count(key) != 0) in.fail(*t.get("id"), "id", "is given twice");
-    o.by_id[key] = read_properties(in, t, {"id"});
+    o.by_id[key] = read_properties(in, t, true);
   });
   return o;
 }

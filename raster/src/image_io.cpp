@@ -43,34 +43,35 @@ struct PngImage {
 
 }  // namespace
 
-void write_png_gray8(const std::string& path, int width, int height,
-                     std::span<const std::uint8_t> pixels) {
+namespace {
+
+// An 8-bit PNG of `channels` bytes a pixel (libpng's `format`).
+void write_png(const std::string& path, int width, int height, std::span<const std::uint8_t> pixels,
+               std::size_t channels, png_uint_32 format) {
   check_size("PNG " + path, width, height);
-  if (pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
+  if (pixels.size() !=
+      channels * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
     throw ImageError("PNG " + path + ": pixel count does not match the size");
   }
   PngImage png;
   png.image.width = static_cast<png_uint_32>(width);
   png.image.height = static_cast<png_uint_32>(height);
-  png.image.format = PNG_FORMAT_GRAY;
+  png.image.format = format;
   if (!png_image_write_to_file(&png.image, path.c_str(), 0, pixels.data(), 0, nullptr)) {
     throw ImageError("PNG " + path + ": cannot write: " + png.message());
   }
 }
 
+}  // namespace
+
+void write_png_gray8(const std::string& path, int width, int height,
+                     std::span<const std::uint8_t> pixels) {
+  write_png(path, width, height, pixels, 1, PNG_FORMAT_GRAY);
+}
+
 void write_png_rgb8(const std::string& path, int width, int height,
                     std::span<const std::uint8_t> pixels) {
-  check_size("PNG " + path, width, height);
-  if (pixels.size() != 3 * static_cast<std::size_t>(width) * static_cast<std::size_t>(height)) {
-    throw ImageError("PNG " + path + ": pixel count does not match the size");
-  }
-  PngImage png;
-  png.image.width = static_cast<png_uint_32>(width);
-  png.image.height = static_cast<png_uint_32>(height);
-  png.image.format = PNG_FORMAT_RGB;
-  if (!png_image_write_to_file(&png.image, path.c_str(), 0, pixels.data(), 0, nullptr)) {
-    throw ImageError("PNG " + path + ": cannot write: " + png.message());
-  }
+  write_png(path, width, height, pixels, 3, PNG_FORMAT_RGB);
 }
 
 Gray8Image read_png_gray8(const std::string& path) {

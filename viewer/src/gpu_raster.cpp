@@ -393,7 +393,6 @@ void GpuRasterPath::video(std::size_t channel, std::uint64_t field, std::span<st
   const auto t0 = Clock::now();
   impl_->video(t, field, out);
   times_.video_s = seconds_since(t0);
-  times_.readback_s = 0.0;  // inside video_s: glReadPixels waits for the pass
   check_gl("dithering the raster frame");
 }
 

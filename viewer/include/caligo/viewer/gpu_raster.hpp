@@ -28,7 +28,8 @@
 namespace caligo::viewer {
 
 struct GpuTimes {
-  double surfaces_s = 0.0, splats_s = 0.0, video_s = 0.0, readback_s = 0.0;  // last frame
+  // The last frame's passes (wall clock, each waited for); video_s includes the read-back.
+  double surfaces_s = 0.0, splats_s = 0.0, video_s = 0.0;
 };
 
 class GpuRasterPath final : public emulator::RasterVideoSource {
