@@ -33,6 +33,38 @@ void ConditionArgs::add(CLI::App& cmd) {
   threshold.add(cmd, "--threshold", false);
   light.add(cmd, false, "", true);
   instrument.add(cmd);
+  fog.add(cmd);
+}
+
+void FogArgs::add(CLI::App& cmd) {
+  cmd.add_option("--fog-top", top,
+                 "fog with height: a ground-fog layer this deep (m, ft), the RVR fixing its "
+                 "extinction at the instrument; clearer air above (default: one extinction "
+                 "everywhere)");
+  cmd.add_option("--fog-transition", transition,
+                 "with --fog-top: how the layer thins above its top, linear or exponential")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"linear", "exponential"}));
+  cmd.add_option("--fog-transition-depth", transition_depth,
+                 "with --fog-top: the transition's depth (linear) or scale height (exponential)")
+      ->capture_default_str();
+  cmd.add_option("--fog-air-visibility", air_visibility,
+                 "with --fog-top: the meteorological optical range of the air above the layer")
+      ->capture_default_str();
+  cmd.add_option("--instrument-height", instrument_height,
+                 "with --fog-top: the RVR instrument's height above the runway")
+      ->capture_default_str();
+}
+
+std::optional<FogProfile> FogArgs::shape() const {
+  if (top.empty()) return std::nullopt;
+  FogProfile f;
+  f.top = parse_option("--fog-top", top, parse_length);
+  f.transition = transition == "linear" ? FogTransition::linear : FogTransition::exponential;
+  f.transition_m = parse_option("--fog-transition-depth", transition_depth, parse_length);
+  f.air_sigma =
+      extinction_from_mor(parse_option("--fog-air-visibility", air_visibility, parse_length));
+  return f;
 }
 
 namespace {
@@ -79,6 +111,10 @@ ConditionInputs ConditionArgs::inputs(const Scene& loaded) const {
   }
   in.instrument = instrument.options();
   in.runway = runway;
+  in.fog = fog.shape();
+  if (in.fog) {
+    in.instrument_height = parse_option("--instrument-height", fog.instrument_height, parse_length);
+  }
   if (!light.light.empty())
     in.instrument_light = parse_option("--light", light.light, parse_intensity);
   return in;
@@ -90,6 +126,8 @@ Conditions resolve_or_usage(const Scene& scene, const ThresholdModel& threshold,
     return resolve_conditions(scene, threshold, in);
   } catch (const std::domain_error& e) {
     throw UsageError(std::string("--rvr: ") + e.what());
+  } catch (const FogError& e) {
+    throw UsageError(std::string("--fog-top: ") + e.what());
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--runway: ") + e.what());
   }
@@ -176,6 +214,15 @@ Json conditions_json(const PipelineSetup& p) {
                 {"heading_deg", p.eye.heading_deg},
                 {"pitch_deg", p.eye.pitch_deg}};
   if (c.sky) out["sky"] = sky_json(*c.sky);
+  if (c.fog) {
+    out["fog"] = {{"top_m", c.fog->top.value()},
+                  {"transition", std::string(to_string(c.fog->transition))},
+                  {"transition_m", c.fog->transition_m.value()},
+                  {"fog_sigma_per_m", c.fog->fog_sigma.value()},
+                  {"air_sigma_per_m", c.fog->air_sigma.value()},
+                  {"instrument_height_m", p.inputs.instrument_height.value()},
+                  {"ground_up_m", c.ground_up_m}};
+  }
   return out;
 }
 

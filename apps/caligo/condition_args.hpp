@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,18 @@ struct PipelineSetup {
   ConditionInputs inputs;  // what `conditions` was resolved from (a timeline changes them)
 };
 
+// Fog with height (docs/rvr-model.md, "Fog with height"): --fog-top switches it on.
+struct FogArgs {
+  std::string top;  // the layer's top (empty: one sigma everywhere)
+  std::string transition = "exponential";
+  std::string transition_depth = "10m";  // T (linear) or H (exponential)
+  std::string air_visibility = "10km";   // the MOR of the air above
+  std::string instrument_height = "2.5m";
+  void add(CLI::App& cmd);
+  // The shape (fog_sigma unset) when --fog-top is given.
+  [[nodiscard]] std::optional<FogProfile> shape() const;
+};
+
 struct ConditionArgs {
   std::string scene = "default";
   std::string light_overrides;  // a light-overrides TOML applied to the scene
@@ -43,6 +56,7 @@ struct ConditionArgs {
   ThresholdArgs threshold;
   LightArgs light;  // --step (and --light as an override of the instrument's edge lights)
   InstrumentArgs instrument;
+  FogArgs fog;
 
   void add(CLI::App& cmd);
   [[nodiscard]] PipelineSetup resolve() const;

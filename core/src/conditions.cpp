@@ -1,7 +1,9 @@
 #include "caligo/core/conditions.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 namespace caligo {
 
@@ -17,11 +19,51 @@ FrameConditions Conditions::frame(const EyePoint& eye, const LightStepTable& tab
   f.step_table = table;
   f.eye = eye;
   f.time_s = time_s;
+  f.fog = fog;
+  f.fog_ground_up_m = ground_up_m;
   return f;
 }
 
+namespace {
+
+Conditions resolve_homogeneous(const Scene& scene, const ThresholdModel& threshold,
+                               const ConditionInputs& in);
+
+}  // namespace
+
 Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshold,
                               const ConditionInputs& in) {
+  Conditions c = resolve_homogeneous(scene, threshold, in);
+  if (!in.fog) return c;
+  if (!(in.instrument_height.value() >= 0.0) || !std::isfinite(in.instrument_height.value())) {
+    throw FogError("fog: the instrument's height must be finite and >= 0 m");
+  }
+  FogProfile shape = *in.fog;
+  shape.fog_sigma = PerMetre(std::max(shape.air_sigma.value(), 1e-300));  // checked below
+  try {
+    shape.validate();
+  } catch (const std::invalid_argument& e) {
+    throw FogError(e.what());
+  }
+  if (shape.air_sigma.value() > c.extinction.sigma.value()) {
+    throw std::domain_error("fog: the air above the layer (sigma " +
+                            std::to_string(shape.air_sigma.value()) +
+                            " /m) is thicker than the fog the RVR gives at the instrument (sigma " +
+                            std::to_string(c.extinction.sigma.value()) + " /m)");
+  }
+  try {
+    c.fog = fog_for_instrument(shape, c.extinction.sigma, in.instrument_height);
+  } catch (const std::invalid_argument& e) {
+    throw std::domain_error(e.what());
+  }
+  c.ground_up_m = scene.runway_ends.empty() ? 0.0 : scene.runway_ends[c.runway_end].elevation_m;
+  return c;
+}
+
+namespace {
+
+Conditions resolve_homogeneous(const Scene& scene, const ThresholdModel& threshold,
+                               const ConditionInputs& in) {
   if (scene.runway_ends.empty() && !in.instrument_light) {
     throw std::invalid_argument(
         "the scene has no runway: give the instrument's light intensity explicitly");
@@ -81,5 +123,7 @@ Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshol
       extinction_for_rvr(in.rvr, c.background, c.instrument_intensity, threshold, in.instrument);
   return c;
 }
+
+}  // namespace
 
 }  // namespace caligo

@@ -69,12 +69,47 @@ struct BlockResults {
 struct KernelFrame {
   double eye_x, eye_y, eye_z;  // world
   float sigma, inv_threshold, cull_ratio;
+  // Fog with height (FrameConditions::fog): heights above the ground, σ in the layer and above,
+  // its top, the transition's scale and its inverse, the column C(z) at the eye.
+  float fog_ground = 0, eye_height = 0, fog_sigma = 0, air_sigma = 0, top = 0, scale = 1,
+        inv_scale = 1, eye_column = 0;
+  bool linear = false;
 };
+
+// The layered fog's column C(z) = ∫₀^z σ dz′ and σ(z) in single precision, branch-free (the
+// expressions of FogProfile::column and sigma_at, which is the reference).
+[[gnu::always_inline]] inline float layered_column(const KernelFrame& f, float z) {
+  const float d = std::max(z - f.top, 0.0f), below = f.fog_sigma * std::min(z, f.top);
+  const float ds = f.fog_sigma - f.air_sigma;
+  const float within = std::min(d, f.scale);
+  const float linear = below + f.fog_sigma * within - ds * within * within * (0.5f * f.inv_scale) +
+                       f.air_sigma * (d - within);
+  const float exponential =
+      below + f.air_sigma * d + ds * f.scale * (1.0f - exp_nonpositive(-d * f.inv_scale));
+  return f.linear ? linear : exponential;
+}
+[[gnu::always_inline]] inline float layered_sigma(const KernelFrame& f, float z) {
+  const float d = std::max(z - f.top, 0.0f), ds = f.fog_sigma - f.air_sigma;
+  const float linear = f.fog_sigma - ds * std::min(d * f.inv_scale, 1.0f);
+  const float exponential = f.air_sigma + ds * exp_nonpositive(-d * f.inv_scale);
+  return f.linear ? linear : exponential;
+}
+// The mean σ along the line from a light at height z to the eye: (C(eye) − C(z)) / (eye − z), σ
+// at the midpoint where the two heights are within 5 cm (the difference would lose float's
+// digits; the midpoint's error, σ″ dz² / 24, is below 1e-5 σ there), σ_fog exactly where both
+// lie in the layer.
+[[gnu::always_inline]] inline float layered_mean_sigma(const KernelFrame& f, float z) {
+  const float dz = f.eye_height - z;
+  const float slope = (f.eye_column - layered_column(f, z)) / (std::fabs(dz) > 0.05f ? dz : 1.0f);
+  const float mid = layered_sigma(f, 0.5f * (f.eye_height + z));
+  const float mean = std::fabs(dz) > 0.05f ? slope : mid;
+  return (f.eye_height <= f.top) & (z <= f.top) ? f.fog_sigma : mean;
+}
 
 // Pass 1 over lights [begin, end) of one definition: beam, Allard, visibility, frusta. Plain
 // float arithmetic on arrays with the channel count fixed at compile time, no calls and no
 // branches, so that the loop vectorises. kChannels = 0: any count up to 16 (not vectorised).
-template <int kChannels>
+template <int kChannels, bool kLayered>
 [[gnu::always_inline]] inline void evaluate_lights_restrict(
     const float* __restrict px, const float* __restrict py, const float* __restrict pz,
     const float* __restrict fx, const float* __restrict fy, const float* __restrict fz,
@@ -161,7 +196,9 @@ template <int kChannels>
     const float p = whole ? whole_fraction : std::max(base * den + scale * num, 0.0f);
     const float inv = 1.0f / ((whole ? 1.0f : den) * r2);
     const float intensity = whole ? i0 * p : i0 * p * (inv * r2);
-    const float e = i0 * p * exp_nonpositive(-sigma * r) * inv;  // Allard
+    float tau = sigma * r;
+    if constexpr (kLayered) tau = layered_mean_sigma(f, pz[k] - f.fog_ground) * r;
+    const float e = i0 * p * exp_nonpositive(-tau) * inv;  // Allard
     // Outputs are indexed from `begin`: the caller's block buffer.
     out_i[k - begin] = intensity;
     out_v[k - begin] = e * inv_threshold;
@@ -223,21 +260,27 @@ template <int kChannels>
 // outputs alias no input and vectorises without run-time alias checks; compiled for AVX-512,
 // AVX2 and the x86-64 baseline, chosen at load time by the CPU. The clones perform the same
 // IEEE single-precision operations (no fused multiply-add), so every clone gives the same bits.
-#define CALIGO_KERNEL(N)                                                                          \
-  [[gnu::target_clones("avx512f", "avx2", "default")]] void evaluate_lights_##N(                  \
+#define CALIGO_KERNEL(N, LAYERED, NAME)                                                           \
+  [[gnu::target_clones("avx512f", "avx2", "default")]] void NAME(                                 \
       const KernelArrays& a, BlockResults& out, const KernelFrame& f, const DefinitionFrame& d,   \
       const ChannelFrame* channels, int channel_count, double cell_x, double cell_y,              \
       std::uint32_t begin, std::uint32_t end) {                                                   \
-    evaluate_lights_restrict<N>(a.x, a.y, a.z, a.fx, a.fy, a.fz, a.rx, a.ry, a.ux, a.uy, a.uz,    \
-                                out.visibility, out.intensity, out.range, out.channel, out.ndc_x, \
-                                out.ndc_y, out.in_view, f, d, channels, channel_count, cell_x,    \
-                                cell_y, begin, end);                                              \
+    evaluate_lights_restrict<N, LAYERED>(a.x, a.y, a.z, a.fx, a.fy, a.fz, a.rx, a.ry, a.ux, a.uy, \
+                                         a.uz, out.visibility, out.intensity, out.range,          \
+                                         out.channel, out.ndc_x, out.ndc_y, out.in_view, f, d,    \
+                                         channels, channel_count, cell_x, cell_y, begin, end);    \
   }
-CALIGO_KERNEL(0)
-CALIGO_KERNEL(1)
-CALIGO_KERNEL(2)
-CALIGO_KERNEL(3)
-CALIGO_KERNEL(4)
+CALIGO_KERNEL(0, false, evaluate_lights_0)
+CALIGO_KERNEL(1, false, evaluate_lights_1)
+CALIGO_KERNEL(2, false, evaluate_lights_2)
+CALIGO_KERNEL(3, false, evaluate_lights_3)
+CALIGO_KERNEL(4, false, evaluate_lights_4)
+// In fog with height: the same with the optical depth of each line of sight.
+CALIGO_KERNEL(0, true, evaluate_layered_0)
+CALIGO_KERNEL(1, true, evaluate_layered_1)
+CALIGO_KERNEL(2, true, evaluate_layered_2)
+CALIGO_KERNEL(3, true, evaluate_layered_3)
+CALIGO_KERNEL(4, true, evaluate_layered_4)
 #undef CALIGO_KERNEL
 
 // The block's lights to draw (channel != 0), their indices in order, from light `first` on after
@@ -285,22 +328,33 @@ using Kernel = void (*)(const KernelArrays&, BlockResults&, const KernelFrame&,
                         const DefinitionFrame&, const ChannelFrame*, int, double, double,
                         std::uint32_t, std::uint32_t);
 
-Kernel kernel_for(int channels) {
+Kernel kernel_for(int channels, bool layered) {
   switch (channels) {
     case 1:
-      return &evaluate_lights_1;
+      return layered ? &evaluate_layered_1 : &evaluate_lights_1;
     case 2:
-      return &evaluate_lights_2;
+      return layered ? &evaluate_layered_2 : &evaluate_lights_2;
     case 3:
-      return &evaluate_lights_3;
+      return layered ? &evaluate_layered_3 : &evaluate_lights_3;
     case 4:
-      return &evaluate_lights_4;
+      return layered ? &evaluate_layered_4 : &evaluate_lights_4;
     default:
-      return &evaluate_lights_0;
+      return layered ? &evaluate_layered_0 : &evaluate_lights_0;
   }
 }
 
 }  // namespace
+
+double FrameConditions::optical_depth(double from_up_m, double to_up_m, double range_m) const {
+  if (!fog) return sigma.value() * range_m;
+  return fog->optical_depth(Metres(from_up_m - fog_ground_up_m), Metres(to_up_m - fog_ground_up_m),
+                            Metres(range_m));
+}
+
+PerMetre FrameConditions::least_sigma(double highest_up_m) const {
+  // σ falls with height, so no line between points at most this high has a mean below σ there.
+  return fog ? fog->sigma_at(Metres(std::max(highest_up_m, eye.up_m) - fog_ground_up_m)) : sigma;
+}
 
 std::string_view to_string(DisplayPath p) {
   return p == DisplayPath::raster ? "raster" : "calligraphic";
@@ -387,6 +441,7 @@ LightpointScheduler::LightpointScheduler(const Scene& scene, std::vector<Channel
     x_[k] = static_cast<float>(p.east_m - cx);
     y_[k] = static_cast<float>(p.north_m - cy);
     z_[k] = static_cast<float>(p.up_m);
+    highest_up_m_ = k == 0 ? p.up_m : std::max(highest_up_m_, p.up_m);
     fx_[k] = static_cast<float>(f[0]), fy_[k] = static_cast<float>(f[1]);
     fz_[k] = static_cast<float>(f[2]);
     rx_[k] = static_cast<float>(r[0]), ry_[k] = static_cast<float>(r[1]);
@@ -430,7 +485,8 @@ double LightpointScheduler::cull_radius_m(const FrameConditions& f) const {
   double radius = 0.0;
   for (const LightDefinition& d : definitions_) {
     const Candela i = intensity_at_step(d.intensity, f.light_steps.of(d.step_group), f.step_table);
-    radius = std::max(radius, allard_range(i, f.sigma, cull_threshold).value());
+    radius =
+        std::max(radius, allard_range(i, f.least_sigma(highest_up_m_), cull_threshold).value());
   }
   return radius;
 }
@@ -444,6 +500,12 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
 void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule& out) const {
   if (!std::isfinite(f.sigma.value()) || f.sigma.value() < 0.0) {
     throw std::invalid_argument("schedule: sigma must be finite and >= 0");
+  }
+  if (f.fog) {
+    f.fog->validate();
+    if (!std::isfinite(f.fog_ground_up_m)) {
+      throw std::invalid_argument("schedule: the fog's ground height must be finite");
+    }
   }
   if (!std::isfinite(f.threshold.value()) || !(f.threshold.value() > 0.0)) {
     throw std::invalid_argument("schedule: threshold illuminance must be finite and > 0");
@@ -515,15 +577,27 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
 
   const KernelArrays arrays{x_.data(),  y_.data(),  z_.data(),  fx_.data(), fy_.data(), fz_.data(),
                             rx_.data(), ry_.data(), ux_.data(), uy_.data(), uz_.data()};
-  const KernelFrame kf{f.eye.east_m,
-                       f.eye.north_m,
-                       f.eye.up_m,
-                       static_cast<float>(f.sigma.value()),
-                       static_cast<float>(1.0 / f.threshold.value()),
-                       static_cast<float>(options_.cull_visibility_ratio)};
+  KernelFrame kf{f.eye.east_m,
+                 f.eye.north_m,
+                 f.eye.up_m,
+                 static_cast<float>(f.sigma.value()),
+                 static_cast<float>(1.0 / f.threshold.value()),
+                 static_cast<float>(options_.cull_visibility_ratio)};
+  if (f.fog) {
+    const FogProfile& fog = *f.fog;
+    kf.fog_ground = static_cast<float>(f.fog_ground_up_m);
+    kf.eye_height = static_cast<float>(f.eye.up_m - f.fog_ground_up_m);
+    kf.fog_sigma = static_cast<float>(fog.fog_sigma.value());
+    kf.air_sigma = static_cast<float>(fog.air_sigma.value());
+    kf.top = static_cast<float>(fog.top.value());
+    kf.scale = static_cast<float>(fog.transition_m.value());
+    kf.inv_scale = static_cast<float>(1.0 / fog.transition_m.value());
+    kf.eye_column = static_cast<float>(fog.column(Metres(f.eye.up_m - f.fog_ground_up_m)));
+    kf.linear = fog.transition == FogTransition::linear;
+  }
   const float threshold_lx = static_cast<float>(f.threshold.value());
   const int channel_count = static_cast<int>(chans.size());
-  const Kernel kernel = kernel_for(channel_count);
+  const Kernel kernel = kernel_for(channel_count, f.fog.has_value());
   static const GatherDrawn gather_drawn = gather_drawn_for_cpu();
   // Pass 2: the lights in view, bright enough, and lit this frame become scheduled lights.
   struct Part {

@@ -84,9 +84,9 @@ double parse_quantity(std::string_view text, std::string_view kind, std::string_
 }
 
 constexpr std::array kLengthUnits{
-    UnitSpelling{"m", 1.0},
-    UnitSpelling{"km", 1000.0},
-    UnitSpelling{"ft", kMetresPerFoot},
+    UnitSpelling{"m", 1.0},       UnitSpelling{"km", 1000.0}, UnitSpelling{"ft", kMetresPerFoot},
+    UnitSpelling{"sm", 1609.344},  // statute mile (international), as visibilities are given
+    UnitSpelling{"nm", 1852.0},    // nautical mile (aviation's NM, not nanometres)
 };
 constexpr std::array kLuminanceUnits{
     UnitSpelling{"cd/m2", 1.0},
@@ -149,7 +149,7 @@ constexpr std::array kAngleUnits{
 }  // namespace
 
 Metres parse_length(std::string_view text) {
-  return Metres(parse_quantity(text, "a length", "m, km or ft", kLengthUnits));
+  return Metres(parse_quantity(text, "a length", "m, km, ft, sm or nm", kLengthUnits));
 }
 
 CandelaPerM2 parse_luminance(std::string_view text) {
@@ -181,7 +181,8 @@ double parse_frequency_hz(std::string_view text) {
 }
 
 Metres parse_elevation(std::string_view text) {
-  return Metres(parse_quantity(text, "an elevation", "m, km or ft", kLengthUnits, Sign::any));
+  return Metres(
+      parse_quantity(text, "an elevation", "m, km, ft, sm or nm", kLengthUnits, Sign::any));
 }
 
 double parse_pressure_hpa(std::string_view text) {

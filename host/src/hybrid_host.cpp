@@ -82,6 +82,8 @@ raster::RasterConditions raster_conditions(const Conditions& c) {
   rc.ambient = c.ambient_illuminance();
   rc.background = c.background;
   rc.sigma = c.extinction.sigma;
+  rc.fog = c.fog;
+  rc.fog_ground_up_m = c.ground_up_m;
   return rc;
 }
 

@@ -29,6 +29,7 @@ void RasterConditions::validate() const {
     throw std::invalid_argument(
         "raster: ambient illuminance >= 0, background > 0 and extinction >= 0, all finite");
   }
+  lighting().validate();
 }
 
 IlluminanceToneMap display_tone_map(const DisplayProfile& display) {
@@ -131,7 +132,7 @@ std::vector<double> RasterRenderer::overlay_backgrounds(
   const ImagePlane plane = ImagePlane::of(channel.width_px, channel.height_px,
                                           channel.horizontal_fov_deg, channel.vertical_fov_deg);
   const ViewBasis view = channel_basis(eye, channel);
-  const SurfaceLighting lighting{conditions.ambient, conditions.background, conditions.sigma};
+  const SurfaceLighting lighting = conditions.lighting();
   lighting.validate();
   const auto s = static_cast<float>(tone_map_scale(tone_map_, conditions.ambient));
   const double black = display_.eotf.black().value();
@@ -196,8 +197,7 @@ std::vector<RasterSplat> RasterRenderer::light_splats(
     at.push_back({ix, iy});
   }
   std::vector<float> scene(at.size());
-  surfaces_.pixels(plane, channel_basis(eye, channel), eye,
-                   {conditions.ambient, conditions.background, conditions.sigma}, at, scene,
+  surfaces_.pixels(plane, channel_basis(eye, channel), eye, conditions.lighting(), at, scene,
                    samples_);
   const auto s = static_cast<float>(tone_map_scale(tone_map_, conditions.ambient));
   const double black = display_.eotf.black().value();
@@ -254,8 +254,7 @@ void RasterRenderer::render_into(ChannelFrame& out, const Channel& channel, cons
   // scale, so L = ρ E/π e^-σd + L_h (1 - e^-σd) scales), then the toe.
   auto t0 = std::chrono::steady_clock::now();
   const double s = tone_map_scale(tone_map_, conditions.ambient);
-  surfaces_.render(out.scene, channel_basis(eye, channel), eye,
-                   {conditions.ambient, conditions.background, conditions.sigma}, samples_);
+  surfaces_.render(out.scene, channel_basis(eye, channel), eye, conditions.lighting(), samples_);
   const double black = display_.eotf.black().value();
   scene_to_display(out.scene.luminance(), s, black, out.display.luminance());
   out.display_background = CandelaPerM2(display_toe(s * conditions.background.value(), black));

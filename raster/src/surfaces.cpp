@@ -106,6 +106,12 @@ void SurfaceLighting::validate() const {
     throw std::invalid_argument(
         "surfaces: ambient illuminance, horizon luminance and extinction must be finite and >= 0");
   }
+  if (fog) {
+    fog->validate();
+    if (!std::isfinite(fog_ground_up_m)) {
+      throw std::invalid_argument("surfaces: the fog's ground height must be finite");
+    }
+  }
 }
 
 SurfaceRenderer::SurfaceRenderer(const Scene& scene, SurfaceMaterials materials,
@@ -331,6 +337,24 @@ struct SurfaceRenderer::Rays {
   }
   const double lh = lit.horizon.value(), ambient = lit.ambient.value(), sigma = lit.sigma.value();
   double* __restrict out = r.out.data();
+  if (lit.fog) {
+    // Fog with height: each ray's optical depth from the eye to what it meets (its height
+    // eye + t dz), in closed form.
+    const FogProfile& fog = *lit.fog;
+    const double eye_h = eye.up_m - lit.fog_ground_up_m;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (t[i] == inf) {
+        out[i] = lh;
+        continue;
+      }
+      const double l0 = rho[i] * shade[i] * ambient / kPi;
+      const double tau =
+          fog.optical_depth(Metres(eye_h), Metres(eye_h + t[i] * dz[i]), Metres(t[i] * len[i]));
+      const double tr = exp_nonpositive(-tau);
+      out[i] = l0 * tr + lh * (1.0 - tr);
+    }
+    return;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     const bool sky = t[i] == inf;
     const double l0 = rho[i] * shade[i] * ambient / kPi;

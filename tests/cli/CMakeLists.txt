@@ -349,15 +349,33 @@ if(XVFB_RUN)
            COMMAND ${CMAKE_COMMAND} -E env MESA_GL_VERSION_OVERRIDE=3.0 MESA_GLSL_VERSION_OVERRIDE=130
                    ${XVFB_RUN} -a ${EXPECT} 2 "no OpenGL 3.3 core context.*needs OpenGL 3.3" --
                    $<TARGET_FILE:caligo> view --offscreen)
+  # Fog with height is the CPU path's: the GPU path says so instead of drawing one sigma.
+  add_test(NAME cli.view_fog_refused
+           COMMAND ${XVFB_RUN} -a ${EXPECT} 2 "fog with height \\(--fog-top\\) is drawn by the CPU path" --
+                   $<TARGET_FILE:caligo> view --offscreen --fog-top 30m)
 else()
   add_test(NAME cli.view_old_gl COMMAND ${CMAKE_COMMAND} -E false)
+  add_test(NAME cli.view_fog_refused COMMAND ${CMAKE_COMMAND} -E false)
 endif()
-set_tests_properties(cli.view_no_display cli.view_old_gl PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+set_tests_properties(cli.view_no_display cli.view_old_gl cli.view_fog_refused PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 # --light-overrides on a pipeline command: the instrument assumes the refined edge lights.
 caligo_cli_test(light_overrides_instrument 0 "\"instrument_light_cd\": 20000\\.0"
   schedule --json --light-overrides ${DATA}/lights_edge_20kcd.toml)
 caligo_cli_test(light_overrides_missing 2 "--light-overrides: /nonexistent\\.toml: cannot open"
   schedule --light-overrides /nonexistent.toml)
+# Fog with height: the RVR fixes sigma at the instrument; in the layer that is the layer's sigma,
+# in a linear transition (2 m top, 2 m deep, instrument at 2.5 m: a quarter of the way up) it is
+# sigma_air + (sigma_fog - sigma_air) * 0.75, so sigma_fog = 3.0e-4 + (0.0701626 - 3.0e-4) / 0.75.
+caligo_cli_test(fog_layer 0 "\"fog_sigma_per_m\": 0\\.070162587"
+  schedule --json --rvr 600ft --fog-top 30m --fog-transition-depth 12m)
+caligo_cli_test(fog_instrument_in_transition 0 "\"fog_sigma_per_m\": 0\\.0934502"
+  schedule --json --rvr 600ft --fog-top 2m --fog-transition linear --fog-transition-depth 2m)
+caligo_cli_test(fog_air_thicker 2 "--rvr: fog: the air above the layer \\(sigma 0\\.299573 /m\\) is thicker"
+  schedule --rvr 600ft --fog-top 30m --fog-air-visibility 10m)
+caligo_cli_test(fog_instrument_above 2 "--rvr: .*the instrument stands in the clear air above"
+  schedule --fog-top 1m --fog-transition linear --fog-transition-depth 1m)
+caligo_cli_test(fog_bad_top 2 "--fog-top: '0m': a length must be greater than zero"
+  schedule --fog-top 0m)
 caligo_cli_test(view_help 0 "--display.*--timeline.*--mode.*--offscreen.*--script.*--screenshot"
   view --help)
 caligo_cli_test(view_bad_script 2 "--script: /nonexistent\\.script: cannot read"

@@ -169,6 +169,96 @@ TEST(Scheduler, KernelAgreesWithTheScalarBeamAndAllard) {
   EXPECT_GT(checked, 100);
 }
 
+// Fog with height: each light's illuminance against Allard's law with the optical depth of its
+// line of sight from the profile's closed form in double (FogProfile::optical_depth, itself held
+// to numerical integration in fog_profile_test), for eyes in the layer, in its transition and
+// above it, both transitions.
+TEST(Scheduler, InLayeredFogEachLightSeesItsLineOfSightsOpticalDepth) {
+  const Scene scene = default_scene();
+  const RunwayEnd& end = scene.runway_ends[0];
+  const IcaoThreshold icao;
+  for (const FogTransition transition : {FogTransition::exponential, FogTransition::linear}) {
+    ConditionInputs in;
+    in.rvr = feet(1200.0);
+    FogProfile shape;
+    shape.top = Metres(30.0);
+    shape.transition = transition;
+    shape.transition_m = Metres(12.0);
+    shape.air_sigma = extinction_from_mor(Metres(10000.0));
+    in.fog = shape;
+    const Conditions c = resolve_conditions(scene, icao, in);
+    ASSERT_TRUE(c.fog.has_value());
+    for (const double eye_height : {5.0, 36.0, 60.0, 150.0}) {
+      // On the approach, 3 degrees above the threshold, looking down the glide path.
+      const double before = (eye_height - 5.0) / std::tan(3.0 * kDeg) + 100.0;
+      const double h = end.heading_deg * kDeg;
+      EyePoint eye{end.threshold_east_m - before * std::sin(h),
+                   end.threshold_north_m - before * std::cos(h), eye_height, end.heading_deg, -3.0};
+      const FrameConditions f = c.frame(eye);
+      SchedulerOptions options;
+      options.cull_visibility_ratio = 1e-12;  // every light in view, however faint
+      const LightpointScheduler scheduler(scene, side_by_side_channels(1, 90.0), options);
+      const FrameSchedule frame = scheduler.schedule(f);
+      int checked = 0;
+      for (const ChannelLights& ch : frame.channels) {
+        for (const auto* list : {&ch.raster, &ch.calligraphic}) {
+          for (const ScheduledLight& l : *list) {
+            const LightPoint& p = scene.lights[l.id];
+            const double vx = eye.east_m - p.east_m, vy = eye.north_m - p.north_m,
+                         vz = eye.up_m - p.up_m;
+            const double range = std::sqrt(vx * vx + vy * vy + vz * vz);
+            const double tau = c.fog->optical_depth(
+                Metres(p.up_m - c.ground_up_m), Metres(eye.up_m - c.ground_up_m), Metres(range));
+            if (tau > 80.0) continue;  // below float's smallest normal illuminance
+            const double e = l.intensity_cd * std::exp(-tau) / (range * range);
+            EXPECT_NEAR(l.illuminance_lx / e, 1.0, 1e-4)
+                << to_string(transition) << " eye " << eye_height << " m, light " << l.id << " at "
+                << range << " m, tau " << tau;
+            ++checked;
+          }
+        }
+      }
+      EXPECT_GT(checked, 50) << "eye " << eye_height << " m";
+    }
+  }
+}
+
+// A profile that is one sigma everywhere is the homogeneous atmosphere: the same lights, the
+// same illuminances within float's precision.
+TEST(Scheduler, AHomogeneousProfileIsTheHomogeneousAtmosphere) {
+  const Scene scene = default_scene();
+  FrameConditions plain = night_frame(scene, 1200, Metres(300.0));
+  FrameConditions layered = plain;
+  layered.fog = FogProfile::homogeneous(plain.sigma);
+  const LightpointScheduler scheduler(scene, side_by_side_channels(3));
+  const FrameSchedule a = scheduler.schedule(plain), b = scheduler.schedule(layered);
+  ASSERT_EQ(a.counts.visible, b.counts.visible);
+  ASSERT_GT(a.counts.visible, 50);
+  for (std::size_t c = 0; c < a.channels.size(); ++c) {
+    ASSERT_EQ(a.channels[c].calligraphic.size(), b.channels[c].calligraphic.size());
+    for (std::size_t k = 0; k < a.channels[c].calligraphic.size(); ++k) {
+      const ScheduledLight &x = a.channels[c].calligraphic[k], &y = b.channels[c].calligraphic[k];
+      EXPECT_EQ(x.id, y.id);
+      EXPECT_NEAR(y.illuminance_lx / x.illuminance_lx, 1.0, 1e-5);
+    }
+  }
+  EXPECT_DOUBLE_EQ(a.cull_radius_m, b.cull_radius_m);
+}
+
+// Above the layer the lights reach farther: the cull radius follows the clearest air any line
+// of sight can cross, so no light that could be seen is cut.
+TEST(Scheduler, AboveTheLayerTheCullRadiusFollowsTheClearAir) {
+  const Scene scene = default_scene();
+  FrameConditions f = night_frame(scene, 600, Metres(1500.0));
+  const LightpointScheduler scheduler(scene, side_by_side_channels(3));
+  const double homogeneous = scheduler.schedule(f).cull_radius_m;
+  FogProfile shape;
+  shape.air_sigma = extinction_from_mor(Metres(10000.0));
+  f.fog = fog_for_instrument(shape, f.sigma);
+  const double layered = scheduler.schedule(f).cull_radius_m;
+  EXPECT_GT(layered, 5.0 * homogeneous);
+}
+
 Scene one_light(double axis_azimuth_deg) {
   Scene s;
   LightDefinition d;

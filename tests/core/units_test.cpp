@@ -10,6 +10,10 @@ TEST(Units, ParsesLengthsInEveryUnit) {
   EXPECT_DOUBLE_EQ(parse_length("730 m").value(), 730.0);
   EXPECT_DOUBLE_EQ(parse_length(" 1.2km ").value(), 1200.0);
   EXPECT_DOUBLE_EQ(parse_length("1e3FT").value(), 304.8);
+  // Visibilities: the statute mile is 5280 international feet, the nautical mile 1852 m.
+  EXPECT_DOUBLE_EQ(parse_length("5sm").value(), 5.0 * 5280.0 * 0.3048);
+  EXPECT_DOUBLE_EQ(parse_length("2 NM").value(), 3704.0);
+  EXPECT_DOUBLE_EQ(parse_length("0.5nm").value(), 926.0);
 }
 
 TEST(Units, ParsesLuminanceIlluminanceIntensityExtinction) {
@@ -36,7 +40,7 @@ void expect_refused(const std::string& text, const std::string& fragment) {
 }
 
 TEST(Units, RefusesAValueWithoutAUnitNamingTheExpectedUnits) {
-  expect_refused("2400", "m, km or ft");
+  expect_refused("2400", "m, km, ft, sm or nm");
   try {
     (void)parse_luminance("8");
     FAIL();

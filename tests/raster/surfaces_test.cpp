@@ -89,6 +89,44 @@ TEST(Surfaces, LambertianGroundWithoutFog) {
   EXPECT_NEAR(r.luminance(north_eye(), grazing, lit).value(), 50.0, 1e-9);
 }
 
+// Fog with height: the ground seen from above the layer through the optical depth of each ray,
+// here integrated numerically along the ray (composite Simpson over σ(z), 20 000 steps) rather
+// than by the profile's closed form; the airlight L_h (1 - e^-τ) with it.
+TEST(Surfaces, InLayeredFogTheGroundFadesWithEachRaysOpticalDepth) {
+  Scene empty;
+  const SurfaceRenderer r(empty, SurfaceMaterials{0.2, 0.1, 0.6});
+  FogProfile fog;
+  fog.fog_sigma = PerMetre(0.02);
+  fog.top = Metres(30.0);
+  fog.transition_m = Metres(10.0);
+  fog.air_sigma = PerMetre(0.0003);
+  const double eye_h = 80.0;
+  for (const FogTransition transition : {FogTransition::exponential, FogTransition::linear}) {
+    fog.transition = transition;
+    SurfaceLighting lit{Lux(500.0), CandelaPerM2(40.0), fog.fog_sigma, fog, 0.0};
+    EyePoint eye;
+    eye.up_m = eye_h;
+    for (const double d : {60.0, 300.0, 800.0, 2000.0}) {
+      const double dir[3] = {0.0, d, -eye_h};
+      const double length = std::hypot(d, eye_h);
+      const int n = 20000;
+      double sum = 0.0;
+      for (int k = 0; k <= n; ++k) {
+        const double z = eye_h * (1.0 - static_cast<double>(k) / n);
+        const double w = (k == 0 || k == n) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+        sum += w * fog.sigma_at(Metres(z)).value();
+      }
+      const double tau = sum * (length / n) / 3.0;
+      const double expected = 0.2 * 500.0 / kPi * std::exp(-tau) + 40.0 * (1.0 - std::exp(-tau));
+      EXPECT_NEAR(r.luminance(eye, dir, lit).value() / expected, 1.0, 1e-6)
+          << to_string(transition) << " at " << d << " m, tau " << tau;
+    }
+    // The sky stays the horizon's.
+    const double up[3] = {0.0, 1.0, 0.2};
+    EXPECT_EQ(r.luminance(eye, up, lit).value(), 40.0);
+  }
+}
+
 TEST(Surfaces, RunwayMarkingsWhereTheFaaPatternPutsThem) {
   const Scene scene = default_scene();
   const SurfaceMaterials m;

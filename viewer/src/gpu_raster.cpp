@@ -358,6 +358,9 @@ void GpuRasterPath::draw_display(std::size_t channel, const EyePoint& eye,
                                  std::span<const raster::RasterSplat> splats) {
   if (channel >= channels_.size()) throw ViewerError("view: no such channel");
   conditions.validate();
+  if (conditions.fog) {
+    throw ViewerError(kLayeredFogRefused);
+  }
   Impl::Target& t = impl_->targets[channel];
   glBindVertexArray(impl_->vao);
   const bool same_frame =

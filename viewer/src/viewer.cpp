@@ -1014,6 +1014,7 @@ Viewer::Viewer(ViewerSetup setup, const WindowOptions& window) {
   if (setup.channels < 1 || setup.channels > 8) {
     throw std::invalid_argument("view: 1..8 channels");
   }
+  if (setup.inputs.fog) throw ViewerError(kLayeredFogRefused);
   s_ = std::make_unique<State>(std::move(setup), window);
 }
 

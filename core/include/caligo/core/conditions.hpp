@@ -3,8 +3,10 @@
 #pragma once
 
 #include <optional>
+#include <stdexcept>
 #include <string>
 
+#include "caligo/core/fog_profile.hpp"
 #include "caligo/core/illumination.hpp"
 #include "caligo/core/instrument.hpp"
 #include "caligo/core/scene.hpp"
@@ -13,6 +15,11 @@
 namespace caligo {
 
 inline constexpr CandelaPerM2 kDefaultNightBackground{1e-3};
+
+// A fog shape in ConditionInputs that is not one (names the field).
+struct FogError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
 
 struct ConditionInputs {
   Metres rvr = feet(1200.0);
@@ -28,6 +35,11 @@ struct ConditionInputs {
   InstrumentOptions instrument{};
   std::string runway;  // landing end for the instrument and the eye; empty: the scene's first
   std::optional<Candela> instrument_light;  // overrides the end's edge-light rating
+  // Fog with height: the layer's shape (top, transition, σ of the air above; its fog_sigma is
+  // ignored). The RVR (or MOR) then fixes σ at the instrument's height, and the layer's σ follows
+  // (fog_for_instrument). None: one σ everywhere.
+  std::optional<FogProfile> fog;
+  Metres instrument_height{2.5};  // above the runway
 };
 
 struct Conditions {
@@ -39,6 +51,10 @@ struct Conditions {
   Metres rvr{0.0};  // what the instrument reads: the RVR set, or the one the MOR gives
   CircuitSteps light_steps{};
   double time_s = 0.0;  // frame clock: the Unix time of `time`, else 0
+  // Fog with height, heights above `ground_up_m` (the landing end's elevation); none: the
+  // extinction's σ everywhere.
+  std::optional<FogProfile> fog;
+  double ground_up_m = 0.0;
 
   // The horizontal illuminance on the ground: the sky's, or without a sky the overcast horizon's
   // that shows `background` (E = 7πB / 3).
@@ -48,7 +64,9 @@ struct Conditions {
 };
 
 // std::invalid_argument for an unknown runway or an end without edge lights (and no override);
-// std::domain_error when no atmosphere gives that RVR (FAA cut-off with weak lights).
+// std::domain_error when no atmosphere gives that RVR (FAA cut-off with weak lights), and when
+// no fog layer of the shape given gives it (the air above denser than the instrument's σ), or
+// FogError for a fog shape that is not one.
 Conditions resolve_conditions(const Scene& scene, const ThresholdModel& threshold,
                               const ConditionInputs& in);
 

@@ -16,8 +16,10 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "caligo/core/fog_profile.hpp"
 #include "caligo/core/instrument.hpp"
 #include "caligo/core/lightpoint.hpp"
 #include "caligo/core/scene.hpp"
@@ -26,13 +28,24 @@
 namespace caligo {
 
 struct FrameConditions {
-  PerMetre sigma{0.0};         // >= 0
+  PerMetre sigma{0.0};         // >= 0; with `fog`, the extinction at the instrument's height
   Lux threshold{8e-7};         // E_t at the background B_w, > 0
   CircuitSteps light_steps{};  // the step of each circuit (step_group)
   LightStepTable step_table{};
   EyePoint eye{};
   double time_s = 0.0;  // frame start, for flash sequences (seconds on any fixed clock)
   double frame_s = 1.0 / 60.0;
+  // Fog with height (core/fog_profile.hpp), heights above `fog_ground_up_m`: lights and surfaces
+  // are then seen through the optical depth along each line of sight; none: `sigma` everywhere.
+  std::optional<FogProfile> fog;
+  double fog_ground_up_m = 0.0;
+
+  // The optical depth along the straight line between two points at heights `from_up_m` and
+  // `to_up_m` (world up), `range_m` apart: sigma × range, or the fog profile's closed form.
+  [[nodiscard]] double optical_depth(double from_up_m, double to_up_m, double range_m) const;
+  // The least extinction on any line between points no higher than `highest_up_m`: what bounds
+  // how far a light can be seen.
+  [[nodiscard]] PerMetre least_sigma(double highest_up_m) const;
 };
 
 struct SchedulerOptions {
@@ -139,6 +152,7 @@ class LightpointScheduler {
   std::vector<int> significance_;                   // by definition
   std::vector<std::uint8_t> calligraphic_allowed_;  // by definition: mode is not raster
   double grid_x0_ = 0, grid_y0_ = 0, cell_ = 250;
+  double highest_up_m_ = 0.0;  // of any light
   int nx_ = 1, ny_ = 1;
 };
 

@@ -31,7 +31,14 @@ struct RasterConditions {
   Lux ambient{0.0};               // horizontal illuminance E
   CandelaPerM2 background{1e-3};  // horizon luminance B (> 0)
   PerMetre sigma{0.0};
+  // Fog with height (FrameConditions::fog); none: `sigma` everywhere.
+  std::optional<FogProfile> fog{};
+  double fog_ground_up_m = 0.0;
   void validate() const;  // std::invalid_argument
+  // The surfaces' lighting of these conditions (scene-referred).
+  [[nodiscard]] SurfaceLighting lighting() const {
+    return {ambient, background, sigma, fog, fog_ground_up_m};
+  }
 };
 
 // The illuminance tone map for a display. Its top is the paper's design point: the brightest

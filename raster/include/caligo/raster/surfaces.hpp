@@ -6,6 +6,8 @@
 //   Lambertian surfaces: L0 = ρ E / π (E on the horizontal, E / 2 on vertical targets: a uniform
 //   overcast sky lights a vertical surface with half the horizontal illuminance);
 //   fog, Koschmieder with airlight: L = L0 exp(-σ d) + L_h (1 - exp(-σ d)), d the ray's length;
+//   in fog with height, exp(-τ) with τ the ray's optical depth through the profile (the airlight
+//   σ(z) L_h gathered along the ray integrates to L_h (1 - exp(-τ)) for any σ(z));
 //   the sky: L_h, the horizon luminance (in fog the sky is a uniform overcast).
 // A black target at the RVR then has contrast exactly exp(-σ_k R) = 0.05 against the horizon.
 //
@@ -14,9 +16,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
+#include "caligo/core/fog_profile.hpp"
 #include "caligo/core/scene.hpp"
 #include "caligo/core/units.hpp"
 #include "caligo/core/view.hpp"
@@ -47,7 +51,10 @@ struct SurfaceLighting {
   Lux ambient{0.0};           // horizontal illuminance on the ground
   CandelaPerM2 horizon{0.0};  // L_h: the sky, and the airlight of an infinitely long path
   PerMetre sigma{0.0};        // extinction coefficient
-  void validate() const;      // all finite and >= 0; std::invalid_argument
+  // Fog with height (heights above `fog_ground_up_m`); none: `sigma` everywhere.
+  std::optional<FogProfile> fog{};
+  double fog_ground_up_m = 0.0;
+  void validate() const;  // all finite and >= 0, the profile valid; std::invalid_argument
 };
 
 struct PixelAt {

@@ -32,6 +32,11 @@ struct GpuTimes {
   double surfaces_s = 0.0, splats_s = 0.0, video_s = 0.0;
 };
 
+// Why the GPU path refuses fog with height (its surfaces shader has one σ).
+inline constexpr const char* kLayeredFogRefused =
+    "view: the GPU raster path shades one extinction everywhere; fog with height (--fog-top) is "
+    "drawn by the CPU path (caligo render, emulate, check, qtg)";
+
 class GpuRasterPath final : public emulator::RasterVideoSource {
  public:
   // Needs a current OpenGL 3.3 core context (GlWindow) for its whole life. `renderer` is the
