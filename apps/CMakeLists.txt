@@ -8,6 +8,7 @@ add_executable(caligo
   caligo/emulate_commands.cpp
   caligo/frame_log.cpp
   caligo/projector_commands.cpp
+  caligo/qtg_command.cpp
   caligo/render_command.cpp
   caligo/run_command.cpp
   caligo/rvr_command.cpp

@@ -1,4 +1,5 @@
 add_library(caligo_core
+  src/approach.cpp
   src/atmosphere.cpp
   src/conditions.cpp
   src/display_mapping.cpp

@@ -1,6 +1,7 @@
 add_library(caligo_emulator
   src/display_emulation.cpp
   src/emulator.cpp
+  src/qtg.cpp
   src/report.cpp
   src/verifier.cpp
 )

@@ -14,6 +14,7 @@
 #include "emulate_commands.hpp"
 #include "ig_commands.hpp"
 #include "projector_commands.hpp"
+#include "qtg_command.hpp"
 #include "render_command.hpp"
 #include "run_command.hpp"
 #include "rvr_command.hpp"
@@ -48,6 +49,7 @@ int main(int argc, char** argv) {
   add_ig_commands(app);
   add_emulate_command(app);
   add_check_command(app);
+  add_qtg_command(app);
   add_demo_command(app);
   add_view_command(app);
   try {

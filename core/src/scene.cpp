@@ -162,7 +162,9 @@ void add_approach(EndBuilder& b, ApproachSystem system) {
         b.bar(side, LightKind::approach_side_row, -ft * kFoot, 9.0, 1.5, 3, z);
         b.bar(side, LightKind::approach_side_row, -ft * kFoot, -9.0, -1.5, 3, z);
       }
-      crossbar_at(500, 4);
+      // The 500 ft bar fills the gap between the centreline barrette and the side rows: 3 a
+      // side (4.5-7.5 m) ends a spacing short of the side row's first light at 9 m.
+      crossbar_at(500, 3);
       crossbar_at(1000, 8);
       flashers(1000, 2400, 100);
       return;

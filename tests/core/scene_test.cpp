@@ -119,7 +119,36 @@ north_m = 0
   EXPECT_TRUE(s.runway_ends.empty());
 }
 
+// No two generated lights that face the same way share a place: a display cannot show two lights in
+// one spot apart, so the verifier would find both unresolved (the ALSF-2 500 ft crossbar once ended
+// on the side row's first light).
+void expect_no_coincident_lights(const Scene& s, const std::string& what) {
+  std::map<std::pair<long, long>, std::uint32_t> at;  // 0.25 m cells
+  for (const LightPoint& p : s.lights) {
+    for (long dx = -1; dx <= 1; ++dx) {
+      for (long dy = -1; dy <= 1; ++dy) {
+        const auto it = at.find({std::lround(p.east_m * 4) + dx, std::lround(p.north_m * 4) + dy});
+        if (it == at.end()) continue;
+        const LightPoint& q = s.lights[it->second];
+        // A bidirectional fixture is two lights back to back: never seen together.
+        const bool omni = s.definitions[p.definition].beam.omnidirectional ||
+                          s.definitions[q.definition].beam.omnidirectional;
+        if (!omni &&
+            std::fabs(std::remainder(p.axis_azimuth_deg - q.axis_azimuth_deg, 360.0)) > 90.0)
+          continue;
+        EXPECT_GT(
+            std::hypot(p.east_m - q.east_m, p.north_m - q.north_m) + std::fabs(p.up_m - q.up_m),
+            0.3)
+            << what << ": lights " << q.id << " (" << to_string(q.kind) << ") and " << p.id << " ("
+            << to_string(p.kind) << ") coincide";
+      }
+    }
+    at[{std::lround(p.east_m * 4), std::lround(p.north_m * 4)}] = p.id;
+  }
+}
+
 TEST(SceneFile, EveryApproachSystemBuilds) {
+  expect_no_coincident_lights(default_scene(), "default scene");
   for (const char* a : {"ALSF-2", "ALSF-1", "MALSR", "SSALR", "none"}) {
     const Scene s = parse_scene(std::string(kHeader) +
                                     "[[runway]]\nheading_deg = 90\n"
@@ -130,6 +159,7 @@ TEST(SceneFile, EveryApproachSystemBuilds) {
                                 "s.toml");
     EXPECT_GT(s.lights.size(), 50u) << a;
     EXPECT_NO_THROW(s.validate());
+    expect_no_coincident_lights(s, a);
   }
 }
 
