@@ -5,7 +5,7 @@
 // And the whole `emulate` frame of one 1920 x 1080 channel of the default display (CAT II by
 // night, mixed): the host frame with its video, the list through the protocol into the firmware,
 // the video decoded over the eye's 8 integration fields, the beam added, and the lights-off frame
-// the verifier needs — each stage's median as a counter (ms).
+// the verifier needs — each stage's median as a counter (ms). And one `qtg vgs` case, whole.
 // Run:
 //   build/release/bench/caligo_emulator_bench --benchmark_min_time=0.2
 //     --benchmark_repetitions=6 --benchmark_enable_random_interleaving=true
@@ -26,6 +26,7 @@
 #include "caligo/core/conditions.hpp"
 #include "caligo/emulator/display_emulation.hpp"
 #include "caligo/emulator/emulator.hpp"
+#include "caligo/emulator/qtg.hpp"
 #include "caligo/raster/dither.hpp"
 
 namespace {
@@ -164,6 +165,30 @@ void BM_EmulateFrame(benchmark::State& state) {
                                median_ms(dark);
 }
 BENCHMARK(BM_EmulateFrame)->Unit(benchmark::kMillisecond);
+
+// One visual-ground-segment case as `caligo qtg vgs` runs it (issue 18 asks <= 2 s): the
+// emulator built on the cockpit channel, then the segment computed and the display emulated and
+// measured in raster, calligraphic and mixed modes (RVR 1200 ft, night, 100 ft wheel height).
+// Its peer in the same run is BM_EmulateFrame: three modes cost about three frames and their
+// measurement.
+void BM_QtgVgsCase(benchmark::State& state) {
+  static const Scene scene = default_scene();
+  static const IcaoThreshold icao;
+  const raster::DisplayProfile display = raster::default_display();
+  const AircraftGeometry aircraft;
+  ConditionInputs in;
+  in.rvr = feet(1200.0);
+  const Conditions c = resolve_conditions(scene, icao, in);
+  const ApproachPosition p = approach_position(scene.runway_ends[0], aircraft, feet(100.0));
+  for (auto _ : state) {
+    const emulator::HybridEmulator emu(
+        scene, {emulator::cockpit_channel(raster::display_channels(display, 1).front(), aircraft)},
+        display, calligraphic::default_projector(), icao);
+    const emulator::VgsResult r = emulator::run_vgs(emu, scene, c, p);
+    benchmark::DoNotOptimize(r.pass);
+  }
+}
+BENCHMARK(BM_QtgVgsCase)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

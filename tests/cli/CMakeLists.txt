@@ -381,3 +381,12 @@ caligo_cli_test(view_help 0 "--display.*--timeline.*--mode.*--offscreen.*--scrip
 caligo_cli_test(view_bad_script 2 "--script: /nonexistent\\.script: cannot read"
   view --script /nonexistent.script)
 caligo_cli_test(view_bad_window 2 "--window: must be WIDTHxHEIGHT" view --window big)
+
+# The Part 60 visual tests (docs/qtg.md): the VGS against its hand calculation and tolerances in
+# every mode, the layered fog's slant range, feature recognition at 5 sm and 1 sm, the side-view
+# report, bad input.
+foreach(case vgs layered features report errors)
+  add_test(NAME cli.qtg_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/qtg_session.py $<TARGET_FILE:caligo> ${case})
+endforeach()
+caligo_cli_test(qtg_help 0 "vgs.*features" qtg --help)
