@@ -2,6 +2,7 @@
 // display (emulator/qtg.hpp, docs/qtg.md).
 #include "qtg_command.hpp"
 
+#include <cstdio>
 #include <memory>
 
 #include "caligo/core/approach.hpp"
@@ -106,7 +107,7 @@ Json features_json(const std::vector<emulator::FeatureResult>& results) {
                      {"applicable", f.applicable},
                      {"eye_height_m", f.eye.up_m},
                      {"modes", modes},
-                     {"pass", f.pass}});
+                     {"pass", f.applicable ? Json(f.pass) : Json(nullptr)}});
     if (f.applicable) all = all && f.pass;
   }
   Json out;
@@ -210,7 +211,23 @@ void add_features(CLI::App& qtg) {
     Json out = features_json(results);
     out["visibility_m"] = setup.inputs.mor->value();
     out["conditions"] = conditions_json(setup);
-    print_result(out, args->json);
+    if (args->json) {
+      print_result(out, true);
+    } else {
+      // One row an item: its distance, seen or not in each mode.
+      std::printf("%-5s %10s  %-14s %-14s %-14s %s\n", "item", "distance", "raster", "calligraphic",
+                  "mixed", "result");
+      for (const emulator::FeatureResult& f : results) {
+        const auto cell = [&](std::size_t k) {
+          return !f.applicable ? "-" : (f.modes[k].seen ? "seen" : "NOT SEEN");
+        };
+        std::printf("%-5s %8.0f m  %-14s %-14s %-14s %s  %s\n", f.item.item.c_str(),
+                    f.item.distance_m, cell(0), cell(1), cell(2),
+                    !f.applicable ? "n/a" : (f.pass ? "pass" : "FAIL"), f.item.description.c_str());
+      }
+      std::printf("visibility %.0f m (MOR), RVR read %.0f m: %s\n", setup.inputs.mor->value(),
+                  setup.rvr_m, out["pass"].get<bool>() ? "pass" : "FAIL");
+    }
     if (!out["pass"].get<bool>()) throw CheckFailed();
   });
 }

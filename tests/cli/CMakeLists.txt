@@ -390,3 +390,6 @@ foreach(case vgs layered features report errors)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/qtg_session.py $<TARGET_FILE:caligo> ${case})
 endforeach()
 caligo_cli_test(qtg_help 0 "vgs.*features" qtg --help)
+# docs/aircraft-format.md's example is the default aircraft: the same segment.
+caligo_cli_test(qtg_aircraft_file 0 "\"vgs_near_m\": 114\\.47889"
+  qtg vgs --json --aircraft ${DATA}/aircraft_narrow_body.toml)
