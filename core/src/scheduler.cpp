@@ -103,7 +103,7 @@ struct KernelFrame {
   const float slope = (f.eye_column - layered_column(f, z)) / (std::fabs(dz) > 0.05f ? dz : 1.0f);
   const float mid = layered_sigma(f, 0.5f * (f.eye_height + z));
   const float mean = std::fabs(dz) > 0.05f ? slope : mid;
-  return (f.eye_height <= f.top) & (z <= f.top) ? f.fog_sigma : mean;
+  return ((f.eye_height <= f.top) & (z <= f.top)) ? f.fog_sigma : mean;
 }
 
 // Pass 1 over lights [begin, end) of one definition: beam, Allard, visibility, frusta. Plain
