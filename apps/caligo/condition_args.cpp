@@ -34,6 +34,16 @@ void ConditionArgs::add(CLI::App& cmd) {
   light.add(cmd, false, "", true);
   instrument.add(cmd);
   fog.add(cmd);
+  cmd.add_option("--visibility-mode", visibility_mode,
+                 "rvr: the setting is the RVR instrument's, each light alone; flight: what a pilot "
+                 "in flight sees, lights within --coalesce-arcmin of each other one point source "
+                 "(docs/rvr-model.md, Flight visibility)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"rvr", "flight"}));
+  cmd.add_option("--coalesce-arcmin", coalesce_arcmin,
+                 "flight visibility: the resolution element within which lights coalesce")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 60.0));
 }
 
 void FogArgs::add(CLI::App& cmd) {
@@ -112,6 +122,8 @@ ConditionInputs ConditionArgs::inputs(const Scene& loaded) const {
   in.instrument = instrument.options();
   in.runway = runway;
   in.fog = fog.shape();
+  in.visibility_mode = parse_visibility_mode(visibility_mode);
+  in.coalesce_arcmin = coalesce_arcmin;
   if (in.fog) {
     in.instrument_height = parse_option("--instrument-height", fog.instrument_height, parse_length);
   }
@@ -214,6 +226,11 @@ Json conditions_json(const PipelineSetup& p) {
                 {"heading_deg", p.eye.heading_deg},
                 {"pitch_deg", p.eye.pitch_deg}};
   if (c.sky) out["sky"] = sky_json(*c.sky);
+  out["visibility_mode"] = std::string(to_string(c.visibility_mode));
+  if (c.visibility_mode == VisibilityMode::flight) {
+    out["coalesce_arcmin"] = p.inputs.coalesce_arcmin;
+    out["coalesced_lights"] = c.coalesced_lights;
+  }
   if (c.fog) {
     out["fog"] = {{"top_m", c.fog->top.value()},
                   {"transition", std::string(to_string(c.fog->transition))},

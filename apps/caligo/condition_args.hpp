@@ -57,6 +57,8 @@ struct ConditionArgs {
   LightArgs light;  // --step (and --light as an override of the instrument's edge lights)
   InstrumentArgs instrument;
   FogArgs fog;
+  std::string visibility_mode = "rvr";
+  double coalesce_arcmin = kDefaultCoalesceArcmin;
 
   void add(CLI::App& cmd);
   [[nodiscard]] PipelineSetup resolve() const;

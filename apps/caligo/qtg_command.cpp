@@ -192,15 +192,22 @@ void add_features(CLI::App& qtg) {
       "fails");
   args->conditions.add(*cmd);
   cmd->add_option("--visibility", args->visibility,
-                  "the visibility the conditions recreate, as the meteorological optical range "
-                  "(m, km, ft, sm, nm); replaces --rvr")
+                  "the visibility the conditions recreate (m, km, ft, sm, nm; replaces --rvr): "
+                  "the meteorological optical range, or with --visibility-mode flight the flight "
+                  "visibility")
       ->capture_default_str();
   cmd->add_option("--display", args->display, "display file or 'default' (as emulate)")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
-    setup.inputs.mor = parse_option("--visibility", args->visibility, parse_length);
+    // As the MOR (the RVR instrument's view of it), or in flight mode as the flight visibility.
+    const Metres visibility = parse_option("--visibility", args->visibility, parse_length);
+    if (setup.inputs.visibility_mode == VisibilityMode::flight) {
+      setup.inputs.rvr = visibility;
+    } else {
+      setup.inputs.mor = visibility;
+    }
     setup.conditions = resolve_or_usage(setup.scene, *setup.threshold, setup.inputs);
     setup.rvr_m = setup.conditions.rvr.value();
     const raster::DisplayProfile display = display_from_option(args->display);
@@ -209,7 +216,7 @@ void add_features(CLI::App& qtg) {
     const std::vector<emulator::FeatureResult> results = emulator::run_features(
         *emu, setup.scene, setup.conditions, emulator::part60_feature_items());
     Json out = features_json(results);
-    out["visibility_m"] = setup.inputs.mor->value();
+    out["visibility_m"] = visibility.value();
     out["conditions"] = conditions_json(setup);
     if (args->json) {
       print_result(out, true);
@@ -225,8 +232,9 @@ void add_features(CLI::App& qtg) {
                     f.item.distance_m, cell(0), cell(1), cell(2),
                     !f.applicable ? "n/a" : (f.pass ? "pass" : "FAIL"), f.item.description.c_str());
       }
-      std::printf("visibility %.0f m (MOR), RVR read %.0f m: %s\n", setup.inputs.mor->value(),
-                  setup.rvr_m, out["pass"].get<bool>() ? "pass" : "FAIL");
+      std::printf("visibility %.0f m (%s), RVR read %.0f m: %s\n", visibility.value(),
+                  setup.inputs.mor ? "MOR" : "flight visibility", setup.rvr_m,
+                  out["pass"].get<bool>() ? "pass" : "FAIL");
     }
     if (!out["pass"].get<bool>()) throw CheckFailed();
   });

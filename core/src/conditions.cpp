@@ -21,7 +21,30 @@ FrameConditions Conditions::frame(const EyePoint& eye, const LightStepTable& tab
   f.time_s = time_s;
   f.fog = fog;
   f.fog_ground_up_m = ground_up_m;
+  f.coalesce_rad = coalesce_rad;
   return f;
+}
+
+std::string_view to_string(VisibilityMode m) {
+  return m == VisibilityMode::rvr ? "rvr" : "flight";
+}
+
+VisibilityMode parse_visibility_mode(std::string_view text) {
+  if (text == "rvr") return VisibilityMode::rvr;
+  if (text == "flight") return VisibilityMode::flight;
+  throw std::invalid_argument("visibility mode must be rvr or flight, not '" + std::string(text) +
+                              "'");
+}
+
+double coalesced_lights(Metres distance, double element_rad, Metres spacing,
+                        double glide_path_deg) {
+  const double d = distance.value(), s = spacing.value();
+  if (!(d > 0.0) || !(s > 0.0) || !(element_rad >= 0.0) || !std::isfinite(d) || !std::isfinite(s) ||
+      !std::isfinite(element_rad) || !(glide_path_deg > 0.0) || !(glide_path_deg < 90.0)) {
+    throw std::invalid_argument(
+        "coalesced lights: distance, spacing > 0, element >= 0, 0 < γ < 90");
+  }
+  return std::max(1.0, element_rad * d / (std::tan(glide_path_deg * kPi / 180.0) * s));
 }
 
 namespace {
@@ -96,6 +119,11 @@ Conditions resolve_homogeneous(const Scene& scene, const ThresholdModel& thresho
   }
   // The instrument sees the edge lights at their circuit's step.
   c.instrument_intensity = intensity_at_step(rating, in.light_steps.of(circuit), in.step_table);
+  if (in.mor && in.visibility_mode == VisibilityMode::flight) {
+    throw std::invalid_argument(
+        "flight visibility is given as the visibility itself, not as a meteorological optical "
+        "range");
+  }
   if (in.mor) {
     // Forward: the instrument's reading in this atmosphere is the RVR; the setting's two
     // extinctions are those that reading would ask for.
@@ -119,6 +147,20 @@ Conditions resolve_homogeneous(const Scene& scene, const ThresholdModel& thresho
     return c;
   }
   c.rvr = in.rvr;
+  if (in.visibility_mode == VisibilityMode::flight) {
+    // The instrument's row as a pilot at V sees it: N lights in one point source.
+    if (!std::isfinite(in.coalesce_arcmin) || !(in.coalesce_arcmin > 0.0) ||
+        in.coalesce_arcmin > 60.0) {
+      throw std::invalid_argument("the coalescing angle must lie in 0..60 arcmin");
+    }
+    c.visibility_mode = VisibilityMode::flight;
+    c.coalesce_rad = in.coalesce_arcmin / 60.0 * kPi / 180.0;
+    c.coalesced_lights = coalesced_lights(in.rvr, c.coalesce_rad);
+    c.extinction =
+        extinction_for_rvr(in.rvr, c.background, c.instrument_intensity * c.coalesced_lights,
+                           threshold, in.instrument);
+    return c;
+  }
   c.extinction =
       extinction_for_rvr(in.rvr, c.background, c.instrument_intensity, threshold, in.instrument);
   return c;

@@ -19,6 +19,9 @@ namespace {
 
 constexpr double kDeg = kPi / 180.0;
 constexpr int kMaxChannels = 16;
+// Lights that coalesce are evaluated down to this fraction of the cull ratio: a group of up to
+// a thousand such lights could reach it together.
+constexpr double kCoalesceFloor = 1e-3;
 
 // e^x for x <= 0 in single precision, written so that the compiler can vectorise the loop that
 // calls it: x = n ln 2 + r with |r| <= ln2/2 (Cody-Waite split of ln 2), e^r by its Taylor
@@ -345,6 +348,76 @@ Kernel kernel_for(int channels, bool layered) {
 
 }  // namespace
 
+namespace {
+
+// Single-linkage groups of the lights within `angle_rad` of each other on the channel (a grid of
+// cells that size, each light tested against the lights of its own and the eight cells around
+// it), then the lights kept whose group's summed V reaches `cull`; `out`'s visible count and
+// farthest ranges by the groups' V. Deterministic: the groups do not depend on the order, and
+// each group's sum runs in list order.
+void coalesce_lights(std::vector<ScheduledLight>& lights, const Channel& ch, double angle_rad,
+                     float cull, FrameSchedule& out) {
+  const std::size_t n = lights.size();
+  if (n == 0) return;
+  const double focal_px = 0.5 * ch.width_px / std::tan(ch.horizontal_fov_deg * kDeg / 2.0);
+  const double cell = std::max(angle_rad * focal_px, 1e-6);
+  const auto cell_of = [&](const ScheduledLight& l) {
+    const auto cx = static_cast<std::int64_t>(std::floor(l.screen_x_px / cell));
+    const auto cy = static_cast<std::int64_t>(std::floor(l.screen_y_px / cell));
+    return std::pair<std::int64_t, std::int64_t>(cx, cy);
+  };
+  std::vector<std::uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::vector<std::pair<std::int64_t, std::int64_t>> cells(n);
+  for (std::size_t i = 0; i < n; ++i) cells[i] = cell_of(lights[i]);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return cells[a] != cells[b] ? cells[a] < cells[b] : a < b;
+  });
+  std::vector<std::uint32_t> parent(n);
+  std::iota(parent.begin(), parent.end(), 0u);
+  const auto root = [&](std::uint32_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  const double r2 = cell * cell;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto [cx, cy] = cells[i];
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const std::pair<std::int64_t, std::int64_t> key{cx + dx, cy + dy};
+        auto it = std::lower_bound(order.begin(), order.end(), key,
+                                   [&](std::uint32_t a, const auto& k) { return cells[a] < k; });
+        for (; it != order.end() && cells[*it] == key; ++it) {
+          const std::uint32_t j = *it;
+          if (j == i) continue;
+          const double ex = lights[i].screen_x_px - lights[j].screen_x_px;
+          const double ey = lights[i].screen_y_px - lights[j].screen_y_px;
+          if (ex * ex + ey * ey > r2) continue;
+          const std::uint32_t a = root(static_cast<std::uint32_t>(i)), b = root(j);
+          if (a != b) parent[std::max(a, b)] = std::min(a, b);
+        }
+      }
+    }
+  }
+  std::vector<float> sum(n, 0.0f);
+  for (std::size_t i = 0; i < n; ++i)
+    sum[root(static_cast<std::uint32_t>(i))] += lights[i].visibility_ratio;
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float group = sum[root(static_cast<std::uint32_t>(i))];
+    if (group < cull) continue;
+    if (group >= 1.0f) {
+      ++out.counts.visible;
+      double& far = out.farthest_visible_m[static_cast<int>(lights[i].kind)];
+      far = std::max(far, static_cast<double>(lights[i].range_m));
+    }
+    lights[kept++] = lights[i];
+  }
+  lights.resize(kept);
+}
+
+}  // namespace
+
 double FrameConditions::optical_depth(double from_up_m, double to_up_m, double range_m) const {
   if (!fog) return sigma.value() * range_m;
   return fog->optical_depth(Metres(from_up_m - fog_ground_up_m), Metres(to_up_m - fog_ground_up_m),
@@ -481,7 +554,8 @@ double LightpointScheduler::read_all_light_arrays() const {
 }
 
 double LightpointScheduler::cull_radius_m(const FrameConditions& f) const {
-  const Lux cull_threshold = f.threshold * options_.cull_visibility_ratio;
+  const Lux cull_threshold =
+      f.threshold * options_.cull_visibility_ratio * (f.coalesce_rad > 0.0 ? kCoalesceFloor : 1.0);
   double radius = 0.0;
   for (const LightDefinition& d : definitions_) {
     const Candela i = intensity_at_step(d.intensity, f.light_steps.of(d.step_group), f.step_table);
@@ -507,6 +581,10 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
       throw std::invalid_argument("schedule: the fog's ground height must be finite");
     }
   }
+  if (!std::isfinite(f.coalesce_rad) || f.coalesce_rad < 0.0 || f.coalesce_rad > 0.1) {
+    throw std::invalid_argument("schedule: the coalescing angle must lie in 0..0.1 rad");
+  }
+  const bool coalesce = f.coalesce_rad > 0.0;
   if (!std::isfinite(f.threshold.value()) || !(f.threshold.value() > 0.0)) {
     throw std::invalid_argument("schedule: threshold illuminance must be finite and > 0");
   }
@@ -577,12 +655,13 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
 
   const KernelArrays arrays{x_.data(),  y_.data(),  z_.data(),  fx_.data(), fy_.data(), fz_.data(),
                             rx_.data(), ry_.data(), ux_.data(), uy_.data(), uz_.data()};
-  KernelFrame kf{f.eye.east_m,
-                 f.eye.north_m,
-                 f.eye.up_m,
-                 static_cast<float>(f.sigma.value()),
-                 static_cast<float>(1.0 / f.threshold.value()),
-                 static_cast<float>(options_.cull_visibility_ratio)};
+  KernelFrame kf{
+      f.eye.east_m,
+      f.eye.north_m,
+      f.eye.up_m,
+      static_cast<float>(f.sigma.value()),
+      static_cast<float>(1.0 / f.threshold.value()),
+      static_cast<float>(options_.cull_visibility_ratio * (coalesce ? kCoalesceFloor : 1.0))};
   if (f.fog) {
     const FogProfile& fog = *f.fog;
     kf.fog_ground = static_cast<float>(f.fog_ground_up_m);
@@ -608,7 +687,7 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
   };
   // With one thread and one channel the calligraphic candidates are gathered as the lights are
   // made, saving a pass over the list.
-  const bool gather_candidates = channels_.size() == 1 && channels_[0].calligraphic;
+  const bool gather_candidates = channels_.size() == 1 && channels_[0].calligraphic && !coalesce;
   std::vector<float> half_width, half_height;  // pixels, per channel
   for (const Channel& c : channels_) {
     half_width.push_back(0.5f * static_cast<float>(c.width_px));
@@ -731,6 +810,15 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
   } else {
     for (const Part& part : parts) {
       for (const ScheduledLight& l : part.lights) out.channels[l.channel].raster.push_back(l);
+    }
+  }
+  if (coalesce) {
+    // The lights were evaluated below the cull; their groups decide, and the counts follow.
+    out.counts.visible = 0;
+    out.farthest_visible_m.fill(0.0);
+    for (std::size_t c = 0; c < channels_.size(); ++c) {
+      coalesce_lights(out.channels[c].raster, channels_[c], f.coalesce_rad,
+                      static_cast<float>(options_.cull_visibility_ratio), out);
     }
   }
   for (std::size_t c = 0; c < channels_.size(); ++c) {

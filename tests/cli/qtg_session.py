@@ -86,6 +86,21 @@ elif case == "features":
         for mode, m in by_item[far_item]["modes"].items():
             check(not m["seen"], f"1 sm {far_item} from {by_item[far_item]['distance_m']:.0f} m, "
                   f"{mode}: not seen")
+    # The paper's lesson: with the visibility as the RVR instrument treats it, the threshold and
+    # TDZ lights still show from 2 sm at 1 sm visibility; as flight visibility they do not, and
+    # at 5 sm every item still passes.
+    check(all(m["seen"] for m in by_item["2.e"]["modes"].values()),
+          "1 sm as MOR: 2.e from 2 sm still seen (bright lights past the visibility)")
+    flight = run_json("qtg", "features", "--visibility", "5sm", "--visibility-mode", "flight")
+    check(flight["pass"], "5 sm flight visibility: every item passes")
+    check(abs(flight["conditions"]["coalesced_lights"] - 1.4887713) < 1e-6,
+          f"5 sm: {flight['conditions']['coalesced_lights']:.4f} edge lights in one point source")
+    low_flight = run_json("qtg", "features", "--visibility", "1sm", "--visibility-mode", "flight",
+                          code=1)
+    for item in low_flight["items"]:
+        if item["applicable"]:
+            check(not any(m["seen"] for m in item["modes"].values()),
+                  f"1 sm flight visibility: {item['item']} from {item['distance_m']:.0f} m not seen")
 elif case == "report":
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "vgs.html")

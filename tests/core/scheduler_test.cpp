@@ -259,6 +259,109 @@ TEST(Scheduler, AboveTheLayerTheCullRadiusFollowsTheClearAir) {
   EXPECT_GT(layered, 5.0 * homogeneous);
 }
 
+// Flight visibility: rows of five lights 1 m apart across the line of sight at 0.5 to 8 km, in
+// clear air with E_t = 1e-4 lx and 1000 cd lights, so that a light alone has V = 1e7 / D² (40 at
+// 500 m, 0.625 at 4 km, 0.156 at 8 km). Within 2 arcmin (the rows beyond 1.72 km) the five are one
+// point source of 5 V: the row at 4 km (3.1) is seen, the one at 8 km (0.78) is not; nearer rows
+// are judged light by light. Each light keeps its own illuminance.
+TEST(Scheduler, LightsWithinOneResolutionElementAreOnePointSource) {
+  Scene s;
+  LightDefinition d;
+  d.name = "row";
+  d.intensity = Candela(1000.0);
+  d.beam.omnidirectional = true;
+  s.definitions.push_back(d);
+  const double distances[] = {500.0, 1000.0, 2000.0, 4000.0, 8000.0};
+  for (int r = 0; r < 5; ++r) {
+    const double bearing = (r - 2) * 6.0 * kDeg;  // each row at its own bearing
+    for (int k = 0; k < 5; ++k) {
+      LightPoint p;
+      const double across = (k - 2) * 1.0;
+      p.east_m = distances[r] * std::sin(bearing) + across * std::cos(bearing);
+      p.north_m = distances[r] * std::cos(bearing) - across * std::sin(bearing);
+      p.id = static_cast<std::uint32_t>(s.lights.size());
+      s.lights.push_back(p);
+    }
+  }
+  FrameConditions f;
+  f.sigma = PerMetre(0.0);
+  f.threshold = Lux(1e-4);
+  f.eye = EyePoint{0.0, 0.0, 0.0, 0.0, 0.0};
+  const LightpointScheduler scheduler(s, side_by_side_channels(1));
+  const auto visible_rows = [&](const FrameSchedule& fs) {
+    std::map<int, int> rows;  // row -> lights drawn
+    for (const ScheduledLight& l : fs.channels[0].raster) ++rows[static_cast<int>(l.id / 5)];
+    for (const ScheduledLight& l : fs.channels[0].calligraphic) ++rows[static_cast<int>(l.id / 5)];
+    return rows;
+  };
+  // Each light alone: the rows at 0.5, 1 and 2 km.
+  const FrameSchedule alone = scheduler.schedule(f);
+  EXPECT_EQ(visible_rows(alone), (std::map<int, int>{{0, 5}, {1, 5}, {2, 5}}));
+  EXPECT_EQ(alone.counts.visible, 15);
+  // Coalescing within 2 arcmin: the row at 4 km joins them.
+  f.coalesce_rad = 2.0 / 60.0 * kDeg;
+  const FrameSchedule joined = scheduler.schedule(f);
+  EXPECT_EQ(visible_rows(joined), (std::map<int, int>{{0, 5}, {1, 5}, {2, 5}, {3, 5}}));
+  EXPECT_EQ(joined.counts.visible, 20);
+  EXPECT_NEAR(joined.farthest_visible_m[static_cast<int>(LightKind::other)], 4000.0, 1.0);
+  for (const auto* list : {&joined.channels[0].raster, &joined.channels[0].calligraphic}) {
+    for (const ScheduledLight& l : *list) {
+      const LightPoint& p = s.lights[l.id];
+      const double range = std::hypot(p.east_m, p.north_m);
+      EXPECT_NEAR(l.illuminance_lx / (1000.0 / (range * range)), 1.0, 1e-5);  // its own
+    }
+  }
+  // A wider element (5 arcmin) joins the rows at 1 km too, and the row at 8 km stays below.
+  f.coalesce_rad = 5.0 / 60.0 * kDeg;
+  EXPECT_EQ(scheduler.schedule(f).counts.visible, 20);
+  // Bit-identical whatever the thread count.
+  SchedulerOptions four;
+  four.threads = 4;
+  const LightpointScheduler threaded(s, side_by_side_channels(1), four);
+  f.coalesce_rad = 2.0 / 60.0 * kDeg;
+  const FrameSchedule t = threaded.schedule(f);
+  ASSERT_EQ(t.channels[0].raster.size(), joined.channels[0].raster.size());
+  for (std::size_t k = 0; k < t.channels[0].raster.size(); ++k) {
+    EXPECT_EQ(std::memcmp(&t.channels[0].raster[k], &joined.channels[0].raster[k],
+                          sizeof(ScheduledLight)),
+              0);
+  }
+}
+
+// The setting in flight mode: the instrument's row seen from V on a 3° approach holds
+// N = ε V / (tan 3° · 60 m) lights in one point source (at least one), and σ puts N edge lights
+// at threshold at V (or Koschmieder's 3/V, whichever is larger): the same as the RVR setting
+// within the RVR's range, a thicker atmosphere beyond it.
+TEST(Scheduler, FlightVisibilitySetsTheAtmosphereForTheCoalescedRow) {
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  const double eps = 2.0 / 60.0 * kDeg;
+  for (const double v : {365.76, 1609.344, 4828.032, 8046.72}) {
+    ConditionInputs in;
+    in.rvr = Metres(v);
+    const Conditions rvr_mode = resolve_conditions(scene, icao, in);
+    in.visibility_mode = VisibilityMode::flight;
+    const Conditions flight = resolve_conditions(scene, icao, in);
+    const double n = std::max(1.0, eps * v / (std::tan(3.0 * kDeg) * 60.0));
+    EXPECT_NEAR(flight.coalesced_lights, n, 1e-12);
+    const double et = flight.extinction.threshold.value();
+    const double sigma = std::max(-std::log(0.05) / v, -std::log(v * v * et / (10000.0 * n)) / v);
+    EXPECT_NEAR(flight.extinction.sigma.value() / sigma, 1.0, 1e-9) << v << " m";
+    EXPECT_NEAR(flight.coalesce_rad, eps, 1e-15);
+    EXPECT_EQ(flight.frame(EyePoint{}).coalesce_rad, flight.coalesce_rad);
+    EXPECT_EQ(rvr_mode.frame(EyePoint{}).coalesce_rad, 0.0);
+    if (n == 1.0) {
+      EXPECT_DOUBLE_EQ(flight.extinction.sigma.value(), rvr_mode.extinction.sigma.value());
+    } else {
+      EXPECT_GT(flight.extinction.sigma.value(), rvr_mode.extinction.sigma.value());
+    }
+  }
+  ConditionInputs bad;
+  bad.visibility_mode = VisibilityMode::flight;
+  bad.mor = Metres(1000.0);
+  EXPECT_THROW((void)resolve_conditions(scene, icao, bad), std::invalid_argument);
+}
+
 Scene one_light(double axis_azimuth_deg) {
   Scene s;
   LightDefinition d;

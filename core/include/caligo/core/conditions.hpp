@@ -21,6 +21,25 @@ struct FogError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// What the visibility setting means (docs/rvr-model.md, "Flight visibility"). rvr: the RVR
+// instrument's reading on the runway, each light on its own. flight: what a pilot in flight sees
+// — lights within one resolution element of each other are one point source of their summed
+// intensity, and the setting V puts the instrument's row of lights, as it coalesces seen from V
+// on the 3° approach, at threshold at V.
+enum class VisibilityMode { rvr, flight };
+std::string_view to_string(VisibilityMode m);
+VisibilityMode parse_visibility_mode(std::string_view text);  // std::invalid_argument
+
+// The resolution element of flight visibility: 2 arcmin, the default display's pixel (60° over
+// 1920 px: 1.875') rounded up, and the order of the eye's acuity at night.
+inline constexpr double kDefaultCoalesceArcmin = 2.0;
+
+// How many lights of a row `spacing` apart along the line of approach fall within one
+// resolution element `element_rad`, seen from `distance` on a glide path of `glide_path_deg`
+// (adjacent lights differ in depression by about tan γ · spacing / distance); at least 1.
+double coalesced_lights(Metres distance, double element_rad, Metres spacing = kEdgeLightSpacing,
+                        double glide_path_deg = 3.0);
+
 struct ConditionInputs {
   Metres rvr = feet(1200.0);
   // The atmosphere given by its meteorological optical range instead (a host's "visibility"):
@@ -40,6 +59,9 @@ struct ConditionInputs {
   // (fog_for_instrument). None: one σ everywhere.
   std::optional<FogProfile> fog;
   Metres instrument_height{2.5};  // above the runway
+  // rvr: `rvr` (or `mor`) as now. flight: `rvr` is the flight visibility (`mor` is refused).
+  VisibilityMode visibility_mode = VisibilityMode::rvr;
+  double coalesce_arcmin = kDefaultCoalesceArcmin;  // flight: the resolution element
 };
 
 struct Conditions {
@@ -55,6 +77,9 @@ struct Conditions {
   // extinction's σ everywhere.
   std::optional<FogProfile> fog;
   double ground_up_m = 0.0;
+  VisibilityMode visibility_mode = VisibilityMode::rvr;
+  double coalesce_rad = 0.0;      // flight: the resolution element; rvr: 0 (each light alone)
+  double coalesced_lights = 1.0;  // flight: the instrument's lights one point source holds at V
 
   // The horizontal illuminance on the ground: the sky's, or without a sky the overcast horizon's
   // that shows `background` (E = 7πB / 3).

@@ -1,6 +1,9 @@
 // The common lightpoint scheduler: for every light, every frame, its physical visibility and the
 // display path that draws it.
 //
+// With FrameConditions::coalesce_rad, lights of a channel within that angle of each other are
+// joined (single linkage) and a light is drawn, and counted visible, by its group's summed V.
+//
 // Per frame: cull by range (a uniform grid over the scene, so the cost follows the lights within
 // reach, not the size of the database), by beam (seen from behind, nothing) and by frustum; then
 // for each light the intensity toward the eye from its beam, E = I exp(-sigma R) / R² (Allard),
@@ -39,6 +42,11 @@ struct FrameConditions {
   // are then seen through the optical depth along each line of sight; none: `sigma` everywhere.
   std::optional<FogProfile> fog;
   double fog_ground_up_m = 0.0;
+  // Flight visibility (docs/scheduler.md, "Lights that coalesce"): lights of a channel that fall
+  // within this angle of each other (radians; 0: each light alone) are one point source of
+  // their summed illuminance for the cull and the counts, as a pilot in flight sees a row of
+  // distant lights as one; each keeps its own intensity and illuminance.
+  double coalesce_rad = 0.0;
 
   // The optical depth along the straight line between two points at heights `from_up_m` and
   // `to_up_m` (world up), `range_m` apart: sigma × range, or the fog profile's closed form.
