@@ -2,6 +2,7 @@ add_library(caligo_emulator
   src/display_emulation.cpp
   src/emulator.cpp
   src/qtg.cpp
+  src/qtg_matrix.cpp
   src/report.cpp
   src/verifier.cpp
 )

@@ -2,11 +2,17 @@
 // display (emulator/qtg.hpp, docs/qtg.md).
 #include "qtg_command.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cstdio>
+#include <fstream>
+#include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "caligo/core/approach.hpp"
 #include "caligo/emulator/qtg.hpp"
+#include "caligo/emulator/qtg_matrix.hpp"
 #include "caligo/raster/display.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
@@ -116,10 +122,157 @@ Json features_json(const std::vector<emulator::FeatureResult>& results) {
   return out;
 }
 
+// One VGS case: its JSON (without the per-light list when `lights` is false) and the report.
+struct CaseResult {
+  Json json;
+  bool pass = false;
+};
+
+CaseResult vgs_case(const ConditionArgs& conditions, const std::string& aircraft_option,
+                    const std::string& height_option, const std::string& display_option,
+                    const std::string& report, bool lights) {
+  PipelineSetup setup = conditions.resolve();
+  const AircraftGeometry aircraft = aircraft_from_option(aircraft_option);
+  const Metres height = parse_option("--height", height_option, parse_length);
+  ApproachPosition position;
+  try {
+    position = approach_position(setup.scene.runway_ends.at(setup.conditions.runway_end), aircraft,
+                                 height);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--height: ") + e.what());
+  }
+  const raster::DisplayProfile display = display_from_option(display_option);
+  const Channel channel =
+      emulator::cockpit_channel(raster::display_channels(display, 1).front(), aircraft);
+  const auto emu = emulator_on(setup, display_option, channel);
+  const emulator::VgsResult r =
+      emulator::run_vgs(*emu, setup.scene, setup.conditions, position, setup.inputs.instrument);
+  Json out = vgs_json(r);
+  if (!lights) out.erase("lights");
+  out["aircraft"] = aircraft.name;
+  setup.eye = position.eye;
+  if (!report.empty()) {
+    write_text(report, emulator::vgs_report_html(r, "caligo qtg vgs: " + aircraft.name),
+               "--report");
+    out["report"] = report;
+  }
+  out["conditions"] = conditions_json(setup);
+  return {out, r.pass};
+}
+
+// One feature-recognition case, and its results for the text table.
+CaseResult features_case(const ConditionArgs& conditions, const std::string& visibility_option,
+                         const std::string& display_option,
+                         std::vector<emulator::FeatureResult>* results_out = nullptr) {
+  PipelineSetup setup = conditions.resolve();
+  // As the MOR (the RVR instrument's view of it), or in flight mode as the flight visibility.
+  const Metres visibility = parse_option("--visibility", visibility_option, parse_length);
+  if (setup.inputs.visibility_mode == VisibilityMode::flight) {
+    setup.inputs.rvr = visibility;
+  } else {
+    setup.inputs.mor = visibility;
+  }
+  setup.conditions = resolve_or_usage(setup.scene, *setup.threshold, setup.inputs);
+  setup.rvr_m = setup.conditions.rvr.value();
+  const raster::DisplayProfile display = display_from_option(display_option);
+  const auto emu = emulator_on(setup, display_option, raster::display_channels(display, 1).front());
+  std::vector<emulator::FeatureResult> results =
+      emulator::run_features(*emu, setup.scene, setup.conditions, emulator::part60_feature_items());
+  Json out = features_json(results);
+  out["visibility_m"] = visibility.value();
+  out["visibility_as"] = setup.inputs.mor ? "mor" : "flight";
+  out["conditions"] = conditions_json(setup);
+  const bool pass = out["pass"].get<bool>();
+  if (results_out != nullptr) *results_out = std::move(results);
+  return {out, pass};
+}
+
+// --matrix, --shard, --out: the matrix's cases of this shard as JSON lines (docs/qtg.md).
+struct MatrixArgs {
+  std::string matrix, shard = "1/1", out;
+  void add(CLI::App& cmd) {
+    cmd.add_option("--matrix", matrix,
+                   "run a test matrix (TOML, docs/qtg.md): one JSON line per case; the axes "
+                   "replace --scene, --display, --rvr/--visibility, --background/--time, --height "
+                   "and --visibility-mode");
+    cmd.add_option("--shard", shard, "with --matrix: run shard I of N (I/N, 1-based)")
+        ->capture_default_str();
+    cmd.add_option("--out", out, "with --matrix: write the JSON lines here (default: stdout)");
+  }
+};
+
+// Runs `run(case, conditions)` for this shard's cases; exit 1 when a case failed.
+template <class Run>
+void run_matrix(const MatrixArgs& m, const std::string& test, const ConditionArgs& base,
+                Run&& run) {
+  emulator::QtgMatrix matrix;
+  try {
+    matrix = emulator::load_qtg_matrix(m.matrix);
+  } catch (const emulator::QtgMatrixError& e) {
+    throw UsageError(std::string("--matrix: ") + e.what());
+  }
+  if (matrix.test != test) {
+    throw UsageError("--matrix: " + m.matrix + " is a '" + matrix.test + "' matrix; run it with " +
+                     "caligo qtg " + matrix.test);
+  }
+  emulator::Shard shard;
+  try {
+    shard = emulator::parse_shard(m.shard);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--shard: ") + e.what());
+  }
+  std::ofstream file;
+  if (!m.out.empty()) {
+    file.open(m.out, std::ios::binary | std::ios::trunc);
+    if (!file) throw UsageError("--out: cannot write " + m.out);
+  }
+  std::ostream& lines = m.out.empty() ? std::cout : file;
+  char fingerprint[17];
+  std::snprintf(fingerprint, sizeof fingerprint, "%016llx",
+                static_cast<unsigned long long>(matrix.fingerprint));
+  const std::vector<std::size_t> cases = emulator::shard_cases(matrix.size(), shard);
+  bool all = true;
+  std::size_t done = 0;
+  for (const std::size_t k : cases) {
+    const emulator::QtgCase c = matrix.at(k);
+    ConditionArgs a = base;
+    a.scene = c.scene_file;
+    a.background = c.background;
+    a.sky.time = c.time;
+    a.visibility_mode = c.visibility_mode;
+    Json parameters = {{"scene", c.scene},
+                       {"display", c.display},
+                       {test == "vgs" ? "rvr" : "visibility", c.setting},
+                       {"visibility_mode", c.visibility_mode}};
+    if (!c.background.empty()) parameters["background"] = c.background;
+    if (!c.time.empty()) parameters["time"] = c.time;
+    if (test == "vgs") parameters["height"] = c.height;
+    CaseResult r;
+    try {
+      r = run(c, a);
+    } catch (const UsageError& e) {
+      throw UsageError("--matrix: case " + std::to_string(k) + " (" + parameters.dump() +
+                       "): " + e.what());
+    }
+    all = all && r.pass;
+    Json line = {{"case", k},     {"cases", matrix.size()},   {"matrix", fingerprint},
+                 {"test", test},  {"parameters", parameters}, {"result", r.json},
+                 {"pass", r.pass}};
+    lines << line.dump() << '\n';
+    lines.flush();
+    std::fprintf(stderr, "caligo qtg %s: case %zu of %zu (%zu/%zu of shard %zu/%zu): %s\n",
+                 test.c_str(), k + 1, matrix.size(), ++done, cases.size(), shard.index, shard.count,
+                 r.pass ? "pass" : "FAIL");
+  }
+  if (!lines) throw UsageError("--out: writing " + (m.out.empty() ? "stdout" : m.out) + " failed");
+  if (!all) throw CheckFailed();
+}
+
 void add_vgs(CLI::App& qtg) {
   struct Args {
     ConditionArgs conditions;
     std::string aircraft, height = "100ft", display = "default", report;
+    MatrixArgs matrix;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -139,38 +292,25 @@ void add_vgs(CLI::App& qtg) {
   cmd->add_option("--report", args->report,
                   "write the side view (eye, cut-off line, glide slope, segment, lights seen) as "
                   "a self-contained HTML page");
+  args->matrix.add(*cmd);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
-    PipelineSetup setup = args->conditions.resolve();
-    const AircraftGeometry aircraft = aircraft_from_option(args->aircraft);
-    const Metres height = parse_option("--height", args->height, parse_length);
-    ApproachPosition position;
-    try {
-      position = approach_position(setup.scene.runway_ends.at(setup.conditions.runway_end),
-                                   aircraft, height);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--height: ") + e.what());
+    if (!args->matrix.matrix.empty()) {
+      if (!args->report.empty()) throw UsageError("--report: with --matrix use caligo qtg merge");
+      run_matrix(args->matrix, "vgs", args->conditions,
+                 [&](const emulator::QtgCase& c, ConditionArgs& a) {
+                   a.rvr = c.setting;
+                   return vgs_case(a, args->aircraft, c.height, c.display_file, "", false);
+                 });
+      return;
     }
-    const raster::DisplayProfile display = display_from_option(args->display);
-    const Channel channel =
-        emulator::cockpit_channel(raster::display_channels(display, 1).front(), aircraft);
-    const auto emu = emulator_on(setup, args->display, channel);
-    const emulator::VgsResult r =
-        emulator::run_vgs(*emu, setup.scene, setup.conditions, position, setup.inputs.instrument);
-    Json out = vgs_json(r);
-    out["aircraft"] = aircraft.name;
-    setup.eye = position.eye;
-    if (!args->report.empty()) {
-      write_text(args->report, emulator::vgs_report_html(r, "caligo qtg vgs: " + aircraft.name),
-                 "--report");
-      out["report"] = args->report;
-    }
-    out["conditions"] = conditions_json(setup);
+    const CaseResult r =
+        vgs_case(args->conditions, args->aircraft, args->height, args->display, args->report, true);
     if (args->json) {
-      print_result(out, true);
+      print_result(r.json, true);
     } else {
       // The table a QTG page shows; every value in the JSON.
-      Json brief = out;
+      Json brief = r.json;
       brief.erase("lights");
       print_result(brief, false);
     }
@@ -182,6 +322,7 @@ void add_features(CLI::App& qtg) {
   struct Args {
     ConditionArgs conditions;
     std::string visibility = "5sm", display = "default";
+    MatrixArgs matrix;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -198,28 +339,20 @@ void add_features(CLI::App& qtg) {
       ->capture_default_str();
   cmd->add_option("--display", args->display, "display file or 'default' (as emulate)")
       ->capture_default_str();
+  args->matrix.add(*cmd);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
-    PipelineSetup setup = args->conditions.resolve();
-    // As the MOR (the RVR instrument's view of it), or in flight mode as the flight visibility.
-    const Metres visibility = parse_option("--visibility", args->visibility, parse_length);
-    if (setup.inputs.visibility_mode == VisibilityMode::flight) {
-      setup.inputs.rvr = visibility;
-    } else {
-      setup.inputs.mor = visibility;
+    if (!args->matrix.matrix.empty()) {
+      run_matrix(args->matrix, "features", args->conditions,
+                 [&](const emulator::QtgCase& c, ConditionArgs& a) {
+                   return features_case(a, c.setting, c.display_file);
+                 });
+      return;
     }
-    setup.conditions = resolve_or_usage(setup.scene, *setup.threshold, setup.inputs);
-    setup.rvr_m = setup.conditions.rvr.value();
-    const raster::DisplayProfile display = display_from_option(args->display);
-    const auto emu =
-        emulator_on(setup, args->display, raster::display_channels(display, 1).front());
-    const std::vector<emulator::FeatureResult> results = emulator::run_features(
-        *emu, setup.scene, setup.conditions, emulator::part60_feature_items());
-    Json out = features_json(results);
-    out["visibility_m"] = visibility.value();
-    out["conditions"] = conditions_json(setup);
+    std::vector<emulator::FeatureResult> results;
+    const CaseResult r = features_case(args->conditions, args->visibility, args->display, &results);
     if (args->json) {
-      print_result(out, true);
+      print_result(r.json, true);
     } else {
       // One row an item: its distance, seen or not in each mode.
       std::printf("%-5s %10s  %-14s %-14s %-14s %s\n", "item", "distance", "raster", "calligraphic",
@@ -232,11 +365,184 @@ void add_features(CLI::App& qtg) {
                     f.item.distance_m, cell(0), cell(1), cell(2),
                     !f.applicable ? "n/a" : (f.pass ? "pass" : "FAIL"), f.item.description.c_str());
       }
-      std::printf("visibility %.0f m (%s), RVR read %.0f m: %s\n", visibility.value(),
-                  setup.inputs.mor ? "MOR" : "flight visibility", setup.rvr_m,
-                  out["pass"].get<bool>() ? "pass" : "FAIL");
+      std::printf("visibility %.0f m (%s), RVR read %.0f m: %s\n",
+                  r.json["visibility_m"].get<double>(),
+                  r.json["visibility_as"] == "mor" ? "MOR" : "flight visibility",
+                  r.json["conditions"]["rvr_m"].get<double>(), r.pass ? "pass" : "FAIL");
     }
-    if (!out["pass"].get<bool>()) throw CheckFailed();
+    if (!r.pass) throw CheckFailed();
+  });
+}
+
+// The lines of the shards, checked: one matrix, every case once.
+std::vector<Json> read_shards(const std::vector<std::string>& files) {
+  std::vector<Json> lines;
+  for (const std::string& path : files) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw UsageError("merge: cannot read " + path);
+    std::string text;
+    for (int n = 1; std::getline(in, text); ++n) {
+      if (text.empty()) continue;
+      const std::string where = path + ":" + std::to_string(n);
+      Json j;
+      try {
+        j = Json::parse(text);
+      } catch (const Json::parse_error& e) {
+        throw UsageError("merge: " + where + ": not a JSON line (" + e.what() + ")");
+      }
+      for (const char* key : {"case", "cases", "matrix", "test", "parameters", "result", "pass"}) {
+        if (!j.is_object() || !j.contains(key)) {
+          throw UsageError("merge: " + where + ": not a caligo qtg line (no '" + key + "')");
+        }
+      }
+      if (!j["case"].is_number_unsigned() || !j["cases"].is_number_unsigned() ||
+          !j["matrix"].is_string() || !j["pass"].is_boolean() || !j["test"].is_string()) {
+        throw UsageError("merge: " + where + ": a key of the wrong type");
+      }
+      if (!lines.empty() &&
+          (j["matrix"] != lines.front()["matrix"] || j["cases"] != lines.front()["cases"])) {
+        throw UsageError("merge: " + where + ": from another matrix (" +
+                         j["matrix"].get<std::string>() + ", not " +
+                         lines.front()["matrix"].get<std::string>() + ")");
+      }
+      lines.push_back(std::move(j));
+    }
+  }
+  if (lines.empty()) throw UsageError("merge: no lines in the files given");
+  std::sort(lines.begin(), lines.end(), [](const Json& a, const Json& b) {
+    return a["case"].get<std::size_t>() < b["case"].get<std::size_t>();
+  });
+  const std::size_t cases = lines.front()["cases"].get<std::size_t>();
+  std::vector<std::size_t> missing;
+  std::size_t next = 0;
+  for (const Json& j : lines) {
+    const std::size_t k = j["case"].get<std::size_t>();
+    if (k < next) throw UsageError("merge: case " + std::to_string(k) + " appears twice");
+    if (k >= cases) throw UsageError("merge: case " + std::to_string(k) + " past the matrix's end");
+    for (; next < k; ++next) missing.push_back(next);
+    next = k + 1;
+  }
+  for (; next < cases; ++next) missing.push_back(next);
+  if (!missing.empty()) {
+    std::string list;
+    for (std::size_t i = 0; i < missing.size() && i < 10; ++i) {
+      list += (i ? ", " : "") + std::to_string(missing[i]);
+    }
+    throw UsageError("merge: " + std::to_string(missing.size()) + " of " + std::to_string(cases) +
+                     " cases missing (" + list + (missing.size() > 10 ? ", ..." : "") +
+                     "): a shard not run or not given");
+  }
+  return lines;
+}
+
+std::string escape_html(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    if (c == '<') {
+      out += "&lt;";
+    } else if (c == '>') {
+      out += "&gt;";
+    } else if (c == '&') {
+      out += "&amp;";
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+std::string merge_report_html(const std::vector<Json>& lines) {
+  const std::string test = lines.front()["test"].get<std::string>();
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(1);
+  std::size_t passed = 0;
+  for (const Json& j : lines) passed += j["pass"].get<bool>() ? 1 : 0;
+  s << "<!doctype html><html><head><meta charset=\"utf-8\"><title>caligo qtg " << test
+    << " matrix</title><style>body{font-family:sans-serif;margin:2em}table{border-collapse:"
+       "collapse}td,th{border:1px solid #999;padding:2px 6px}.fail{background:#fdd}</style>"
+       "</head><body><h1>caligo qtg "
+    << test << ": " << lines.size() << " cases</h1>\n<p>Matrix "
+    << lines.front()["matrix"].get<std::string>() << "; " << passed << " pass, "
+    << lines.size() - passed << " fail.</p>\n<table><tr><th>case</th><th>parameters</th>";
+  if (test == "vgs") {
+    s << "<th>VGS near (m)</th><th>VGS far (m)</th>";
+  } else {
+    s << "<th>items passed</th>";
+  }
+  for (const char* mode : {"raster", "calligraphic", "mixed"}) s << "<th>" << mode << "</th>";
+  s << "<th>result</th></tr>\n";
+  for (const Json& j : lines) {
+    const Json& r = j["result"];
+    const bool pass = j["pass"].get<bool>();
+    std::string parameters;
+    for (const auto& [key, value] : j["parameters"].items()) {
+      parameters += (parameters.empty() ? "" : ", ") + key + " " + value.get<std::string>();
+    }
+    s << "<tr" << (pass ? "" : " class=\"fail\"") << "><td>" << j["case"].get<std::size_t>()
+      << "</td><td>" << escape_html(parameters) << "</td>";
+    std::array<bool, 3> modes{true, true, true};
+    if (test == "vgs") {
+      s << "<td>" << r.value("vgs_near_m", 0.0) << "</td><td>" << r.value("vgs_far_m", 0.0)
+        << "</td>";
+      int k = 0;
+      for (const char* mode : {"raster", "calligraphic", "mixed"}) {
+        modes[static_cast<std::size_t>(k++)] = r["modes"][mode]["pass"].get<bool>();
+      }
+    } else {
+      int applicable = 0, ok = 0;
+      for (const Json& item : r["items"]) {
+        if (!item["applicable"].get<bool>()) continue;
+        ++applicable;
+        ok += item["pass"].get<bool>() ? 1 : 0;
+        int k = 0;
+        for (const char* mode : {"raster", "calligraphic", "mixed"}) {
+          bool& m = modes[static_cast<std::size_t>(k++)];
+          m = m && item["modes"][mode]["pass"].get<bool>();
+        }
+      }
+      s << "<td>" << ok << " / " << applicable << "</td>";
+    }
+    for (const bool m : modes) s << "<td>" << (m ? "pass" : "FAIL") << "</td>";
+    s << "<td>" << (pass ? "pass" : "FAIL") << "</td></tr>\n";
+  }
+  s << "</table></body></html>\n";
+  return s.str();
+}
+
+void add_merge(CLI::App& qtg) {
+  struct Args {
+    std::vector<std::string> files;
+    std::string report, out;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = qtg.add_subcommand(
+      "merge",
+      "join the JSON lines of a matrix's shards (caligo qtg vgs|features --matrix --shard): "
+      "every case once, in order; the summary, the merged lines and the report; exit 1 when a "
+      "case failed");
+  cmd->add_option("files", args->files, "the shards' JSON-lines files")->required();
+  cmd->add_option("--report", args->report, "write the matrix's report as an HTML page");
+  cmd->add_option("--out", args->out, "write the merged lines, in case order");
+  cmd->add_flag("--json", args->json, "print JSON");
+  cmd->callback([args] {
+    const std::vector<Json> lines = read_shards(args->files);
+    std::size_t passed = 0;
+    std::string merged;
+    for (const Json& j : lines) {
+      passed += j["pass"].get<bool>() ? 1 : 0;
+      merged += j.dump() + "\n";
+    }
+    if (!args->out.empty()) write_text(args->out, merged, "--out");
+    if (!args->report.empty()) write_text(args->report, merge_report_html(lines), "--report");
+    Json out = {{"test", lines.front()["test"]},   {"matrix", lines.front()["matrix"]},
+                {"cases", lines.size()},           {"passed", passed},
+                {"failed", lines.size() - passed}, {"pass", passed == lines.size()}};
+    if (!args->report.empty()) out["report"] = args->report;
+    if (!args->out.empty()) out["out"] = args->out;
+    print_result(out, args->json);
+    if (passed != lines.size()) throw CheckFailed();
   });
 }
 
@@ -249,6 +555,7 @@ void add_qtg_command(CLI::App& app) {
   qtg->require_subcommand(1);
   add_vgs(*qtg);
   add_features(*qtg);
+  add_merge(*qtg);
 }
 
 }  // namespace caligo::cli

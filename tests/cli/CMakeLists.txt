@@ -384,8 +384,8 @@ caligo_cli_test(view_bad_window 2 "--window: must be WIDTHxHEIGHT" view --window
 
 # The Part 60 visual tests (docs/qtg.md): the VGS against its hand calculation and tolerances in
 # every mode, the layered fog's slant range, feature recognition at 5 sm and 1 sm, the side-view
-# report, bad input.
-foreach(case vgs layered features report errors)
+# report, a 200-case matrix in 4 shards merged (the same report as one run), bad input.
+foreach(case vgs layered features report matrix errors)
   add_test(NAME cli.qtg_${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/qtg_session.py $<TARGET_FILE:caligo> ${case})
 endforeach()

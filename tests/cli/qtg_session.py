@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """`caligo qtg` as a user runs it, against hand calculations and the Part 60 tolerances.
-    qtg_session.py CALIGO vgs|layered|features|report|errors"""
+    qtg_session.py CALIGO vgs|layered|features|report|matrix|errors"""
 import json
 import math
 import os
@@ -19,8 +19,9 @@ def check(ok, what):
 
 
 def run(*args, code=0):
+    """code None: any exit status but a crash or a usage error."""
     p = subprocess.run([caligo, *args], capture_output=True, text=True)
-    if p.returncode != code:
+    if (code is None and p.returncode not in (0, 1)) or (code is not None and p.returncode != code):
         print(p.stdout, p.stderr)
         check(False, f"{' '.join(args)}: exit {p.returncode}, wanted {code}")
     return p
@@ -114,6 +115,89 @@ elif case == "report":
         # One marker per light per mode row.
         check(html.count("<circle") == 1 + 3 * sum(1 for l in d["lights"] if l["ahead_m"] >= -0.1 * d["vgs_far_m"]),
               "a marker for every light in every mode")
+elif case == "matrix":
+    # A 200-case matrix (RVR x time of day x wheel height x visibility mode, on a small hybrid
+    # display) run whole and in 4 shards: the merge of the shards, in any order, is the one run
+    # byte for byte, lines and report.
+    data = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
+    with tempfile.TemporaryDirectory() as tmp:
+        matrix = os.path.join(tmp, "m.toml")
+        with open(matrix, "w") as f:
+            f.write('format = "caligo.qtg-matrix"\nversion = 1\ntest = "vgs"\n[axes]\n'
+                    f'display = ["{os.path.join(data, "small_hybrid.toml")}"]\n'
+                    'rvr = ["600ft", "800ft", "1000ft", "1200ft", "1600ft"]\n'
+                    'background = ["1e-3cd/m2", "1cd/m2", "100cd/m2", "1000cd/m2"]\n'
+                    'height = ["50ft", "100ft", "150ft", "200ft", "300ft"]\n'
+                    'visibility_mode = ["rvr", "flight"]\n')
+        one = os.path.join(tmp, "one.jsonl")
+        p = run("qtg", "vgs", "--matrix", matrix, "--out", one, code=1)  # some cases fail
+        lines = [json.loads(l) for l in open(one)]
+        check(len(lines) == 200 and [l["case"] for l in lines] == list(range(200)),
+              f"one run: {len(lines)} lines, cases 0..199 in order")
+        check(p.stderr.count("caligo qtg vgs: case") == 200, "progress: a line a case")
+        shards = []
+        for i in range(1, 5):
+            path = os.path.join(tmp, f"s{i}.jsonl")
+            run("qtg", "vgs", "--matrix", matrix, "--shard", f"{i}/4", "--out", path, code=None)
+            shards.append(path)
+            n = sum(1 for _ in open(path))
+            check(n == 50, f"shard {i}/4: {n} cases")
+        reports = []
+        for name, files in (("one", [one]), ("four", shards[::-1])):
+            html = os.path.join(tmp, name + ".html")
+            merged = os.path.join(tmp, name + "-merged.jsonl")
+            run("qtg", "merge", *files, "--report", html, "--out", merged, code=None)
+            reports.append((open(html, "rb").read(), open(merged, "rb").read()))
+        check(reports[0] == reports[1], "the shards' merge is the one run: same report, same lines")
+        check(reports[0][1] == open(one, "rb").read(), "merged lines = the one run's lines")
+        summary = run_json("qtg", "merge", *shards, code=1)
+        passed = sum(l["pass"] for l in lines)
+        check(summary["cases"] == 200 and summary["passed"] == passed and 0 < passed < 200,
+              f"summary: {summary['passed']} of {summary['cases']} pass")
+        # Every case's own line is what a single run of its parameters prints.
+        l = lines[37]
+        q = l["parameters"]
+        single = run_json("qtg", "vgs", "--display", q["display"], "--rvr", q["rvr"],
+                          "--background", q["background"], "--height", q["height"],
+                          "--visibility-mode", q["visibility_mode"], code=None)
+        single.pop("lights")
+        check(single == l["result"], f"case 37 = the single run of {q}")
+        # Shards missing, twice, from another matrix.
+        p = run("qtg", "merge", shards[0], shards[1], shards[3], code=2)
+        check("50 of 200 cases missing (2, 6, 10" in p.stderr, p.stderr.strip())
+        p = run("qtg", "merge", shards[0], shards[0], code=2)
+        check("case 0 appears twice" in p.stderr, p.stderr.strip())
+        other = os.path.join(tmp, "other.toml")
+        with open(other, "w") as f:
+            f.write('format = "caligo.qtg-matrix"\nversion = 1\ntest = "features"\n[axes]\n'
+                    f'display = ["{os.path.join(data, "small_hybrid.toml")}"]\n'
+                    'visibility = ["5sm", "1sm"]\nvisibility_mode = ["rvr", "flight"]\n')
+        features = os.path.join(tmp, "features.jsonl")
+        run("qtg", "features", "--matrix", other, "--out", features, code=1)
+        check(sum(1 for _ in open(features)) == 4, "a features matrix: 4 cases")
+        p = run("qtg", "merge", one, features, code=2)
+        check("from another matrix" in p.stderr, p.stderr.strip())
+        html = os.path.join(tmp, "features.html")
+        run("qtg", "merge", features, "--report", html, code=1)
+        check("items passed" in open(html).read(), "the features matrix's report")
+        # Bad matrices and shards.
+        bad = os.path.join(tmp, "bad.toml")
+        with open(bad, "w") as f:
+            f.write('format = "caligo.qtg-matrix"\nversion = 1\ntest = "vgs"\n[axes]\n'
+                    'rvr = ["1200ft", "12"]\n')
+        p = run("qtg", "vgs", "--matrix", bad, code=2)
+        check(f"--matrix: {bad}:5: key 'rvr' value '12': '12' has no unit" in p.stderr,
+              p.stderr.strip())
+        p = run("qtg", "features", "--matrix", matrix, code=2)
+        check("is a 'vgs' matrix; run it with caligo qtg vgs" in p.stderr, p.stderr.strip())
+        p = run("qtg", "vgs", "--matrix", matrix, "--shard", "5/4", code=2)
+        check("--shard: '5/4': the shard must lie in 1..N" in p.stderr, p.stderr.strip())
+        garbage = os.path.join(tmp, "garbage.jsonl")
+        with open(garbage, "w") as f:
+            f.write('{"case": 0}\n')
+        p = run("qtg", "merge", garbage, code=2)
+        check(f"merge: {garbage}:1: not a caligo qtg line (no 'cases')" in p.stderr,
+              p.stderr.strip())
 elif case == "errors":
     with tempfile.TemporaryDirectory() as tmp:
         bad = os.path.join(tmp, "a.toml")
