@@ -13,6 +13,7 @@
 #include "caligo/core/approach.hpp"
 #include "caligo/emulator/qtg.hpp"
 #include "caligo/emulator/qtg_matrix.hpp"
+#include "caligo/emulator/report.hpp"
 #include "caligo/raster/display.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
@@ -435,22 +436,6 @@ std::vector<Json> read_shards(const std::vector<std::string>& files) {
   return lines;
 }
 
-std::string escape_html(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    if (c == '<') {
-      out += "&lt;";
-    } else if (c == '>') {
-      out += "&gt;";
-    } else if (c == '&') {
-      out += "&amp;";
-    } else {
-      out += c;
-    }
-  }
-  return out;
-}
-
 std::string merge_report_html(const std::vector<Json>& lines) {
   const std::string test = lines.front()["test"].get<std::string>();
   std::ostringstream s;
@@ -480,7 +465,7 @@ std::string merge_report_html(const std::vector<Json>& lines) {
       parameters += (parameters.empty() ? "" : ", ") + key + " " + value.get<std::string>();
     }
     s << "<tr" << (pass ? "" : " class=\"fail\"") << "><td>" << j["case"].get<std::size_t>()
-      << "</td><td>" << escape_html(parameters) << "</td>";
+      << "</td><td>" << emulator::html_escape(parameters) << "</td>";
     std::array<bool, 3> modes{true, true, true};
     if (test == "vgs") {
       s << "<td>" << r.value("vgs_near_m", 0.0) << "</td><td>" << r.value("vgs_far_m", 0.0)

@@ -116,6 +116,7 @@ constexpr std::string_view kKindNames[kLightKindCount] = {"edge",
                                                           "threshold",
                                                           "end",
                                                           "reil",
+                                                          "papi",
                                                           "other"};
 }
 
@@ -129,8 +130,8 @@ LightKind parse_light_kind(std::string_view text) {
   }
   throw std::invalid_argument("light kind '" + std::string(text) +
                               "': expected edge, centreline, approach, approach_side_row, "
-                              "approach_crossbar, approach_flasher, tdz, threshold, end, reil "
-                              "or other");
+                              "approach_crossbar, approach_flasher, tdz, threshold, end, reil, "
+                              "papi or other");
 }
 
 void LightDefinition::validate() const {

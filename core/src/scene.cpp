@@ -4,6 +4,7 @@
 #include <map>
 
 #include "caligo/core/toml_reader.hpp"
+#include "caligo/core/view.hpp"
 
 namespace caligo {
 namespace {
@@ -60,6 +61,10 @@ const BeamPattern kApproachBeam = beam(10, 14, 15, 5.5, 6.5, 8.5, 0, 6);
 const BeamPattern kSideRowBeam = beam(7, 11.5, 16.5, 5, 6, 8, 2, 6);
 const BeamPattern kFlasherBeam = beam(15, 20, 30, 8, 12, 16, 0, 6);
 const BeamPattern kReilBeam = beam(15, 20, 25, 10, 13, 16, -15, 10);
+// PAPI: a wide horizontal beam (±10° main), its vertical spread about the unit's transition angle.
+BeamPattern papi_beam(double transition_deg) {
+  return beam(10, 15, 20, 3, 5, 7, 0, transition_deg);
+}
 
 std::uint32_t define(Scene& scene, LightDefinition d) {
   for (std::size_t i = 0; i < scene.definitions.size(); ++i) {
@@ -272,6 +277,19 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
     b.light(reil, LightKind::reil, 0.0, half_width + 12.0, 0.5);
     b.light(reil, LightKind::reil, 0.0, -(half_width + 12.0), 0.5);
   }
+  // PAPI: four units in a wing bar on the left, abeam the glide path's origin (kAimingPointM),
+  // the inner unit 15 m from the runway edge, 9 m apart (FAA AC 150/5340-30); transition angles
+  // 3°30', 3°10', 2°50', 2°30' from the runway outward, about a 3° glide path. The red sector
+  // below each unit's transition is not drawn apart until light colour is (white throughout).
+  if (end.papi) {
+    const double transitions[4] = {3.5, 3.0 + 10.0 / 60.0, 2.0 + 50.0 / 60.0, 2.5};
+    for (int k = 0; k < 4; ++k) {
+      const std::uint32_t unit =
+          define(s, def("PAPI unit " + std::to_string(k + 1), 15000, 0.2, kAviationWhite,
+                        papi_beam(transitions[k]), 9, kEdgeGroup));
+      b.light(unit, LightKind::papi, kAimingPointM, half_width + 15.0 + 9.0 * k, 0.5);
+    }
+  }
   add_approach(b, end.approach);
   s.runway_ends.push_back(std::move(info));
 }
@@ -427,7 +445,7 @@ LightDefinition read_definition(const Reader& in, const toml::table& t) {
 
 RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_view context) {
   in.refuse_unknown_keys(t, {"designator", "approach", "edge", "centreline", "touchdown_zone",
-                             "threshold_bar", "end_bar", "reil"});
+                             "threshold_bar", "end_bar", "reil", "papi"});
   RunwayEndLighting e;
   e.designator = in.string(t, "designator", context);
   const std::string approach = in.optional_string(t, "approach").value_or("none");
@@ -463,6 +481,7 @@ RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_v
   e.threshold_bar = in.boolean(t, "threshold_bar", true);
   e.end_bar = in.boolean(t, "end_bar", true);
   e.reil = in.boolean(t, "reil", false);
+  e.papi = in.boolean(t, "papi", false);
   return e;
 }
 
@@ -577,6 +596,7 @@ touchdown_zone = true
 threshold_bar = true
 end_bar = true
 reil = false
+papi = true
 
 [runway.second]
 designator = "10"

@@ -1,5 +1,7 @@
 #include "caligo/emulator/qtg.hpp"
 
+#include "caligo/emulator/report.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -132,33 +134,6 @@ VgsResult run_vgs(const HybridEmulator& emulator, const Scene& scene, const Cond
   return r;
 }
 
-namespace {
-
-std::string escaped(std::string_view text) {
-  std::string out;
-  for (const char ch : text) {
-    switch (ch) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 std::string vgs_report_html(const VgsResult& r, const std::string& title) {
   const ApproachPosition& p = r.position;
   const VisualGroundSegment& g = r.segment;
@@ -174,10 +149,10 @@ std::string vgs_report_html(const VgsResult& r, const std::string& title) {
   std::ostringstream s;
   s.setf(std::ios::fixed);
   s.precision(1);
-  s << "<!doctype html><html><head><meta charset=\"utf-8\"><title>" << escaped(title)
+  s << "<!doctype html><html><head><meta charset=\"utf-8\"><title>" << html_escape(title)
     << "</title><style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}"
        "td,th{border:1px solid #999;padding:3px 8px;text-align:right}</style></head><body><h1>"
-    << escaped(title)
+    << html_escape(title)
     << "</h1>\n<p>Side view along the runway centreline, distances ahead of the "
        "pilot's eye (heights exaggerated).</p>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
        "width=\""
@@ -242,8 +217,7 @@ std::vector<FeatureItem> part60_feature_items() {
        5.0 * kStatuteMile,
        {LightKind::edge, LightKind::approach, LightKind::approach_crossbar,
         LightKind::approach_side_row, LightKind::approach_flasher}},
-      // No light kind of the scene model is a VASI or PAPI yet: reported, not applicable.
-      {"2.b", "visual approach aid lights (VASI or PAPI)", 5.0 * kStatuteMile, {}},
+      {"2.b", "visual approach aid lights (VASI or PAPI)", 5.0 * kStatuteMile, {LightKind::papi}},
       {"2.d", "runway centerline lights", 3.0 * kStatuteMile, {LightKind::centreline}},
       {"2.e",
        "threshold lights and touchdown zone lights",

@@ -9,30 +9,6 @@
 namespace caligo::emulator {
 namespace {
 
-std::string escape(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 std::string num(double v, int digits = 4) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
@@ -104,13 +80,13 @@ class Plot {
     s << "<svg class=\"plot\" data-signature=\"" << signature_
       << "\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kWidth << "\" height=\"" << kHeight
       << "\" viewBox=\"0 0 " << kWidth << " " << kHeight << "\" role=\"img\" aria-label=\""
-      << escape(title_) << "\">\n";
+      << html_escape(title_) << "\">\n";
     s << "<rect x=\"0\" y=\"0\" width=\"" << kWidth << "\" height=\"" << kHeight
       << "\" fill=\"#ffffff\"/>\n";
     s << "<rect x=\"0\" y=\"0\" width=\"" << kWidth << "\" height=\"8\" fill=\"" << signature_
       << "\"/>\n";
     s << "<text x=\"" << kLeft << "\" y=\"28\" font-size=\"15\" font-family=\"sans-serif\">"
-      << escape(title_) << "</text>\n";
+      << html_escape(title_) << "</text>\n";
     // Axes, grid and ticks.
     const int right = kWidth - kRight, bottom = kHeight - kBottom;
     s << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << right - kLeft
@@ -131,11 +107,11 @@ class Plot {
     }
     s << "<text x=\"" << (kLeft + right) / 2 << "\" y=\"" << kHeight - 14
       << "\" font-size=\"12\" text-anchor=\"middle\" font-family=\"sans-serif\">"
-      << escape(x_label_) << "</text>\n";
+      << html_escape(x_label_) << "</text>\n";
     s << "<text x=\"16\" y=\"" << (kTop + bottom) / 2
       << "\" font-size=\"12\" text-anchor=\"middle\" "
       << "font-family=\"sans-serif\" transform=\"rotate(-90 16 " << (kTop + bottom) / 2 << ")\">"
-      << escape(y_label_) << "</text>\n";
+      << html_escape(y_label_) << "</text>\n";
     // The data clipped to the axes' box.
     const std::string clip = "clip-" + signature_.substr(1);
     s << "<clipPath id=\"" << clip << "\"><rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\""
@@ -200,7 +176,8 @@ class Plot {
               << y - 4 << "\" stroke=\"" << colour << "\" stroke-width=\"2\"/>";
     }
     legend_ << "<text x=\"" << x + 22 << "\" y=\"" << y
-            << "\" font-size=\"11\" font-family=\"sans-serif\">" << escape(label) << "</text>\n";
+            << "\" font-size=\"11\" font-family=\"sans-serif\">" << html_escape(label)
+            << "</text>\n";
   }
 
   std::string title_, signature_;
@@ -225,19 +202,43 @@ std::string kind_name(LightKind k) {
 
 }  // namespace
 
+std::string html_escape(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (const char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
 std::string html_report(const ReportInput& in) {
   std::ostringstream h;
   int plot_index = 0;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
-    << escape(in.title) << "</title>\n<style>\n"
+    << html_escape(in.title) << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:24px;color:#222;max-width:1000px}"
     << "table{border-collapse:collapse;margin:8px 0 16px}"
     << "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right;font-size:13px}"
     << "th{background:#eee}td.l,th.l{text-align:left}.pass{color:#1a7f37;font-weight:bold}"
     << ".fail{color:#c62828;font-weight:bold}svg.plot{display:block;margin:8px 0 20px}\n"
-    << "</style></head><body>\n<h1>" << escape(in.title) << "</h1>\n";
-  h << "<p>Scene: " << escape(in.scene) << "<br>Display: " << escape(in.display)
-    << "<br>Threshold model the display is calibrated to: " << escape(in.threshold_model)
+    << "</style></head><body>\n<h1>" << html_escape(in.title) << "</h1>\n";
+  h << "<p>Scene: " << html_escape(in.scene) << "<br>Display: " << html_escape(in.display)
+    << "<br>Threshold model the display is calibrated to: " << html_escape(in.threshold_model)
     << "</p>\n";
   h << "<p>Every figure below is measured from the emulated display's luminance: the composite "
        "of the raster video (through the display's EOTF) and the calligraphic beam, against the "
@@ -252,7 +253,8 @@ std::string html_report(const ReportInput& in) {
        "<th>lights compared</th><th>max energy difference</th><th>result</th></tr>\n";
   for (const ReportCase& c : in.cases) {
     const Verification& v = c.verification;
-    h << "<tr><td class=\"l\">" << escape(c.label) << "</td><td>" << num(v.rvr_set_m, 4) << "</td>";
+    h << "<tr><td class=\"l\">" << html_escape(c.label) << "</td><td>" << num(v.rvr_set_m, 4)
+      << "</td>";
     for (const ModeVerification& m : v.modes) h << "<td>" << num(m.rvr_seen_m, 4) << "</td>";
     h << "<td>" << v.compared << "</td><td>" << num(100.0 * v.max_energy_error, 3) << " %</td>"
       << "<td class=\"" << (v.pass ? "pass\">pass" : "fail\">FAIL") << "</td></tr>\n";
@@ -278,7 +280,7 @@ std::string html_report(const ReportInput& in) {
 
   for (const ReportCase& c : in.cases) {
     const Verification& v = c.verification;
-    h << "<h2>" << escape(c.label) << "</h2>\n<p>RVR set " << num(v.rvr_set_m, 4)
+    h << "<h2>" << html_escape(c.label) << "</h2>\n<p>RVR set " << num(v.rvr_set_m, 4)
       << " m; horizon luminance " << num(c.background_cd_m2, 3) << " cd/m²; extinction "
       << num(c.sigma_per_m, 4) << " /m; "
       << (v.lights_govern ? "Allard's law (the lights) governs" : "Koschmieder's law governs")

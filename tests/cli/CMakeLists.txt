@@ -121,7 +121,7 @@ caligo_cli_test(rvr_background_and_sky 2 "not both"
               --light 10000cd --threshold icao)
 
 # caligo schedule.
-caligo_cli_test(schedule_default 0 "lights_total +1095"
+caligo_cli_test(schedule_default 0 "lights_total +1099"
   schedule)
 caligo_cli_test(schedule_cat_i_json 0 "\"edge\": 7[0-3][0-9]\\.[0-9]+"
   schedule --rvr 2400ft --eye-distance 0 --json)

@@ -1,8 +1,10 @@
 #include "caligo/core/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -42,6 +44,27 @@ TEST(DefaultScene, IsACatIIIRunwayWithEverySystem) {
   EXPECT_EQ(n.at(LightKind::threshold), 2 * 16);
   EXPECT_EQ(n.at(LightKind::end), 2 * 9);
   EXPECT_EQ(n.at(LightKind::reil), 2);
+  // PAPI on 28: four units on the left (y > 0 in the end's frame), abeam 304.8 m, 15 m outside
+  // the edge and 9 m apart, their transition angles 3°30' to 2°30' from the runway outward.
+  ASSERT_EQ(n.at(LightKind::papi), 4);
+  {
+    const RunwayEnd& e = s.runway_ends[0];
+    const double h = e.heading_deg * kPi / 180.0;
+    std::vector<std::pair<double, double>> units;  // lateral left of the centreline, elevation
+    for (const LightPoint& p : s.lights) {
+      if (p.kind != LightKind::papi) continue;
+      const double pe = p.east_m - e.threshold_east_m, pn = p.north_m - e.threshold_north_m;
+      EXPECT_NEAR(pe * std::sin(h) + pn * std::cos(h), 304.8, 1e-9);
+      units.emplace_back(-pe * std::cos(h) + pn * std::sin(h),
+                         s.definitions[p.definition].beam.elevation_setting_deg);
+    }
+    std::sort(units.begin(), units.end());
+    const double expected[4] = {3.5, 3.0 + 1.0 / 6.0, 2.0 + 5.0 / 6.0, 2.5};
+    for (int k = 0; k < 4; ++k) {
+      EXPECT_NEAR(units[k].first, 22.5 + 15.0 + 9.0 * k, 1e-9);
+      EXPECT_NEAR(units[k].second, expected[k], 1e-12);
+    }
+  }
   EXPECT_NO_THROW(s.validate());
   ASSERT_TRUE(s.runway_ends[0].edge_definition.has_value());
   EXPECT_DOUBLE_EQ(s.definitions[*s.runway_ends[0].edge_definition].intensity.value(), 10000.0);

@@ -83,9 +83,10 @@ enum class LightKind : std::uint8_t {
   threshold,
   end,
   reil,
+  papi,  // precision approach path indicator units
   other,
 };
-inline constexpr int kLightKindCount = 11;
+inline constexpr int kLightKindCount = 12;
 std::string_view to_string(LightKind k);
 LightKind parse_light_kind(std::string_view text);  // std::invalid_argument
 

@@ -35,6 +35,7 @@ struct RunwayEndLighting {
   bool threshold_bar = true;
   bool end_bar = true;
   bool reil = false;
+  bool papi = false;  // a 4-unit PAPI on the left, abeam the glide path's origin
 };
 
 struct RunwayDescription {

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -32,5 +33,8 @@ struct ReportInput {
 };
 
 std::string html_report(const ReportInput& input);
+
+// Text for HTML: & < > " as entities (every report's one escape).
+std::string html_escape(std::string_view text);
 
 }  // namespace caligo::emulator
