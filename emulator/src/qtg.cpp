@@ -1,13 +1,13 @@
 #include "caligo/emulator/qtg.hpp"
 
-#include "caligo/emulator/report.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "caligo/emulator/report.hpp"
 
 namespace caligo::emulator {
 namespace {
