@@ -31,13 +31,15 @@ AircraftGeometry aircraft_from_option(const std::string& path) {
   }
 }
 
-// The emulated display with `channel` as its only channel.
+// The emulated display (`display`, loaded from `display_option`) with `channel` as its only
+// channel.
 std::unique_ptr<emulator::HybridEmulator> emulator_on(const PipelineSetup& setup,
+                                                      const raster::DisplayProfile& display,
                                                       const std::string& display_option,
                                                       const Channel& channel) {
-  return std::make_unique<emulator::HybridEmulator>(
-      setup.scene, std::vector<Channel>{channel}, display_from_option(display_option),
-      projector_from_option(display_option), *setup.threshold);
+  return std::make_unique<emulator::HybridEmulator>(setup.scene, std::vector<Channel>{channel},
+                                                    display, projector_from_option(display_option),
+                                                    *setup.threshold);
 }
 
 Json vgs_json(const emulator::VgsResult& r) {
@@ -145,7 +147,7 @@ CaseResult vgs_case(const ConditionArgs& conditions, const std::string& aircraft
   const raster::DisplayProfile display = display_from_option(display_option);
   const Channel channel =
       emulator::cockpit_channel(raster::display_channels(display, 1).front(), aircraft);
-  const auto emu = emulator_on(setup, display_option, channel);
+  const auto emu = emulator_on(setup, display, display_option, channel);
   const emulator::VgsResult r =
       emulator::run_vgs(*emu, setup.scene, setup.conditions, position, setup.inputs.instrument);
   Json out = vgs_json(r);
@@ -176,7 +178,8 @@ CaseResult features_case(const ConditionArgs& conditions, const std::string& vis
   setup.conditions = resolve_or_usage(setup.scene, *setup.threshold, setup.inputs);
   setup.rvr_m = setup.conditions.rvr.value();
   const raster::DisplayProfile display = display_from_option(display_option);
-  const auto emu = emulator_on(setup, display_option, raster::display_channels(display, 1).front());
+  const auto emu =
+      emulator_on(setup, display, display_option, raster::display_channels(display, 1).front());
   std::vector<emulator::FeatureResult> results =
       emulator::run_features(*emu, setup.scene, setup.conditions, emulator::part60_feature_items());
   Json out = features_json(results);

@@ -36,9 +36,8 @@ VisibilityMode parse_visibility_mode(std::string_view text) {
                               "'");
 }
 
-double coalesced_lights(Metres distance, double element_rad, Metres spacing,
-                        double glide_path_deg) {
-  const double d = distance.value(), s = spacing.value();
+double coalesced_lights(Metres distance, Radians element, Metres spacing, double glide_path_deg) {
+  const double d = distance.value(), s = spacing.value(), element_rad = element.value();
   if (!(d > 0.0) || !(s > 0.0) || !(element_rad >= 0.0) || !std::isfinite(d) || !std::isfinite(s) ||
       !std::isfinite(element_rad) || !(glide_path_deg > 0.0) || !(glide_path_deg < 90.0)) {
     throw std::invalid_argument(
@@ -154,8 +153,8 @@ Conditions resolve_homogeneous(const Scene& scene, const ThresholdModel& thresho
       throw std::invalid_argument("the coalescing angle must lie in 0..60 arcmin");
     }
     c.visibility_mode = VisibilityMode::flight;
-    c.coalesce_rad = in.coalesce_arcmin / 60.0 * kPi / 180.0;
-    c.coalesced_lights = coalesced_lights(in.rvr, c.coalesce_rad);
+    c.coalesce_rad = arc_minutes(in.coalesce_arcmin).value();
+    c.coalesced_lights = coalesced_lights(in.rvr, arc_minutes(in.coalesce_arcmin));
     c.extinction =
         extinction_for_rvr(in.rvr, c.background, c.instrument_intensity * c.coalesced_lights,
                            threshold, in.instrument);

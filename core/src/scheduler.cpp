@@ -346,10 +346,6 @@ Kernel kernel_for(int channels, bool layered) {
   }
 }
 
-}  // namespace
-
-namespace {
-
 // Single-linkage groups of the lights within `angle_rad` of each other on the channel (a grid of
 // cells that size, each light tested against the lights of its own and the eight cells around
 // it), then the lights kept whose group's summed V reaches `cull`; `out`'s visible count and

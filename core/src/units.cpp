@@ -84,9 +84,11 @@ double parse_quantity(std::string_view text, std::string_view kind, std::string_
 }
 
 constexpr std::array kLengthUnits{
-    UnitSpelling{"m", 1.0},       UnitSpelling{"km", 1000.0}, UnitSpelling{"ft", kMetresPerFoot},
-    UnitSpelling{"sm", 1609.344},  // statute mile (international), as visibilities are given
-    UnitSpelling{"nm", 1852.0},    // nautical mile (aviation's NM, not nanometres)
+    UnitSpelling{"m", 1.0},
+    UnitSpelling{"km", 1000.0},
+    UnitSpelling{"ft", kMetresPerFoot},
+    UnitSpelling{"sm", kMetresPerStatuteMile},   // as visibilities are given
+    UnitSpelling{"nm", kMetresPerNauticalMile},  // aviation's NM, not nanometres
 };
 constexpr std::array kLuminanceUnits{
     UnitSpelling{"cd/m2", 1.0},
@@ -109,7 +111,7 @@ constexpr std::array kIlluminanceUnits{
 constexpr std::array kSpeedUnits{
     UnitSpelling{"m/s", 1.0},
     UnitSpelling{"km/h", 1000.0 / 3600.0},
-    UnitSpelling{"kt", 1852.0 / 3600.0},
+    UnitSpelling{"kt", kMetresPerNauticalMile / 3600.0},
 };
 constexpr std::array kDurationUnits{
     UnitSpelling{"s", 1.0},

@@ -13,7 +13,6 @@ namespace caligo::emulator {
 namespace {
 
 constexpr double kDeg = kPi / 180.0;
-constexpr double kStatuteMile = 1609.344;
 
 // Along the landing direction from the threshold, and to its right.
 struct RunwayFrame {
@@ -214,14 +213,17 @@ std::vector<FeatureItem> part60_feature_items() {
   return {
       {"2.a",
        "runway definition, strobe lights, approach lights and runway edge white lights",
-       5.0 * kStatuteMile,
+       5.0 * kMetresPerStatuteMile,
        {LightKind::edge, LightKind::approach, LightKind::approach_crossbar,
         LightKind::approach_side_row, LightKind::approach_flasher}},
-      {"2.b", "visual approach aid lights (VASI or PAPI)", 5.0 * kStatuteMile, {LightKind::papi}},
-      {"2.d", "runway centerline lights", 3.0 * kStatuteMile, {LightKind::centreline}},
+      {"2.b",
+       "visual approach aid lights (VASI or PAPI)",
+       5.0 * kMetresPerStatuteMile,
+       {LightKind::papi}},
+      {"2.d", "runway centerline lights", 3.0 * kMetresPerStatuteMile, {LightKind::centreline}},
       {"2.e",
        "threshold lights and touchdown zone lights",
-       2.0 * kStatuteMile,
+       2.0 * kMetresPerStatuteMile,
        {LightKind::threshold, LightKind::tdz}},
   };
 }

@@ -35,9 +35,9 @@ VisibilityMode parse_visibility_mode(std::string_view text);  // std::invalid_ar
 inline constexpr double kDefaultCoalesceArcmin = 2.0;
 
 // How many lights of a row `spacing` apart along the line of approach fall within one
-// resolution element `element_rad`, seen from `distance` on a glide path of `glide_path_deg`
+// resolution element `element`, seen from `distance` on a glide path of `glide_path_deg`
 // (adjacent lights differ in depression by about tan γ · spacing / distance); at least 1.
-double coalesced_lights(Metres distance, double element_rad, Metres spacing = kEdgeLightSpacing,
+double coalesced_lights(Metres distance, Radians element, Metres spacing = kEdgeLightSpacing,
                         double glide_path_deg = 3.0);
 
 struct ConditionInputs {

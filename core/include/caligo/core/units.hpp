@@ -52,6 +52,8 @@ using Radians = Quantity<AngleTag>;           // rad
 
 // Exact or defined conversion factors (NIST SP 811).
 inline constexpr double kMetresPerFoot = 0.3048;
+inline constexpr double kMetresPerStatuteMile = 1609.344;  // 5280 international feet
+inline constexpr double kMetresPerNauticalMile = 1852.0;   // the international nautical mile
 inline constexpr double kCdM2PerFootLambert = 3.4262591;   // 1 fL = (1/π) cd/ft²
 inline constexpr double kLuxPerFootCandle = 10.763910417;  // 1 fc = 1 lm/ft²
 inline constexpr double kPi = 3.14159265358979323846;
