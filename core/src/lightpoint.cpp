@@ -117,6 +117,12 @@ constexpr std::string_view kKindNames[kLightKindCount] = {"edge",
                                                           "end",
                                                           "reil",
                                                           "papi",
+                                                          "vasi",
+                                                          "taxiway_edge",
+                                                          "taxiway_centreline",
+                                                          "stop_bar",
+                                                          "runway_guard",
+                                                          "beacon",
                                                           "other"};
 }
 
@@ -131,7 +137,8 @@ LightKind parse_light_kind(std::string_view text) {
   throw std::invalid_argument("light kind '" + std::string(text) +
                               "': expected edge, centreline, approach, approach_side_row, "
                               "approach_crossbar, approach_flasher, tdz, threshold, end, reil, "
-                              "papi or other");
+                              "papi, vasi, taxiway_edge, taxiway_centreline, stop_bar, "
+                              "runway_guard, beacon or other");
 }
 
 void LightDefinition::validate() const {

@@ -1,7 +1,11 @@
 #include "caligo/core/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
+#include <utility>
 
 #include "caligo/core/toml_reader.hpp"
 #include "caligo/core/view.hpp"
@@ -13,7 +17,8 @@ constexpr double kDeg = kPi / 180.0;
 constexpr double kFoot = kMetresPerFoot;
 
 // The intensity-step circuits of the generated lighting, each on its own as towers run them
-// (edge, threshold and end lights share one; docs/scene-format.md).
+// (edge, threshold and end lights share one; docs/scene-format.md). The runway's five come first,
+// in this order, in every generated scene; the airport's others are added when first used.
 enum StepGroup : int {
   kEdgeGroup = 0,
   kApproachGroup = 1,
@@ -21,6 +26,16 @@ enum StepGroup : int {
   kCentrelineGroup = 3,
   kTdzGroup = 4
 };
+const std::vector<std::string> kRunwayCircuits = {"edge", "approach", "reil", "centreline", "tdz"};
+
+int circuit(Scene& scene, const std::string& name) {
+  if (scene.step_groups.empty()) scene.step_groups = kRunwayCircuits;
+  for (std::size_t i = 0; i < scene.step_groups.size(); ++i) {
+    if (scene.step_groups[i] == name) return static_cast<int>(i);
+  }
+  scene.step_groups.push_back(name);
+  return static_cast<int>(scene.step_groups.size() - 1);
+}
 
 // --- The palette the generator uses ---------------------------------------------------------
 // Intensities, colours and beams: ICAO Annex 14 Vol. I (App. 1 colours, App. 2 isocandela
@@ -62,6 +77,13 @@ const BeamPattern kApproachBeam = beam(10, 14, 15, 5.5, 6.5, 8.5, 0, 6);
 const BeamPattern kSideRowBeam = beam(7, 11.5, 16.5, 5, 6, 8, 2, 6);
 const BeamPattern kFlasherBeam = beam(15, 20, 30, 8, 12, 16, 0, 6);
 const BeamPattern kReilBeam = beam(15, 20, 25, 10, 13, 16, -15, 10);
+BeamPattern omnidirectional() {
+  BeamPattern p;
+  p.omnidirectional = true;
+  return p;
+}
+// Taxiway centreline and hold-short lights: in-pavement, a wide horizontal spread.
+const BeamPattern kTaxiwayBeam = beam(15, 20, 30, 5, 8, 12, 0, 4);
 // PAPI: a wide horizontal beam (±10° main), its vertical spread about the unit's transition angle.
 BeamPattern papi_beam(double transition_deg) {
   return beam(10, 15, 20, 3, 5, 7, 0, transition_deg);
@@ -102,6 +124,7 @@ struct EndFrame {
 struct EndBuilder {
   Scene& scene;
   EndFrame frame;
+  double half_width = 0.0;
   void light(std::uint32_t definition, LightKind kind, double x, double y, double z,
              double flash_phase_s = 0.0) {
     LightPoint p;
@@ -130,16 +153,22 @@ LightDefinition flashing(LightDefinition d, double period_s, double on_s) {
 
 void add_approach(EndBuilder& b, ApproachSystem system) {
   Scene& s = b.scene;
+  if (system == ApproachSystem::none) return;
   const std::uint32_t centre =
       define(s, def("approach centreline white", 20000, 0.2, SignalColour::white, kApproachBeam, 5,
                     kApproachGroup));
   const std::uint32_t crossbar =
       define(s, def("approach crossbar white", 20000, 0.2, SignalColour::white, kApproachBeam, 5,
                     kApproachGroup));
-  const std::uint32_t flasher =
-      define(s, flashing(def("approach sequenced flasher", 20000, 0.15, SignalColour::white,
-                             kFlasherBeam, 3, kApproachGroup),
-                         0.5, 0.02));
+  const auto flasher = [&] {
+    return define(s, flashing(def("approach sequenced flasher", 20000, 0.15, SignalColour::white,
+                                  kFlasherBeam, 3, kApproachGroup),
+                              0.5, 0.02));
+  };
+  const auto red_bars = [&](std::string name) {
+    return define(s, def(std::move(name), 5000, 0.2, SignalColour::red, kSideRowBeam, 4,
+                         kApproachGroup));
+  };
   const double z = 0.5;
   // Centreline barrettes: 5 lights, 1.03 m apart (FAA L-850 style), one per station.
   const auto centreline_stations = [&](double from_ft, double to_ft, double step_ft) {
@@ -149,22 +178,24 @@ void add_approach(EndBuilder& b, ApproachSystem system) {
   };
   // Sequenced flashers, firing from the outermost toward the threshold twice a second.
   const auto flashers = [&](double from_ft, double to_ft, double step_ft) {
+    const std::uint32_t d = flasher();
     const int n = static_cast<int>(std::lround((to_ft - from_ft) / step_ft)) + 1;
     for (int k = 0; k < n; ++k) {
       const double ft = to_ft - k * step_ft;
-      b.light(flasher, LightKind::approach_flasher, -ft * kFoot, 0.0, z + 0.3, k * (0.5 / 30.0));
+      b.light(d, LightKind::approach_flasher, -ft * kFoot, 0.0, z + 0.3, k * (0.5 / 30.0));
     }
   };
-  const auto crossbar_at = [&](double ft, int per_side) {
-    b.bar(crossbar, LightKind::approach_crossbar, -ft * kFoot, 4.5, 1.5, per_side, z);
-    b.bar(crossbar, LightKind::approach_crossbar, -ft * kFoot, -4.5, -1.5, per_side, z);
+  // A crossbar of `per_side` lights each side, 1.5 m apart from 4.5 m out.
+  const auto crossbar_at_m = [&](double x_m, int per_side) {
+    b.bar(crossbar, LightKind::approach_crossbar, -x_m, 4.5, 1.5, per_side, z);
+    b.bar(crossbar, LightKind::approach_crossbar, -x_m, -4.5, -1.5, per_side, z);
   };
+  const auto crossbar_at = [&](double ft, int per_side) { crossbar_at_m(ft * kFoot, per_side); };
   switch (system) {
     case ApproachSystem::none:
       return;
     case ApproachSystem::alsf2: {  // 2400 ft, CAT II/III
-      const std::uint32_t side = define(s, def("approach side row red", 5000, 0.2,
-                                               SignalColour::red, kSideRowBeam, 4, kApproachGroup));
+      const std::uint32_t side = red_bars("approach side row red");
       centreline_stations(100, 2400, 100);
       for (double ft = 100; ft <= 900 + 1e-9; ft += 100) {  // side rows in line with the TDZ
         b.bar(side, LightKind::approach_side_row, -ft * kFoot, 9.0, 1.5, 3, z);
@@ -177,30 +208,115 @@ void add_approach(EndBuilder& b, ApproachSystem system) {
       flashers(1000, 2400, 100);
       return;
     }
-    case ApproachSystem::alsf1: {  // 2400 ft, CAT I
-      const std::uint32_t terminating =
-          define(s, def("approach terminating bar red", 5000, 0.2, SignalColour::red, kSideRowBeam,
-                        4, kApproachGroup));
-      centreline_stations(100, 2400, 100);
+    case ApproachSystem::alsf1:  // 2400 ft, CAT I
+    case ApproachSystem::sals: {  // ALSF-1's inner 1500 ft, without flashers
+      const std::uint32_t terminating = red_bars("approach terminating bar red");
+      centreline_stations(100, system == ApproachSystem::alsf1 ? 2400 : 1500, 100);
       b.bar(terminating, LightKind::approach_crossbar, -200 * kFoot, 3.5, 1.5, 3, z);
       b.bar(terminating, LightKind::approach_crossbar, -200 * kFoot, -3.5, -1.5, 3, z);
       crossbar_at(1000, 8);
-      flashers(1000, 2400, 100);
+      if (system == ApproachSystem::alsf1) flashers(1000, 2400, 100);
       return;
     }
-    case ApproachSystem::malsr:  // 1400 ft with runway alignment indicator lights to 2400 ft
+    // The medium-intensity and simplified short systems: 1400 ft of barrettes every 200 ft and
+    // a 1000 ft bar; with sequenced flashers on the outer three stations (…F) or runway
+    // alignment indicator lights from 1600 to 2400 ft (…R).
+    case ApproachSystem::malsr:
+    case ApproachSystem::malsf:
+    case ApproachSystem::mals:
     case ApproachSystem::ssalr:
+    case ApproachSystem::ssalf: {
+      const bool medium = system == ApproachSystem::malsr || system == ApproachSystem::malsf ||
+                          system == ApproachSystem::mals;
       centreline_stations(200, 1400, 200);
-      crossbar_at(1000, system == ApproachSystem::malsr ? 4 : 3);
+      crossbar_at(1000, medium ? 4 : 3);
+      if (system == ApproachSystem::malsr || system == ApproachSystem::ssalr) {
+        flashers(1600, 2400, 200);
+      }
+      if (system == ApproachSystem::malsf || system == ApproachSystem::ssalf) {
+        flashers(1000, 1400, 200);
+      }
+      return;
+    }
+    case ApproachSystem::rail:  // runway alignment indicator lights alone
       flashers(1600, 2400, 200);
       return;
+    case ApproachSystem::odals: {
+      // Five omnidirectional flashers on the centreline from 1500 ft in to 300 ft, 300 ft apart,
+      // then a pair beside the threshold 40 ft outside the edges, once a second.
+      const std::uint32_t d =
+          define(s, flashing(def("ODALS flasher", 5000, 0.15, SignalColour::white,
+                                 omnidirectional(), 3, kApproachGroup),
+                             1.0, 0.02));
+      const double step_s = 1.0 / 30.0;
+      for (int k = 0; k < 5; ++k) {
+        b.light(d, LightKind::approach_flasher, -(1500.0 - 300.0 * k) * kFoot, 0.0, z, k * step_s);
+      }
+      const double y = b.half_width + 40.0 * kFoot;
+      b.light(d, LightKind::approach_flasher, 0.0, y, z, 5 * step_s);
+      b.light(d, LightKind::approach_flasher, 0.0, -y, z, 5 * step_s);
+      return;
+    }
+    case ApproachSystem::calvert:
+    case ApproachSystem::calvert2: {
+      // ICAO CAT I (Annex 14 5.3.4.10-5.3.4.17): a centreline every 30 m to 900 m, distance
+      // coded by one, two and three sources over the inner, middle and outer 300 m; five
+      // crossbars 150 m apart widening outward (the 300 m bar 30 m long: 4.5 m + 7 x 1.5 m each
+      // side), the Calvert pattern.
+      const bool inner_cat2 = system == ApproachSystem::calvert2;
+      for (double x = 30.0; x <= 900.0 + 1e-9; x += 30.0) {
+        if (inner_cat2 && x < 300.0 - 1e-9) {
+          b.bar(centre, LightKind::approach, -x, -2.06, 1.03, 5, z);  // CAT II/III barrettes
+          continue;
+        }
+        const int sources = x <= 300.0 + 1e-9 ? 1 : (x <= 600.0 + 1e-9 ? 2 : 3);
+        b.bar(centre, LightKind::approach, -x, -0.75 * (sources - 1), 1.5, sources, z);
+      }
+      const int per_side[5] = {4, 8, 10, 12, 14};
+      for (int k = 0; k < 5; ++k) crossbar_at_m(150.0 * (k + 1), per_side[k]);
+      if (inner_cat2) {
+        // The CAT II/III inner 300 m (Annex 14 5.3.5): red side-row barrettes of 3 every 30 m
+        // to 270 m, their inner lights 18 m apart (in line with the touchdown zone).
+        const std::uint32_t side = red_bars("approach side row red");
+        for (double x = 30.0; x <= 270.0 + 1e-9; x += 30.0) {
+          b.bar(side, LightKind::approach_side_row, -x, 9.0, 1.5, 3, z);
+          b.bar(side, LightKind::approach_side_row, -x, -9.0, -1.5, 3, z);
+        }
+      }
+      return;
+    }
+  }
+}
+
+// PAPI: four units 9 m apart across a bar at x, `inner_y` the unit nearest the runway and `out`
+// (+1 left, -1 right) the way out from it; transition angles 30' and 10' either side of the
+// glide path, the highest nearest the runway (FAA AC 150/5340-30: 3°30', 3°10', 2°50', 2°30'
+// about 3°). The red sector below each unit's transition is not drawn apart (white throughout).
+void add_papi_units(EndBuilder& b, double x, double inner_y, double out, double glide_path_deg) {
+  const double offsets[4] = {0.5, 10.0 / 60.0, -10.0 / 60.0, -0.5};
+  for (int k = 0; k < 4; ++k) {
+    const double transition = glide_path_deg + offsets[k];
+    char name[48];
+    std::snprintf(name, sizeof name, "PAPI unit %d", k + 1);
+    std::string full = name;
+    // The default 3° units keep their first names; others name their angle.
+    if (std::fabs(glide_path_deg - 3.0) > 1e-9) {
+      std::snprintf(name, sizeof name, " (%.2f deg path)", glide_path_deg);
+      full += name;
+    }
+    const std::uint32_t unit = define(b.scene, def(full, 15000, 0.2, SignalColour::white,
+                                                   papi_beam(transition), 9, kEdgeGroup));
+    b.light(unit, LightKind::papi, x, inner_y + out * 9.0 * k, 0.5);
   }
 }
 
 void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end, double heading_deg,
              double threshold_e, double threshold_n) {
-  EndBuilder b{s, EndFrame{threshold_e, threshold_n, r.elevation.value(), heading_deg * kDeg}};
+  EndBuilder b{s, EndFrame{threshold_e, threshold_n, r.elevation.value(), heading_deg * kDeg},
+               r.width.value() / 2.0};
   const double length = r.length.value(), half_width = r.width.value() / 2.0;
+  // Along the runway from its physical end (p) and from the threshold (x = p - displaced).
+  const double displaced = end.displaced_threshold.value();
   RunwayEnd info;
   info.designator = end.designator;
   info.threshold_east_m = threshold_e;
@@ -209,25 +325,31 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
   info.heading_deg = heading_deg;
   info.length = r.length;
   info.width = r.width;
+  info.displaced_threshold_m = displaced;
 
-  // Runway edge: every 60 m (Annex 14: at most 60 m on instrument runways), 1 m outside the
-  // edge, elevated 0.35 m; yellow over the last 600 m (the caution zone).
+  // Runway edge: evenly along the whole runway at most 60 m apart (Annex 14 5.3.9.4 on
+  // instrument runways), both ends lit, 1 m outside the edge, elevated 0.35 m; yellow over the
+  // caution zone (the last 600 m or third, Annex 14 5.3.9.7), red toward the approach before a
+  // displaced threshold (Annex 14 5.3.9.8).
   if (end.edge != EdgeLighting::none) {
-    const bool high = end.edge == EdgeLighting::hirl;
-    const double cd = high ? 10000 : 200;
-    const std::string tag = high ? "HIRL" : "MIRL";
+    const double cd = end.edge == EdgeLighting::hirl ? 10000 : (end.edge == EdgeLighting::mirl ? 200 : 10);
+    const std::string tag(to_string(end.edge));
     const std::uint32_t white = define(
         s, def(tag + " edge white", cd, 0.15, SignalColour::white, kEdgeBeam, 6, kEdgeGroup));
     const std::uint32_t yellow = define(s, def(tag + " edge yellow", 0.4 * cd, 0.15,
                                                SignalColour::yellow, kEdgeBeam, 6, kEdgeGroup));
     info.edge_definition = white;
-    const double spacing = kEdgeLightSpacing.value();
-    const int n = static_cast<int>(std::floor(length / spacing + 1e-9));
+    const int n = static_cast<int>(std::ceil(length / kEdgeLightSpacing.value() - 1e-9));
+    const double caution = std::min(600.0, length / 3.0);
     for (int k = 0; k <= n; ++k) {
-      const double x = std::min(k * spacing, length);
-      const std::uint32_t d = x > length - 600.0 ? yellow : white;
-      b.light(d, LightKind::edge, x, half_width + 1.0, 0.35);
-      b.light(d, LightKind::edge, x, -(half_width + 1.0), 0.35);
+      const double p = length * k / n;
+      std::uint32_t d = p > length - caution ? yellow : white;
+      if (p < displaced - 1e-9) {
+        d = define(s, def(tag + " edge red (displaced threshold)", 0.25 * cd, 0.15,
+                          SignalColour::red, kEdgeBeam, 6, kEdgeGroup));
+      }
+      b.light(d, LightKind::edge, p - displaced, half_width + 1.0, 0.35);
+      b.light(d, LightKind::edge, p - displaced, -(half_width + 1.0), 0.35);
     }
   }
   // Runway centreline: white, then alternating red and white from 900 m before the end, red over
@@ -241,10 +363,10 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
     const std::uint32_t red = define(s, def(tag + " red", 0.25 * cd, 0.2, SignalColour::red,
                                             kCentrelineBeam, 8, kCentrelineGroup));
     int index = 0;
-    for (double x = spacing / 2.0; x < length; x += spacing, ++index) {
-      const double to_end = length - x;
+    for (double p = spacing / 2.0; p < length; p += spacing, ++index) {
+      const double to_end = length - p;
       const bool is_red = to_end < 300.0 || (to_end < 900.0 && index % 2 == 1);
-      b.light(is_red ? red : white, LightKind::centreline, x, 0.0, 0.02);
+      b.light(is_red ? red : white, LightKind::centreline, p - displaced, 0.0, 0.02);
     }
   }
   // Touchdown zone: pairs of 3-light barrettes every 30 m over the first 900 m, the inner lights
@@ -252,7 +374,7 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
   if (end.touchdown_zone) {
     const std::uint32_t tdz =
         define(s, def("touchdown zone", 5000, 0.2, SignalColour::white, kTdzBeam, 7, kTdzGroup));
-    for (double x = 30.0; x <= 900.0 + 1e-9 && x < length; x += 30.0) {
+    for (double x = 30.0; x <= 900.0 + 1e-9 && x < length - displaced; x += 30.0) {
       b.bar(tdz, LightKind::tdz, x, 9.0, 1.5, 3, 0.02);
       b.bar(tdz, LightKind::tdz, x, -9.0, -1.5, 3, 0.02);
     }
@@ -270,29 +392,23 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
     const std::uint32_t red =
         define(s, def("runway end red", 2500, 0.2, SignalColour::red, kEndBeam, 7, kEdgeGroup));
     const int n = static_cast<int>(std::ceil(2 * half_width / 6.0));
-    b.bar(red, LightKind::end, length + 1.0, -half_width, 2 * half_width / n, n + 1, 0.05);
+    b.bar(red, LightKind::end, length - displaced + 1.0, -half_width, 2 * half_width / n, n + 1,
+          0.05);
   }
-  // Runway end identifier lights: a synchronised pair of white strobes beside the threshold.
-  if (end.reil) {
+  // Runway end identifier lights: a synchronised pair of white strobes beside the threshold,
+  // aimed 15° out toward the approach, or omnidirectional.
+  if (end.reil != Reil::none) {
+    const bool omni = end.reil == Reil::omnidirectional;
     const std::uint32_t reil = define(
-        s, flashing(def("REIL strobe", 15000, 0.15, SignalColour::white, kReilBeam, 3, kReilGroup),
+        s, flashing(def(omni ? "REIL strobe omnidirectional" : "REIL strobe", 15000, 0.15,
+                        SignalColour::white, omni ? omnidirectional() : kReilBeam, 3, kReilGroup),
                     0.5, 0.02));
     b.light(reil, LightKind::reil, 0.0, half_width + 12.0, 0.5);
     b.light(reil, LightKind::reil, 0.0, -(half_width + 12.0), 0.5);
   }
-  // PAPI: four units in a wing bar on the left, abeam the glide path's origin (kAimingPointM),
-  // the inner unit 15 m from the runway edge, 9 m apart (FAA AC 150/5340-30); transition angles
-  // 3°30', 3°10', 2°50', 2°30' from the runway outward, about a 3° glide path. The red sector
-  // below each unit's transition is not drawn apart until light colour is (white throughout).
-  if (end.papi) {
-    const double transitions[4] = {3.5, 3.0 + 10.0 / 60.0, 2.0 + 50.0 / 60.0, 2.5};
-    for (int k = 0; k < 4; ++k) {
-      const std::uint32_t unit =
-          define(s, def("PAPI unit " + std::to_string(k + 1), 15000, 0.2, SignalColour::white,
-                        papi_beam(transitions[k]), 9, kEdgeGroup));
-      b.light(unit, LightKind::papi, kAimingPointM, half_width + 15.0 + 9.0 * k, 0.5);
-    }
-  }
+  // PAPI on the left, abeam the glide path's origin (kAimingPointM), the inner unit 15 m from
+  // the runway edge.
+  if (end.papi) add_papi_units(b, kAimingPointM, half_width + 15.0, 1.0, 3.0);
   add_approach(b, end.approach);
   s.runway_ends.push_back(std::move(info));
 }
@@ -306,32 +422,50 @@ std::optional<std::size_t> find_runway_end(const Scene& scene, std::string_view 
   return std::nullopt;
 }
 
-std::string_view to_string(ApproachSystem a) {
-  switch (a) {
-    case ApproachSystem::none:
-      return "none";
-    case ApproachSystem::alsf2:
-      return "ALSF-2";
-    case ApproachSystem::alsf1:
-      return "ALSF-1";
-    case ApproachSystem::malsr:
-      return "MALSR";
-    case ApproachSystem::ssalr:
-      return "SSALR";
+namespace {
+constexpr std::pair<ApproachSystem, std::string_view> kApproachNames[] = {
+    {ApproachSystem::none, "none"},        {ApproachSystem::alsf2, "ALSF-2"},
+    {ApproachSystem::alsf1, "ALSF-1"},     {ApproachSystem::malsr, "MALSR"},
+    {ApproachSystem::ssalr, "SSALR"},      {ApproachSystem::ssalf, "SSALF"},
+    {ApproachSystem::sals, "SALS"},        {ApproachSystem::malsf, "MALSF"},
+    {ApproachSystem::mals, "MALS"},        {ApproachSystem::odals, "ODALS"},
+    {ApproachSystem::rail, "RAIL"},        {ApproachSystem::calvert, "CALVERT"},
+    {ApproachSystem::calvert2, "CALVERT-II"}};
+constexpr std::pair<EdgeLighting, std::string_view> kEdgeNames[] = {{EdgeLighting::none, "none"},
+                                                                    {EdgeLighting::hirl, "HIRL"},
+                                                                    {EdgeLighting::mirl, "MIRL"},
+                                                                    {EdgeLighting::lirl, "LIRL"}};
+
+template <typename E, std::size_t N>
+std::string_view name_of(const std::pair<E, std::string_view> (&names)[N], E e) {
+  for (const auto& [value, name] : names) {
+    if (value == e) return name;
   }
   return "?";
 }
 
-std::string_view to_string(EdgeLighting e) {
-  switch (e) {
-    case EdgeLighting::none:
-      return "none";
-    case EdgeLighting::hirl:
-      return "HIRL";
-    case EdgeLighting::mirl:
-      return "MIRL";
+template <typename E, std::size_t N>
+E parse_name(const std::pair<E, std::string_view> (&names)[N], std::string_view text,
+             std::string_view what) {
+  std::string all;
+  for (const auto& [value, name] : names) {
+    if (name == text) return value;
+    all += (all.empty() ? "" : ", ") + std::string(name);
   }
-  return "?";
+  throw std::invalid_argument(std::string(what) + " '" + std::string(text) + "': expected " + all);
+}
+}  // namespace
+
+std::string_view to_string(ApproachSystem a) { return name_of(kApproachNames, a); }
+std::string_view to_string(EdgeLighting e) { return name_of(kEdgeNames, e); }
+std::string_view to_string(Reil r) {
+  return r == Reil::none ? "none" : (r == Reil::unidirectional ? "unidirectional" : "omnidirectional");
+}
+ApproachSystem parse_approach_system(std::string_view text) {
+  return parse_name(kApproachNames, text, "approach lighting");
+}
+EdgeLighting parse_edge_lighting(std::string_view text) {
+  return parse_name(kEdgeNames, text, "edge lighting");
 }
 
 void Scene::validate() const {
@@ -358,15 +492,219 @@ void add_runway_lighting(Scene& scene, const RunwayDescription& r) {
       !(r.width.value() > 0 && r.width.value() <= 100)) {
     throw std::invalid_argument("runway: length must lie in (0, 6000] m, width in (0, 100] m");
   }
-  if (scene.step_groups.empty())
-    scene.step_groups = {"edge", "approach", "reil", "centreline", "tdz"};
+  const double d1 = r.first.displaced_threshold.value(), d2 = r.second.displaced_threshold.value();
+  if (!(d1 >= 0.0 && d2 >= 0.0 && d1 + d2 < r.length.value())) {
+    throw std::invalid_argument(
+        "runway: displaced thresholds must be >= 0 m and leave some runway between them");
+  }
+  circuit(scene, kRunwayCircuits[0]);
   const double h = r.heading_deg * kDeg;
   const double half = r.length.value() / 2.0;
-  // The first end's threshold lies half a length back along the landing direction.
-  add_end(scene, r, r.first, r.heading_deg, r.centre_east_m - half * std::sin(h),
-          r.centre_north_m - half * std::cos(h));
+  // The first end lies half a length back along the landing direction; each threshold its
+  // displacement in from its end.
+  add_end(scene, r, r.first, r.heading_deg, r.centre_east_m - (half - d1) * std::sin(h),
+          r.centre_north_m - (half - d1) * std::cos(h));
   add_end(scene, r, r.second, std::fmod(r.heading_deg + 180.0, 360.0),
-          r.centre_east_m + half * std::sin(h), r.centre_north_m + half * std::cos(h));
+          r.centre_east_m + (half - d2) * std::sin(h), r.centre_north_m + (half - d2) * std::cos(h));
+}
+
+void add_lighting_object(Scene& scene, const LightingObject& o) {
+  if (!std::isfinite(o.east_m) || !std::isfinite(o.north_m) || !std::isfinite(o.up_m) ||
+      !std::isfinite(o.heading_deg) || !(o.glide_path_deg > 0.5 && o.glide_path_deg < 20.0)) {
+    throw std::invalid_argument(
+        "lighting object: position and heading must be finite, the glide path in (0.5, 20) deg");
+  }
+  circuit(scene, kRunwayCircuits[0]);
+  // The object's own frame: x along the approach's heading, y to the left, as a runway end's.
+  EndBuilder b{scene, EndFrame{o.east_m, o.north_m, o.up_m, o.heading_deg * kDeg}, 0.0};
+  const double g = o.glide_path_deg;
+  switch (o.type) {
+    case LightingObject::Type::papi_left:  // the runway on the bar's right (-y)
+      add_papi_units(b, 0.0, -13.5, 1.0, g);
+      return;
+    case LightingObject::Type::papi_right:  // the runway on the bar's left (+y)
+      add_papi_units(b, 0.0, 13.5, -1.0, g);
+      return;
+    case LightingObject::Type::vasi: {
+      // Two bars 700 ft apart about the point, 3 units abreast 1.5 m apart; the downwind bar's
+      // transition half a degree below the path, the upwind bar's half a degree above (FAA AC
+      // 150/5340-30's 2-bar VASI), white throughout as the PAPI's.
+      for (int bar = 0; bar < 2; ++bar) {
+        const double transition = g + (bar == 0 ? -0.5 : 0.5);
+        const std::uint32_t d = define(
+            scene, def(std::string(bar == 0 ? "VASI downwind" : "VASI upwind") + " bar (" +
+                           std::to_string(static_cast<int>(std::lround(g * 100))) + " cdeg path)",
+                       8000, 0.2, SignalColour::white, papi_beam(transition), 8, kEdgeGroup));
+        b.bar(d, LightKind::vasi, (bar == 0 ? -350.0 : 350.0) * kFoot, -1.5, 1.5, 3, 0.5);
+      }
+      return;
+    }
+    case LightingObject::Type::tricolour_vasi: {
+      // One projector unit on the path's angle; its amber and red sectors are not drawn apart.
+      const std::uint32_t d = define(scene, def("tri-colour VASI", 2000, 0.15, SignalColour::green,
+                                                papi_beam(g), 8, kEdgeGroup));
+      b.light(d, LightKind::vasi, 0.0, 0.0, 0.5);
+      return;
+    }
+    case LightingObject::Type::runway_guard: {
+      // Elevated runway guard lights (Annex 14 5.3.23): two yellow lights 1 m apart flashing
+      // alternately, each 50 times a minute, facing the aircraft that taxis on the heading.
+      const std::uint32_t d = define(
+          scene, flashing(def("runway guard yellow", 3000, 0.2, SignalColour::yellow,
+                              beam(15, 20, 30, 5, 8, 12, 0, 3), 6, circuit(scene, "taxiway")),
+                          1.2, 0.6));
+      b.light(d, LightKind::runway_guard, 0.0, 0.5, 0.6, 0.0);
+      b.light(d, LightKind::runway_guard, 0.0, -0.5, 0.6, 0.6);
+      return;
+    }
+  }
+}
+
+void add_beacon(Scene& scene, BeaconType type, double east_m, double north_m, double up_m) {
+  if (!std::isfinite(east_m) || !std::isfinite(north_m) || !std::isfinite(up_m)) {
+    throw std::invalid_argument("beacon: position must be finite");
+  }
+  // A rotating beacon, 12 turns a minute, one flash of each of its colours a turn (FAA AC
+  // 150/5345-12: 24-30 flashes a minute for land airports), on a mast 15 m high.
+  constexpr double kTurnS = 5.0, kMastM = 15.0;
+  struct Flash {
+    SignalColour colour;
+    double cd, phase_s;
+  };
+  std::vector<Flash> flashes;
+  switch (type) {
+    case BeaconType::land:
+      flashes = {{SignalColour::white, 50000, 0.0}, {SignalColour::green, 15000, 2.5}};
+      break;
+    case BeaconType::seaplane:
+      flashes = {{SignalColour::white, 50000, 0.0}, {SignalColour::yellow, 25000, 2.5}};
+      break;
+    case BeaconType::heliport:
+      flashes = {{SignalColour::green, 15000, 0.0},
+                 {SignalColour::yellow, 25000, kTurnS / 3.0},
+                 {SignalColour::white, 50000, 2.0 * kTurnS / 3.0}};
+      break;
+    case BeaconType::military:  // two quick white flashes between the green ones
+      flashes = {{SignalColour::white, 50000, 0.0},
+                 {SignalColour::white, 50000, 0.4},
+                 {SignalColour::green, 15000, 2.5}};
+      break;
+  }
+  const int group = circuit(scene, "beacon");
+  for (const Flash& f : flashes) {
+    const std::uint32_t d =
+        define(scene, flashing(def("beacon " + std::string(to_string(f.colour)), f.cd, 0.3,
+                                   f.colour, omnidirectional(), 3, group),
+                               kTurnS, 0.15));
+    LightPoint p;
+    p.id = static_cast<std::uint32_t>(scene.lights.size());
+    p.definition = d;
+    p.kind = LightKind::beacon;
+    p.east_m = east_m, p.north_m = north_m, p.up_m = up_m + kMastM;
+    p.flash_phase_s = f.phase_s;
+    scene.lights.push_back(p);
+  }
+}
+
+Metres taxiway_light_spacing(TaxiwayLights type) {
+  switch (type) {
+    case TaxiwayLights::edge:
+    case TaxiwayLights::danger_edge:
+      return Metres(60.0);  // Annex 14 5.3.22.3: at most 60 m
+    case TaxiwayLights::hold_short:
+    case TaxiwayLights::hold_short_pulsing:
+      return Metres(3.0);  // in-pavement runway guard lights, Annex 14 5.3.23.4: 3 m
+    default:
+      return Metres(30.0);  // centreline, Annex 14 5.3.17.7: at most 30 m on straight sections
+  }
+}
+
+void add_taxiway_lights(Scene& scene, TaxiwayLights type,
+                        const std::vector<std::array<double, 3>>& polyline) {
+  for (const auto& q : polyline) {
+    if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) {
+      throw std::invalid_argument("taxiway line: every point must be finite");
+    }
+  }
+  if (polyline.size() < 2) return;
+  const int group = circuit(scene, "taxiway");
+  const auto make = [&](std::string name, double cd, SignalColour colour, BeamPattern b,
+                        std::optional<double> pulse_period_s = std::nullopt) {
+    LightDefinition d = def(std::move(name), cd, 0.1, colour, b, 2, group);
+    if (pulse_period_s) d = flashing(d, *pulse_period_s, *pulse_period_s / 2.0);
+    return define(scene, d);
+  };
+  const BeamPattern omni = omnidirectional();
+  std::uint32_t first = 0, second = 0;
+  bool both_ways = false;
+  LightKind kind = LightKind::taxiway_centreline;
+  switch (type) {
+    case TaxiwayLights::centreline:
+      first = second = make("taxiway centreline green", 50, SignalColour::green, kTaxiwayBeam);
+      both_ways = true;
+      break;
+    case TaxiwayLights::centreline_one_way:
+      first = second = make("taxiway centreline green", 50, SignalColour::green, kTaxiwayBeam);
+      break;
+    case TaxiwayLights::ils_critical:
+      first = make("taxiway centreline green", 50, SignalColour::green, kTaxiwayBeam);
+      second = make("taxiway centreline yellow", 50, SignalColour::yellow, kTaxiwayBeam);
+      both_ways = true;
+      break;
+    case TaxiwayLights::lead_off_centreline:
+      first = make("taxiway centreline green", 50, SignalColour::green, kTaxiwayBeam);
+      second = make("taxiway centreline yellow", 50, SignalColour::yellow, kTaxiwayBeam);
+      break;
+    case TaxiwayLights::edge:
+      first = second = make("taxiway edge blue", 2, SignalColour::blue, omni);
+      kind = LightKind::taxiway_edge;
+      break;
+    case TaxiwayLights::danger_edge:
+      first = second = make("taxiway edge red", 2, SignalColour::red, omni);
+      kind = LightKind::taxiway_edge;
+      break;
+    case TaxiwayLights::hold_short:
+      first = second = make("hold-short yellow", 200, SignalColour::yellow, kTaxiwayBeam);
+      kind = LightKind::stop_bar;
+      break;
+    case TaxiwayLights::hold_short_pulsing:
+      first = second =
+          make("hold-short yellow pulsing", 200, SignalColour::yellow, kTaxiwayBeam, 1.2);
+      kind = LightKind::stop_bar;
+      break;
+  }
+  const double spacing = taxiway_light_spacing(type).value();
+  const bool across = kind == LightKind::stop_bar;
+  // Walk the polyline, a light every `spacing` of length from its start.
+  double next = 0.0, walked = 0.0;
+  int index = 0;
+  for (std::size_t i = 0; i + 1 < polyline.size(); ++i) {
+    const auto& a = polyline[i];
+    const auto& c = polyline[i + 1];
+    const double de = c[0] - a[0], dn = c[1] - a[1], du = c[2] - a[2];
+    const double len = std::sqrt(de * de + dn * dn);
+    if (len <= 0.0) continue;
+    const double along = std::atan2(de, dn) / kDeg;  // direction of the line as drawn
+    while (next <= walked + len + 1e-9) {
+      const double t = std::clamp((next - walked) / len, 0.0, 1.0);
+      // One-way lights face along the line (centrelines, seen by traffic coming the other way
+      // along it) or across it to its left (hold-short lights, seen by traffic approaching).
+      double axis = across ? along - 90.0 : along + 180.0;
+      axis = std::fmod(axis + 720.0, 360.0);
+      for (int way = 0; way < (both_ways ? 2 : 1); ++way) {
+        LightPoint p;
+        p.id = static_cast<std::uint32_t>(scene.lights.size());
+        p.definition = index % 2 == 0 ? first : second;
+        p.kind = kind;
+        p.east_m = a[0] + t * de, p.north_m = a[1] + t * dn, p.up_m = a[2] + t * du + 0.02;
+        p.axis_azimuth_deg = way == 0 ? axis : std::fmod(axis + 180.0, 360.0);
+        scene.lights.push_back(p);
+      }
+      ++index;
+      next += spacing;
+    }
+    walked += len;
+  }
 }
 
 // --- Scene files --------------------------------------------------------------------------------
@@ -478,30 +816,19 @@ LightDefinition read_definition(const Reader& in, const toml::table& t) {
 
 RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_view context) {
   in.refuse_unknown_keys(t, {"designator", "approach", "edge", "centreline", "touchdown_zone",
-                             "threshold_bar", "end_bar", "reil", "papi"});
+                             "threshold_bar", "end_bar", "reil", "papi", "displaced_threshold_m"});
   RunwayEndLighting e;
   e.designator = in.string(t, "designator", context);
-  const std::string approach = in.optional_string(t, "approach").value_or("none");
-  if (approach == "ALSF-2")
-    e.approach = ApproachSystem::alsf2;
-  else if (approach == "ALSF-1")
-    e.approach = ApproachSystem::alsf1;
-  else if (approach == "MALSR")
-    e.approach = ApproachSystem::malsr;
-  else if (approach == "SSALR")
-    e.approach = ApproachSystem::ssalr;
-  else if (approach != "none") {
-    in.fail(*t.get("approach"), "approach", "must be ALSF-2, ALSF-1, MALSR, SSALR or none");
+  try {
+    e.approach = parse_approach_system(in.optional_string(t, "approach").value_or("none"));
+  } catch (const std::invalid_argument& error) {
+    in.fail(*t.get("approach"), "approach", error.what());
   }
-  const std::string edge = in.optional_string(t, "edge").value_or("HIRL");
-  if (edge == "HIRL")
-    e.edge = EdgeLighting::hirl;
-  else if (edge == "MIRL")
-    e.edge = EdgeLighting::mirl;
-  else if (edge == "none")
-    e.edge = EdgeLighting::none;
-  else
-    in.fail(*t.get("edge"), "edge", "must be HIRL, MIRL or none");
+  try {
+    e.edge = parse_edge_lighting(in.optional_string(t, "edge").value_or("HIRL"));
+  } catch (const std::invalid_argument& error) {
+    in.fail(*t.get("edge"), "edge", error.what());
+  }
   const std::string centreline = in.optional_string(t, "centreline").value_or("none");
   if (centreline == "15m")
     e.centreline_spacing = Metres(15.0);
@@ -513,8 +840,21 @@ RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_v
   e.touchdown_zone = in.boolean(t, "touchdown_zone", false);
   e.threshold_bar = in.boolean(t, "threshold_bar", true);
   e.end_bar = in.boolean(t, "end_bar", true);
-  e.reil = in.boolean(t, "reil", false);
+  // reil = true (unidirectional) | false | "unidirectional" | "omnidirectional"
+  if (const toml::node* reil = t.get("reil")) {
+    if (const auto name = reil->value<std::string>()) {
+      if (*name == "unidirectional")
+        e.reil = Reil::unidirectional;
+      else if (*name == "omnidirectional")
+        e.reil = Reil::omnidirectional;
+      else
+        in.fail(*reil, "reil", "must be true, false, \"unidirectional\" or \"omnidirectional\"");
+    } else {
+      e.reil = in.boolean(t, "reil", false) ? Reil::unidirectional : Reil::none;
+    }
+  }
   e.papi = in.boolean(t, "papi", false);
+  e.displaced_threshold = Metres(in.number_in(t, "displaced_threshold_m", 0, 3000, 0));
   return e;
 }
 
@@ -524,7 +864,8 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
   const Reader in(source_name);
   const toml::table doc = in.parse(toml_text);
   in.refuse_unknown_keys(
-      doc, {"format", "version", "name", "origin", "reference", "runway", "definition", "light"});
+      doc, {"format", "version", "name", "origin", "reference", "circuits", "runway", "definition",
+            "light", "runway_end"});
   in.require_header(doc, "caligo.scene");
   Scene scene;
   scene.name = in.optional_string(doc, "name").value_or(source_name);
@@ -557,10 +898,39 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     if (second == nullptr) in.fail_missing(t, "[[runway]]", "second");
     r.first = read_end(in, *first, "[runway.first]");
     r.second = read_end(in, *second, "[runway.second]");
-    add_runway_lighting(scene, r);
+    try {
+      add_runway_lighting(scene, r);
+    } catch (const std::invalid_argument& e) {
+      in.fail(t, "[[runway]]", e.what());
+    }
   });
-  if (scene.step_groups.empty())
-    scene.step_groups = {"edge", "approach", "reil", "centreline", "tdz"};
+  // `circuits`: the step circuits' names by index, when the scene names its own (the generated
+  // runway's five come first, and stay so).
+  if (const toml::node* node = doc.get("circuits")) {
+    const toml::array* names = node->as_array();
+    if (names == nullptr || names->empty() || names->size() > 64) {
+      in.fail(*node, "circuits", "must be an array of 1 to 64 circuit names");
+    }
+    std::vector<std::string> listed;
+    for (const toml::node& n : *names) {
+      const auto name = n.value<std::string>();
+      if (!name || name->empty()) in.fail(*node, "circuits", "every circuit name is a non-empty string");
+      if (std::find(listed.begin(), listed.end(), *name) != listed.end()) {
+        in.fail(*node, "circuits", "names circuit '" + *name + "' twice");
+      }
+      listed.push_back(*name);
+    }
+    if (!scene.step_groups.empty() &&
+        !std::equal(scene.step_groups.begin(), scene.step_groups.end(), listed.begin(),
+                    listed.begin() + static_cast<std::ptrdiff_t>(std::min(listed.size(), scene.step_groups.size())))) {
+      in.fail(*node, "circuits", "must begin with the generated runways' circuits (edge, approach, reil, centreline, tdz)");
+    }
+    if (listed.size() < scene.step_groups.size()) {
+      in.fail(*node, "circuits", "must list at least the generated runways' circuits");
+    }
+    scene.step_groups = std::move(listed);
+  }
+  if (scene.step_groups.empty()) scene.step_groups = kRunwayCircuits;
   std::map<std::string, std::uint32_t> by_name;
   for (std::size_t i = 0; i < scene.definitions.size(); ++i) {
     by_name[scene.definitions[i].name] = static_cast<std::uint32_t>(i);
@@ -595,12 +965,129 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     if (!t.get("east_m") || !t.get("north_m")) in.fail_missing(t, "[[light]]", "east_m/north_m");
     scene.lights.push_back(p);
   });
+  // Runway ends listed (a scene whose lights are listed, `caligo scene import`'s): where the eye
+  // and the instrument find their runway.
+  in.each_table(doc, "runway_end", [&](const toml::table& t) {
+    in.refuse_unknown_keys(t, {"designator", "threshold_east_m", "threshold_north_m", "elevation_m",
+                               "heading_deg", "length_m", "width_m", "displaced_threshold_m",
+                               "edge_definition"});
+    RunwayEnd e;
+    e.designator = in.string(t, "designator", "[[runway_end]]");
+    if (find_runway_end(scene, e.designator)) {
+      in.fail(*t.get("designator"), "designator", "repeats a runway end's designator");
+    }
+    if (!t.get("threshold_east_m") || !t.get("threshold_north_m") || !t.get("heading_deg")) {
+      in.fail_missing(t, "[[runway_end]]", "threshold_east_m/threshold_north_m/heading_deg");
+    }
+    e.threshold_east_m = in.number_in(t, "threshold_east_m", -1e6, 1e6, 0);
+    e.threshold_north_m = in.number_in(t, "threshold_north_m", -1e6, 1e6, 0);
+    e.elevation_m = in.number_in(t, "elevation_m", -1e4, 1e5, 0);
+    e.heading_deg = in.number_in(t, "heading_deg", 0, 360, 0);
+    e.length = Metres(in.number_in(t, "length_m", 100, 6000, 3000));
+    e.width = Metres(in.number_in(t, "width_m", 10, 100, 45));
+    e.displaced_threshold_m = in.number_in(t, "displaced_threshold_m", 0, e.length.value() - 1, 0);
+    if (const auto name = in.optional_string(t, "edge_definition")) {
+      const auto it = by_name.find(*name);
+      if (it == by_name.end()) in.fail(*t.get("edge_definition"), "edge_definition", "names no definition");
+      e.edge_definition = it->second;
+    }
+    scene.runway_ends.push_back(std::move(e));
+  });
   if (scene.lights.empty()) throw SceneError(source_name + ": the scene has no lights");
   return scene;
 }
 
 Scene load_scene(const std::string& path) {
   return parse_scene(toml_support::read_text_file<SceneError>(path, "scene file"), path);
+}
+
+namespace {
+
+// Shortest text that reads back to the same double (17 significant digits always do).
+std::string exact(double v) {
+  char buf[32];
+  for (int digits = 6; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::string t = buf;
+  // TOML floats need a digit after the point or an exponent; integers read as integers, which
+  // the reader takes as numbers too.
+  return t;
+}
+
+std::string toml_string(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string write_scene_toml(const Scene& scene) {
+  std::string o;
+  o += "# caligo scene, every light listed (docs/scene-format.md)\n";
+  o += "format = \"caligo.scene\"\nversion = 1\n";
+  o += "name = " + toml_string(scene.name) + "\n";
+  if (!scene.step_groups.empty()) {
+    o += "circuits = [";
+    for (std::size_t i = 0; i < scene.step_groups.size(); ++i) {
+      o += (i ? ", " : "") + toml_string(scene.step_groups[i]);
+    }
+    o += "]\n";
+  }
+  o += "\n[origin]\nlatitude_deg = " + exact(scene.origin.latitude_deg) +
+       "\nlongitude_deg = " + exact(scene.origin.longitude_deg) +
+       "\nelevation_m = " + exact(scene.origin.elevation.value()) + "\n";
+  for (const LightDefinition& d : scene.definitions) {
+    const BeamPattern& b = d.beam;
+    o += "\n[[definition]]\nname = " + toml_string(d.name) + "\nintensity_cd = " +
+         exact(d.intensity.value()) + "\nlens_diameter_m = " + exact(d.lens_diameter.value()) +
+         "\ncolour = " + toml_string(to_string(d.signal)) + "\nchromaticity = [" + exact(d.colour.x) +
+         ", " + exact(d.colour.y) + "]\nmode = " + toml_string(to_string(d.mode)) +
+         "\nsignificance = " + std::to_string(d.significance) +
+         "\nstep_group = " + std::to_string(d.step_group) + "\nbeam = { main_deg = [" +
+         exact(b.main_horizontal_deg) + ", " + exact(b.main_vertical_deg) + "], half_deg = [" +
+         exact(b.half_horizontal_deg) + ", " + exact(b.half_vertical_deg) + "], tenth_deg = [" +
+         exact(b.tenth_horizontal_deg) + ", " + exact(b.tenth_vertical_deg) +
+         "], toe_in_deg = " + exact(b.toe_in_deg) + ", elevation_deg = " +
+         exact(b.elevation_setting_deg) +
+         ", omnidirectional = " + (b.omnidirectional ? "true" : "false") + " }\n";
+    if (d.flash) {
+      o += "flash = { period_s = " + exact(d.flash->period_s) + ", on_s = " + exact(d.flash->on_s) +
+           ", phase_s = " + exact(d.flash->phase_s) + " }\n";
+    }
+  }
+  for (const LightPoint& p : scene.lights) {
+    o += "\n[[light]]\ndefinition = " + toml_string(scene.definitions.at(p.definition).name) +
+         "\nkind = " + toml_string(to_string(p.kind)) + "\neast_m = " + exact(p.east_m) +
+         "\nnorth_m = " + exact(p.north_m) + "\nup_m = " + exact(p.up_m) +
+         "\naxis_azimuth_deg = " + exact(p.axis_azimuth_deg) +
+         "\nflash_phase_s = " + exact(p.flash_phase_s) + "\n";
+  }
+  for (const RunwayEnd& e : scene.runway_ends) {
+    o += "\n[[runway_end]]\ndesignator = " + toml_string(e.designator) +
+         "\nthreshold_east_m = " + exact(e.threshold_east_m) +
+         "\nthreshold_north_m = " + exact(e.threshold_north_m) +
+         "\nelevation_m = " + exact(e.elevation_m) + "\nheading_deg = " + exact(e.heading_deg) +
+         "\nlength_m = " + exact(e.length.value()) + "\nwidth_m = " + exact(e.width.value()) +
+         "\ndisplaced_threshold_m = " + exact(e.displaced_threshold_m) + "\n";
+    if (e.edge_definition) {
+      o += "edge_definition = " + toml_string(scene.definitions.at(*e.edge_definition).name) + "\n";
+    }
+  }
+  return o;
 }
 
 std::string_view default_scene_toml() {

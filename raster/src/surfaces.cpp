@@ -129,9 +129,12 @@ SurfaceRenderer::SurfaceRenderer(const Scene& scene, SurfaceMaterials materials,
   if (!scene.runway_ends.empty()) ground_up_m_ = scene.runway_ends.front().elevation_m;
   for (const RunwayEnd& e : scene.runway_ends) {
     RunwayHalf h;
-    h.east_m = e.threshold_east_m, h.north_m = e.threshold_north_m;
     const double hd = e.heading_deg * kDeg;
     h.along[0] = std::sin(hd), h.along[1] = std::cos(hd);
+    // The pavement starts at the runway's physical end, a displaced threshold's distance behind
+    // the threshold (its markings are drawn there: displaced-threshold arrows are not).
+    h.east_m = e.threshold_east_m - e.displaced_threshold_m * h.along[0];
+    h.north_m = e.threshold_north_m - e.displaced_threshold_m * h.along[1];
     h.across[0] = std::cos(hd), h.across[1] = -std::sin(hd);
     h.length_m = e.length.value(), h.width_m = e.width.value();
     for (const char ch : e.designator) {

@@ -74,9 +74,15 @@ enum class LightKind : std::uint8_t {
   end,
   reil,
   papi,  // precision approach path indicator units
+  vasi,  // visual approach slope indicator bars (and tri-colour VASI units)
+  taxiway_edge,
+  taxiway_centreline,
+  stop_bar,      // hold-short and runway-guard lights across a taxiway (steady or pulsing)
+  runway_guard,  // elevated runway guard lights ("wig-wags") beside a holding position
+  beacon,        // the aerodrome's rotating beacon
   other,
 };
-inline constexpr int kLightKindCount = 12;
+inline constexpr int kLightKindCount = 18;
 std::string_view to_string(LightKind k);
 LightKind parse_light_kind(std::string_view text);  // std::invalid_argument
 
