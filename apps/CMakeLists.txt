@@ -18,5 +18,5 @@ add_executable(caligo
   caligo/sky_command.cpp
   caligo/view_command.cpp
 )
-target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware caligo::firmware_usb caligo::host caligo::emulator caligo::viewer CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware caligo::firmware_usb caligo::host caligo::airports caligo::emulator caligo::viewer CLI11::CLI11 nlohmann_json::nlohmann_json
                                      caligo::warnings)

@@ -1,15 +1,16 @@
 #include "condition_args.hpp"
 
+#include "caligo/airports/airport_scene.hpp"
 #include "caligo/core/light_overrides.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace caligo::cli {
 
 void ConditionArgs::add(CLI::App& cmd) {
-  cmd.add_option("--scene", scene, "scene file (TOML, docs/scene-format.md) or 'default'")
-      ->capture_default_str();
+  add_scene_options(cmd, scene, scene_within, scene_of, kSceneHelp);
   cmd.add_option("--light-overrides", light_overrides,
                  "light properties refined over the scene's, by kind and by light id (TOML, "
                  "docs/light-overrides.md; `caligo view` saves them)");
@@ -151,7 +152,43 @@ Conditions resolve_or_usage(const Scene& scene, const ThresholdModel& threshold,
   }
 }
 
-Scene scene_from_option(const std::string& option_value) {
+Scene scene_from_option(const std::string& option_value, const std::string& within,
+                        const std::string& of) {
+  std::optional<airports::AptSceneName> apt;
+  try {
+    apt = airports::parse_apt_scene_name(option_value);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--scene: ") + e.what());
+  }
+  if (!apt && (!within.empty() || !of.empty())) {
+    throw UsageError("--within and --of go with --scene PATH:* (an apt.dat's airports)");
+  }
+  if (apt) {
+    std::optional<airports::LatLon> centre;
+    double radius_m = 0.0;
+    if (apt->icao == "*") {
+      if (within.empty() || of.empty()) {
+        throw UsageError("--scene " + option_value + ": give --within DISTANCE and --of LAT,LON");
+      }
+      radius_m = parse_option("--within", within, parse_length).value();
+      double lat = 0.0, lon = 0.0;
+      char tail = 0;
+      if (std::sscanf(of.c_str(), "%lf,%lf%c", &lat, &lon, &tail) != 2 || !(std::fabs(lat) <= 90) ||
+          !(std::fabs(lon) <= 180)) {
+        throw UsageError("--of '" + of + "': give LAT,LON in degrees (-90..90, -180..180)");
+      }
+      centre = airports::LatLon{lat, lon};
+    } else if (!within.empty() || !of.empty()) {
+      throw UsageError("--within and --of go with --scene PATH:* (every airport around a point)");
+    }
+    try {
+      return airports::load_apt_scene(*apt, centre, radius_m);
+    } catch (const airports::AptDatError& e) {
+      throw UsageError(std::string("--scene: ") + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--scene: ") + e.what());
+    }
+  }
   try {
     return option_value == "default" ? default_scene() : load_scene(option_value);
   } catch (const SceneError& e) {
@@ -159,8 +196,26 @@ Scene scene_from_option(const std::string& option_value) {
   }
 }
 
-Scene scene_from_options(const std::string& scene_option, const std::string& overrides_option) {
-  Scene scene = scene_from_option(scene_option);
+void add_scene_options(CLI::App& cmd, std::string& scene, std::string& within, std::string& of,
+                       const std::string& help) {
+  cmd.add_option("--scene", scene, help)->capture_default_str();
+  cmd.add_option("--within", within,
+                 "with --scene PATH:*: every airport whose reference point lies within this "
+                 "distance (m, km, nm) of --of");
+  cmd.add_option("--of", of, "with --scene PATH:*: the point, LAT,LON in degrees (WGS-84)");
+}
+
+void SceneArgs::add(CLI::App& cmd, const std::string& help) {
+  add_scene_options(cmd, scene, within, of, help.empty() ? std::string(kSceneHelp) : help);
+}
+
+Scene SceneArgs::load() const {
+  return scene_from_option(scene, within, of);
+}
+
+Scene scene_from_options(const std::string& scene_option, const std::string& overrides_option,
+                         const std::string& within, const std::string& of) {
+  Scene scene = scene_from_option(scene_option, within, of);
   if (overrides_option.empty()) return scene;
   try {
     return apply_light_overrides(scene, load_light_overrides(overrides_option));
@@ -171,7 +226,7 @@ Scene scene_from_options(const std::string& scene_option, const std::string& ove
 
 PipelineSetup ConditionArgs::resolve() const {
   PipelineSetup p;
-  p.scene = scene_from_options(scene, light_overrides);
+  p.scene = scene_from_options(scene, light_overrides, scene_within, scene_of);
   p.threshold = threshold.build();
   p.inputs = inputs(p.scene);
   p.rvr_m = p.inputs.rvr.value();

@@ -42,8 +42,17 @@ struct FogArgs {
   [[nodiscard]] std::optional<FogProfile> shape() const;
 };
 
+// --scene, and --within/--of for an apt.dat's every airport around a point (`PATH:*`).
+struct SceneArgs {
+  std::string scene = "default";
+  std::string within, of;
+  void add(CLI::App& cmd, const std::string& help = "");
+  [[nodiscard]] Scene load() const;  // errors become UsageError
+};
+
 struct ConditionArgs {
   std::string scene = "default";
+  std::string scene_within, scene_of;
   std::string light_overrides;  // a light-overrides TOML applied to the scene
   std::string rvr = "1200ft";
   std::string background;
@@ -65,10 +74,20 @@ struct ConditionArgs {
   [[nodiscard]] ConditionInputs inputs(const Scene& loaded) const;
 };
 
-// The scene a --scene option names: a TOML file or "default"; errors become UsageError.
-Scene scene_from_option(const std::string& option_value);
+// The scene a --scene option names: a TOML file, "default", or an apt.dat's airport
+// (PATH:ICAO[:RUNWAY], or PATH:* with `within` and `of`); errors become UsageError.
+Scene scene_from_option(const std::string& option_value, const std::string& within = {},
+                        const std::string& of = {});
 // That scene with a --light-overrides file applied (none: as it is); errors become UsageError.
-Scene scene_from_options(const std::string& scene_option, const std::string& overrides_option);
+Scene scene_from_options(const std::string& scene_option, const std::string& overrides_option,
+                         const std::string& within = {}, const std::string& of = {});
+// Adds --scene, --within and --of to a command.
+void add_scene_options(CLI::App& cmd, std::string& scene, std::string& within, std::string& of,
+                       const std::string& help);
+// The --scene option's help (every form it takes).
+inline constexpr const char* kSceneHelp =
+    "scene: a file (TOML, docs/scene-format.md), 'default', or an airport of an X-Plane apt.dat "
+    "(.dat or .dat.gz): PATH:ICAO[:RUNWAY], or PATH:* with --within and --of (docs/apt-dat.md)";
 
 // resolve_conditions with its errors as the options that caused them.
 Conditions resolve_or_usage(const Scene& scene, const ThresholdModel& threshold,

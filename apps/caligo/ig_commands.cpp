@@ -239,7 +239,8 @@ void add_ig(CLI::App& app) {
 
 void add_cigi_host(CLI::App& app) {
   struct Args {
-    std::string scene = "default", runway;
+    SceneArgs scene;
+    std::string runway;
     std::vector<std::string> to{"127.0.0.1:8004"};
     std::string listen = "127.0.0.1:8005";
     std::string approach_from = "5km", glide_slope = "3deg", speed = "70m/s", trajectory;
@@ -259,8 +260,7 @@ void add_cigi_host(CLI::App& app) {
   cmd->add_option("--listen", args->listen,
                   "HOST:PORT that Start of Frame comes back to (port 0: any)")
       ->capture_default_str();
-  cmd->add_option("--scene", args->scene, "scene file (TOML) or 'default': the runway flown to")
-      ->capture_default_str();
+  args->scene.add(*cmd, std::string(kSceneHelp) + ": the runway flown to");
   cmd->add_option("--runway", args->runway, "landing end (default: the scene's first)");
   cmd->add_option("--approach-from", args->approach_from,
                   "start this far before the threshold (m, km, ft, NM)")
@@ -295,7 +295,7 @@ void add_cigi_host(CLI::App& app) {
                   "scene frame, the ownship sent (lat, lon, alt_m, yaw/pitch/roll)");
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([args] {
-    const Scene scene = scene_from_option(args->scene);
+    const Scene scene = args->scene.load();
     if (scene.runway_ends.empty()) throw UsageError("--scene: the scene has no runway to fly to");
     std::size_t end = 0;
     if (!args->runway.empty()) {

@@ -166,8 +166,8 @@ void add_approach(EndBuilder& b, ApproachSystem system) {
                               0.5, 0.02));
   };
   const auto red_bars = [&](std::string name) {
-    return define(s, def(std::move(name), 5000, 0.2, SignalColour::red, kSideRowBeam, 4,
-                         kApproachGroup));
+    return define(
+        s, def(std::move(name), 5000, 0.2, SignalColour::red, kSideRowBeam, 4, kApproachGroup));
   };
   const double z = 0.5;
   // Centreline barrettes: 5 lights, 1.03 m apart (FAA L-850 style), one per station.
@@ -208,7 +208,7 @@ void add_approach(EndBuilder& b, ApproachSystem system) {
       flashers(1000, 2400, 100);
       return;
     }
-    case ApproachSystem::alsf1:  // 2400 ft, CAT I
+    case ApproachSystem::alsf1:   // 2400 ft, CAT I
     case ApproachSystem::sals: {  // ALSF-1's inner 1500 ft, without flashers
       const std::uint32_t terminating = red_bars("approach terminating bar red");
       centreline_stations(100, system == ApproachSystem::alsf1 ? 2400 : 1500, 100);
@@ -304,8 +304,8 @@ void add_papi_units(EndBuilder& b, double x, double inner_y, double out, double 
       std::snprintf(name, sizeof name, " (%.2f deg path)", glide_path_deg);
       full += name;
     }
-    const std::uint32_t unit = define(b.scene, def(full, 15000, 0.2, SignalColour::white,
-                                                   papi_beam(transition), 9, kEdgeGroup));
+    const std::uint32_t unit = define(
+        b.scene, def(full, 15000, 0.2, SignalColour::white, papi_beam(transition), 9, kEdgeGroup));
     b.light(unit, LightKind::papi, x, inner_y + out * 9.0 * k, 0.5);
   }
 }
@@ -332,7 +332,8 @@ void add_end(Scene& s, const RunwayDescription& r, const RunwayEndLighting& end,
   // caution zone (the last 600 m or third, Annex 14 5.3.9.7), red toward the approach before a
   // displaced threshold (Annex 14 5.3.9.8).
   if (end.edge != EdgeLighting::none) {
-    const double cd = end.edge == EdgeLighting::hirl ? 10000 : (end.edge == EdgeLighting::mirl ? 200 : 10);
+    const double cd =
+        end.edge == EdgeLighting::hirl ? 10000 : (end.edge == EdgeLighting::mirl ? 200 : 10);
     const std::string tag(to_string(end.edge));
     const std::uint32_t white = define(
         s, def(tag + " edge white", cd, 0.15, SignalColour::white, kEdgeBeam, 6, kEdgeGroup));
@@ -424,12 +425,12 @@ std::optional<std::size_t> find_runway_end(const Scene& scene, std::string_view 
 
 namespace {
 constexpr std::pair<ApproachSystem, std::string_view> kApproachNames[] = {
-    {ApproachSystem::none, "none"},        {ApproachSystem::alsf2, "ALSF-2"},
-    {ApproachSystem::alsf1, "ALSF-1"},     {ApproachSystem::malsr, "MALSR"},
-    {ApproachSystem::ssalr, "SSALR"},      {ApproachSystem::ssalf, "SSALF"},
-    {ApproachSystem::sals, "SALS"},        {ApproachSystem::malsf, "MALSF"},
-    {ApproachSystem::mals, "MALS"},        {ApproachSystem::odals, "ODALS"},
-    {ApproachSystem::rail, "RAIL"},        {ApproachSystem::calvert, "CALVERT"},
+    {ApproachSystem::none, "none"},          {ApproachSystem::alsf2, "ALSF-2"},
+    {ApproachSystem::alsf1, "ALSF-1"},       {ApproachSystem::malsr, "MALSR"},
+    {ApproachSystem::ssalr, "SSALR"},        {ApproachSystem::ssalf, "SSALF"},
+    {ApproachSystem::sals, "SALS"},          {ApproachSystem::malsf, "MALSF"},
+    {ApproachSystem::mals, "MALS"},          {ApproachSystem::odals, "ODALS"},
+    {ApproachSystem::rail, "RAIL"},          {ApproachSystem::calvert, "CALVERT"},
     {ApproachSystem::calvert2, "CALVERT-II"}};
 constexpr std::pair<EdgeLighting, std::string_view> kEdgeNames[] = {{EdgeLighting::none, "none"},
                                                                     {EdgeLighting::hirl, "HIRL"},
@@ -456,10 +457,15 @@ E parse_name(const std::pair<E, std::string_view> (&names)[N], std::string_view 
 }
 }  // namespace
 
-std::string_view to_string(ApproachSystem a) { return name_of(kApproachNames, a); }
-std::string_view to_string(EdgeLighting e) { return name_of(kEdgeNames, e); }
+std::string_view to_string(ApproachSystem a) {
+  return name_of(kApproachNames, a);
+}
+std::string_view to_string(EdgeLighting e) {
+  return name_of(kEdgeNames, e);
+}
 std::string_view to_string(Reil r) {
-  return r == Reil::none ? "none" : (r == Reil::unidirectional ? "unidirectional" : "omnidirectional");
+  return r == Reil::none ? "none"
+                         : (r == Reil::unidirectional ? "unidirectional" : "omnidirectional");
 }
 ApproachSystem parse_approach_system(std::string_view text) {
   return parse_name(kApproachNames, text, "approach lighting");
@@ -505,7 +511,8 @@ void add_runway_lighting(Scene& scene, const RunwayDescription& r) {
   add_end(scene, r, r.first, r.heading_deg, r.centre_east_m - (half - d1) * std::sin(h),
           r.centre_north_m - (half - d1) * std::cos(h));
   add_end(scene, r, r.second, std::fmod(r.heading_deg + 180.0, 360.0),
-          r.centre_east_m + (half - d2) * std::sin(h), r.centre_north_m + (half - d2) * std::cos(h));
+          r.centre_east_m + (half - d2) * std::sin(h),
+          r.centre_north_m + (half - d2) * std::cos(h));
 }
 
 void add_lighting_object(Scene& scene, const LightingObject& o) {
@@ -863,9 +870,8 @@ RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_v
 Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
   const Reader in(source_name);
   const toml::table doc = in.parse(toml_text);
-  in.refuse_unknown_keys(
-      doc, {"format", "version", "name", "origin", "reference", "circuits", "runway", "definition",
-            "light", "runway_end"});
+  in.refuse_unknown_keys(doc, {"format", "version", "name", "origin", "reference", "circuits",
+                               "runway", "definition", "light", "runway_end"});
   in.require_header(doc, "caligo.scene");
   Scene scene;
   scene.name = in.optional_string(doc, "name").value_or(source_name);
@@ -914,7 +920,8 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     std::vector<std::string> listed;
     for (const toml::node& n : *names) {
       const auto name = n.value<std::string>();
-      if (!name || name->empty()) in.fail(*node, "circuits", "every circuit name is a non-empty string");
+      if (!name || name->empty())
+        in.fail(*node, "circuits", "every circuit name is a non-empty string");
       if (std::find(listed.begin(), listed.end(), *name) != listed.end()) {
         in.fail(*node, "circuits", "names circuit '" + *name + "' twice");
       }
@@ -922,8 +929,11 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     }
     if (!scene.step_groups.empty() &&
         !std::equal(scene.step_groups.begin(), scene.step_groups.end(), listed.begin(),
-                    listed.begin() + static_cast<std::ptrdiff_t>(std::min(listed.size(), scene.step_groups.size())))) {
-      in.fail(*node, "circuits", "must begin with the generated runways' circuits (edge, approach, reil, centreline, tdz)");
+                    listed.begin() + static_cast<std::ptrdiff_t>(
+                                         std::min(listed.size(), scene.step_groups.size())))) {
+      in.fail(*node, "circuits",
+              "must begin with the generated runways' circuits (edge, approach, reil, centreline, "
+              "tdz)");
     }
     if (listed.size() < scene.step_groups.size()) {
       in.fail(*node, "circuits", "must list at least the generated runways' circuits");
@@ -968,9 +978,9 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
   // Runway ends listed (a scene whose lights are listed, `caligo scene import`'s): where the eye
   // and the instrument find their runway.
   in.each_table(doc, "runway_end", [&](const toml::table& t) {
-    in.refuse_unknown_keys(t, {"designator", "threshold_east_m", "threshold_north_m", "elevation_m",
-                               "heading_deg", "length_m", "width_m", "displaced_threshold_m",
-                               "edge_definition"});
+    in.refuse_unknown_keys(
+        t, {"designator", "threshold_east_m", "threshold_north_m", "elevation_m", "heading_deg",
+            "length_m", "width_m", "displaced_threshold_m", "edge_definition"});
     RunwayEnd e;
     e.designator = in.string(t, "designator", "[[runway_end]]");
     if (find_runway_end(scene, e.designator)) {
@@ -988,7 +998,8 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     e.displaced_threshold_m = in.number_in(t, "displaced_threshold_m", 0, e.length.value() - 1, 0);
     if (const auto name = in.optional_string(t, "edge_definition")) {
       const auto it = by_name.find(*name);
-      if (it == by_name.end()) in.fail(*t.get("edge_definition"), "edge_definition", "names no definition");
+      if (it == by_name.end())
+        in.fail(*t.get("edge_definition"), "edge_definition", "names no definition");
       e.edge_definition = it->second;
     }
     scene.runway_ends.push_back(std::move(e));
@@ -1024,7 +1035,8 @@ std::string toml_string(std::string_view text) {
       out += c;
     } else if (static_cast<unsigned char>(c) < 0x20) {
       char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+      std::snprintf(buf, sizeof buf, "\\u%04x",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
       out += buf;
     } else {
       out += c;
@@ -1052,17 +1064,19 @@ std::string write_scene_toml(const Scene& scene) {
        "\nelevation_m = " + exact(scene.origin.elevation.value()) + "\n";
   for (const LightDefinition& d : scene.definitions) {
     const BeamPattern& b = d.beam;
-    o += "\n[[definition]]\nname = " + toml_string(d.name) + "\nintensity_cd = " +
-         exact(d.intensity.value()) + "\nlens_diameter_m = " + exact(d.lens_diameter.value()) +
-         "\ncolour = " + toml_string(to_string(d.signal)) + "\nchromaticity = [" + exact(d.colour.x) +
-         ", " + exact(d.colour.y) + "]\nmode = " + toml_string(to_string(d.mode)) +
+    o += "\n[[definition]]\nname = " + toml_string(d.name) +
+         "\nintensity_cd = " + exact(d.intensity.value()) +
+         "\nlens_diameter_m = " + exact(d.lens_diameter.value()) +
+         "\ncolour = " + toml_string(to_string(d.signal)) + "\nchromaticity = [" +
+         exact(d.colour.x) + ", " + exact(d.colour.y) +
+         "]\nmode = " + toml_string(to_string(d.mode)) +
          "\nsignificance = " + std::to_string(d.significance) +
          "\nstep_group = " + std::to_string(d.step_group) + "\nbeam = { main_deg = [" +
          exact(b.main_horizontal_deg) + ", " + exact(b.main_vertical_deg) + "], half_deg = [" +
          exact(b.half_horizontal_deg) + ", " + exact(b.half_vertical_deg) + "], tenth_deg = [" +
          exact(b.tenth_horizontal_deg) + ", " + exact(b.tenth_vertical_deg) +
-         "], toe_in_deg = " + exact(b.toe_in_deg) + ", elevation_deg = " +
-         exact(b.elevation_setting_deg) +
+         "], toe_in_deg = " + exact(b.toe_in_deg) +
+         ", elevation_deg = " + exact(b.elevation_setting_deg) +
          ", omnidirectional = " + (b.omnidirectional ? "true" : "false") + " }\n";
     if (d.flash) {
       o += "flash = { period_s = " + exact(d.flash->period_s) + ", on_s = " + exact(d.flash->on_s) +

@@ -1,5 +1,6 @@
 #include "caligo/host/geodesy.hpp"
 
+#include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include <glm/mat3x3.hpp>
@@ -38,6 +39,15 @@ Axes rotate(const Axes& level, const Attitude& a) {
 }
 
 }  // namespace
+
+GeodesicLine geodesic_inverse(double lat1_deg, double lon1_deg, double lat2_deg, double lon2_deg) {
+  GeodesicLine g;
+  GeographicLib::Geodesic::WGS84().Inverse(lat1_deg, lon1_deg, lat2_deg, lon2_deg, g.length_m,
+                                           g.azimuth1_deg, g.azimuth2_deg);
+  const auto wrap = [](double a) { return a < 0.0 ? a + 360.0 : a; };
+  g.azimuth1_deg = wrap(g.azimuth1_deg), g.azimuth2_deg = wrap(g.azimuth2_deg);
+  return g;
+}
 
 struct SceneFrame::Impl {
   GeographicLib::LocalCartesian local;

@@ -76,7 +76,7 @@ struct RunwayDescription {
 struct RunwayEnd {
   std::string designator;
   double threshold_east_m = 0.0, threshold_north_m = 0.0, elevation_m = 0.0;
-  double heading_deg = 0.0;  // landing direction
+  double heading_deg = 0.0;        // landing direction
   Metres length{0.0}, width{0.0};  // the whole runway's, end to end
   // The threshold lies this far from the runway's physical end (behind it along the landing
   // direction): the runway's surface starts there.
@@ -123,7 +123,7 @@ struct LightingObject {
   };
   Type type = Type::papi_left;
   double east_m = 0.0, north_m = 0.0, up_m = 0.0;  // the object's centre, on the ground
-  double heading_deg = 0.0;                         // true heading of the approach it serves
+  double heading_deg = 0.0;                        // true heading of the approach it serves
   double glide_path_deg = 3.0;
 };
 void add_lighting_object(Scene& scene, const LightingObject& object);
@@ -134,14 +134,14 @@ void add_beacon(Scene& scene, BeaconType type, double east_m, double north_m, do
 
 // Lights along a taxiway line (apt.dat's line lighting types 101-108).
 enum class TaxiwayLights {
-  centreline,             // green, both ways
-  edge,                   // blue, omnidirectional
-  hold_short,             // yellow, one way, across the taxiway
-  hold_short_pulsing,     // the same, pulsing
-  ils_critical,           // alternating green and yellow centreline (ILS critical area)
-  danger_edge,            // red edge lights
-  centreline_one_way,     // green, one way
-  lead_off_centreline,    // alternating green and yellow lead-off centreline
+  centreline,           // green, both ways
+  edge,                 // blue, omnidirectional
+  hold_short,           // yellow, one way, across the taxiway
+  hold_short_pulsing,   // the same, pulsing
+  ils_critical,         // alternating green and yellow centreline (ILS critical area)
+  danger_edge,          // red edge lights
+  centreline_one_way,   // green, one way
+  lead_off_centreline,  // alternating green and yellow lead-off centreline
 };
 // The spacing of each kind along its line (docs/scene-format.md).
 [[nodiscard]] Metres taxiway_light_spacing(TaxiwayLights type);

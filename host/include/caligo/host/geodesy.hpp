@@ -34,6 +34,16 @@ struct BodyOffset {
   Attitude rotation;
 };
 
+// The geodesic between two WGS-84 points (GeographicLib's Geodesic::Inverse): its length on the
+// ellipsoid and the true azimuths at each end (degrees clockwise from north, 0..360; at the
+// second end the direction onward, away from the first).
+struct GeodesicLine {
+  double length_m = 0.0;
+  double azimuth1_deg = 0.0, azimuth2_deg = 0.0;
+};
+[[nodiscard]] GeodesicLine geodesic_inverse(double lat1_deg, double lon1_deg, double lat2_deg,
+                                            double lon2_deg);
+
 class SceneFrame {
  public:
   // std::invalid_argument for a latitude outside ±90 or a longitude outside ±180.
