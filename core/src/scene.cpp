@@ -265,7 +265,7 @@ void add_approach(EndBuilder& b, ApproachSystem system) {
       // side), the Calvert pattern.
       const bool inner_cat2 = system == ApproachSystem::calvert2;
       for (double x = 30.0; x <= 900.0 + 1e-9; x += 30.0) {
-        if (inner_cat2 && x < 300.0 - 1e-9) {
+        if (inner_cat2 && x <= 300.0 + 1e-9) {
           b.bar(centre, LightKind::approach, -x, -2.06, 1.03, 5, z);  // CAT II/III barrettes
           continue;
         }

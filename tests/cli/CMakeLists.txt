@@ -345,6 +345,38 @@ caligo_cli_test(scene_info_json 0 "\"origin\": \\{\n +\"lat\": 47\\.45,\n +\"lon
 caligo_cli_test(scene_info_needs_subcommand 2 "subcommand" scene)
 caligo_cli_test(scene_info_missing_file 2 "--scene: /nonexistent\\.toml" scene info --scene /nonexistent.toml)
 
+# Real airports from X-Plane's apt.dat (docs/apt-dat.md): the fixtures' runways against PROJ's
+# geodesic and their lights per kind against the layout table, counted apart.
+set(APT ${DATA}/apt)
+add_test(NAME cli.apt_dat_against_proj
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/apt_dat_check.py $<TARGET_FILE:caligo>
+                 ${APT}/fixture_1000.dat ${APT}/fixture_1200.dat)
+set_tests_properties(cli.apt_dat_against_proj PROPERTIES SKIP_RETURN_CODE 77)
+# The verifier on a real-world-like airport: night, day, and the other end in low visibility.
+caligo_cli_test(check_apt_dat_night 0 "\"pass\": true"
+  check --scene ${APT}/fixture_1000.dat:XKLA:16 --rvr 1200ft --json)
+caligo_cli_test(check_apt_dat_day 0 "\"pass\": true"
+  check --scene ${APT}/fixture_1000.dat:XKLA:16 --rvr 550m --time 2026-06-21T11:00Z --json)
+caligo_cli_test(check_apt_dat_calvert 0 "\"pass\": true"
+  check --scene ${APT}/fixture_1200.dat:XCVT:05 --rvr 300m --json)
+caligo_cli_test(apt_dat_bad_row 2 "bad_row\\.dat:5: row 100: end 1 latitude '47\\.1x' is not a number"
+  scene info --scene ${APT}/bad_row.dat:XBAD)
+caligo_cli_test(apt_dat_truncated 2 "truncated\\.dat:6: the file ends without its closing 99 row"
+  scene info --scene ${APT}/truncated.dat:XCUT)
+caligo_cli_test(apt_dat_no_airport 2 "fixture_1000\\.dat: no airport 'XNON' in the file"
+  scene info --scene ${APT}/fixture_1000.dat:XNON)
+caligo_cli_test(apt_dat_no_runway_end 2 "airport XKLA has no runway end '99' \\(its ends: 16, 34, 10, 28\\)"
+  scene info --scene ${APT}/fixture_1000.dat:XKLA:99)
+caligo_cli_test(apt_dat_radius_needs_point 2 "give --within DISTANCE and --of LAT,LON"
+  scene info --scene ${APT}/fixture_1000.dat:*)
+# Every airport within 60 km of a point: XKLA and XSML (1675 + 127 lights; the heliport, which
+# has neither a runway nor a datum to place it by, is left out).
+caligo_cli_test(apt_dat_within 0 "\"designator\": \"XSML/09\".*\"lights\": 1802"
+  scene info --scene ${APT}/fixture_1000.dat:* --within 60km --of 46.95,7.6 --json)
+add_test(NAME cli.scene_import
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_import.sh $<TARGET_FILE:caligo>
+                 ${APT}/fixture_1000.dat ${CMAKE_CURRENT_BINARY_DIR}/scene_import)
+
 # caligo ig: a CIGI host against the image generator on loopback (tests/cli/ig_session.py).
 foreach(case approach malformed free behind modes channels)
   add_test(NAME cli.ig_${case}
