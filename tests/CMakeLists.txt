@@ -144,6 +144,15 @@ target_compile_definitions(caligo_host_tests PRIVATE CALIGO_EXE="$<TARGET_FILE:c
 add_dependencies(caligo_host_tests caligo)
 gtest_discover_tests(caligo_host_tests DISCOVERY_TIMEOUT 60)
 
+# Real airports: the apt.dat reader against the fixtures, and its airports as scenes.
+add_executable(caligo_airports_tests airports/apt_dat_test.cpp)
+find_package(ZLIB REQUIRED)
+target_link_libraries(caligo_airports_tests PRIVATE caligo::airports caligo::host ZLIB::ZLIB
+                      GTest::gtest_main caligo::warnings)
+target_compile_definitions(caligo_airports_tests PRIVATE
+  CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(caligo_airports_tests DISCOVERY_TIMEOUT 60)
+
 # The viewer: the GPU raster path against the CPU path, and the script parser. The GPU tests run
 # in a hidden GLFW window on an X server of their own (xvfb-run, Mesa's llvmpipe).
 add_executable(caligo_viewer_tests

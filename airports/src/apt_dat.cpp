@@ -19,6 +19,11 @@ bool is_space(char c) {
   return c == ' ' || c == '\t' || c == '\r';
 }
 
+// A field as messages quote it: at most 40 characters.
+std::string shown(std::string_view field) {
+  return field.size() <= 40 ? std::string(field) : std::string(field.substr(0, 40)) + "...";
+}
+
 // A row split at blanks; `rest(k)` is the text from field k on (names that hold spaces).
 struct Row {
   std::string_view text;
@@ -156,6 +161,7 @@ bool AptDatReader::next_line(std::string_view& line) {
       line = std::string_view(start, static_cast<std::size_t>(nl - start));
       begin_ += line.size() + 1;
       ++line_;
+      if (line.size() >= kLongestLine) fail("a row longer than 64 KiB: not an apt.dat");
       if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
       return true;
     }
@@ -195,11 +201,11 @@ class RowReader {
     double v = 0.0;
     const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
     if (r.ec != std::errc() || r.ptr != f.data() + f.size() || !std::isfinite(v)) {
-      fail("row " + std::to_string(code_) + ": " + std::string(what) + " '" + std::string(f) +
+      fail("row " + std::to_string(code_) + ": " + std::string(what) + " '" + shown(f) +
            "' is not a number");
     }
     if (!(v >= lo && v <= hi)) {
-      fail("row " + std::to_string(code_) + ": " + std::string(what) + " " + std::string(f) +
+      fail("row " + std::to_string(code_) + ": " + std::string(what) + " " + shown(f) +
            " lies outside " + trim(lo) + ".." + trim(hi));
     }
     return v;
@@ -209,11 +215,11 @@ class RowReader {
     int v = 0;
     const auto r = std::from_chars(f.data(), f.data() + f.size(), v);
     if (r.ec != std::errc() || r.ptr != f.data() + f.size()) {
-      fail("row " + std::to_string(code_) + ": " + std::string(what) + " '" + std::string(f) +
+      fail("row " + std::to_string(code_) + ": " + std::string(what) + " '" + shown(f) +
            "' is not a whole number");
     }
     if (v < lo || v > hi) {
-      fail("row " + std::to_string(code_) + ": " + std::string(what) + " " + std::string(f) +
+      fail("row " + std::to_string(code_) + ": " + std::string(what) + " " + shown(f) +
            " lies outside " + std::to_string(lo) + ".." + std::to_string(hi));
     }
     return v;
@@ -273,8 +279,7 @@ void AptDatReader::read_airport_rows(AptAirport& out) {
     if (code < 0) {
       const Row blank(line);
       if (blank.fields.empty()) continue;  // blank lines are allowed
-      fail("a row must begin with its row code, a whole number: '" + std::string(blank.fields[0]) +
-           "'");
+      fail("a row must begin with its row code, a whole number: '" + shown(blank.fields[0]) + "'");
     }
     if (is_airport_header(code)) {
       pending_ = std::string(line);
@@ -420,8 +425,7 @@ bool AptDatReader::next(AptAirport& out) {
       }
       const Row row(line);
       if (row.fields.empty()) continue;
-      if (code < 0)
-        fail("a row must begin with its row code: '" + std::string(row.fields[0]) + "'");
+      if (code < 0) fail("a row must begin with its row code: '" + shown(row.fields[0]) + "'");
       ++skipped_;  // rows before the first airport
     }
   }

@@ -446,14 +446,20 @@ std::string_view name_of(const std::pair<E, std::string_view> (&names)[N], E e) 
 }
 
 template <typename E, std::size_t N>
+std::string names_of(const std::pair<E, std::string_view> (&names)[N]) {
+  std::string all;
+  for (const auto& [value, name] : names) all += (all.empty() ? "" : ", ") + std::string(name);
+  return all;
+}
+
+template <typename E, std::size_t N>
 E parse_name(const std::pair<E, std::string_view> (&names)[N], std::string_view text,
              std::string_view what) {
-  std::string all;
   for (const auto& [value, name] : names) {
     if (name == text) return value;
-    all += (all.empty() ? "" : ", ") + std::string(name);
   }
-  throw std::invalid_argument(std::string(what) + " '" + std::string(text) + "': expected " + all);
+  throw std::invalid_argument(std::string(what) + " '" + std::string(text) + "': expected " +
+                              names_of(names));
 }
 }  // namespace
 
@@ -828,13 +834,13 @@ RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_v
   e.designator = in.string(t, "designator", context);
   try {
     e.approach = parse_approach_system(in.optional_string(t, "approach").value_or("none"));
-  } catch (const std::invalid_argument& error) {
-    in.fail(*t.get("approach"), "approach", error.what());
+  } catch (const std::invalid_argument&) {
+    in.fail(*t.get("approach"), "approach", "must be one of " + names_of(kApproachNames));
   }
   try {
     e.edge = parse_edge_lighting(in.optional_string(t, "edge").value_or("HIRL"));
-  } catch (const std::invalid_argument& error) {
-    in.fail(*t.get("edge"), "edge", error.what());
+  } catch (const std::invalid_argument&) {
+    in.fail(*t.get("edge"), "edge", "must be one of " + names_of(kEdgeNames));
   }
   const std::string centreline = in.optional_string(t, "centreline").value_or("none");
   if (centreline == "15m")

@@ -251,7 +251,8 @@ TEST(SceneFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(scene_error(std::string(kHeader) +
                         "[[runway]]\nheading_deg = 90\n[runway.first]\ndesignator = \"09\"\n"
                         "approach = \"ALSF-3\"\n[runway.second]\ndesignator = \"27\"\n"),
-            "s.toml:7: key 'approach' must be ALSF-2, ALSF-1, MALSR, SSALR or none");
+            "s.toml:7: key 'approach' must be one of none, ALSF-2, ALSF-1, MALSR, SSALR, SSALF, "
+            "SALS, MALSF, MALS, ODALS, RAIL, CALVERT, CALVERT-II");
   EXPECT_EQ(scene_error(std::string(kHeader) + "[[light]]\ndefinition = \"nope\"\neast_m = 1\n"
                                                "north_m = 2\n"),
             "s.toml:4: key 'definition' names no definition");
@@ -268,6 +269,128 @@ TEST(SceneFile, ErrorsNameFileLineAndKey) {
   EXPECT_NE(scene_error("version = 1\n").find("key 'format'"), std::string::npos);
   EXPECT_NE(scene_error(std::string(kHeader)).find("no lights"), std::string::npos);
   EXPECT_THROW((void)load_scene("/nonexistent/scene.toml"), SceneError);
+}
+
+}  // namespace
+}  // namespace caligo
+
+namespace caligo {
+namespace {
+
+RunwayDescription plain_runway(double length_m) {
+  RunwayDescription r;
+  r.heading_deg = 90.0;
+  r.length = Metres(length_m);
+  r.first.designator = "09";
+  r.second.designator = "27";
+  r.first.threshold_bar = r.first.end_bar = r.second.threshold_bar = r.second.end_bar = false;
+  return r;
+}
+
+TEST(RunwayLighting, EdgeLightsReachBothEndsAtMost60mApart) {
+  Scene s;
+  RunwayDescription r = plain_runway(2510.0);
+  r.second.edge = EdgeLighting::none;
+  add_runway_lighting(s, r);
+  // Annex 14 5.3.9.4: at most 60 m apart; both ends lit: ceil(2510 / 60) = 42 intervals.
+  std::vector<double> east;
+  for (const LightPoint& p : s.lights) {
+    if (p.north_m < 0) east.push_back(p.east_m);  // one side (y to the right of 09)
+  }
+  std::sort(east.begin(), east.end());
+  ASSERT_EQ(east.size(), 43U);
+  EXPECT_NEAR(east.back() - east.front(), 2510.0, 1e-9);
+  for (std::size_t i = 1; i < east.size(); ++i)
+    EXPECT_NEAR(east[i] - east[i - 1], 2510.0 / 42, 1e-9);
+}
+
+TEST(RunwayLighting, OdalsFlashesFromTheOutermostIn) {
+  Scene s;
+  RunwayDescription r = plain_runway(2000.0);
+  r.first.edge = r.second.edge = EdgeLighting::none;
+  r.first.approach = ApproachSystem::odals;
+  add_runway_lighting(s, r);
+  ASSERT_EQ(s.lights.size(), 7U);
+  // FAA AC 150/5340-30: five on the centreline 300 ft apart out to 1500 ft, two beside the
+  // threshold; sequenced outermost first, the pair last; omnidirectional, once a second.
+  const double threshold_e = -1000.0;
+  for (int k = 0; k < 5; ++k) {
+    EXPECT_NEAR(s.lights[static_cast<std::size_t>(k)].east_m,
+                threshold_e - (1500 - 300 * k) * 0.3048, 1e-9);
+    EXPECT_NEAR(s.lights[static_cast<std::size_t>(k)].north_m, 0.0, 1e-9);
+  }
+  EXPECT_LT(s.lights[0].flash_phase_s, s.lights[4].flash_phase_s);
+  EXPECT_EQ(s.lights[5].flash_phase_s, s.lights[6].flash_phase_s);
+  EXPECT_GT(s.lights[5].flash_phase_s, s.lights[4].flash_phase_s);
+  EXPECT_NEAR(std::fabs(s.lights[5].north_m), 45.0 / 2 + 40 * 0.3048, 1e-9);
+  const LightDefinition& d = s.definitions[s.lights[0].definition];
+  EXPECT_TRUE(d.beam.omnidirectional);
+  ASSERT_TRUE(d.flash.has_value());
+  EXPECT_DOUBLE_EQ(d.flash->period_s, 1.0);
+}
+
+TEST(RunwayLighting, PapiAtAPointStepsItsAnglesOutwardFromTheRunway) {
+  for (const auto type : {LightingObject::Type::papi_left, LightingObject::Type::papi_right}) {
+    Scene s;
+    LightingObject o;
+    o.type = type;
+    o.heading_deg = 0.0;  // approach flying north: the runway left of a PAPI-4R, right of a 4L
+    o.glide_path_deg = 3.25;
+    add_lighting_object(s, o);
+    ASSERT_EQ(s.lights.size(), 4U);
+    // From the unit nearest the runway outward: path + 30', +10', -10', -30'.
+    const double sign = type == LightingObject::Type::papi_left ? 1.0 : -1.0;
+    const double want[4] = {3.75, 3.25 + 1.0 / 6, 3.25 - 1.0 / 6, 2.75};
+    for (int k = 0; k < 4; ++k) {
+      const LightPoint& p = s.lights[static_cast<std::size_t>(k)];
+      EXPECT_NEAR(p.east_m, sign * (13.5 - 9.0 * k), 1e-9);  // 4L: the nearest unit east (right)
+      EXPECT_NEAR(s.definitions[p.definition].beam.elevation_setting_deg, want[k], 1e-12);
+      EXPECT_NEAR(p.axis_azimuth_deg, 180.0, 1e-9);  // facing the approach
+    }
+  }
+}
+
+TEST(SceneFile, ListedRunwayEndsAndCircuits) {
+  const std::string head = "format = \"caligo.scene\"\nversion = 1\n";
+  const Scene s = parse_scene(head +
+                                  "circuits = [\"edge\", \"taxiway\"]\n"
+                                  "[[definition]]\nname = \"e\"\nintensity_cd = 100\n"
+                                  "[[light]]\ndefinition = \"e\"\neast_m = 1\nnorth_m = 2\n"
+                                  "[[runway_end]]\ndesignator = \"36\"\nthreshold_east_m = 5\n"
+                                  "threshold_north_m = -900\nheading_deg = 360\nlength_m = 1800\n"
+                                  "displaced_threshold_m = 120\nedge_definition = \"e\"\n",
+                              "r.toml");
+  ASSERT_EQ(s.runway_ends.size(), 1U);
+  EXPECT_EQ(s.runway_ends[0].designator, "36");
+  EXPECT_DOUBLE_EQ(s.runway_ends[0].threshold_north_m, -900.0);
+  EXPECT_DOUBLE_EQ(s.runway_ends[0].displaced_threshold_m, 120.0);
+  EXPECT_EQ(s.runway_ends[0].edge_definition, 0U);
+  EXPECT_EQ(s.step_groups, (std::vector<std::string>{"edge", "taxiway"}));
+  const auto error = [&](const std::string& body) {
+    try {
+      parse_scene(head + body, "r.toml");
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const std::string light =
+      "[[light]]\ndefinition = \"HIRL edge white\"\neast_m = 1\nnorth_m = 2\n";
+  const std::string runway =
+      "[[runway]]\nheading_deg = 90\n[runway.first]\ndesignator = \"09\"\n[runway.second]\n"
+      "designator = \"27\"\n";
+  EXPECT_NE(error(runway + "[[runway_end]]\ndesignator = \"09\"\nthreshold_east_m = 0\n"
+                           "threshold_north_m = 0\nheading_deg = 90\n")
+                .find("repeats a runway end's designator"),
+            std::string::npos);
+  EXPECT_NE(error("circuits = [\"taxiway\"]\n" + runway).find("must begin with the generated"),
+            std::string::npos);
+  EXPECT_NE(error("circuits = [\"a\", \"a\"]\n" + light).find("names circuit 'a' twice"),
+            std::string::npos);
+  EXPECT_NE(error(runway + "[[runway_end]]\ndesignator = \"36\"\nthreshold_east_m = 0\n"
+                           "threshold_north_m = 0\nheading_deg = 0\nedge_definition = \"x\"\n")
+                .find("names no definition"),
+            std::string::npos);
 }
 
 }  // namespace
