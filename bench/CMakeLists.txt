@@ -55,3 +55,8 @@ target_link_libraries(caligo_cigi_bench PRIVATE caligo::host benchmark::benchmar
 add_executable(caligo_viewer_bench viewer_bench.cpp)
 target_link_libraries(caligo_viewer_bench PRIVATE caligo::viewer caligo::host benchmark::benchmark
                                                   caligo::warnings)
+
+add_executable(caligo_airports_bench airports_bench.cpp)
+find_package(ZLIB REQUIRED)
+target_link_libraries(caligo_airports_bench PRIVATE caligo::airports ZLIB::ZLIB benchmark::benchmark
+                                                    caligo::warnings)
