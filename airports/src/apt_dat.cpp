@@ -270,16 +270,69 @@ bool AptDatReader::read_airport_header(std::string_view line, AptAirport& out) {
   return true;
 }
 
-void AptDatReader::read_airport_rows(AptAirport& out) {
+namespace {
+// Whether the airport's reference point lies within the radius, `margin_m` beyond it allowed.
+bool within(const AptAirport& a, const AptDatReader::Near& near, double margin_m = 0.0) {
+  const std::optional<LatLon> ref = a.reference();
+  if (!ref) return false;
+  const double radius = near.radius_m + margin_m;
+  // A cheap bound first: a degree of latitude is at least 110.5 km.
+  if (std::fabs(ref->lat_deg - near.centre.lat_deg) * 110.5e3 > radius) return false;
+  return host::geodesic_inverse(near.centre.lat_deg, near.centre.lon_deg, ref->lat_deg,
+                                ref->lon_deg)
+             .length_m <= radius;
+}
+// How far an airport's reference point may still move once its first runways are read (later
+// runway rows move their mean by less than the airport's size); the datum never moves.
+constexpr double kReferenceMarginM = 50e3;
+}  // namespace
+
+void AptDatReader::skip_airport() {
+  std::string_view line;
+  while (next_line(line)) {
+    if (line.empty() || (line[0] != '1' && line[0] != '9' && !is_space(line[0]))) continue;
+    const int code = row_code(line);
+    if (code == 99) {
+      ended_ = true;
+      return;
+    }
+    if (is_airport_header(code)) {
+      pending_ = std::string(line);
+      pending_line_ = line_;
+      return;
+    }
+  }
+}
+
+bool AptDatReader::read_airport_rows(AptAirport& out, const Near* near) {
   std::string_view line;
   AptFeature* feature = nullptr;
   bool chain_open = false;
+  // With `near`, an airport is placed once its datum or first runways are read (files list them
+  // before pavements, lines and the rest): one too far is skipped from its first row of those,
+  // the rest unread. One that may still be near is read to its end and decided exactly.
+  bool checked = near == nullptr;
   while (next_line(line)) {
     const int code = row_code(line);
     if (code < 0) {
       const Row blank(line);
       if (blank.fields.empty()) continue;  // blank lines are allowed
       fail("a row must begin with its row code, a whole number: '" + shown(blank.fields[0]) + "'");
+    }
+    if (!checked && (code >= 110 || is_airport_header(code) || code == 99) && code != 1302 &&
+        out.reference()) {
+      if (!within(out, *near, out.datum ? 0.0 : kReferenceMarginM)) {
+        if (is_airport_header(code)) {
+          pending_ = std::string(line);
+          pending_line_ = line_;
+        } else if (code == 99) {
+          ended_ = true;
+        } else {
+          skip_airport();
+        }
+        return false;
+      }
+      checked = true;
     }
     if (is_airport_header(code)) {
       pending_ = std::string(line);
@@ -396,42 +449,53 @@ void AptDatReader::read_airport_rows(AptAirport& out) {
     // A row of another kind between a feature's nodes ends the feature.
     if (!is_feature_header(code) && !is_node(code)) feature = nullptr, chain_open = false;
   }
+  return near == nullptr || within(out, *near);
+}
+
+bool AptDatReader::next_impl(AptAirport& out, const Near* near) {
+  for (;;) {  // airports that lie too far are skipped, one after another
+    std::string_view line;
+    if (pending_) {
+      const std::string header = std::move(*pending_);
+      pending_.reset();
+      const std::size_t here = line_;
+      line_ = pending_line_;
+      read_airport_header(header, out);
+      line_ = here;
+    } else {
+      for (;;) {
+        if (ended_ || !next_line(line)) {
+          if (!ended_) fail("the file ends without its closing 99 row (truncated?)");
+          return false;
+        }
+        const int code = row_code(line);
+        if (code == 99) {
+          ended_ = true;
+          return false;
+        }
+        if (is_airport_header(code)) {
+          read_airport_header(line, out);
+          break;
+        }
+        const Row row(line);
+        if (row.fields.empty()) continue;
+        if (code < 0) fail("a row must begin with its row code: '" + shown(row.fields[0]) + "'");
+        ++skipped_;  // rows before the first airport
+      }
+    }
+    const bool wanted = read_airport_rows(out, near);
+    if (!ended_ && !pending_) fail("the file ends without its closing 99 row (truncated?)");
+    if (wanted) return true;
+  }
 }
 
 bool AptDatReader::next(AptAirport& out) {
-  std::string_view line;
-  std::string header;
-  if (pending_) {
-    header = std::move(*pending_);
-    pending_.reset();
-    const std::size_t here = line_;
-    line_ = pending_line_;
-    read_airport_header(header, out);
-    line_ = here;
-  } else {
-    for (;;) {
-      if (ended_ || !next_line(line)) {
-        if (!ended_) fail("the file ends without its closing 99 row (truncated?)");
-        return false;
-      }
-      const int code = row_code(line);
-      if (code == 99) {
-        ended_ = true;
-        return false;
-      }
-      if (is_airport_header(code)) {
-        read_airport_header(line, out);
-        break;
-      }
-      const Row row(line);
-      if (row.fields.empty()) continue;
-      if (code < 0) fail("a row must begin with its row code: '" + shown(row.fields[0]) + "'");
-      ++skipped_;  // rows before the first airport
-    }
-  }
-  read_airport_rows(out);
-  if (!ended_ && !pending_) fail("the file ends without its closing 99 row (truncated?)");
-  return true;
+  return next_impl(out, nullptr);
+}
+
+bool AptDatReader::next_within(LatLon centre, double radius_m, AptAirport& out) {
+  const Near near{centre, radius_m};
+  return next_impl(out, &near);
 }
 
 bool AptDatReader::find(std::string_view icao, AptAirport& out) {
@@ -501,15 +565,7 @@ std::vector<AptAirport> airports_within(const std::string& path, LatLon centre, 
   AptDatReader reader(path);
   std::vector<AptAirport> found;
   AptAirport a;
-  while (reader.next(a)) {
-    const std::optional<LatLon> ref = a.reference();
-    if (!ref) continue;
-    // A cheap bound first: a degree of latitude is at least 110.5 km.
-    if (std::fabs(ref->lat_deg - centre.lat_deg) * 110.5e3 > radius_m) continue;
-    const host::GeodesicLine g =
-        host::geodesic_inverse(centre.lat_deg, centre.lon_deg, ref->lat_deg, ref->lon_deg);
-    if (g.length_m <= radius_m) found.push_back(std::move(a));
-  }
+  while (reader.next_within(centre, radius_m, a)) found.push_back(std::move(a));
   return found;
 }
 

@@ -137,6 +137,14 @@ class AptDatReader {
   bool next(AptAirport& out);
   // The next airport whose ICAO code is `icao`, skipping others' rows unread; false at the end.
   bool find(std::string_view icao, AptAirport& out);
+  // The next airport whose reference point lies within `radius_m` of `centre` (geodesic); the
+  // others' rows after their datum and runways are skipped unread. False at the end.
+  bool next_within(LatLon centre, double radius_m, AptAirport& out);
+
+  struct Near {
+    LatLon centre;
+    double radius_m = 0.0;
+  };
   [[nodiscard]] std::uint64_t bytes_read() const { return bytes_; }
   [[nodiscard]] std::size_t skipped_rows() const { return skipped_; }
 
@@ -145,7 +153,10 @@ class AptDatReader {
   void read_header();
   bool next_line(std::string_view& line);
   bool read_airport_header(std::string_view line, AptAirport& out);
-  void read_airport_rows(AptAirport& out);
+  // Reads the airport's rows; false (the rest skipped) when `near` is given and it lies outside.
+  bool read_airport_rows(AptAirport& out, const Near* near = nullptr);
+  bool next_impl(AptAirport& out, const Near* near);
+  void skip_airport();
   [[noreturn]] void fail(const std::string& what) const;
   void fill();
 
