@@ -377,7 +377,8 @@ bool AptDatReader::read_airport_rows(AptAirport& out, const Near* near) {
     } else if (code == 101) {
       ++out.water_runways;
     } else if (code == 102) {
-      ++out.helipads;
+      in.need(4, "designator, lat, lon, ...");
+      out.helipads.push_back(in.position(2, "helipad"));
     } else if (code == 21) {
       in.need(7, "lat, lon, type, orientation, glide path, runway[, description]");
       AptLightingObject o;
@@ -529,7 +530,13 @@ bool AptDatReader::find(std::string_view icao, AptAirport& out) {
 
 std::optional<LatLon> AptAirport::reference() const {
   if (datum) return datum;
-  if (runways.empty()) return std::nullopt;
+  if (runways.empty()) {
+    if (helipads.empty()) return std::nullopt;
+    double lat = 0.0, lon = 0.0;
+    for (const LatLon& h : helipads) lat += h.lat_deg, lon += h.lon_deg;
+    const auto n = static_cast<double>(helipads.size());
+    return LatLon{lat / n, lon / n};
+  }
   double lat = 0.0, lon = 0.0;
   // Longitudes averaged about the first end's, so an airport on the antimeridian stays whole.
   const double lon0 = runways.front().ends[0].position.lon_deg;

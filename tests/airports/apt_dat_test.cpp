@@ -98,7 +98,8 @@ TEST(AptDat, ReadsTheFixturesRowsFieldByField) {
   EXPECT_TRUE(a.features[3].chains[0].closed);
   EXPECT_EQ(all[1].icao, "XSML");
   EXPECT_EQ(all[2].row_code, 17);
-  EXPECT_EQ(all[2].helipads, 1U);
+  ASSERT_EQ(all[2].helipads.size(), 1U);
+  EXPECT_DOUBLE_EQ(all[2].helipads[0].lat_deg, 47.0);
   // Skipped, by code: 14, 19, 15, 50, 54 (XKLA).
   EXPECT_EQ(reader.skipped_rows(), 5U);
   EXPECT_EQ(reader.bytes_read(), std::filesystem::file_size(kData + "/fixture_1000.dat"));
@@ -133,8 +134,12 @@ TEST(AptDat, ReferencePointIsTheMeanOfTheRunwayEnds) {
   const auto& e = a.runways[0].ends;
   EXPECT_DOUBLE_EQ(a.reference()->lat_deg, (e[0].position.lat_deg + e[1].position.lat_deg) / 2);
   EXPECT_NEAR(a.reference()->lon_deg, (e[0].position.lon_deg + e[1].position.lon_deg) / 2, 1e-12);
+  // A heliport is placed by its helipads.
   const AptAirport heliport = find_airport(kData + "/fixture_1000.dat", "XHEL");
-  EXPECT_FALSE(heliport.reference().has_value());
+  ASSERT_TRUE(heliport.reference().has_value());
+  EXPECT_DOUBLE_EQ(heliport.reference()->lon_deg, 7.7);
+  AptAirport nowhere;
+  EXPECT_FALSE(nowhere.reference().has_value());
 }
 
 TEST(AptDat, FindSkipsToTheAirportAndReadsItAsNextDoes) {
@@ -403,12 +408,13 @@ TEST(AirportsWithin, TheRadiusSelectsByGeodesicDistance) {
   for (const AptAirport& a : airports_within(kData + "/fixture_1000.dat", centre, 60e3)) {
     icao.push_back(a.icao);
   }
-  EXPECT_EQ(icao, (std::vector<std::string>{"XKLA", "XSML"}));
-  // XSML's reference point lies 28 km away, XKLA's 8.5 km.
-  EXPECT_EQ(airports_within(kData + "/fixture_1000.dat", centre, 20e3).size(), 1U);
+  EXPECT_EQ(icao, (std::vector<std::string>{"XKLA", "XSML", "XHEL"}));
+  // XSML's reference point lies 28 km away, XKLA's 8.4 km, XHEL's 9.1 km.
+  EXPECT_EQ(airports_within(kData + "/fixture_1000.dat", centre, 20e3).size(), 2U);
+  EXPECT_EQ(airports_within(kData + "/fixture_1000.dat", centre, 8.8e3).size(), 1U);
   const Scene s =
       load_apt_scene(*parse_apt_scene_name(kData + "/fixture_1000.dat:*"), centre, 60e3);
-  EXPECT_EQ(s.lights.size(), 1675U + 127U);
+  EXPECT_EQ(s.lights.size(), 1675U + 127U + 3U);  // the heliport's beacon: 3 colours
   EXPECT_TRUE(find_runway_end(s, "XSML/27").has_value());
   EXPECT_DOUBLE_EQ(s.origin.latitude_deg, 46.95);
 }

@@ -369,9 +369,9 @@ caligo_cli_test(apt_dat_no_runway_end 2 "airport XKLA has no runway end '99' \\(
   scene info --scene ${APT}/fixture_1000.dat:XKLA:99)
 caligo_cli_test(apt_dat_radius_needs_point 2 "give --within DISTANCE and --of LAT,LON"
   scene info --scene ${APT}/fixture_1000.dat:*)
-# Every airport within 60 km of a point: XKLA and XSML (1675 + 127 lights; the heliport, which
-# has neither a runway nor a datum to place it by, is left out).
-caligo_cli_test(apt_dat_within 0 "\"designator\": \"XSML/09\".*\"lights\": 1802"
+# Every airport within 60 km of a point: XKLA, XSML and the heliport XHEL (placed by its helipad):
+# 1675 + 127 + its beacon's 3 lights.
+caligo_cli_test(apt_dat_within 0 "\"designator\": \"XSML/09\".*\"lights\": 1805"
   scene info --scene ${APT}/fixture_1000.dat:* --within 60km --of 46.95,7.6 --json)
 add_test(NAME cli.scene_import
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_import.sh $<TARGET_FILE:caligo>

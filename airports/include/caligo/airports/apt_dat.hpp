@@ -110,10 +110,11 @@ struct AptAirport {
   std::vector<AptBeacon> beacons;
   std::vector<AptFeature> features;
   std::size_t line = 0;
-  std::size_t water_runways = 0, helipads = 0;  // rows 101 and 102, counted, not lit here
+  std::size_t water_runways = 0;  // rows 101, counted, not lit here
+  std::vector<LatLon> helipads;   // rows 102's centres (not lit here: they place a heliport)
 
   // The airport's reference point: the datum when the file gives one, else the mean of its land
-  // runways' ends; none for an airport without either.
+  // runways' ends, else of its helipads; none for an airport without any.
   [[nodiscard]] std::optional<LatLon> reference() const;
 };
 
