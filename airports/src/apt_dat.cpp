@@ -89,7 +89,9 @@ AptDatReader::AptDatReader(std::string_view text, std::string source)
 }
 
 void AptDatReader::read_header() {
-  buffer_.resize(kBufferBytes + kLongestLine);
+  // A file is read a buffer at a time; text in memory is copied in whole (no larger than it).
+  buffer_.resize(source_->file != nullptr ? kBufferBytes + kLongestLine
+                                          : source_->memory.size() + 1);
   std::string_view line;
   // Line 1: "I" (or "A"), the line-ending convention's mark; line 2: the version and copyright.
   if (!next_line(line)) fail("empty file: not an apt.dat");
@@ -145,7 +147,9 @@ void AptDatReader::fill() {
     }
   } else {
     got = std::min(room, source_->memory.size() - source_->memory_at);
-    std::memcpy(buffer_.data() + end_, source_->memory.data() + source_->memory_at, got);
+    if (got > 0) {
+      std::memcpy(buffer_.data() + end_, source_->memory.data() + source_->memory_at, got);
+    }
     source_->memory_at += got;
   }
   if (got == 0) eof_ = true;
@@ -170,6 +174,7 @@ bool AptDatReader::next_line(std::string_view& line) {
       line = std::string_view(start, end_ - begin_);  // a last line without its newline
       begin_ = end_;
       ++line_;
+      if (line.size() >= kLongestLine) fail("a row longer than 64 KiB: not an apt.dat");
       if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
       return true;
     }
