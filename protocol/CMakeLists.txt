@@ -4,6 +4,7 @@ add_library(caligo_protocol
   src/cigi.cpp
   src/codec.cpp
   src/crc32c.cpp
+  src/ether_dream.cpp
   src/pcap.cpp
   src/intensity_code.cpp
   src/transport.cpp

@@ -4,7 +4,7 @@
 # `<target> -merge=1 NEW_DIR tests/fuzz/corpus/<target>` (see tests/fuzz/README.md).
 set(CALIGO_FUZZ_TARGETS fuzz_units fuzz_threshold_calibration fuzz_time fuzz_scene fuzz_display
     fuzz_png fuzz_ilda fuzz_projector fuzz_frame fuzz_can fuzz_timeline fuzz_cigi
-    fuzz_viewer_script fuzz_light_overrides fuzz_aircraft fuzz_qtg_matrix fuzz_apt_dat)
+    fuzz_viewer_script fuzz_light_overrides fuzz_aircraft fuzz_qtg_matrix fuzz_apt_dat fuzz_ether_dream)
 
 foreach(target IN LISTS CALIGO_FUZZ_TARGETS)
   if(CALIGO_FUZZ)
