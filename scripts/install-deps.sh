@@ -16,6 +16,11 @@ missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+# npm, for the tests: Debian's package, unless an npm is already on the PATH (NodeSource's
+# nodejs ships its own, and Debian's npm cannot be installed beside it).
+if [ "${1:-}" != main ] && ! command -v npm > /dev/null; then
+  dpkg-query -W -f='${Status}' npm 2>/dev/null | grep -q "install ok installed" || missing+=(npm)
+fi
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
   exit 0

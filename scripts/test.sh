@@ -7,6 +7,12 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 bash scripts/install-deps.sh
+# npm packages the tests drive caligo with (a third-party Ether Dream client), into the build
+# tree; pinned versions.
+if [ ! -d build/npm/node_modules/@laser-dac/ether-dream ]; then
+  npm install --prefix build/npm --no-audit --no-fund --silent \
+    @laser-dac/ether-dream@0.4.2 @laser-dac/core@0.4.2
+fi
 passes=("$@")
 [ ${#passes[@]} -gt 0 ] || passes=(release asan fuzz)
 jobs=$(nproc)

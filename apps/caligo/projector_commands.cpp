@@ -10,6 +10,7 @@
 #include <memory>
 #include <thread>
 
+#include "caligo/firmware/ether_dream_dac.hpp"
 #include "caligo/firmware/field_clock.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
 #include "caligo/firmware/usb_device.hpp"
@@ -139,6 +140,71 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
   print_result(out, json);
 }
 
+// `projectord --etherdream`: an Ether Dream DAC behind the TCP listener (docs/ether-dream.md).
+// Each host gets the DAC's greeting, then its commands are answered as they come while the DAC's
+// clock plays the buffer at the point rate on the wall clock. A host that goes (or is closed)
+// stops the DAC, as the real one does. Every point received is written to `points_out` (x y r g
+// b i a line) when given.
+void serve_ether_dream(protocol::StreamListener& listener, bool once, const std::string& log_path,
+                       const std::string& points_out, bool json) {
+  std::ofstream log = open_output("--log", log_path);
+  std::ofstream points = open_output("--points-out", points_out);
+  const std::atomic<bool>& stop = stop_on_signals();
+  firmware::EtherDreamDac dac;
+  if (points) {
+    dac.observe_received(
+        [](void* context, const protocol::ether_dream::Point& p) {
+          *static_cast<std::ofstream*>(context)
+              << p.x << ' ' << p.y << ' ' << p.r << ' ' << p.g << ' ' << p.b << ' ' << p.i << '\n';
+        },
+        &points);
+  }
+  int hosts = 0;
+  std::uint32_t rate = 0;
+  std::vector<std::uint8_t> buf(64 * 1024), replies;
+  replies.reserve(64 * 1024);
+  while (!stop) {
+    std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
+    if (!link) continue;
+    ++hosts;
+    if (log) log << "host " << link->name() << " connected\n";
+    replies.clear();
+    dac.greet(replies);
+    auto last = Clock::now();
+    try {
+      link->send(replies);
+      while (!stop) {
+        const std::size_t n = link->receive(buf, 1ms);
+        replies.clear();
+        if (n > 0) dac.receive(std::span(buf.data(), n), replies);
+        const auto now = Clock::now();
+        dac.play(std::chrono::duration<double>(now - last).count(),
+                 [](const protocol::ether_dream::Point&) {});
+        last = now;
+        if (dac.status().point_rate > 0) rate = dac.status().point_rate;
+        if (!replies.empty()) link->send(replies);
+      }
+    } catch (const protocol::TransportError& e) {
+      if (log) log << "host gone: " << e.what() << "\n";
+    }
+    dac.disconnect();
+    if (once) break;
+  }
+  const firmware::EtherDreamDacCounters& c = dac.counters();
+  Json out;
+  out["port"] = listener.port();
+  out["hosts"] = hosts;
+  out["points_received"] = c.points_received;
+  out["points_played"] = c.points_played;
+  out["point_rate_pps"] = rate;
+  out["underruns"] = c.underruns;
+  out["overflows"] = c.overflows;
+  out["naks"] = c.naks;
+  out["emergency_stops"] = c.emergency_stops;
+  out["invalid_bytes"] = c.invalid_bytes;
+  print_result(out, json);
+}
+
 }  // namespace
 
 void add_projectord_command(CLI::App& app) {
@@ -150,6 +216,8 @@ void add_projectord_command(CLI::App& app) {
     std::string usb_vid, usb_pid, device_file;
     int drop_every = 0;
     int max_version = protocol::kMaxVersion;
+    bool ether_dream = false;
+    std::string points_out;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -178,8 +246,20 @@ void add_projectord_command(CLI::App& app) {
                   "firmware from before colour (every point white; protocol/SPEC.md)")
       ->capture_default_str()
       ->check(CLI::Range(1, static_cast<int>(protocol::kMaxVersion)));
+  cmd->add_flag("--etherdream", args->ether_dream,
+                "be an Ether Dream laser DAC on the TCP listener instead (its protocol, "
+                "docs/ether-dream.md; the DAC's port is 7765)");
+  cmd->add_option("--points-out", args->points_out,
+                  "with --etherdream: write every point received, x y r g b i a line");
   cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
   cmd->callback([args] {
+    if (!args->points_out.empty() && !args->ether_dream) {
+      throw UsageError("--points-out goes with --etherdream");
+    }
+    if (args->ether_dream && (!args->usb_vid.empty() || args->drop_every != 0 ||
+                              args->max_version != protocol::kMaxVersion)) {
+      throw UsageError("--etherdream takes none of --usb-vid, --drop-every, --max-version");
+    }
     if (!args->usb_vid.empty() || !args->usb_pid.empty()) {
       if (args->max_version != protocol::kMaxVersion) {
         throw UsageError("--max-version: the emulated USB device speaks every version");
@@ -205,6 +285,10 @@ void add_projectord_command(CLI::App& app) {
       std::ofstream f(args->port_file);
       f << listener.port() << "\n";
       if (!f) throw UsageError("--port-file: cannot write " + args->port_file);
+    }
+    if (args->ether_dream) {
+      serve_ether_dream(listener, args->once, args->log, args->points_out, args->json);
+      return;
     }
     std::ofstream log = open_output("--log", args->log);
     const std::atomic<bool>& stop = stop_on_signals();

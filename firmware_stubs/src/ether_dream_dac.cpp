@@ -120,8 +120,10 @@ void EtherDreamDac::execute(const ed::ParsedCommand& c, std::vector<std::uint8_t
         return reply(replies, ed::Response::nak_full, byte);
       }
       for (std::size_t k = 0; k < c.point_count; ++k) {
-        ring_[(head_ + count_++) % ring_.size()] =
+        const ed::Point p =
             ed::decode_point(c.points.subspan(k * ed::kPointBytes).first<ed::kPointBytes>());
+        ring_[(head_ + count_++) % ring_.size()] = p;
+        if (observer_ != nullptr) observer_(observer_context_, p);
       }
       counters_.points_received += c.point_count;
       return reply(replies, ed::Response::ack, byte);

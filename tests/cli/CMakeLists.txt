@@ -373,6 +373,14 @@ caligo_cli_test(apt_dat_radius_needs_point 2 "give --within DISTANCE and --of LA
 # 1675 + 127 + its beacon's 3 lights.
 caligo_cli_test(apt_dat_within 0 "\"designator\": \"XSML/09\".*\"lights\": 1805"
   scene info --scene ${APT}/fixture_1000.dat:* --within 60km --of 46.95,7.6 --json)
+# A third-party Ether Dream client (npm's @laser-dac/ether-dream, installed by scripts/test.sh
+# into build/npm) streams to the emulated DAC: exactly its points, at its rate.
+set(CALIGO_NPM_PREFIX ${PROJECT_SOURCE_DIR}/build/npm CACHE PATH
+    "where scripts/test.sh installs the npm packages the tests drive caligo with")
+add_test(NAME cli.ether_dream_npm_client
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ether_dream_npm.sh $<TARGET_FILE:caligo>
+                 ${CALIGO_NPM_PREFIX} ${CMAKE_CURRENT_BINARY_DIR}/ether_dream_npm)
+set_tests_properties(cli.ether_dream_npm_client PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
 add_test(NAME cli.scene_import
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_import.sh $<TARGET_FILE:caligo>
                  ${APT}/fixture_1000.dat ${CMAKE_CURRENT_BINARY_DIR}/scene_import)

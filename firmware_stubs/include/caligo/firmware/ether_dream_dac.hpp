@@ -58,6 +58,14 @@ class EtherDreamDac {
   // its control connection ends.
   void disconnect();
 
+  // Told every point a data command brings, once accepted into the buffer (a plain function and
+  // its context: nothing to allocate).
+  using PointObserver = void (*)(void* context, const protocol::ether_dream::Point& p);
+  void observe_received(PointObserver observer, void* context) {
+    observer_ = observer;
+    observer_context_ = context;
+  }
+
   [[nodiscard]] const protocol::ether_dream::DacStatus& status() const { return status_; }
   [[nodiscard]] const EtherDreamDacCounters& counters() const { return counters_; }
   [[nodiscard]] protocol::ether_dream::Broadcast broadcast() const;
@@ -80,7 +88,9 @@ class EtherDreamDac {
   std::size_t rate_head_ = 0, rate_count_ = 0;
   bool head_rate_taken_ = false;       // the buffer's first point has had its queued rate
   std::vector<std::uint8_t> partial_;  // a command's first bytes, awaiting the rest
-  double clock_s_ = 0.0;               // the DAC clock not yet spent on points
+  PointObserver observer_ = nullptr;
+  void* observer_context_ = nullptr;
+  double clock_s_ = 0.0;  // the DAC clock not yet spent on points
 };
 
 }  // namespace caligo::firmware
