@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -13,6 +14,8 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kMetresPerFoot = 0.3048;
 constexpr int kBezierSteps = 16;  // straight pieces a curved segment is laid along
+constexpr double kAirportReachM =
+    30e3;  // the farthest an airport's point may lie from its reference
 
 std::string at_line(const AptAirport& a, std::size_t line) {
   return "airport " + a.icao + " (line " + std::to_string(line) + ")";
@@ -79,14 +82,27 @@ using Enu = std::array<double, 3>;
 void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& a,
                  const std::string& prefix) {
   const double ground_h = a.elevation_ft * kMetresPerFoot;
-  const auto enu = [&](const LatLon& p) {
-    return frame.to_scene({p.lat_deg, p.lon_deg, ground_h});
+  // Every point of the airport lies within kAirportReachM of its reference point: a point
+  // farther (a mistyped coordinate) is refused, naming its row's line, before it can lay lights
+  // across a continent.
+  const LatLon ref = *a.reference();
+  const Enu centre = frame.to_scene({ref.lat_deg, ref.lon_deg, ground_h});
+  const auto enu_at = [&](const LatLon& p, std::size_t line) {
+    const Enu q = frame.to_scene({p.lat_deg, p.lon_deg, ground_h});
+    const double d = std::hypot(q[0] - centre[0], q[1] - centre[1]);
+    if (!(d <= kAirportReachM)) {
+      char what[96];
+      std::snprintf(what, sizeof what, ": a point %.1f km from the airport's reference point",
+                    d / 1000.0);
+      throw std::invalid_argument(at_line(a, line) + what + " (the most is 30 km)");
+    }
+    return q;
   };
   const std::size_t first_light = scene.lights.size(), first_end = scene.runway_ends.size();
 
   // Land runways: each end's position in the frame, the runway between them.
   for (const AptRunway& r : a.runways) {
-    const Enu p1 = enu(r.ends[0].position), p2 = enu(r.ends[1].position);
+    const Enu p1 = enu_at(r.ends[0].position, r.line), p2 = enu_at(r.ends[1].position, r.line);
     const double de = p2[0] - p1[0], dn = p2[1] - p1[1];
     RunwayDescription d;
     d.centre_east_m = (p1[0] + p2[0]) / 2.0;
@@ -141,7 +157,7 @@ void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& 
       default:
         continue;  // 4: the Space Shuttle's PAPI (deprecated), and codes to come
     }
-    const Enu p = enu(o.position);
+    const Enu p = enu_at(o.position, o.line);
     object.east_m = p[0], object.north_m = p[1], object.up_m = 0.0;
     object.heading_deg = wrap360(o.orientation_deg);
     // A path of 0 (runway guards carry none) takes the standard 3°.
@@ -154,7 +170,7 @@ void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& 
   }
   for (const AptBeacon& b : a.beacons) {
     if (b.type == 0) continue;
-    const Enu p = enu(b.position);
+    const Enu p = enu_at(b.position, b.line);
     add_beacon(scene, static_cast<BeaconType>(b.type - 1), p[0], p[1], 0.0);
   }
   // Lit segments of pavements, lines and boundaries: consecutive segments of one lighting type
@@ -179,7 +195,7 @@ void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& 
           run_type = from.lighting;
         }
         if (run_type == 0) continue;
-        const Enu p0 = enu(from.position), p3 = enu(to.position);
+        const Enu p0 = enu_at(from.position, f.line), p3 = enu_at(to.position, f.line);
         if (run.empty()) run.push_back(p0);
         if (!from.control && !to.control) {
           run.push_back(p3);
@@ -187,10 +203,10 @@ void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& 
         }
         // A cubic Bezier: the node's control point leads out of it; the next node's is mirrored
         // about that node to lead into it.
-        const Enu p1 = from.control ? enu(*from.control) : p0;
+        const Enu p1 = from.control ? enu_at(*from.control, f.line) : p0;
         Enu p2 = p3;
         if (to.control) {
-          const Enu q = enu(*to.control);
+          const Enu q = enu_at(*to.control, f.line);
           for (int k = 0; k < 3; ++k) p2[k] = 2.0 * p3[k] - q[k];
         }
         for (int s = 1; s <= kBezierSteps; ++s) {
@@ -323,7 +339,9 @@ Scene airports_scene(const std::vector<AptAirport>& airports, LatLon origin) {
   }
   scene.origin = origin_at(origin, elevation_m);
   const host::SceneFrame frame(scene.origin);
-  for (const AptAirport& a : airports) add_airport(scene, frame, a, a.icao + "/");
+  for (const AptAirport& a : airports) {
+    if (a.reference()) add_airport(scene, frame, a, a.icao + "/");  // one with no place: left out
+  }
   if (scene.step_groups.empty()) scene.step_groups = default_scene().step_groups;
   return scene;
 }

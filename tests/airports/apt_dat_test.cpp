@@ -402,6 +402,23 @@ TEST(AirportScene, ImportedSceneFileIsTheSameSceneBitForBit) {
   }
 }
 
+TEST(AirportScene, APointFarFromItsAirportIsRefused) {
+  // A beacon a degree north of its airport: a mistyped coordinate, not 111 km of taxiway lights.
+  AptDatReader reader(std::string_view("I\n1000 v\n1 10 0 0 XFAR Far\n100 30.00 1 0 0.25 0 2 1 09 "
+                                       "47.0 7.0 0 0 1 0 0 0 27 47.0 7.01 0 0 1 0 0 0\n18 48.0 7.0 "
+                                       "1 BCN\n99\n"),
+                      "far.dat");
+  AptAirport a;
+  ASSERT_TRUE(reader.next(a));
+  try {
+    (void)airport_scene(a);
+    FAIL() << "laid out";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("airport XFAR (line 5): a point 111."), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(AirportsWithin, TheRadiusSelectsByGeodesicDistance) {
   const LatLon centre{46.95, 7.6};
   std::vector<std::string> icao;

@@ -15,8 +15,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     caligo::airports::AptDatReader reader(text, "fuzz.dat");
     caligo::airports::AptAirport airport;
+    // The first few airports of an input are laid out (each can be thousands of lights): the
+    // reader is what the rest exercise.
+    int laid_out = 0;
     while (reader.next(airport)) {
-      if (airport.runways.size() > 64 || airport.features.size() > 256) continue;
+      if (airport.runways.size() > 8 || airport.features.size() > 64 || ++laid_out > 3) continue;
       try {
         const caligo::Scene scene = caligo::airports::airport_scene(airport);
         scene.validate();  // throws (and so fails) if the layout let a bad light through
