@@ -6,13 +6,13 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "caligo/core/units.hpp"
 #include "caligo/host/geodesy.hpp"
 
 namespace caligo::airports {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kMetresPerFoot = 0.3048;
 constexpr int kBezierSteps = 16;  // straight pieces a curved segment is laid along
 constexpr double kAirportReachM =
     30e3;  // the farthest an airport's point may lie from its reference
@@ -81,14 +81,14 @@ using Enu = std::array<double, 3>;
 // One airport's lights into `scene`, in the frame about the scene's origin.
 void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& a,
                  const std::string& prefix) {
-  const double ground_h = a.elevation_ft * kMetresPerFoot;
+  const double ground_height_m = feet(a.elevation_ft).value();
   // Every point of the airport lies within kAirportReachM of its reference point: a point
   // farther (a mistyped coordinate) is refused, naming its row's line, before it can lay lights
   // across a continent.
   const LatLon ref = *a.reference();
-  const Enu centre = frame.to_scene({ref.lat_deg, ref.lon_deg, ground_h});
+  const Enu centre = frame.to_scene({ref.lat_deg, ref.lon_deg, ground_height_m});
   const auto enu_at = [&](const LatLon& p, std::size_t line) {
-    const Enu q = frame.to_scene({p.lat_deg, p.lon_deg, ground_h});
+    const Enu q = frame.to_scene({p.lat_deg, p.lon_deg, ground_height_m});
     const double d = std::hypot(q[0] - centre[0], q[1] - centre[1]);
     if (!(d <= kAirportReachM)) {
       char what[96];
@@ -227,7 +227,7 @@ void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& 
   // above the ground kept.
   const auto drape = [&](double& east, double& north, double& up) {
     const host::GeodeticPoint g = frame.to_geodetic(east, north, 0.0);
-    const Enu p = frame.to_scene({g.lat_deg, g.lon_deg, ground_h + up});
+    const Enu p = frame.to_scene({g.lat_deg, g.lon_deg, ground_height_m + up});
     east = p[0], north = p[1], up = p[2];
   };
   for (std::size_t i = first_light; i < scene.lights.size(); ++i) {
@@ -291,7 +291,7 @@ Scene airport_scene(const AptAirport& airport, const std::string& in_use_end) {
   }
   Scene scene;
   scene.name = airport.icao + " " + airport.name + " (apt.dat)";
-  scene.origin = origin_at(*ref, airport.elevation_ft * kMetresPerFoot);
+  scene.origin = origin_at(*ref, feet(airport.elevation_ft).value());
   const host::SceneFrame frame(scene.origin);
   add_airport(scene, frame, airport, "");
   if (scene.lights.empty()) {
@@ -335,7 +335,7 @@ Scene airports_scene(const std::vector<AptAirport>& airports, LatLon origin) {
     if (!ref) continue;
     const double d =
         host::geodesic_inverse(origin.lat_deg, origin.lon_deg, ref->lat_deg, ref->lon_deg).length_m;
-    if (d < nearest) nearest = d, elevation_m = a.elevation_ft * kMetresPerFoot;
+    if (d < nearest) nearest = d, elevation_m = feet(a.elevation_ft).value();
   }
   scene.origin = origin_at(origin, elevation_m);
   const host::SceneFrame frame(scene.origin);
