@@ -1,4 +1,5 @@
 add_library(caligo_calligraphic
+  src/dac.cpp
   src/display_list.cpp
   src/ilda.cpp
   src/ordering.cpp

@@ -42,6 +42,7 @@ add_executable(caligo_calligraphic_tests
   calligraphic/ordering_test.cpp
   calligraphic/display_list_test.cpp
   calligraphic/ilda_test.cpp
+  calligraphic/dac_test.cpp
 )
 target_link_libraries(caligo_calligraphic_tests PRIVATE caligo::calligraphic caligo::raster caligo::firmware
                       GTest::gtest_main caligo::warnings)
