@@ -3,12 +3,19 @@
 // neighbour lists kept by id, the lights moving a little each field) — against plain nearest
 // neighbour on the same points in the same run; and a runway in perspective (rows converging on
 // the horizon: the clustered field a real approach gives).
+// And a field's conversion to laser DAC points (issue 20: 4000 points in <= 50 us): the field in
+// beam order, 100 000 points/s at 4 fields/s (every light fits; one point
+// at full drive the default's 0.02 lx), against the floor of writing as
+// many DAC points in the same run.
 // Run: build/release/bench/caligo_calligraphic_bench --benchmark_min_time=0.3
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <vector>
 
+#include "caligo/calligraphic/dac.hpp"
 #include "caligo/calligraphic/ordering.hpp"
 
 namespace {
@@ -137,5 +144,59 @@ void BM_OrderRunway(benchmark::State& state) {
 BENCHMARK(BM_OrderRunway)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+// 4000 lights in beam order, energies spread over the projector's range (log-uniform).
+struct DacBenchField {
+  CalligraphicProjector projector = default_projector();
+  DacModel dac;
+  std::vector<caligo::protocol::WirePoint> points;
+  explicit DacBenchField(int n) {
+    dac = default_dac_model();
+    dac.point_rate_pps = 100000.0;
+    dac.field_rate_hz = 4.0;
+    dac.peak_illuminance_lx = 500.0;  // one point at full drive: 0.02 lx, as the default's
+    const auto pts = random_points(n, 11);
+    const OrderingResult order = BeamOrderer(projector).order(pts);
+    const IntensityEncoding enc = projector.encoding();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double span = projector.max_energy() / projector.min_energy();
+    for (const std::uint32_t k : order.order) {
+      caligo::protocol::WirePoint w;
+      w.x = static_cast<std::int16_t>(std::lround(pts[k].x * 32767.0));
+      w.y = static_cast<std::int16_t>(std::lround(pts[k].y * 32767.0));
+      w.code = enc.encode(projector.min_energy() * std::pow(span, u(rng)));
+      points.push_back(w);
+    }
+  }
+};
+
+void BM_DacField(benchmark::State& state) {
+  const DacBenchField f(static_cast<int>(state.range(0)));
+  const DacFieldConverter conv(f.dac, f.projector);
+  std::vector<DacPoint> out;
+  DacFieldReport rep = conv.convert(f.points, out);
+  for (auto _ : state) {
+    rep = conv.convert(f.points, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["lights"] = static_cast<double>(rep.lights);
+  state.counters["cut"] = static_cast<double>(rep.cut);
+  state.counters["dac_points"] = static_cast<double>(rep.lit_points + rep.settle_points);
+}
+BENCHMARK(BM_DacField)->Arg(4000)->Unit(benchmark::kMicrosecond);
+
+// The floor: the same number of DAC points (the field's, padding included) written plainly.
+void BM_DacFieldFloor(benchmark::State& state) {
+  const DacBenchField f(static_cast<int>(state.range(0)));
+  std::vector<DacPoint> out(f.dac.points_per_field());
+  std::int16_t v = 0;
+  for (auto _ : state) {
+    ++v;
+    std::fill(out.begin(), out.end(), DacPoint{v, v, 1, 2, 3, 4});
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK(BM_DacFieldFloor)->Arg(4000)->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();

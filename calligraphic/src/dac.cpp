@@ -42,6 +42,10 @@ void DacModel::validate() const {
   if (scanner_settle.front().first != 0.0) {
     throw ProjectorError("dac: scanner_settle must start at step 0");
   }
+  if (settle_points(2.0) > 65535) {
+    throw ProjectorError(
+        "dac: scanner_settle: a full-scale step settles in more than 65535 points");
+  }
   if (!std::isfinite(blanking_delay_s) || blanking_delay_s < 0.0 ||
       blanking_delay_s * point_rate_pps > kMaxDelayPoints) {
     throw ProjectorError("dac: blanking_delay_s must lie in 0.." + std::to_string(kMaxDelayPoints) +
@@ -74,6 +78,14 @@ DacFieldConverter::DacFieldConverter(const DacModel& dac, const CalligraphicProj
       delay_points_(dac.blanking_delay_points()),
       e1_(dac.point_energy()) {
   dac_.validate();
+  for (std::size_t e = 0; e < code_scale_.size(); ++e) {
+    code_scale_[e] = std::ldexp(encoding_.lsb(), static_cast<int>(e));
+  }
+  settle_by_step_.resize(65536);
+  for (std::size_t d = 0; d < settle_by_step_.size(); ++d) {
+    settle_by_step_[d] =
+        static_cast<std::uint16_t>(dac_.settle_points(static_cast<double>(d) / 32767.0));
+  }
 }
 
 double DacFieldConverter::energy(const DacPoint& p) const {
@@ -85,69 +97,101 @@ double DacFieldConverter::energy(const DacPoint& p) const {
 
 DacFieldReport DacFieldConverter::convert(std::span<const protocol::WirePoint> field,
                                           std::vector<DacPoint>& out) const {
+  // Written for speed (issue 20: 4000 points in 50 us): no division where a product does, the
+  // runs of equal points written a block at a time into slack at the end of `out` (cut off
+  // before returning), the worst error's division only when it may be the worst.
   DacFieldReport rep;
   const std::size_t total = points_per_field_;
-  out.resize(total);
+  constexpr std::size_t kBlock = 2;
+  out.resize(total + kBlock);
   DacPoint* o = out.data();
   const double max = dac_.max_level();
   const double to16 = 65535.0 / max;
-  const auto q16 = [&](double level01) {
-    // The DAC's level, then its 16-bit value (q · 65535 / max, rounded: exact for 8 and 16 bits).
-    const double q = std::round(level01 * max);
-    return std::pair{q, static_cast<std::uint16_t>(std::lround(q * to16))};
+  const double gun_to_level = max / 65535.0;
+  const double inv_e1 = 1.0 / e1_;
+  const double w0 = weights_[0] / 65535.0, w1 = weights_[1] / 65535.0, w2 = weights_[2] / 65535.0;
+  const double delivered_per_level = e1_ / max;
+  const auto min_lit = static_cast<std::uint32_t>(dac_.min_dwell_points);
+  const bool scaled = dac_.x_scale != 1.0 || dac_.y_scale != 1.0;
+  // A run of n equal points at o + k: whole blocks of kBlock (the last may run into the slack).
+  const auto run = [&](std::size_t k, std::uint32_t n, const DacPoint& p) {
+    std::size_t m = 0;
+    do {
+      for (std::size_t b = 0; b < kBlock; ++b) o[k + m + b] = p;
+      m += kBlock;
+    } while (m < n);
   };
   std::size_t k = 0;
   std::int16_t px = 0, py = 0;  // the beam starts the field at park
-  const auto step = [](std::int16_t ax, std::int16_t ay, std::int16_t bx, std::int16_t by) {
-    return std::max(std::abs(ax - bx), std::abs(ay - by)) / 32767.0;
+  const std::uint16_t* settle_of = settle_by_step_.data();
+  const auto step = [](int ax, int ay, int bx, int by) {
+    return static_cast<std::size_t>(std::max(std::abs(ax - bx), std::abs(ay - by)));
   };
+  double worst_abs = 0.0;  // |delivered - E| / E of the worst light
   for (std::size_t j = 0; j < field.size(); ++j) {
     const protocol::WirePoint& w = field[j];
-    const std::int16_t x = to_dac(w.x, dac_.x_scale), y = to_dac(w.y, dac_.y_scale);
-    const std::uint32_t settle = dac_.settle_points(step(px, py, x, y));
-    std::uint32_t lit = 0;
-    double level = 0.0;
-    const double share = protocol::beam_share(w.gun, weights_);
+    std::int16_t x = w.x, y = w.y;
+    if (scaled) x = to_dac(w.x, dac_.x_scale), y = to_dac(w.y, dac_.y_scale);
+    const std::uint32_t settle = settle_of[step(px, py, x, y)];
+    const double share = w0 * w.gun[0] + w1 * w.gun[1] + w2 * w.gun[2];
     const bool dark = w.blank || !(share > 0.0);
-    double energy = 0.0;
+    std::uint32_t lit = 0;
+    double energy = 0.0, white = 0.0;
     if (!dark) {
-      energy = encoding_.energy(w.code);
-      const double white = energy / share;
-      lit = std::max(static_cast<std::uint32_t>(dac_.min_dwell_points),
-                     static_cast<std::uint32_t>(std::ceil(white / e1_ - 1e-12)));
-      level = std::min(1.0, white / (lit * e1_));
+      // E(code) = E_lsb (1 + m / 2048) 2^e (protocol/intensity_code.hpp), 2^e E_lsb from a table.
+      energy = code_scale_[w.code >> protocol::kMantissaBits] *
+               (1.0 + (w.code & ((1u << protocol::kMantissaBits) - 1u)) * (1.0 / 2048.0));
+      white = energy / share;
+      const double points = white * inv_e1;
+      lit = static_cast<std::uint32_t>(points);
+      lit += static_cast<double>(lit) < points * (1.0 - 1e-12);  // ceil
+      lit = std::max(lit, min_lit);
     }
     // It must leave room for the way back to park, so the next pass starts where it expects.
-    const std::uint32_t home = dac_.settle_points(step(x, y, 0, 0));
+    const std::uint32_t home = settle_of[step(x, y, 0, 0)];
     if (k + settle + lit + home > total) {
-      for (std::size_t r = j; r < field.size(); ++r) {
-        if (!field[r].blank) ++rep.cut;
-      }
+      for (std::size_t r = j; r < field.size(); ++r) rep.cut += !field[r].blank;
       break;
     }
-    for (std::uint32_t s = 0; s < settle; ++s) o[k++] = DacPoint{x, y, 0, 0, 0, 0};
+    if (settle > 0) run(k, settle, DacPoint{x, y, 0, 0, 0, 0});
+    k += settle;
     rep.settle_points += settle;
     px = x, py = y;
     if (dark) continue;
-    const auto [qr, r16] = q16(level * w.gun[0] / 65535.0);
-    const auto [qg, g16] = q16(level * w.gun[1] / 65535.0);
-    const auto [qb, b16] = q16(level * w.gun[2] / 65535.0);
-    const std::uint16_t i16 = q16(level).second;
-    const DacPoint p{x, y, r16, g16, b16, i16};
-    for (std::uint32_t s = 0; s < lit; ++s) o[k++] = p;
+    // The drive: level = white / (lit e1) of full, each laser its gun's share of it, quantised.
+    const double level = std::min(1.0, white * inv_e1 / lit);
+    const double per_gun = level * gun_to_level;
+    // Levels are >= 0: truncating x + 0.5 rounds (and needs no floor, which the baseline x86-64
+    // instruction set lacks).
+    const auto nearest = [](double v) {
+      return static_cast<double>(static_cast<std::int64_t>(v + 0.5));
+    };
+    const double qr = nearest(per_gun * w.gun[0]);
+    const double qg = nearest(per_gun * w.gun[1]);
+    const double qb = nearest(per_gun * w.gun[2]);
+    const double qi = nearest(level * max);
+    const DacPoint p{x,
+                     y,
+                     static_cast<std::uint16_t>(qr * to16 + 0.5),
+                     static_cast<std::uint16_t>(qg * to16 + 0.5),
+                     static_cast<std::uint16_t>(qb * to16 + 0.5),
+                     static_cast<std::uint16_t>(qi * to16 + 0.5)};
+    run(k, lit, p);
+    k += lit;
     rep.lit_points += lit;
     ++rep.lights;
     const double delivered =
-        e1_ * lit * (weights_[0] * qr + weights_[1] * qg + weights_[2] * qb) / max;
+        delivered_per_level * lit * (weights_[0] * qr + weights_[1] * qg + weights_[2] * qb);
     rep.energy_lx += delivered;
-    const double err = energy > 0.0 ? delivered / energy - 1.0 : 0.0;
-    if (std::abs(err) > std::abs(rep.worst_energy_error)) {
-      rep.worst_energy_error = err;
+    if (std::abs(delivered - energy) > worst_abs * energy) {
+      rep.worst_energy_error = delivered / energy - 1.0;
+      worst_abs = std::abs(rep.worst_energy_error);
       rep.worst_point = static_cast<std::uint32_t>(j);
     }
   }
   rep.pad_points = total - k;
-  for (; k < total; ++k) o[k] = DacPoint{};
+  std::fill(o + k, o + total, DacPoint{});
+  out.resize(total);
   rep.field_s = static_cast<double>(total) / dac_.point_rate_pps;
   // The lasers light delay_points after they are driven: each point's drive goes out that many
   // points earlier, around the field (it is drawn again and again).

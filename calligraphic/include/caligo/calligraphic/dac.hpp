@@ -113,6 +113,10 @@ class DacFieldConverter {
   std::size_t points_per_field_;
   std::uint32_t delay_points_;
   double e1_;
+  std::array<double, 1u << protocol::kExponentBits> code_scale_{};  // E_lsb 2^e by exponent
+  // Settle points by the step's larger axis in DAC codes (0..65535): the table's answer for
+  // every step there is, looked up rather than interpolated for each light.
+  std::vector<std::uint16_t> settle_by_step_;
 };
 
 // The [dac] table of a display file's text; nullopt when the file has none.
