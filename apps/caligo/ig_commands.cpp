@@ -154,7 +154,7 @@ void add_ig(CLI::App& app) {
         if (!f) throw UsageError("--port-file: cannot write " + args->port_file);
       }
     };
-    std::vector<std::unique_ptr<host::ProjectorLink>> links =
+    std::vector<std::unique_ptr<host::FieldLink>> links =
         open_projector_links(args->projectors, channels);
     std::ofstream log = open_output("--log", args->log);
     host::IgSessionOptions session_options;

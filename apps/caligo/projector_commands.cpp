@@ -146,7 +146,8 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
 // stops the DAC, as the real one does. Every point received is written to `points_out` (x y r g
 // b i a line) when given.
 void serve_ether_dream(protocol::StreamListener& listener, bool once, const std::string& log_path,
-                       const std::string& points_out, bool json) {
+                       const std::string& points_out, const firmware::EtherDreamFaults& faults,
+                       bool json) {
   std::ofstream log = open_output("--log", log_path);
   std::ofstream points = open_output("--points-out", points_out);
   const std::atomic<bool>& stop = stop_on_signals();
@@ -160,34 +161,13 @@ void serve_ether_dream(protocol::StreamListener& listener, bool once, const std:
         &points);
   }
   int hosts = 0;
-  std::uint32_t rate = 0;
-  std::vector<std::uint8_t> buf(64 * 1024), replies;
-  replies.reserve(64 * 1024);
   while (!stop) {
     std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
     if (!link) continue;
     ++hosts;
     if (log) log << "host " << link->name() << " connected\n";
-    replies.clear();
-    dac.greet(replies);
-    auto last = Clock::now();
-    try {
-      link->send(replies);
-      while (!stop) {
-        const std::size_t n = link->receive(buf, 1ms);
-        replies.clear();
-        if (n > 0) dac.receive(std::span(buf.data(), n), replies);
-        const auto now = Clock::now();
-        dac.play(std::chrono::duration<double>(now - last).count(),
-                 [](const protocol::ether_dream::Point&) {});
-        last = now;
-        if (dac.status().point_rate > 0) rate = dac.status().point_rate;
-        if (!replies.empty()) link->send(replies);
-      }
-    } catch (const protocol::TransportError& e) {
-      if (log) log << "host gone: " << e.what() << "\n";
-    }
-    dac.disconnect();
+    const std::string gone = firmware::serve_ether_dream(*link, dac, stop, faults);
+    if (log) log << "host gone" << (gone.empty() ? "" : ": " + gone) << "\n";
     if (once) break;
   }
   const firmware::EtherDreamDacCounters& c = dac.counters();
@@ -196,7 +176,7 @@ void serve_ether_dream(protocol::StreamListener& listener, bool once, const std:
   out["hosts"] = hosts;
   out["points_received"] = c.points_received;
   out["points_played"] = c.points_played;
-  out["point_rate_pps"] = rate;
+  out["point_rate_pps"] = dac.last_point_rate();
   out["underruns"] = c.underruns;
   out["overflows"] = c.overflows;
   out["naks"] = c.naks;
@@ -218,6 +198,7 @@ void add_projectord_command(CLI::App& app) {
     int max_version = protocol::kMaxVersion;
     bool ether_dream = false;
     std::string points_out;
+    firmware::EtherDreamFaults faults;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -251,10 +232,20 @@ void add_projectord_command(CLI::App& app) {
                 "docs/ether-dream.md; the DAC's port is 7765)");
   cmd->add_option("--points-out", args->points_out,
                   "with --etherdream: write every point received, x y r g b i a line");
+  cmd->add_option("--estop-after-points", args->faults.emergency_stop_after_points,
+                  "with --etherdream, a fault for tests: the light engine trips to emergency stop "
+                  "after this many points played");
+  cmd->add_option("--silent-after-commands", args->faults.silent_after_commands,
+                  "with --etherdream, a fault for tests: the DAC answers nothing after this many "
+                  "commands");
   cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
   cmd->callback([args] {
     if (!args->points_out.empty() && !args->ether_dream) {
       throw UsageError("--points-out goes with --etherdream");
+    }
+    if (!args->ether_dream && (args->faults.emergency_stop_after_points != 0 ||
+                               args->faults.silent_after_commands != 0)) {
+      throw UsageError("--estop-after-points and --silent-after-commands go with --etherdream");
     }
     if (args->ether_dream && (!args->usb_vid.empty() || args->drop_every != 0 ||
                               args->max_version != protocol::kMaxVersion)) {
@@ -287,7 +278,8 @@ void add_projectord_command(CLI::App& app) {
       if (!f) throw UsageError("--port-file: cannot write " + args->port_file);
     }
     if (args->ether_dream) {
-      serve_ether_dream(listener, args->once, args->log, args->points_out, args->json);
+      serve_ether_dream(listener, args->once, args->log, args->points_out, args->faults,
+                        args->json);
       return;
     }
     std::ofstream log = open_output("--log", args->log);
@@ -433,7 +425,7 @@ void add_send_command(CLI::App& app) {
       throw UsageError(std::string("--projector: ") + e.what());
     }
     // The frame loop from a fixed eye, with this channel's projector alone.
-    std::vector<std::unique_ptr<host::ProjectorLink>> links(setup.channels.size());
+    std::vector<std::unique_ptr<host::FieldLink>> links(setup.channels.size());
     links[static_cast<std::size_t>(ch)] = std::move(link);
     host::FrameLoopOptions options;
     options.frames = args->frames;
@@ -450,31 +442,33 @@ void add_send_command(CLI::App& app) {
       throw UsageError(e.what());
     }
     const host::LinkStats& s = summary.links[static_cast<std::size_t>(ch)];
-    const auto& st = links[static_cast<std::size_t>(ch)]->last_status();
     Json out;
     out["projector"] = args->projector;
-    out["protocol_version"] = links[static_cast<std::size_t>(ch)]->version();
     out["points_per_list"] = points;
     out["frames_sent"] = s.committed;
     out["frames_acked"] = s.acked;
     out["frames_executed"] = s.drawn;
-    out["projector_fields_drawn"] = st ? st->fields_drawn : 0;
     out["retransmits"] = s.retransmits;
     out["heartbeats"] = s.heartbeats;
     out["lost"] = s.lost;
     out["latency_p50_s"] = s.latency_p50_s;
     out["latency_p99_s"] = s.latency_p99_s;
-    out["projector_lists_lost"] = st ? st->lists_lost : 0;
-    out["projector_frames_rejected"] = st ? st->frames_rejected : 0;
     out["elapsed_s"] = summary.elapsed_s;
+    add_device_counts(out, *links[static_cast<std::size_t>(ch)]);
     out["conditions"] = conditions_json(setup);
     print_result(out, args->json);
   });
 }
 
-std::vector<std::unique_ptr<host::ProjectorLink>> open_projector_links(
+void add_device_counts(Json& out, const host::FieldLink& link) {
+  for (const auto& [name, value] : link.device_counts()) {
+    std::visit([&, key = name](auto v) { out[key] = v; }, value);
+  }
+}
+
+std::vector<std::unique_ptr<host::FieldLink>> open_projector_links(
     const std::vector<std::string>& urls, std::size_t channels) {
-  std::vector<std::unique_ptr<host::ProjectorLink>> links(channels);
+  std::vector<std::unique_ptr<host::FieldLink>> links(channels);
   for (std::size_t k = 0; k < urls.size() && k < channels; ++k) {
     try {
       links[k] = std::make_unique<host::ProjectorLink>(open_projector("--projector", urls[k]));

@@ -8,6 +8,7 @@
 
 #include "caligo/host/projector_link.hpp"
 #include "caligo/protocol/transport.hpp"
+#include "cli_support.hpp"
 
 namespace caligo::cli {
 
@@ -21,9 +22,12 @@ void add_send_command(CLI::App& app);
 std::unique_ptr<protocol::Transport> open_projector(const std::string& option,
                                                     const std::string& url);
 
+// The link's device counts (FieldLink::device_counts) added to `out`.
+void add_device_counts(Json& out, const host::FieldLink& link);
+
 // A link to each --projector URL, in channel order, in `channels` slots (null where a channel has
 // none); UsageError naming the URL that does not answer.
-std::vector<std::unique_ptr<host::ProjectorLink>> open_projector_links(
+std::vector<std::unique_ptr<host::FieldLink>> open_projector_links(
     const std::vector<std::string>& urls, std::size_t channels);
 
 }  // namespace caligo::cli

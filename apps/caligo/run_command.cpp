@@ -157,7 +157,7 @@ void add_run_command(CLI::App& app) {
     }
 
     // The projectors, one per channel in order.
-    std::vector<std::unique_ptr<host::ProjectorLink>> links =
+    std::vector<std::unique_ptr<host::FieldLink>> links =
         open_projector_links(args->projectors, channels);
     std::ofstream log = open_output("--log", args->log);
     if (!args->video_dir.empty()) {
@@ -220,22 +220,19 @@ void add_run_command(CLI::App& app) {
     for (std::size_t c = 0; c < links.size(); ++c) {
       if (!links[c]) continue;
       const host::LinkStats& s = summary.links[c];
-      const auto& st = links[c]->last_status();
-      projectors.push_back(
-          {{"channel", c},
-           {"projector", args->projectors[c]},
-           {"fields_committed", s.committed},
-           {"fields_acked", s.acked},
-           {"fields_drawn", s.drawn},
-           {"fields_lost", s.lost},
-           {"retransmits", s.retransmits},
-           {"heartbeats", s.heartbeats},
-           {"latency_p50_s", s.latency_p50_s},
-           {"latency_p99_s", s.latency_p99_s},
-           {"projector_lists_lost", st ? st->lists_lost : 0},
-           {"projector_frames_rejected", st ? st->frames_rejected : 0},
-           {"projector_watchdog_blanks", st ? st->watchdog_blanks : 0},
-           {"failure", links[c]->failure() ? Json(*links[c]->failure()) : Json()}});
+      Json p = {{"channel", c},
+                {"projector", args->projectors[c]},
+                {"fields_committed", s.committed},
+                {"fields_acked", s.acked},
+                {"fields_drawn", s.drawn},
+                {"fields_lost", s.lost},
+                {"retransmits", s.retransmits},
+                {"heartbeats", s.heartbeats},
+                {"latency_p50_s", s.latency_p50_s},
+                {"latency_p99_s", s.latency_p99_s},
+                {"failure", links[c]->failure() ? Json(*links[c]->failure()) : Json()}};
+      add_device_counts(p, *links[c]);
+      projectors.push_back(std::move(p));
     }
     Json out;
     const host::LinkStats& total = summary.total;

@@ -1,6 +1,7 @@
 #include "caligo/firmware/ether_dream_dac.hpp"
 
 #include <algorithm>
+#include <chrono>
 
 namespace caligo::firmware {
 
@@ -13,6 +14,7 @@ constexpr std::size_t kLongestCommand =
 constexpr std::uint16_t kPlaybackShutterOpen = 1U << 0;
 constexpr std::uint16_t kPlaybackUnderflow = 1U << 1;
 constexpr std::uint16_t kLightEngineNetworkStop = 1U << 0;
+constexpr std::uint16_t kLightEngineInterlock = 1U << 3;  // the light engine's own stop
 
 // How many bytes the command that `prefix` begins needs in all, as far as the prefix tells (a
 // data command's count comes with its first three bytes).
@@ -74,6 +76,19 @@ void EtherDreamDac::disconnect() {
   clock_s_ = 0.0;
 }
 
+void EtherDreamDac::halt() {
+  status_.light_engine = ed::LightEngineState::emergency_stop;
+  status_.playback = ed::PlaybackState::idle;
+  status_.playback_flags &= static_cast<std::uint16_t>(~kPlaybackShutterOpen);
+  count_ = head_ = 0;
+}
+
+void EtherDreamDac::trip_emergency_stop() {
+  ++counters_.emergency_stops;
+  status_.light_engine_flags |= kLightEngineInterlock;
+  halt();
+}
+
 void EtherDreamDac::execute(const ed::ParsedCommand& c, std::vector<std::uint8_t>& replies) {
   const auto byte = static_cast<std::uint8_t>(c.command);
   const bool stopped = status_.light_engine == ed::LightEngineState::emergency_stop;
@@ -100,6 +115,7 @@ void EtherDreamDac::execute(const ed::ParsedCommand& c, std::vector<std::uint8_t
       status_.playback = ed::PlaybackState::playing;
       status_.playback_flags |= kPlaybackShutterOpen;
       status_.point_rate = c.point_rate;
+      last_rate_ = c.point_rate;
       clock_s_ = 0.0;
       return reply(replies, ed::Response::ack, byte);
     case ed::Command::queue_rate:
@@ -137,11 +153,8 @@ void EtherDreamDac::execute(const ed::ParsedCommand& c, std::vector<std::uint8_t
       return reply(replies, ed::Response::ack, byte);
     case ed::Command::emergency_stop:
       ++counters_.emergency_stops;
-      status_.light_engine = ed::LightEngineState::emergency_stop;
       status_.light_engine_flags |= kLightEngineNetworkStop;
-      status_.playback = ed::PlaybackState::idle;
-      status_.playback_flags &= static_cast<std::uint16_t>(~kPlaybackShutterOpen);
-      count_ = head_ = 0;
+      halt();
       return reply(replies, ed::Response::ack, byte);
     case ed::Command::clear_emergency_stop:
       status_.light_engine = ed::LightEngineState::ready;
@@ -189,6 +202,7 @@ bool EtherDreamDac::next_due(ed::Point& p) {
   if (count_ > 0 && !head_rate_taken_ && (ring_[head_].control & ed::kRateChangeBit) != 0 &&
       rate_count_ > 0) {
     status_.point_rate = rate_queue_[rate_head_];
+    last_rate_ = status_.point_rate;
     rate_head_ = (rate_head_ + 1) % rate_queue_.size();
     --rate_count_;
     head_rate_taken_ = true;
@@ -212,6 +226,43 @@ bool EtherDreamDac::next_due(ed::Point& p) {
   ++status_.point_count;
   status_.buffer_fullness = static_cast<std::uint16_t>(count_);
   return true;
+}
+
+std::string serve_ether_dream(protocol::Transport& link, EtherDreamDac& dac,
+                              const std::atomic<bool>& stop, const EtherDreamFaults& faults,
+                              PlayedObserver played, void* played_context) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<std::uint8_t> buf(64 * 1024), replies;
+  replies.reserve(64 * 1024);
+  std::uint64_t commands = 0;
+  std::string gone;
+  dac.greet(replies);
+  auto last = Clock::now();
+  try {
+    link.send(replies);
+    while (!stop) {
+      const std::size_t n = link.receive(buf, std::chrono::milliseconds(1));
+      replies.clear();
+      if (n > 0) commands += dac.receive(std::span(buf.data(), n), replies);
+      const auto now = Clock::now();
+      const std::uint64_t before = dac.counters().points_played;
+      dac.play(std::chrono::duration<double>(now - last).count(), [&](const ed::Point& p) {
+        if (played != nullptr) played(played_context, p);
+      });
+      last = now;
+      const std::uint64_t limit = faults.emergency_stop_after_points;
+      if (limit > 0 && before < limit && dac.counters().points_played >= limit) {
+        dac.trip_emergency_stop();
+      }
+      const bool silent =
+          faults.silent_after_commands > 0 && commands > faults.silent_after_commands;
+      if (!replies.empty() && !silent) link.send(replies);
+    }
+  } catch (const protocol::TransportError& e) {
+    gone = e.what();
+  }
+  dac.disconnect();
+  return gone;
 }
 
 }  // namespace caligo::firmware

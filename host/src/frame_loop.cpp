@@ -45,11 +45,11 @@ void FrameLoopOptions::validate() const {
   if (frames < 1) throw std::invalid_argument("frame loop: frames must be at least 1");
 }
 
-double send_fields(std::span<const std::unique_ptr<ProjectorLink>> links, const HostFrame& frame,
+double send_fields(std::span<const std::unique_ptr<FieldLink>> links, const HostFrame& frame,
                    std::chrono::milliseconds wait) {
   const auto t0 = Clock::now();
   for (std::size_t c = 0; c < links.size() && c < frame.channels.size(); ++c) {
-    ProjectorLink* link = links[c].get();
+    FieldLink* link = links[c].get();
     if (link == nullptr) continue;
     if (link->newest() != 0) link->wait_drawn(link->newest(), wait);
     link->commit(frame.channels[c].display_list);
@@ -58,7 +58,7 @@ double send_fields(std::span<const std::unique_ptr<ProjectorLink>> links, const 
   return seconds_since(t0);
 }
 
-void finish_links(std::span<const std::unique_ptr<ProjectorLink>> links, bool blank,
+void finish_links(std::span<const std::unique_ptr<FieldLink>> links, bool blank,
                   std::chrono::milliseconds wait, std::vector<std::string>& errors) {
   for (const auto& l : links) {
     if (!l) continue;
@@ -78,7 +78,7 @@ void finish_links(std::span<const std::unique_ptr<ProjectorLink>> links, bool bl
   }
 }
 
-LinkStats link_totals(std::span<const std::unique_ptr<ProjectorLink>> links,
+LinkStats link_totals(std::span<const std::unique_ptr<FieldLink>> links,
                       std::vector<LinkStats>& per_link) {
   LinkStats t;
   per_link.assign(links.size(), LinkStats{});
@@ -99,7 +99,7 @@ LinkStats link_totals(std::span<const std::unique_ptr<ProjectorLink>> links,
 LoopSummary run_frames(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,
                        const ConditionInputs& base, const Trajectory& trajectory,
                        const ConditionTimeline& timeline,
-                       std::span<const std::unique_ptr<ProjectorLink>> links,
+                       std::span<const std::unique_ptr<FieldLink>> links,
                        const FrameLoopOptions& options, const std::atomic<bool>& stop,
                        const std::function<void(const LoopFrame&)>& on_frame) {
   options.validate();

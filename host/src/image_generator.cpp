@@ -331,8 +331,7 @@ void IgLoopOptions::validate() const {
 }
 
 IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster_only,
-                              IgSession& session,
-                              std::span<const std::unique_ptr<ProjectorLink>> links,
+                              IgSession& session, std::span<const std::unique_ptr<FieldLink>> links,
                               const IgLoopOptions& options, const std::atomic<bool>& stop,
                               const std::function<void(const IgFrame&)>& on_frame) {
   options.validate();

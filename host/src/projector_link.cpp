@@ -254,6 +254,17 @@ void ProjectorLink::finish(std::chrono::milliseconds limit) {
   if (newest_ != 0 && !failure_) wait_drawn(newest_, limit);
 }
 
+std::vector<FieldLink::DeviceCount> ProjectorLink::device_counts() const {
+  const auto n = [&](auto f) { return status_ ? static_cast<std::int64_t>(f(*status_)) : 0; };
+  return {{"protocol_version", std::int64_t{version_}},
+          {"projector_fields_drawn", n([](const protocol::Status& st) { return st.fields_drawn; })},
+          {"projector_lists_lost", n([](const protocol::Status& st) { return st.lists_lost; })},
+          {"projector_frames_rejected",
+           n([](const protocol::Status& st) { return st.frames_rejected; })},
+          {"projector_watchdog_blanks",
+           n([](const protocol::Status& st) { return st.watchdog_blanks; })}};
+}
+
 LinkStats ProjectorLink::stats() const {
   LinkStats s = counts_;
   s.acked = acked_count_;

@@ -9,12 +9,15 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "caligo/protocol/ether_dream.hpp"
+#include "caligo/protocol/transport.hpp"
 
 namespace caligo::firmware {
 
@@ -57,6 +60,9 @@ class EtherDreamDac {
   // Host silence, or a closed connection: the DAC stops (idle, buffer emptied) as it does when
   // its control connection ends.
   void disconnect();
+  // The light engine's own emergency stop (its interlock): as the emergency stop command, but
+  // not asked for — every command but clearing it is then refused with '!'.
+  void trip_emergency_stop();
 
   // Told every point a data command brings, once accepted into the buffer (a plain function and
   // its context: nothing to allocate).
@@ -69,9 +75,12 @@ class EtherDreamDac {
   [[nodiscard]] const protocol::ether_dream::DacStatus& status() const { return status_; }
   [[nodiscard]] const EtherDreamDacCounters& counters() const { return counters_; }
   [[nodiscard]] protocol::ether_dream::Broadcast broadcast() const;
+  // The point rate last played (begun or changed to), 0 before any.
+  [[nodiscard]] std::uint32_t last_point_rate() const { return last_rate_; }
 
  private:
   void execute(const protocol::ether_dream::ParsedCommand& c, std::vector<std::uint8_t>& replies);
+  void halt();  // the light engine to emergency stop: idle, the buffer emptied
   void reply(std::vector<std::uint8_t>& replies, protocol::ether_dream::Response r,
              std::uint8_t command);
   // The next point whose time has come on the clock, at the rate in force for it (a point that
@@ -91,6 +100,22 @@ class EtherDreamDac {
   PointObserver observer_ = nullptr;
   void* observer_context_ = nullptr;
   double clock_s_ = 0.0;  // the DAC clock not yet spent on points
+  std::uint32_t last_rate_ = 0;
 };
+
+// Faults the emulated DAC can be told to have, for tests of the host's handling.
+struct EtherDreamFaults {
+  std::uint64_t emergency_stop_after_points = 0;  // the light engine trips then (0: never)
+  std::uint64_t silent_after_commands = 0;        // then it answers nothing more (0: never)
+};
+
+// One host served: the greeting, its commands answered as they come, the DAC's clock played on
+// the steady clock, until the host goes or `stop` is set; the DAC then disconnected (idle, its
+// buffer emptied) as the real one is when its connection ends. Returns how the host went (the
+// transport's error), empty when stopped. Each point played goes to `played` when given.
+using PlayedObserver = void (*)(void* context, const protocol::ether_dream::Point& p);
+std::string serve_ether_dream(protocol::Transport& link, EtherDreamDac& dac,
+                              const std::atomic<bool>& stop, const EtherDreamFaults& faults = {},
+                              PlayedObserver played = nullptr, void* played_context = nullptr);
 
 }  // namespace caligo::firmware

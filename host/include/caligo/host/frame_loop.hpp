@@ -58,7 +58,7 @@ struct LoopSummary {
 
 // Commits each channel's display list to its projector (`links[k]`, null: none), each once its
 // projector has been seen drawing the list before (at most `wait`). Returns the seconds it took.
-double send_fields(std::span<const std::unique_ptr<ProjectorLink>> links, const HostFrame& frame,
+double send_fields(std::span<const std::unique_ptr<FieldLink>> links, const HostFrame& frame,
                    std::chrono::milliseconds wait);
 
 // The instructor's settings at t (seconds from the start) over the base inputs: the timeline's
@@ -72,11 +72,11 @@ bool same_settings(const ConditionInputs& a, const ConditionInputs& b);
 
 // At the end of a run: each link blanked (`blank`, an interrupted run) or its last lists seen
 // drawn (at most `wait`); what failed, and the links that had failed, appended to `errors`.
-void finish_links(std::span<const std::unique_ptr<ProjectorLink>> links, bool blank,
+void finish_links(std::span<const std::unique_ptr<FieldLink>> links, bool blank,
                   std::chrono::milliseconds wait, std::vector<std::string>& errors);
 // Every link's counters (`per_link`, zero where a channel has none) and their sum (latencies:
 // the worst link's).
-LinkStats link_totals(std::span<const std::unique_ptr<ProjectorLink>> links,
+LinkStats link_totals(std::span<const std::unique_ptr<FieldLink>> links,
                       std::vector<LinkStats>& per_link);
 
 // Runs the loop; `stop` (set from a signal handler) ends it after the current frame. Throws what
@@ -84,7 +84,7 @@ LinkStats link_totals(std::span<const std::unique_ptr<ProjectorLink>> links,
 LoopSummary run_frames(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,
                        const ConditionInputs& base, const Trajectory& trajectory,
                        const ConditionTimeline& timeline,
-                       std::span<const std::unique_ptr<ProjectorLink>> links,
+                       std::span<const std::unique_ptr<FieldLink>> links,
                        const FrameLoopOptions& options, const std::atomic<bool>& stop,
                        const std::function<void(const LoopFrame&)>& on_frame = {});
 

@@ -161,8 +161,7 @@ struct IgSummary {
 // the host to draw with while the calligraphic switch is off (the same channels, every light
 // raster). Throws std::runtime_error when the CIGI port cannot be bound.
 IgSummary run_image_generator(const HybridHost& hybrid, const HybridHost* raster_only,
-                              IgSession& session,
-                              std::span<const std::unique_ptr<ProjectorLink>> links,
+                              IgSession& session, std::span<const std::unique_ptr<FieldLink>> links,
                               const IgLoopOptions& options, const std::atomic<bool>& stop,
                               const std::function<void(const IgFrame&)>& on_frame = {});
 

@@ -22,15 +22,11 @@
 #include <stdexcept>
 #include <vector>
 
+#include "caligo/host/field_link.hpp"
 #include "caligo/protocol/messages.hpp"
 #include "caligo/protocol/transport.hpp"
 
 namespace caligo::host {
-
-class LinkError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct LinkOptions {
   std::chrono::milliseconds hello_timeout{1000};
@@ -46,14 +42,7 @@ struct LinkOptions {
   std::uint16_t max_version = protocol::kMaxVersion;
 };
 
-struct LinkStats {
-  std::uint64_t committed = 0, acked = 0, drawn = 0, lost = 0;
-  std::uint64_t retransmits = 0, refused = 0;  // commits sent again; NAKs and timeouts seen
-  std::uint64_t heartbeats = 0, status_requests = 0;
-  double latency_p50_s = 0.0, latency_p99_s = 0.0, latency_max_s = 0.0;  // commit → ACK
-};
-
-class ProjectorLink {
+class ProjectorLink final : public FieldLink {
  public:
   using Clock = std::chrono::steady_clock;
   // How many of the newest list ids the link remembers (acked, drawn, sent again).
@@ -71,34 +60,37 @@ class ProjectorLink {
 
   // Commits a display list for the projector's next field (an empty list parks the beam) and
   // returns its id (1, 2, ...). LinkError when it exceeds the projector's point limit.
-  std::uint32_t commit(std::span<const protocol::WirePoint> points);
+  std::uint32_t commit(std::span<const protocol::WirePoint> points) override;
 
   // Reads what the projector sent, sends refused commits again and heartbeats when due, for at
   // most `timeout` (0: what is there now).
-  void poll(std::chrono::milliseconds timeout);
+  void poll(std::chrono::milliseconds timeout) override;
 
   // Field-clock pacing: polls (asking for STATUS) until list `id` has been seen drawn, `limit`
   // has passed, or the list was refused on every retransmit. Returns whether it was seen.
-  bool wait_drawn(std::uint32_t id, std::chrono::milliseconds limit);
+  bool wait_drawn(std::uint32_t id, std::chrono::milliseconds limit) override;
 
   // PARAM_SET, waiting up to `limit` for its ACK; LinkError when refused or unanswered.
   void set_parameter(protocol::Parameter parameter, std::int32_t value,
-                     std::chrono::milliseconds limit = std::chrono::milliseconds(200));
+                     std::chrono::milliseconds limit = std::chrono::milliseconds(200)) override;
 
   // The last answers: waits up to `limit` for the last list to be seen drawn, then counts what
   // was never seen drawn as lost.
-  void finish(std::chrono::milliseconds limit);
+  void finish(std::chrono::milliseconds limit) override;
 
-  [[nodiscard]] LinkStats stats() const;
+  [[nodiscard]] LinkStats stats() const override;
+  // protocol_version and the projector's last STATUS: projector_fields_drawn, _lists_lost,
+  // _frames_rejected, _watchdog_blanks (0 before any came).
+  [[nodiscard]] std::vector<DeviceCount> device_counts() const override;
   [[nodiscard]] const std::optional<protocol::Status>& last_status() const { return status_; }
-  [[nodiscard]] std::uint32_t newest() const { return newest_; }
+  [[nodiscard]] std::uint32_t newest() const override { return newest_; }
   // Whether list `id` (one of the last kWindow) was seen drawn.
   [[nodiscard]] bool seen_drawn(std::uint32_t id) const { return drawn_.count(id) != 0; }
-  [[nodiscard]] std::string name() const { return transport_->name(); }
+  [[nodiscard]] std::string name() const override { return transport_->name(); }
   // The link failed (the projector gone, the cable pulled): what the transport said. From then
   // on the link is inert — commits are counted, and lost; nothing is sent or read — so that one
   // projector's failure does not stop the others' frame loop.
-  [[nodiscard]] const std::optional<std::string>& failure() const { return failure_; }
+  [[nodiscard]] std::optional<std::string> failure() const override { return failure_; }
 
  private:
   void send(std::span<const std::uint8_t> bytes);
