@@ -4,6 +4,7 @@ add_library(caligo_host
   src/frame_loop.cpp
   src/geodesy.cpp
   src/image_generator.cpp
+  src/ether_dream_link.cpp
   src/projector_link.cpp
   src/timeline.cpp
 )

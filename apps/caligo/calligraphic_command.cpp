@@ -56,6 +56,23 @@ void add_info_command(CLI::App& ilda) {
 
 }  // namespace
 
+// Each point of a field in beam order: its light, DAC codes, intensity code and what the code
+// carries (lx), each gun's share.
+Json field_points_json(const calligraphic::Field& f,
+                       const calligraphic::CalligraphicProjector& projector) {
+  const calligraphic::IntensityEncoding enc = projector.encoding();
+  Json out = Json::array();
+  for (const calligraphic::FieldPoint& p : f.points) {
+    out.push_back({{"light_id", p.light_id},
+                   {"dac_x", p.dac_x},
+                   {"dac_y", p.dac_y},
+                   {"code", p.code},
+                   {"code_energy_lx", enc.energy(p.code)},
+                   {"gun", {p.colour.gun[0], p.colour.gun[1], p.colour.gun[2]}}});
+  }
+  return out;
+}
+
 void add_calligraphic_command(CLI::App& app) {
   struct Args {
     ConditionArgs conditions;
@@ -104,7 +121,8 @@ void add_calligraphic_command(CLI::App& app) {
                           {"dwell_s", f.dwell_s},
                           {"min_code", f.min_code},
                           {"max_code", f.max_code},
-                          {"improving_moves", f.improving_moves}});
+                          {"improving_moves", f.improving_moves},
+                          {"field", field_points_json(f, projector)}});
       frames.push_back(calligraphic::field_to_ilda(
           f, "ch " + std::to_string(k + 1), static_cast<std::uint16_t>(k),
           static_cast<std::uint16_t>(setup.channels.size())));

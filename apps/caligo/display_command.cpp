@@ -1,6 +1,8 @@
 // `caligo display-threshold`: the paper's 12.54 / 8.47 cd/m² check, on any display profile.
 #include "display_command.hpp"
 
+#include "caligo/calligraphic/dac.hpp"
+
 #include <memory>
 
 #include "caligo/core/toml_reader.hpp"
@@ -25,6 +27,17 @@ std::optional<calligraphic::CalligraphicProjector> optional_projector_from_optio
     const std::string text =
         toml_support::read_text_file<calligraphic::ProjectorError>(value, "display file");
     return calligraphic::parse_projector(text, value);
+  } catch (const calligraphic::ProjectorError& e) {
+    throw UsageError(std::string("--display: ") + e.what());
+  }
+}
+
+calligraphic::DacModel dac_from_option(const std::string& value) {
+  if (value == "default") return calligraphic::default_dac_model();
+  try {
+    const std::string text =
+        toml_support::read_text_file<calligraphic::ProjectorError>(value, "display file");
+    return calligraphic::parse_dac_model(text, value).value_or(calligraphic::default_dac_model());
   } catch (const calligraphic::ProjectorError& e) {
     throw UsageError(std::string("--display: ") + e.what());
   }

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "caligo/calligraphic/dac.hpp"
 #include "caligo/calligraphic/projector.hpp"
 #include "caligo/core/view.hpp"
 #include "caligo/host/hybrid_host.hpp"
@@ -21,6 +22,8 @@ raster::DisplayProfile display_from_option(const std::string& option_value);
 // The calligraphic projector of a --display option: the [calligraphic] table of the file, or the
 // embedded default for "default"; UsageError when the file has none or it is wrong.
 calligraphic::CalligraphicProjector projector_from_option(const std::string& option_value);
+// The display file's laser DAC ([dac] table, docs/dac.md); the default DAC where it has none.
+calligraphic::DacModel dac_from_option(const std::string& option_value);
 
 // The projector of a --display option when it has one: the embedded default for "default", the
 // file's [calligraphic] table, or none (a raster-only display); UsageError when it is wrong.

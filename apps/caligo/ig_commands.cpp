@@ -155,7 +155,8 @@ void add_ig(CLI::App& app) {
       }
     };
     std::vector<std::unique_ptr<host::FieldLink>> links =
-        open_projector_links(args->projectors, channels);
+        open_projector_links(args->projectors, channels, args->display,
+                             projector ? *projector : calligraphic::default_projector());
     std::ofstream log = open_output("--log", args->log);
     host::IgSessionOptions session_options;
     session_options.visibility_is =

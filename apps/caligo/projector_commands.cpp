@@ -14,6 +14,7 @@
 #include "caligo/firmware/field_clock.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
 #include "caligo/firmware/usb_device.hpp"
+#include "caligo/host/ether_dream_link.hpp"
 #include "caligo/host/frame_loop.hpp"
 #include "caligo/protocol/transport.hpp"
 #include "caligo/protocol/usb_transport.hpp"
@@ -384,6 +385,37 @@ std::unique_ptr<protocol::Transport> open_projector(const std::string& option,
   }
 }
 
+namespace {
+
+// One --projector URL opened (open_projector_links).
+std::unique_ptr<host::FieldLink> open_link(const std::string& url, const std::string& display,
+                                           const calligraphic::CalligraphicProjector& projector) {
+  const std::string ether = "etherdream://";
+  try {
+    if (url.rfind(ether, 0) == 0) {
+      std::string where = url.substr(ether.size());
+      if (where.find(':') == std::string::npos) {
+        where += ":" + std::to_string(protocol::ether_dream::kTcpPort);
+      }
+      const std::pair<std::string, int> hp = host_port("--projector", where);
+      if (hp.second == 0) throw UsageError("--projector: port must lie in 1..65535");
+      std::unique_ptr<protocol::Transport> t;
+      try {
+        t = protocol::StreamTransport::connect_tcp(hp.first, hp.second);
+      } catch (const protocol::TransportError& e) {
+        throw UsageError(std::string("--projector: ") + e.what());
+      }
+      return std::make_unique<host::EtherDreamLink>(std::move(t), dac_from_option(display),
+                                                    projector);
+    }
+    return std::make_unique<host::ProjectorLink>(open_projector("--projector", url));
+  } catch (const host::LinkError& e) {
+    throw UsageError(std::string("--projector: ") + e.what());
+  }
+}
+
+}  // namespace
+
 void add_send_command(CLI::App& app) {
   struct Args {
     ConditionArgs conditions;
@@ -400,7 +432,10 @@ void add_send_command(CLI::App& app) {
       "committed for the projector's next field, paced by its field clock (caligo run drives "
       "every channel along a timeline)");
   args->conditions.add(*cmd);
-  cmd->add_option("--projector", args->projector, "tcp://HOST:PORT or usb://VVVV:PPPP")->required();
+  cmd->add_option("--projector", args->projector,
+                  "tcp://HOST:PORT or usb://VVVV:PPPP (caligo's protocol), or "
+                  "etherdream://HOST[:PORT] (an Ether Dream laser DAC, the display's [dac] model)")
+      ->required();
   cmd->add_option("--display", args->display, "display file or 'default' (as calligraphic)")
       ->capture_default_str();
   cmd->add_option("--frames", args->frames, "fields to send")
@@ -418,15 +453,10 @@ void add_send_command(CLI::App& app) {
       throw UsageError("--channel: there are " + std::to_string(setup.channels.size()) +
                        " channels (0.." + std::to_string(setup.channels.size() - 1) + ")");
     }
-    std::unique_ptr<host::ProjectorLink> link;
-    try {
-      link = std::make_unique<host::ProjectorLink>(open_projector("--projector", args->projector));
-    } catch (const host::LinkError& e) {
-      throw UsageError(std::string("--projector: ") + e.what());
-    }
     // The frame loop from a fixed eye, with this channel's projector alone.
     std::vector<std::unique_ptr<host::FieldLink>> links(setup.channels.size());
-    links[static_cast<std::size_t>(ch)] = std::move(link);
+    links[static_cast<std::size_t>(ch)] =
+        open_link(args->projector, args->display, projector_from_option(args->display));
     host::FrameLoopOptions options;
     options.frames = args->frames;
     const std::atomic<bool> never{false};
@@ -455,8 +485,15 @@ void add_send_command(CLI::App& app) {
     out["latency_p99_s"] = s.latency_p99_s;
     out["elapsed_s"] = summary.elapsed_s;
     add_device_counts(out, *links[static_cast<std::size_t>(ch)]);
+    const std::optional<std::string> failure = links[static_cast<std::size_t>(ch)]->failure();
+    out["failure"] = failure ? Json(*failure) : Json();
     out["conditions"] = conditions_json(setup);
     print_result(out, args->json);
+    // The projector's link failed during the run (the DAC stopped, went silent, the cable was
+    // pulled): said, and the command fails.
+    for (const std::string& e : summary.link_errors)
+      std::fprintf(stderr, "caligo send: %s\n", e.c_str());
+    if (failure) throw CheckFailed();
   });
 }
 
@@ -467,14 +504,11 @@ void add_device_counts(Json& out, const host::FieldLink& link) {
 }
 
 std::vector<std::unique_ptr<host::FieldLink>> open_projector_links(
-    const std::vector<std::string>& urls, std::size_t channels) {
+    const std::vector<std::string>& urls, std::size_t channels, const std::string& display,
+    const calligraphic::CalligraphicProjector& projector) {
   std::vector<std::unique_ptr<host::FieldLink>> links(channels);
   for (std::size_t k = 0; k < urls.size() && k < channels; ++k) {
-    try {
-      links[k] = std::make_unique<host::ProjectorLink>(open_projector("--projector", urls[k]));
-    } catch (const host::LinkError& e) {
-      throw UsageError(std::string("--projector: ") + e.what());
-    }
+    links[k] = open_link(urls[k], display, projector);
   }
   return links;
 }

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "caligo/calligraphic/projector.hpp"
 #include "caligo/host/projector_link.hpp"
 #include "caligo/protocol/transport.hpp"
 #include "cli_support.hpp"
@@ -26,8 +27,11 @@ std::unique_ptr<protocol::Transport> open_projector(const std::string& option,
 void add_device_counts(Json& out, const host::FieldLink& link);
 
 // A link to each --projector URL, in channel order, in `channels` slots (null where a channel has
-// none); UsageError naming the URL that does not answer.
+// none); UsageError naming the URL that does not answer. tcp:// and usb:// speak caligo's
+// protocol; etherdream://HOST[:PORT] drives an Ether Dream laser DAC with the display's [dac]
+// model (`display`, the --display option) and its calligraphic projector `projector`.
 std::vector<std::unique_ptr<host::FieldLink>> open_projector_links(
-    const std::vector<std::string>& urls, std::size_t channels);
+    const std::vector<std::string>& urls, std::size_t channels, const std::string& display,
+    const calligraphic::CalligraphicProjector& projector);
 
 }  // namespace caligo::cli

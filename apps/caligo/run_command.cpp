@@ -158,7 +158,8 @@ void add_run_command(CLI::App& app) {
 
     // The projectors, one per channel in order.
     std::vector<std::unique_ptr<host::FieldLink>> links =
-        open_projector_links(args->projectors, channels);
+        open_projector_links(args->projectors, channels, args->display,
+                             projector ? *projector : calligraphic::default_projector());
     std::ofstream log = open_output("--log", args->log);
     if (!args->video_dir.empty()) {
       std::error_code ec;

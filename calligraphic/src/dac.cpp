@@ -258,7 +258,7 @@ name = "caligo default: Ether Dream laser DAC, 30 000 points/s, 60 fields/s"
 point_rate_pps = 30000
 field_rate_hz = 60
 intensity_bits = 16
-peak_illuminance_lx = 10.0
+peak_illuminance_lx = 1.0
 scale = [1.0, 1.0]
 # A 30 kpps (ILDA test pattern at 8 degrees) galvo pair's settling, caligo's figures.
 scanner_settle = [[0.0, 0.0], [0.01, 33e-6], [0.1, 100e-6], [0.5, 250e-6], [2.0, 600e-6]]

@@ -136,7 +136,7 @@ Eotf read_channel_eotf(const Reader& in, const toml::table& e, std::string_view 
 DisplayProfile parse_display(std::string_view text, const std::string& source) {
   const Reader in(source);
   const toml::table doc = in.parse(text);
-  in.refuse_unknown_keys(doc, {"format", "version", "name", "raster", "calligraphic"});
+  in.refuse_unknown_keys(doc, {"format", "version", "name", "raster", "calligraphic", "dac"});
   in.require_header(doc, "caligo.display");
   DisplayProfile p;
   p.name = in.optional_string(doc, "name").value_or(source);

@@ -40,7 +40,7 @@ struct DacModel {
   double field_rate_hz = 60.0;      // fields drawn a second (the field is padded to this)
   int intensity_bits = 16;          // per laser: 16 on an Ether Dream, 8 on a Helios
   // Illuminance at the eye while a point is lit at full drive (every laser full: the white).
-  double peak_illuminance_lx = 10.0;
+  double peak_illuminance_lx = 1.0;
   // The DAC's coordinate range the deflection's ±1 spans (x, y; negative flips the axis).
   double x_scale = 1.0, y_scale = 1.0;
   // The scanners' settling by step: (step, seconds), from 0, both rising; the step is the larger
