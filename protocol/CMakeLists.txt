@@ -5,6 +5,7 @@ add_library(caligo_protocol
   src/codec.cpp
   src/crc32c.cpp
   src/ether_dream.cpp
+  src/helios.cpp
   src/pcap.cpp
   src/intensity_code.cpp
   src/transport.cpp

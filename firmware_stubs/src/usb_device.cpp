@@ -42,18 +42,15 @@ struct Urb {
 
 }  // namespace
 
-struct EmulatedUsbProjector::State {
-  explicit State(const FirmwareConfig& c) : fw(c) {}
+struct EmulatedUsbDevice::State {
+  explicit State(UsbFunction& f) : function(f) {}
   UMockdevTestbed* testbed = nullptr;
   UMockdevIoctlBase* handler = nullptr;
   std::string syspath, devnode, root;
   std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
 
   std::mutex mu;
-  ProjectorFirmware fw;
-  protocol::FrameReader reader;
-  std::size_t rejected_seen = 0;
-  std::deque<std::uint8_t> replies;
+  UsbFunction& function;
   std::deque<Urb> pending_in;  // submitted, waiting for reply bytes
   std::deque<Urb> reapable;    // done, for the next reap
   bool unplugged = false;
@@ -79,37 +76,20 @@ struct EmulatedUsbProjector::State {
     reapable.push_back(u);
   }
 
-  // Bytes from the host: frames to the firmware, its replies queued.
-  void feed(const std::uint8_t* data, std::size_t n) {
-    constexpr std::size_t kSlice =
-        protocol::kHeaderSize + protocol::kMaxPayload + protocol::kTrailerSize;
-    std::size_t at = 0;
-    while (at < n) {
-      const std::size_t k = std::min(kSlice, n - at);
-      reader.feed(std::span(data + at, k));
-      at += k;
-      while (auto d = reader.next()) fw.handle(*d, now_ns());
-      while (rejected_seen < reader.rejected()) {
-        fw.reject(reader.last_rejection());
-        ++rejected_seen;
-      }
-    }
-    const auto r = fw.replies();
-    replies.insert(replies.end(), r.begin(), r.end());
-    fw.clear_replies();
-  }
-
-  // Reply bytes into the waiting IN transfers.
+  // What the function has for the waiting IN transfers, in the order they were submitted.
   void fill_in() {
-    while (!pending_in.empty() && !replies.empty()) {
-      Urb u = pending_in.front();
-      pending_in.pop_front();
-      const auto room = static_cast<std::size_t>(urb_of(u)->buffer_length);
-      const std::size_t n = std::min(room, replies.size());
-      std::copy_n(replies.begin(), n, u.buffer->data);
-      replies.erase(replies.begin(), replies.begin() + static_cast<std::ptrdiff_t>(n));
+    for (auto it = pending_in.begin(); it != pending_in.end();) {
+      usbdevfs_urb* urb = urb_of(*it);
+      const std::size_t n =
+          function.in(urb->endpoint, std::span(reinterpret_cast<std::uint8_t*>(it->buffer->data),
+                                               static_cast<std::size_t>(urb->buffer_length)));
+      if (n == 0) {
+        ++it;
+        continue;
+      }
       in_total += n;
-      finish(u, 0, static_cast<int>(n));
+      finish(*it, 0, static_cast<int>(n));
+      it = pending_in.erase(it);
     }
   }
 
@@ -128,7 +108,7 @@ struct EmulatedUsbProjector::State {
     if (size > 0 && request != USBDEVFS_DISCARDURB) {
       data = umockdev_ioctl_data_resolve(arg, 0, size, &error);
       if (data == nullptr) {
-        std::fprintf(stderr, "emulated USB projector: cannot read ioctl argument: %s\n",
+        std::fprintf(stderr, "emulated USB device: cannot read ioctl argument: %s\n",
                      error != nullptr ? error->message : "?");
         if (error != nullptr) g_error_free(error);
         umockdev_ioctl_client_complete(client, -1, EFAULT);
@@ -159,8 +139,7 @@ struct EmulatedUsbProjector::State {
           return TRUE;
         }
         auto* urb = reinterpret_cast<usbdevfs_urb*>(data->data);
-        if (urb->type != USBDEVFS_URB_TYPE_BULK ||
-            (urb->endpoint != 0x01 && urb->endpoint != 0x81) || urb->buffer_length < 0) {
+        if (!function.has_endpoint(urb->type, urb->endpoint) || urb->buffer_length < 0) {
           umockdev_ioctl_client_complete(client, -1, EINVAL);
           return TRUE;
         }
@@ -179,17 +158,20 @@ struct EmulatedUsbProjector::State {
           umockdev_ioctl_client_complete(client, 0, 0);
           return TRUE;
         }
-        if (urb->endpoint == 0x01) {
+        if ((urb->endpoint & 0x80) == 0) {
           auto n = static_cast<std::uint64_t>(urb->buffer_length);
           int status = 0;
-          if (unplug_at && out_total + n > *unplug_at) {
+          const bool bulk = urb->type == USBDEVFS_URB_TYPE_BULK;
+          if (bulk && unplug_at && out_total + n > *unplug_at) {
             // Pulled out part way through this transfer.
             n = *unplug_at > out_total ? *unplug_at - out_total : 0;
             status = -ENODEV;
             unplugging = true;
           }
-          feed(u.buffer->data, static_cast<std::size_t>(n));
-          out_total += n;
+          function.out(urb->endpoint,
+                       std::span(reinterpret_cast<const std::uint8_t*>(u.buffer->data),
+                                 static_cast<std::size_t>(n)));
+          if (bulk) out_total += n;
           finish(u, status, static_cast<int>(n));
         } else {
           pending_in.push_back(u);
@@ -246,24 +228,25 @@ struct EmulatedUsbProjector::State {
 namespace {
 
 gboolean on_ioctl(UMockdevIoctlBase* /*handler*/, UMockdevIoctlClient* client, gpointer user) {
-  return static_cast<EmulatedUsbProjector::State*>(user)->handle(client);
+  return static_cast<EmulatedUsbDevice::State*>(user)->handle(client);
 }
 
 }  // namespace
 
-bool EmulatedUsbProjector::available() {
+bool EmulatedUsbDevice::available() {
   // umockdev_in_mock_environment() only turns true once a testbed exists; the preload is what
   // must be there before.
   const char* preload = std::getenv("LD_PRELOAD");
   return preload != nullptr && std::strstr(preload, "libumockdev-preload") != nullptr;
 }
 
-EmulatedUsbProjector::EmulatedUsbProjector(std::uint16_t vendor, std::uint16_t product,
-                                           const FirmwareConfig& config, int address)
-    : state_(std::make_unique<State>(config)) {
+EmulatedUsbDevice::EmulatedUsbDevice(std::uint16_t vendor, std::uint16_t product,
+                                     const std::vector<std::uint8_t>& descriptors,
+                                     UsbFunction& function, int address)
+    : state_(std::make_unique<State>(function)) {
   if (!available()) {
     throw std::runtime_error(
-        "emulated USB projector: run under umockdev-wrapper (LD_PRELOAD of umockdev)");
+        "emulated USB device: run under umockdev-wrapper (LD_PRELOAD of umockdev)");
   }
   if (address < 1 || address > 127) throw std::invalid_argument("USB address must lie in 1..127");
   State& s = *state_;
@@ -287,11 +270,10 @@ EmulatedUsbProjector::EmulatedUsbProjector(std::uint16_t vendor, std::uint16_t p
       // udev properties
       "BUSNUM", "001", "DEVNUM", devnum.c_str(), "DEVNAME", node, "DEVTYPE", "usb_device",
       "PRODUCT", (std::string(ids[0]) + "/" + ids[1] + "/100").c_str(), nullptr);
-  if (sys == nullptr)
-    throw std::runtime_error("emulated USB projector: umockdev refused the device");
+  if (sys == nullptr) throw std::runtime_error("emulated USB device: umockdev refused the device");
   s.syspath = sys;
   g_free(sys);
-  std::vector<std::uint8_t> desc = descriptors(vendor, product);
+  std::vector<std::uint8_t> desc = descriptors;
   umockdev_testbed_set_attribute_binary(s.testbed, s.syspath.c_str(), "descriptors", desc.data(),
                                         static_cast<gint>(desc.size()));
   // The node itself: a plain file (libusb opens it; umockdev routes its ioctls to the handler).
@@ -299,7 +281,7 @@ EmulatedUsbProjector::EmulatedUsbProjector(std::uint16_t vendor, std::uint16_t p
   g_mkdir_with_parents(dir.c_str(), 0755);
   if (!g_file_set_contents((s.root + node).c_str(), reinterpret_cast<const char*>(desc.data()),
                            static_cast<gssize>(desc.size()), nullptr)) {
-    throw std::runtime_error("emulated USB projector: cannot create " + s.root + node);
+    throw std::runtime_error("emulated USB device: cannot create " + s.root + node);
   }
   s.handler = umockdev_ioctl_base_new();
   g_signal_connect(s.handler, "handle-ioctl", G_CALLBACK(on_ioctl), &s);
@@ -307,12 +289,12 @@ EmulatedUsbProjector::EmulatedUsbProjector(std::uint16_t vendor, std::uint16_t p
   if (!umockdev_testbed_attach_ioctl(s.testbed, node, s.handler, &error)) {
     const std::string why = error != nullptr ? error->message : "?";
     if (error != nullptr) g_error_free(error);
-    throw std::runtime_error("emulated USB projector: cannot attach to " + std::string(node) +
-                             ": " + why);
+    throw std::runtime_error("emulated USB device: cannot attach to " + std::string(node) + ": " +
+                             why);
   }
 }
 
-EmulatedUsbProjector::~EmulatedUsbProjector() {
+EmulatedUsbDevice::~EmulatedUsbDevice() {
   State& s = *state_;
   if (s.testbed != nullptr) {
     GError* error = nullptr;
@@ -330,29 +312,16 @@ EmulatedUsbProjector::~EmulatedUsbProjector() {
   if (s.testbed != nullptr) g_object_unref(s.testbed);
 }
 
-void EmulatedUsbProjector::with_firmware(const std::function<void(ProjectorFirmware&)>& f) {
+void EmulatedUsbDevice::with_function(const std::function<void(UsbFunction&)>& f) {
   const std::lock_guard lock(state_->mu);
-  f(state_->fw);
-  const auto r = state_->fw.replies();
-  state_->replies.insert(state_->replies.end(), r.begin(), r.end());
-  state_->fw.clear_replies();
+  f(state_->function);
 }
 
-// The time is read under the device's lock, so that no frame the ioctl thread hands the
-// firmware meanwhile is later than the sync or tick.
-void EmulatedUsbProjector::vsync() {
-  with_firmware([&](ProjectorFirmware& fw) { fw.vsync(state_->now_ns()); });
-}
-
-void EmulatedUsbProjector::tick() {
-  with_firmware([&](ProjectorFirmware& fw) { fw.tick(state_->now_ns()); });
-}
-
-std::uint64_t EmulatedUsbProjector::now_ns() const {
+std::uint64_t EmulatedUsbDevice::now_ns() const {
   return state_->now_ns();
 }
 
-void EmulatedUsbProjector::unplug() {
+void EmulatedUsbDevice::unplug() {
   {
     const std::lock_guard lock(state_->mu);
     state_->unplugged = true;
@@ -361,28 +330,89 @@ void EmulatedUsbProjector::unplug() {
   umockdev_testbed_remove_device(state_->testbed, state_->syspath.c_str());
 }
 
-void EmulatedUsbProjector::unplug_after(std::size_t out_bytes) {
+void EmulatedUsbDevice::unplug_after(std::size_t out_bytes) {
   const std::lock_guard lock(state_->mu);
   state_->unplug_at = out_bytes;
 }
 
-std::string EmulatedUsbProjector::devnode() const {
+std::string EmulatedUsbDevice::devnode() const {
   return state_->devnode;
 }
-std::string EmulatedUsbProjector::root_dir() const {
+std::string EmulatedUsbDevice::root_dir() const {
   return state_->root;
 }
-std::uint64_t EmulatedUsbProjector::out_bytes() const {
+std::uint64_t EmulatedUsbDevice::out_bytes() const {
   const std::lock_guard lock(state_->mu);
   return state_->out_total;
 }
-int EmulatedUsbProjector::interface_releases() const {
+int EmulatedUsbDevice::interface_releases() const {
   const std::lock_guard lock(state_->mu);
   return state_->releases;
 }
-std::uint64_t EmulatedUsbProjector::in_bytes() const {
+std::uint64_t EmulatedUsbDevice::in_bytes() const {
   const std::lock_guard lock(state_->mu);
   return state_->in_total;
+}
+
+// --- The projector: caligo's protocol on bulk OUT 0x01 and IN 0x81 -------------------------------
+
+bool ProjectorUsbFunction::has_endpoint(std::uint8_t type, std::uint8_t endpoint) const {
+  return type == USBDEVFS_URB_TYPE_BULK && (endpoint == 0x01 || endpoint == 0x81);
+}
+
+void ProjectorUsbFunction::out(std::uint8_t /*endpoint*/, std::span<const std::uint8_t> bytes) {
+  constexpr std::size_t kSlice =
+      protocol::kHeaderSize + protocol::kMaxPayload + protocol::kTrailerSize;
+  std::size_t at = 0;
+  while (at < bytes.size()) {
+    const std::size_t k = std::min(kSlice, bytes.size() - at);
+    reader_.feed(bytes.subspan(at, k));
+    at += k;
+    while (auto d = reader_.next()) fw_.handle(*d, now_());
+    while (rejected_seen_ < reader_.rejected()) {
+      fw_.reject(reader_.last_rejection());
+      ++rejected_seen_;
+    }
+  }
+  collect();
+}
+
+std::size_t ProjectorUsbFunction::in(std::uint8_t /*endpoint*/, std::span<std::uint8_t> room) {
+  const std::size_t n = std::min(room.size(), replies_.size());
+  std::copy_n(replies_.begin(), n, room.begin());
+  replies_.erase(replies_.begin(), replies_.begin() + static_cast<std::ptrdiff_t>(n));
+  return n;
+}
+
+void ProjectorUsbFunction::collect() {
+  const auto r = fw_.replies();
+  replies_.insert(replies_.end(), r.begin(), r.end());
+  fw_.clear_replies();
+}
+
+EmulatedUsbProjector::EmulatedUsbProjector(std::uint16_t vendor, std::uint16_t product,
+                                           const FirmwareConfig& config, int address)
+    : function_(config, [this] { return device_ ? device_->now_ns() : 0; }),
+      device_(std::make_unique<EmulatedUsbDevice>(vendor, product, descriptors(vendor, product),
+                                                  function_, address)) {}
+
+EmulatedUsbProjector::~EmulatedUsbProjector() = default;
+
+void EmulatedUsbProjector::with_firmware(const std::function<void(ProjectorFirmware&)>& f) {
+  device_->with_function([&](UsbFunction&) {
+    f(function_.firmware());
+    function_.collect();
+  });
+}
+
+// The time is read under the device's lock, so that no frame the ioctl thread hands the
+// firmware meanwhile is later than the sync or tick.
+void EmulatedUsbProjector::vsync() {
+  with_firmware([&](ProjectorFirmware& fw) { fw.vsync(device_->now_ns()); });
+}
+
+void EmulatedUsbProjector::tick() {
+  with_firmware([&](ProjectorFirmware& fw) { fw.tick(device_->now_ns()); });
 }
 
 }  // namespace caligo::firmware

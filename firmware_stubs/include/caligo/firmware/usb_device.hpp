@@ -1,9 +1,9 @@
-// The projector firmware behind an emulated USB device, for tests and `caligo projectord --usb`:
-// a umockdev testbed holds the device (its sysfs entry and descriptors: vendor-specific interface
-// 0 with bulk OUT 0x01 and bulk IN 0x81), and an ioctl handler answers the usbdevfs calls that
-// libusb makes on its node — URBs submitted, reaped and discarded — so that our real libusb
-// transport enumerates, opens and drives it. OUT transfers feed the firmware's frame reader; its
-// replies come back on IN transfers.
+// Devices emulated on USB with umockdev, for tests and `caligo projectord --usb-vid/--helios`: a
+// umockdev testbed holds the device (its sysfs entry and descriptors), and an ioctl handler
+// answers the usbdevfs calls that libusb makes on its node — URBs submitted, reaped and discarded,
+// interfaces claimed — so that our real libusb code enumerates, opens and drives it. What the
+// device does with its endpoints' bytes is a UsbFunction: caligo's projector firmware (bulk OUT
+// 0x01 and IN 0x81 carrying protocol frames) or a Helios laser DAC (helios_dac.hpp).
 //
 // Only in a process run under `umockdev-wrapper` (LD_PRELOAD of umockdev's library): available()
 // says whether it is.
@@ -11,21 +11,96 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "caligo/firmware/projector_firmware.hpp"
+#include "caligo/protocol/transport.hpp"
 
 namespace caligo::firmware {
 
-class EmulatedUsbProjector {
+// What an emulated device does with its endpoints' bytes; called under the device's lock (on
+// umockdev's thread, or in EmulatedUsbDevice::with_function).
+class UsbFunction {
+ public:
+  virtual ~UsbFunction() = default;
+  // Whether URBs of this usbdevfs type (USBDEVFS_URB_TYPE_BULK, _INTERRUPT) go to `endpoint`.
+  [[nodiscard]] virtual bool has_endpoint(std::uint8_t type, std::uint8_t endpoint) const = 0;
+  // An OUT URB's bytes (a transfer may come in several).
+  virtual void out(std::uint8_t endpoint, std::span<const std::uint8_t> bytes) = 0;
+  // Fills an IN URB on `endpoint`: the bytes moved, 0 when nothing waits (it stays pending).
+  virtual std::size_t in(std::uint8_t endpoint, std::span<std::uint8_t> room) = 0;
+};
+
+class EmulatedUsbDevice {
  public:
   // Whether this process runs under umockdev's preload library.
   static bool available();
 
-  // The device at bus 1, address `address`, with these ids; std::runtime_error when umockdev is
-  // not available or the testbed cannot be made.
+  // The device at bus 1, address `address`, with these ids and descriptors (device,
+  // configuration, interfaces, endpoints), doing what `function` does (which must outlive it);
+  // std::runtime_error when umockdev is not available or the testbed cannot be made.
+  EmulatedUsbDevice(std::uint16_t vendor, std::uint16_t product,
+                    const std::vector<std::uint8_t>& descriptors, UsbFunction& function,
+                    int address = 2);
+  ~EmulatedUsbDevice();
+  EmulatedUsbDevice(const EmulatedUsbDevice&) = delete;
+  EmulatedUsbDevice& operator=(const EmulatedUsbDevice&) = delete;
+
+  // `f` run on the function under the device's lock.
+  void with_function(const std::function<void(UsbFunction&)>& f);
+  // The device's clock: nanoseconds since it was made.
+  [[nodiscard]] std::uint64_t now_ns() const;
+
+  // The device is pulled out: transfers in flight fail (-ENODEV), later ones cannot be
+  // submitted, and the device leaves sysfs (a "remove" uevent).
+  void unplug();
+  // The same in the middle of the bulk OUT transfer that carries bulk OUT byte number
+  // `out_bytes` (those before it reach the function); the device stays listed in sysfs.
+  void unplug_after(std::size_t out_bytes);
+
+  [[nodiscard]] std::string devnode() const;      // /dev/bus/usb/001/00N
+  [[nodiscard]] std::string root_dir() const;     // the testbed ($UMOCKDEV_DIR for other processes)
+  [[nodiscard]] std::uint64_t out_bytes() const;  // bulk OUT
+  [[nodiscard]] std::uint64_t in_bytes() const;
+  // How often a host released interface 0 (closed the device).
+  [[nodiscard]] int interface_releases() const;
+
+  struct State;
+
+ private:
+  std::unique_ptr<State> state_;
+};
+
+// The projector firmware as a USB function: protocol frames out on bulk 0x01, replies in on 0x81.
+class ProjectorUsbFunction final : public UsbFunction {
+ public:
+  ProjectorUsbFunction(const FirmwareConfig& config, std::function<std::uint64_t()> now_ns)
+      : fw_(config), now_(std::move(now_ns)) {}
+  [[nodiscard]] bool has_endpoint(std::uint8_t type, std::uint8_t endpoint) const override;
+  void out(std::uint8_t endpoint, std::span<const std::uint8_t> bytes) override;
+  std::size_t in(std::uint8_t endpoint, std::span<std::uint8_t> room) override;
+  ProjectorFirmware& firmware() { return fw_; }
+  // The firmware's replies since, queued for IN transfers.
+  void collect();
+
+ private:
+  ProjectorFirmware fw_;
+  std::function<std::uint64_t()> now_;
+  protocol::FrameReader reader_;
+  std::size_t rejected_seen_ = 0;
+  std::deque<std::uint8_t> replies_;
+};
+
+// The projector firmware behind an emulated USB device (vendor-specific interface 0 with bulk OUT
+// 0x01 and bulk IN 0x81), its fields driven by the caller's clock.
+class EmulatedUsbProjector {
+ public:
+  static bool available() { return EmulatedUsbDevice::available(); }
   EmulatedUsbProjector(std::uint16_t vendor, std::uint16_t product,
                        const FirmwareConfig& config = {}, int address = 2);
   ~EmulatedUsbProjector();
@@ -39,26 +114,19 @@ class EmulatedUsbProjector {
   void vsync();
   // The watchdog between syncs (FieldClock's ticks).
   void tick();
-  [[nodiscard]] std::uint64_t now_ns() const;
+  [[nodiscard]] std::uint64_t now_ns() const { return device_->now_ns(); }
 
-  // The device is pulled out: transfers in flight fail (-ENODEV), later ones cannot be
-  // submitted, and the device leaves sysfs (a "remove" uevent).
-  void unplug();
-  // The same in the middle of the OUT transfer that carries byte number `out_bytes` (those
-  // before it reach the firmware); the device stays listed in sysfs.
-  void unplug_after(std::size_t out_bytes);
-
-  [[nodiscard]] std::string devnode() const;   // /dev/bus/usb/001/00N
-  [[nodiscard]] std::string root_dir() const;  // the testbed ($UMOCKDEV_DIR for other processes)
-  [[nodiscard]] std::uint64_t out_bytes() const;
-  [[nodiscard]] std::uint64_t in_bytes() const;
-  // How often a host released interface 0 (closed the device).
-  [[nodiscard]] int interface_releases() const;
-
-  struct State;
+  void unplug() { device_->unplug(); }
+  void unplug_after(std::size_t out_bytes) { device_->unplug_after(out_bytes); }
+  [[nodiscard]] std::string devnode() const { return device_->devnode(); }
+  [[nodiscard]] std::string root_dir() const { return device_->root_dir(); }
+  [[nodiscard]] std::uint64_t out_bytes() const { return device_->out_bytes(); }
+  [[nodiscard]] std::uint64_t in_bytes() const { return device_->in_bytes(); }
+  [[nodiscard]] int interface_releases() const { return device_->interface_releases(); }
 
  private:
-  std::unique_ptr<State> state_;
+  ProjectorUsbFunction function_;
+  std::unique_ptr<EmulatedUsbDevice> device_;
 };
 
 }  // namespace caligo::firmware
