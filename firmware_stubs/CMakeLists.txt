@@ -1,6 +1,7 @@
 add_library(caligo_firmware
   src/beam_sequencer.cpp
   src/ether_dream_dac.cpp
+  src/helios_dac.cpp
   src/field_clock.cpp
   src/projector_firmware.cpp
 )

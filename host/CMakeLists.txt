@@ -5,6 +5,7 @@ add_library(caligo_host
   src/geodesy.cpp
   src/image_generator.cpp
   src/ether_dream_link.cpp
+  src/helios_link.cpp
   src/projector_link.cpp
   src/timeline.cpp
 )

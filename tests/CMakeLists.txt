@@ -98,9 +98,9 @@ endif()
 # The libusb transport against the firmware behind a umockdev-emulated USB device: the whole
 # executable runs under umockdev-wrapper (its LD_PRELOAD routes the device's ioctls to the
 # emulation). ASan must then tolerate a preloaded library ahead of its runtime.
-add_executable(caligo_usb_tests firmware/usb_test.cpp)
-target_link_libraries(caligo_usb_tests PRIVATE caligo::firmware_usb caligo::protocol GTest::gtest_main
-                      caligo::warnings)
+add_executable(caligo_usb_tests firmware/usb_test.cpp firmware/helios_usb_test.cpp)
+target_link_libraries(caligo_usb_tests PRIVATE caligo::firmware_usb caligo::protocol caligo::host
+                      GTest::gtest_main caligo::warnings)
 find_program(UMOCKDEV_WRAPPER umockdev-wrapper)
 if(UMOCKDEV_WRAPPER)
   add_test(NAME firmware.usb_umockdev COMMAND ${UMOCKDEV_WRAPPER} $<TARGET_FILE:caligo_usb_tests>)

@@ -16,6 +16,7 @@
 #include "caligo/firmware/usb_device.hpp"
 #include "caligo/host/ether_dream_link.hpp"
 #include "caligo/host/frame_loop.hpp"
+#include "caligo/host/helios_link.hpp"
 #include "caligo/protocol/transport.hpp"
 #include "caligo/protocol/usb_transport.hpp"
 #include "condition_args.hpp"
@@ -141,6 +142,71 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
   print_result(out, json);
 }
 
+// `projectord --helios`: a Helios laser DAC behind a USB device emulated with umockdev, its frames
+// played on the wall clock, until SIGINT/SIGTERM (or, with --once, until the host lets it go).
+void serve_helios(const std::string& name, const std::string& device_file,
+                  const std::string& points_out, std::uint64_t unplug_after, bool once, bool json) {
+  if (!firmware::EmulatedHeliosDac::available()) {
+    throw UsageError(
+        "--helios: the emulated USB device needs umockdev: run 'umockdev-wrapper caligo "
+        "projectord ...'");
+  }
+  std::unique_ptr<firmware::EmulatedHeliosDac> device;
+  try {
+    device = std::make_unique<firmware::EmulatedHeliosDac>(name);
+  } catch (const std::exception& e) {
+    throw UsageError(std::string("--helios: ") + e.what());
+  }
+  if (!device_file.empty()) {
+    std::ofstream f(device_file);
+    f << device->device().root_dir() << "\n";
+    if (!f) throw UsageError("--device-file: cannot write " + device_file);
+  }
+  std::ofstream points = open_output("--points-out", points_out);
+  if (points) {
+    device->with_dac([&](firmware::HeliosDac& dac) {
+      dac.observe_received(
+          [](void* context, const protocol::helios::Point& p) {
+            *static_cast<std::ofstream*>(context) << p.x << ' ' << p.y << ' ' << +p.r << ' ' << +p.g
+                                                  << ' ' << +p.b << ' ' << +p.i << '\n';
+          },
+          &points);
+    });
+  }
+  if (unplug_after > 0) device->device().unplug_after(unplug_after);
+  const std::atomic<bool>& stop = stop_on_signals();
+  auto last = Clock::now();
+  while (!stop) {
+    std::this_thread::sleep_for(1ms);
+    const auto now = Clock::now();
+    device->with_dac([&](firmware::HeliosDac& dac) {
+      dac.play(std::chrono::duration<double>(now - last).count(),
+               [](const protocol::helios::Point&) {});
+    });
+    last = now;
+    if (once && device->device().interface_releases() > 0) break;
+  }
+  Json out;
+  device->with_dac([&](firmware::HeliosDac& dac) {
+    const firmware::HeliosDacCounters& c = dac.counters();
+    out["devnode"] = device->device().devnode();
+    out["name"] = dac.name();
+    out["frames_received"] = c.frames_received;
+    out["points_received"] = c.points_received;
+    out["points_played"] = c.points_played;
+    out["point_rate_pps"] = dac.point_rate();
+    out["underruns"] = 0;  // a Helios plays its frame again while no other has come
+    out["overflows"] = c.frames_refused;
+    out["bad_frames"] = c.bad_frames;
+    out["naks"] = 0;
+    out["emergency_stops"] = 0;
+    out["status_polls"] = c.status_polls;
+    out["stops"] = c.stops;
+  });
+  out["out_bytes"] = device->device().out_bytes();
+  print_result(out, json);
+}
+
 // `projectord --etherdream`: an Ether Dream DAC behind the TCP listener (docs/ether-dream.md).
 // Each host gets the DAC's greeting, then its commands are answered as they come while the DAC's
 // clock plays the buffer at the point rate on the wall clock. A host that goes (or is closed)
@@ -198,6 +264,9 @@ void add_projectord_command(CLI::App& app) {
     int drop_every = 0;
     int max_version = protocol::kMaxVersion;
     bool ether_dream = false;
+    bool helios = false;
+    std::string helios_name = "caligo Helios";
+    std::uint64_t unplug_after_bytes = 0;
     std::string points_out;
     firmware::EtherDreamFaults faults;
     bool json = false;
@@ -218,8 +287,9 @@ void add_projectord_command(CLI::App& app) {
                   "serve as a USB device with this vendor id (hex) instead of TCP; needs "
                   "umockdev-wrapper (docs/command-line.md)");
   cmd->add_option("--usb-pid", args->usb_pid, "the USB device's product id (hex)");
-  cmd->add_option("--device-file", args->device_file,
-                  "with --usb-vid: write the emulated device's UMOCKDEV_DIR to this file");
+  cmd->add_option(
+      "--device-file", args->device_file,
+      "with --usb-vid or --helios: write the emulated device's UMOCKDEV_DIR to this file");
   cmd->add_option("--drop-every", args->drop_every,
                   "a lossy link, for tests: drop every Nth frame received (0: none)")
       ->check(CLI::Range(0, 1000000));
@@ -231,8 +301,17 @@ void add_projectord_command(CLI::App& app) {
   cmd->add_flag("--etherdream", args->ether_dream,
                 "be an Ether Dream laser DAC on the TCP listener instead (its protocol, "
                 "docs/ether-dream.md; the DAC's port is 7765)");
+  cmd->add_flag("--helios", args->helios,
+                "be a Helios laser DAC on an emulated USB device instead (1209:e500, "
+                "docs/helios.md); needs umockdev-wrapper");
+  cmd->add_option("--helios-name", args->helios_name, "with --helios: the DAC's name")
+      ->capture_default_str();
+  cmd->add_option("--unplug-after-bytes", args->unplug_after_bytes,
+                  "with --helios, a fault for tests: the device is pulled out in the frame that "
+                  "carries this bulk OUT byte");
   cmd->add_option("--points-out", args->points_out,
-                  "with --etherdream: write every point received, x y r g b i a line");
+                  "with --etherdream or --helios: write every point received, x y r g b i a line "
+                  "(the DAC's own units)");
   cmd->add_option("--estop-after-points", args->faults.emergency_stop_after_points,
                   "with --etherdream, a fault for tests: the light engine trips to emergency stop "
                   "after this many points played");
@@ -241,8 +320,21 @@ void add_projectord_command(CLI::App& app) {
                   "commands");
   cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
   cmd->callback([args] {
-    if (!args->points_out.empty() && !args->ether_dream) {
-      throw UsageError("--points-out goes with --etherdream");
+    if (!args->points_out.empty() && !args->ether_dream && !args->helios) {
+      throw UsageError("--points-out goes with --etherdream or --helios");
+    }
+    if (args->unplug_after_bytes != 0 && !args->helios) {
+      throw UsageError("--unplug-after-bytes goes with --helios");
+    }
+    if (args->helios) {
+      if (args->ether_dream || !args->usb_vid.empty() || args->drop_every != 0 ||
+          args->max_version != protocol::kMaxVersion) {
+        throw UsageError(
+            "--helios takes none of --etherdream, --usb-vid, --drop-every, --max-version");
+      }
+      serve_helios(args->helios_name, args->device_file, args->points_out, args->unplug_after_bytes,
+                   args->once, args->json);
+      return;
     }
     if (!args->ether_dream && (args->faults.emergency_stop_after_points != 0 ||
                                args->faults.silent_after_commands != 0)) {
@@ -408,6 +500,19 @@ std::unique_ptr<host::FieldLink> open_link(const std::string& url, const std::st
       return std::make_unique<host::EtherDreamLink>(std::move(t), dac_from_option(display),
                                                     projector);
     }
+    const std::string helios = "helios://";
+    if (url.rfind(helios, 0) == 0) {
+      std::unique_ptr<protocol::HeliosUsb> dac;
+      try {
+        dac = protocol::HeliosUsb::open(url.substr(helios.size()));
+      } catch (const protocol::TransportError& e) {
+        throw UsageError(std::string("--projector: ") + e.what());
+      } catch (const protocol::helios::ParseError& e) {
+        throw UsageError(std::string("--projector: the Helios answered: ") + e.what());
+      }
+      return std::make_unique<host::HeliosLink>(std::move(dac), dac_from_option(display),
+                                                projector);
+    }
     return std::make_unique<host::ProjectorLink>(open_projector("--projector", url));
   } catch (const host::LinkError& e) {
     throw UsageError(std::string("--projector: ") + e.what());
@@ -434,7 +539,8 @@ void add_send_command(CLI::App& app) {
   args->conditions.add(*cmd);
   cmd->add_option("--projector", args->projector,
                   "tcp://HOST:PORT or usb://VVVV:PPPP (caligo's protocol), or "
-                  "etherdream://HOST[:PORT] (an Ether Dream laser DAC, the display's [dac] model)")
+                  "etherdream://HOST[:PORT] (an Ether Dream laser DAC) or helios://[NAME] (a "
+                  "Helios laser DAC on USB), each with the display's [dac] model")
       ->required();
   cmd->add_option("--display", args->display, "display file or 'default' (as calligraphic)")
       ->capture_default_str();

@@ -15,6 +15,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "caligo/protocol/helios.hpp"
 #include "caligo/protocol/transport.hpp"
 
 namespace caligo::firmware {
@@ -33,6 +34,21 @@ std::vector<std::uint8_t> descriptors(std::uint16_t vendor, std::uint16_t produc
           9, 4, 0, 0, 2, 0xff, 0x00, 0x00, 0,
           // bulk OUT 0x01 and bulk IN 0x81, 512 bytes
           7, 5, 0x01, 2, 0x00, 0x02, 0, 7, 5, 0x81, 2, 0x00, 0x02, 0};
+}
+
+// A Helios's (its firmware's, full speed): interface 0 with no endpoints in alternate setting 0
+// and, in setting 1, bulk OUT 0x02 and IN 0x81 (64 bytes), interrupt OUT 0x06 and IN 0x83 (32).
+std::vector<std::uint8_t> helios_descriptors() {
+  using namespace protocol::helios;
+  return {18, 1, 0x00, 0x02, 0xff, 0x00, 0x00, 64, kVendor & 0xff, kVendor >> 8, kProduct & 0xff,
+          kProduct >> 8, 0x00, 0x01, 0, 0, 0, 1,
+          // configuration 1: 55 bytes in all, one interface, bus-powered 100 mA
+          9, 2, 55, 0, 1, 1, 0, 0x80, 50,
+          // interface 0, alternate settings 0 and 1
+          9, 4, 0, 0, 0, 0xff, 0x00, 0x00, 0, 9, 4, 0, 1, 4, 0xff, 0x00, 0x00, 0,
+          // the endpoints
+          7, 5, kBulkOut, 2, 64, 0, 0, 7, 5, kBulkIn, 2, 64, 0, 0, 7, 5, kInterruptOut, 3, 32, 0, 1,
+          7, 5, kInterruptIn, 3, 32, 0, 1};
 }
 
 struct Urb {
@@ -413,6 +429,62 @@ void EmulatedUsbProjector::vsync() {
 
 void EmulatedUsbProjector::tick() {
   with_firmware([&](ProjectorFirmware& fw) { fw.tick(device_->now_ns()); });
+}
+
+// --- The Helios DAC ------------------------------------------------------------------------------
+
+bool HeliosUsbFunction::has_endpoint(std::uint8_t type, std::uint8_t endpoint) const {
+  using namespace protocol::helios;
+  if (type == USBDEVFS_URB_TYPE_BULK) return endpoint == kBulkOut || endpoint == kBulkIn;
+  if (type == USBDEVFS_URB_TYPE_INTERRUPT)
+    return endpoint == kInterruptOut || endpoint == kInterruptIn;
+  return false;
+}
+
+void HeliosUsbFunction::out(std::uint8_t endpoint, std::span<const std::uint8_t> bytes) {
+  using namespace protocol::helios;
+  if (endpoint == kInterruptOut) {
+    if (auto a = dac_.control(bytes)) answers_.push_back(std::move(*a));
+    return;
+  }
+  transfer_.insert(transfer_.end(), bytes.begin(), bytes.end());
+  constexpr std::size_t kLongest = kMaxPoints * kPointBytes + kTrailerBytes;
+  // libusb splits a long transfer into URBs of 16 KiB; the frame is whole when its trailer's
+  // count gives its length (16 KiB is never 5 bytes more than whole points: 16379 = 7 · 2339 + 6).
+  if (transfer_.size() >= kTrailerBytes) {
+    const std::size_t n = transfer_.size();
+    const std::size_t count = transfer_[n - 3] | (transfer_[n - 2] << 8);
+    if (count * kPointBytes + kTrailerBytes == n) {
+      dac_.frame(transfer_);
+      transfer_.clear();
+      return;
+    }
+  }
+  if (transfer_.size() >= kLongest) {
+    dac_.frame(transfer_);  // refused as malformed, counted
+    transfer_.clear();
+  }
+}
+
+std::size_t HeliosUsbFunction::in(std::uint8_t endpoint, std::span<std::uint8_t> room) {
+  if (endpoint != protocol::helios::kInterruptIn || answers_.empty()) return 0;
+  const std::vector<std::uint8_t>& a = answers_.front();
+  const std::size_t n = std::min(room.size(), a.size());
+  std::copy_n(a.begin(), n, room.begin());
+  answers_.pop_front();
+  return n;
+}
+
+EmulatedHeliosDac::EmulatedHeliosDac(std::string name, int address)
+    : function_(std::move(name)),
+      device_(std::make_unique<EmulatedUsbDevice>(protocol::helios::kVendor,
+                                                  protocol::helios::kProduct, helios_descriptors(),
+                                                  function_, address)) {}
+
+EmulatedHeliosDac::~EmulatedHeliosDac() = default;
+
+void EmulatedHeliosDac::with_dac(const std::function<void(HeliosDac&)>& f) {
+  device_->with_function([&](UsbFunction&) { f(function_.dac()); });
 }
 
 }  // namespace caligo::firmware

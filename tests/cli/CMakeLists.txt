@@ -381,13 +381,20 @@ add_test(NAME cli.ether_dream_npm_client
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ether_dream_npm.sh $<TARGET_FILE:caligo>
                  ${CALIGO_NPM_PREFIX} ${CMAKE_CURRENT_BINARY_DIR}/ether_dream_npm)
 set_tests_properties(cli.ether_dream_npm_client PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 60)
-# caligo's Ether Dream back end: send --projector etherdream:// against the emulated DAC, the
-# points it drew against the calligraphic field, the flow control, a DAC that stops or goes silent.
+# caligo's laser DAC back ends: send --projector etherdream:// and helios:// against the emulated
+# DACs, the points they drew against the calligraphic field, the flow control, a DAC that stops,
+# goes silent or is pulled out.
 add_test(NAME cli.ether_dream_send
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/ether_dream_send.py $<TARGET_FILE:caligo>
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/laser_dac_send.py $<TARGET_FILE:caligo>
                  ${CMAKE_CURRENT_SOURCE_DIR}/../data/laser_display.toml
-                 ${CMAKE_CURRENT_BINARY_DIR}/ether_dream_send)
+                 ${CMAKE_CURRENT_BINARY_DIR}/ether_dream_send etherdream)
 set_tests_properties(cli.ether_dream_send PROPERTIES TIMEOUT 120)
+add_test(NAME cli.helios_send
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/laser_dac_send.py $<TARGET_FILE:caligo>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/../data/laser_helios.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/helios_send helios)
+set_tests_properties(cli.helios_send PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77
+  ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
 add_test(NAME cli.scene_import
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scene_import.sh $<TARGET_FILE:caligo>
                  ${APT}/fixture_1000.dat ${CMAKE_CURRENT_BINARY_DIR}/scene_import)

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "caligo/firmware/helios_dac.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
 #include "caligo/protocol/transport.hpp"
 
@@ -126,6 +127,42 @@ class EmulatedUsbProjector {
 
  private:
   ProjectorUsbFunction function_;
+  std::unique_ptr<EmulatedUsbDevice> device_;
+};
+
+// A Helios DAC as a USB function (protocol/helios.hpp): frames on bulk OUT 0x02 (a transfer's
+// URBs gathered until its trailer's count matches its length), control packets on interrupt OUT
+// 0x06, each answer a packet of its own on interrupt IN 0x83.
+class HeliosUsbFunction final : public UsbFunction {
+ public:
+  explicit HeliosUsbFunction(std::string name) : dac_(std::move(name)) {}
+  [[nodiscard]] bool has_endpoint(std::uint8_t type, std::uint8_t endpoint) const override;
+  void out(std::uint8_t endpoint, std::span<const std::uint8_t> bytes) override;
+  std::size_t in(std::uint8_t endpoint, std::span<std::uint8_t> room) override;
+  HeliosDac& dac() { return dac_; }
+
+ private:
+  HeliosDac dac_;
+  std::vector<std::uint8_t> transfer_;  // a frame's bytes so far
+  std::deque<std::vector<std::uint8_t>> answers_;
+};
+
+// The Helios DAC behind an emulated USB device (1209:e500, interface 0 alternate setting 1 with
+// its four endpoints), played on the caller's clock.
+class EmulatedHeliosDac {
+ public:
+  static bool available() { return EmulatedUsbDevice::available(); }
+  explicit EmulatedHeliosDac(std::string name = "caligo Helios", int address = 3);
+  ~EmulatedHeliosDac();
+  EmulatedHeliosDac(const EmulatedHeliosDac&) = delete;
+  EmulatedHeliosDac& operator=(const EmulatedHeliosDac&) = delete;
+
+  // The DAC, under the device's lock.
+  void with_dac(const std::function<void(HeliosDac&)>& f);
+  EmulatedUsbDevice& device() { return *device_; }
+
+ private:
+  HeliosUsbFunction function_;
   std::unique_ptr<EmulatedUsbDevice> device_;
 };
 

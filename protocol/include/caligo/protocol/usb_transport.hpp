@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 
+#include "caligo/protocol/helios.hpp"
 #include "caligo/protocol/transport.hpp"
 
 struct libusb_context;
@@ -54,6 +55,43 @@ class UsbTransport final : public Transport {
   libusb_device_handle* handle_;
   std::string name_;
   std::chrono::milliseconds send_timeout_;
+};
+
+// A Helios laser DAC over libusb (protocol/helios.hpp; docs/helios.md): the first with the Helios
+// ids — or the one whose name is `name` — opened, interface 0 claimed in alternate setting 1,
+// lingering answers drained, its firmware version and name asked. Every libusb failure is a
+// TransportError naming the device, the operation and libusb's error name; an answer that does
+// not parse is a helios::ParseError.
+class HeliosUsb {
+ public:
+  static std::unique_ptr<HeliosUsb> open(
+      const std::string& name = "",
+      std::chrono::milliseconds timeout = std::chrono::milliseconds(100));
+  ~HeliosUsb();
+  HeliosUsb(const HeliosUsb&) = delete;
+  HeliosUsb& operator=(const HeliosUsb&) = delete;
+
+  // A frame's bytes (helios::encode_frame) in one bulk OUT transfer.
+  void send_frame(std::span<const std::uint8_t> bytes);
+  void send_control(helios::Control c, std::uint8_t value = 0);
+  // A control that asks (status, firmware version, name), and its answer (answers to other
+  // questions read on the way are skipped, at most three).
+  helios::ControlAnswer ask(helios::Control c);
+  void close();
+
+  // "Helios 'caligo Helios' (USB 1209:e500, bus 1, device 3)"
+  [[nodiscard]] std::string name() const;
+  [[nodiscard]] const std::string& dac_name() const { return dac_name_; }
+  [[nodiscard]] std::uint32_t firmware_version() const { return firmware_; }
+
+ private:
+  HeliosUsb(libusb_context* ctx, libusb_device_handle* handle, std::string usb_name,
+            std::chrono::milliseconds timeout);
+  libusb_context* ctx_;
+  libusb_device_handle* handle_;
+  std::string usb_name_, dac_name_;
+  std::uint32_t firmware_ = 0;
+  std::chrono::milliseconds timeout_;
 };
 
 }  // namespace caligo::protocol

@@ -1,25 +1,28 @@
 #!/usr/bin/env python3
-"""caligo's Ether Dream back end against the emulated DAC (issue 20).
+"""caligo's laser DAC back ends against the emulated DACs (issue 20).
 
 `caligo send --projector etherdream://127.0.0.1:PORT` drives `caligo projectord --etherdream`
-on loopback for a while (a shorter cut in CI than the 60 s of the issue, CALIGO_LONG=1 for it);
+on loopback — or, with `helios`, `send --projector helios://` drives `projectord --helios`, a
+Helios on a USB device emulated with umockdev in the daemon's process, found through libusb in
+send's (both under umockdev-wrapper) — for a while (a shorter cut in CI than the 60 s of the issue, CALIGO_LONG=1 for it);
 then, from every point the DAC received (--points-out) and from the DAC model in the display
 file, this script works out, independently of caligo's C++, what the lasers drew: the stream cut
 into fields of point_rate / field_rate points, each point's drive taken blanking_delay points
 later (the lasers light that late), lit points grouped into lights by position, each light's
 energy e1 * sum over its points of the drive's luminance (e1 = peak * field_rate / point_rate,
-the drive's luminance a third of each laser without primaries). Against `caligo calligraphic
+the drive's luminance a third of each laser without primaries; a Helios's positions are the
+12-bit (x + 32768) >> 4 of the field's, its drive 8 bits). Against `caligo calligraphic
 --json`'s field for the same frame (the calligraphic path's energy of each light's code):
 
   - every field drawn holds exactly the calligraphic field's lights, each within 2 % in energy;
   - the DAC never ran dry and never refused points for want of room (the flow control);
   - the points the host says it sent are the points the DAC received.
 
-Then the faults: a DAC whose light engine trips to emergency stop mid-stream, and a DAC that
-goes silent, are each reported by `send` (exit 0 from the loop, the link's failure printed) within
-seconds, not hung on.
+Then the faults: an Ether Dream whose light engine trips to emergency stop mid-stream, one that
+goes silent, a Helios pulled out in the middle of a frame — each reported by `send` (exit 1, the
+link's failure printed: for the Helios libusb's error name) within seconds, not hung on.
 
-  ether_dream_send.py CALIGO DISPLAY OUT_DIR
+  laser_dac_send.py CALIGO DISPLAY OUT_DIR [etherdream|helios]
 """
 import json
 import os
@@ -28,32 +31,44 @@ import sys
 import time
 import tomllib
 
+import shutil
+
 caligo, display, out = sys.argv[1:4]
+kind = sys.argv[4] if len(sys.argv) > 4 else "etherdream"
+helios = kind == "helios"
 os.makedirs(out, exist_ok=True)
 fails = []
+wrapper = shutil.which("umockdev-wrapper")
+if helios and wrapper is None:
+    print("umockdev-wrapper is not installed (package umockdev)")
+    sys.exit(1 if os.environ.get("CI") == "true" else 77)
 
 
 def start_dac(name, *extra):
-    port_file = f"{out}/{name}.port"
-    if os.path.exists(port_file):
-        os.remove(port_file)
-    dac = subprocess.Popen(
-        [caligo, "projectord", "--etherdream", "--listen", "127.0.0.1:0", "--port-file",
-         port_file, "--once", "--json", *extra],
-        stdout=subprocess.PIPE, text=True)
+    where = f"{out}/{name}.where"  # the port, or the emulated device's UMOCKDEV_DIR
+    if os.path.exists(where):
+        os.remove(where)
+    if helios:
+        cmd = [wrapper, caligo, "projectord", "--helios", "--device-file", where]
+    else:
+        cmd = [caligo, "projectord", "--etherdream", "--listen", "127.0.0.1:0", "--port-file", where]
+    dac = subprocess.Popen(cmd + ["--once", "--json", *extra], stdout=subprocess.PIPE, text=True)
     for _ in range(200):
-        if os.path.exists(port_file) and open(port_file).read().strip():
+        if os.path.exists(where) and open(where).read().strip():
             break
         time.sleep(0.05)
-    return dac, int(open(port_file).read())
+    return dac, open(where).read().strip()
 
 
-def send(port, frames, timeout):
+def send(where, frames, timeout):
     t0 = time.monotonic()
-    r = subprocess.run(
-        [caligo, "send", "--display", display, "--projector", f"etherdream://127.0.0.1:{port}",
-         "--frames", str(frames), "--json"],
-        capture_output=True, text=True, timeout=timeout)
+    env = dict(os.environ)
+    if helios:
+        cmd, env["UMOCKDEV_DIR"] = [wrapper, caligo, "send", "--projector", "helios://"], where
+    else:
+        cmd = [caligo, "send", "--projector", f"etherdream://127.0.0.1:{where}"]
+    r = subprocess.run(cmd + ["--display", display, "--frames", str(frames), "--json"],
+                       capture_output=True, text=True, timeout=timeout, env=env)
     return r, time.monotonic() - t0
 
 
@@ -68,13 +83,17 @@ levels = (1 << model["intensity_bits"]) - 1
 cal = json.loads(subprocess.run([caligo, "calligraphic", "--display", display, "--json"],
                                 capture_output=True, text=True, check=True).stdout)
 field = cal["channels"][len(cal["channels"]) // 2]["field"]
-want = {(p["dac_x"], p["dac_y"]): p for p in field}
+if helios:
+    want = {((p["dac_x"] + 32768) >> 4, (p["dac_y"] + 32768) >> 4): p for p in field}
+else:
+    want = {(p["dac_x"], p["dac_y"]): p for p in field}
 if len(want) != len(field):
     fails.append("two lights of the calligraphic field at one position")
 
-# The run: about 37 ms a frame (the DAC's buffer ahead of the field clock).
+# The run: about 37 ms a frame on an Ether Dream (its buffer ahead of the field clock), 1/60 s
+# on a Helios (its double buffer).
 long_run = os.environ.get("CALIGO_LONG") == "1"
-frames = 1600 if long_run else 120
+frames = (3600 if helios else 1600) if long_run else 120
 dac, port = start_dac("run", "--points-out", f"{out}/points.txt")
 r, took = send(port, frames, 300)
 dac_summary = json.loads(dac.communicate(timeout=30)[0])
@@ -85,25 +104,27 @@ else:
     sent = json.loads(r.stdout)
 points = [tuple(int(v) for v in line.split()) for line in open(f"{out}/points.txt")]
 
+buffer = ("" if helios else f"; DAC buffer {sent.get('dac_buffer_min_points')}.."
+          f"{sent.get('dac_buffer_max_points')} points")
 print(f"{frames} frames in {took:.1f} s; {len(points)} points received at "
-      f"{dac_summary['point_rate_pps']} points/s; DAC buffer "
-      f"{sent.get('dac_buffer_min_points')}..{sent.get('dac_buffer_max_points')} points")
+      f"{dac_summary['point_rate_pps']} points/s{buffer}")
 for key in ("underruns", "overflows", "naks"):
     if dac_summary[key] != 0:
         fails.append(f"the DAC counted {dac_summary[key]} {key}")
 if dac_summary["point_rate_pps"] != rate:
     fails.append(f"played at {dac_summary['point_rate_pps']} points/s, not {rate}")
-if sent and sent["dac_points_sent"] != len(points):
-    fails.append(f"send says {sent['dac_points_sent']} points sent, the DAC has {len(points)}")
-if sent and (sent["dac_underflows"] != 0 or sent["dac_restarts"] != 0):
+host_points = sent.get("dac_frames_sent", 0) * per_field if helios else sent.get("dac_points_sent")
+if sent and host_points != len(points):
+    fails.append(f"send says {host_points} points sent, the DAC has {len(points)}")
+if sent and not helios and (sent["dac_underflows"] != 0 or sent["dac_restarts"] != 0):
     fails.append(f"underflows {sent['dac_underflows']}, restarts {sent['dac_restarts']}")
 if sent and sent["frames_executed"] != frames:
     fails.append(f"{sent['frames_executed']} of {frames} fields seen drawn")
 if len(points) % per_field != 0:
     fails.append(f"{len(points)} points is not whole fields of {per_field}")
 # The run lasted about as long as the DAC's clock says it played.
-if sent and abs(sent["dac_points_played"] / rate - took) > 1.0:
-    fails.append(f"{sent['dac_points_played']} points played in {took:.1f} s")
+if sent and abs(dac_summary["points_played"] / rate - took) > 1.0:
+    fails.append(f"{dac_summary['points_played']} points played in {took:.1f} s")
 
 worst = 0.0
 fields = len(points) // per_field
@@ -115,7 +136,8 @@ for f in range(fields):
         r_, g_, b_ = pts[(k - delay) % per_field][2:5]  # lit blanking_delay points after driven
         if r_ == 0 and g_ == 0 and b_ == 0:
             continue
-        luminance = sum(round(v * levels / 65535) / levels for v in (r_, g_, b_)) / 3.0
+        full = 255 if helios else 65535  # the DAC's units of drive
+        luminance = sum(round(v * levels / full) / levels for v in (r_, g_, b_)) / 3.0
         lights[(x, y)] = lights.get((x, y), 0.0) + e1 * luminance
     if set(lights) != set(want):
         fails.append(f"field {f}: lights at {len(lights)} positions, the calligraphic field has "
@@ -131,8 +153,10 @@ print(f"{fields} fields of {per_field} points, each the calligraphic field's {le
       f"worst energy error {worst:.3%} (limit 2 %)")
 
 # Faults: the DAC's light engine trips mid-stream; the DAC goes silent.
-for name, extra, expect in (("estop", ["--estop-after-points", "9000"], "emergency stop"),
-                            ("silent", ["--silent-after-commands", "40"], "no reply")):
+faults = ((("unplug", ["--unplug-after-bytes", "20000"], "LIBUSB_ERROR_NO_DEVICE"),) if helios else
+          (("estop", ["--estop-after-points", "9000"], "emergency stop"),
+           ("silent", ["--silent-after-commands", "40"], "no reply")))
+for name, extra, expect in faults:
     dac, port = start_dac(name, *extra)
     r, took = send(port, 600, 60)
     dac.communicate(timeout=30)
