@@ -92,7 +92,7 @@ void encode_answer(std::vector<std::uint8_t>& out, const ControlAnswer& a) {
       return;
     case Control::name: {
       out.push_back(0x85);
-      const std::size_t n = std::min<std::size_t>(a.name.size(), 30);
+      const std::size_t n = std::min<std::size_t>(a.name.size(), 31);
       out.insert(out.end(), a.name.begin(), a.name.begin() + static_cast<std::ptrdiff_t>(n));
       out.resize(out.size() + (31 - n), 0);
       return;

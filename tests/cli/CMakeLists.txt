@@ -253,8 +253,16 @@ add_test(NAME cli.projector_usb_session
                  ${CMAKE_CURRENT_BINARY_DIR}/projector_usb_session)
 set_tests_properties(cli.projector_usb_session PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77
   ENVIRONMENT "ASAN_OPTIONS=verify_asan_link_order=0:detect_leaks=0")
-caligo_cli_test(send_bad_projector 2 "--projector: give tcp://HOST:PORT or usb://VVVV:PPPP"
+caligo_cli_test(send_bad_projector 2 "--projector: give tcp://HOST:PORT, usb://VVVV:PPPP, etherdream://HOST\\[:PORT\\] or helios://\\[NAME\\]"
   send --projector serial:///dev/ttyS0)
+caligo_cli_test(send_no_ether_dream 2 "--projector: TCP 127.0.0.1:1: connect: Connection refused"
+  send --projector etherdream://127.0.0.1:1)
+caligo_cli_test(send_no_helios 2 "--projector: Helios \\(USB 1209:e500\\): no such device"
+  send --projector helios://)
+caligo_cli_test(projectord_helios_needs_umockdev 2 "--helios: the emulated USB device needs umockdev"
+  projectord --helios)
+caligo_cli_test(projectord_unplug_needs_helios 2 "--unplug-after-bytes goes with --helios"
+  projectord --unplug-after-bytes 10)
 caligo_cli_test(send_bad_usb_ids 2 "--projector: 'zz:1': give the USB ids as VVVV:PPPP"
   send --projector usb://zz:1)
 caligo_cli_test(send_no_usb_device 2 "--projector: USB 1209:beef: no such device"

@@ -4,7 +4,7 @@
 # `<target> -merge=1 NEW_DIR tests/fuzz/corpus/<target>` (see tests/fuzz/README.md).
 set(CALIGO_FUZZ_TARGETS fuzz_units fuzz_threshold_calibration fuzz_time fuzz_scene fuzz_display
     fuzz_png fuzz_ilda fuzz_projector fuzz_frame fuzz_can fuzz_timeline fuzz_cigi
-    fuzz_viewer_script fuzz_light_overrides fuzz_aircraft fuzz_qtg_matrix fuzz_apt_dat fuzz_ether_dream)
+    fuzz_viewer_script fuzz_light_overrides fuzz_aircraft fuzz_qtg_matrix fuzz_apt_dat fuzz_ether_dream fuzz_helios)
 
 foreach(target IN LISTS CALIGO_FUZZ_TARGETS)
   if(CALIGO_FUZZ)
@@ -28,5 +28,6 @@ endforeach()
 target_link_libraries(fuzz_viewer_script PRIVATE caligo::viewer)
 target_link_libraries(fuzz_qtg_matrix PRIVATE caligo::emulator)
 target_link_libraries(fuzz_apt_dat PRIVATE caligo::airports)
+target_link_libraries(fuzz_helios PRIVATE caligo::firmware)
 # The fuzzers alone (and the libraries they link): what the fuzz pass of scripts/test.sh builds.
 add_custom_target(caligo_fuzzers DEPENDS ${CALIGO_FUZZ_TARGETS})
