@@ -467,7 +467,10 @@ std::unique_ptr<protocol::Transport> open_projector(const std::string& option,
       return protocol::UsbTransport::open(id);
     }
     if (url.rfind(tcp, 0) != 0) {
-      throw UsageError(option + ": give tcp://HOST:PORT, usb://VVVV:PPPP, etherdream://HOST[:PORT] or helios://[NAME] (not '" + url + "')");
+      throw UsageError(option +
+                       ": give tcp://HOST:PORT, usb://VVVV:PPPP, etherdream://HOST[:PORT] or "
+                       "helios://[NAME] (not '" +
+                       url + "')");
     }
     const std::pair<std::string, int> where = host_port(option, url.substr(tcp.size()));
     if (where.second == 0) throw UsageError(option + ": port must lie in 1..65535");

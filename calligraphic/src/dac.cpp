@@ -78,6 +78,8 @@ DacFieldConverter::DacFieldConverter(const DacModel& dac, const CalligraphicProj
       delay_points_(dac.blanking_delay_points()),
       e1_(dac.point_energy()) {
   dac_.validate();
+  for (std::size_t n = 1; n < reciprocal_.size(); ++n)
+    reciprocal_[n] = 1.0 / static_cast<double>(n);
   for (std::size_t e = 0; e < code_scale_.size(); ++e) {
     code_scale_[e] = std::ldexp(encoding_.lsb(), static_cast<int>(e));
   }
@@ -97,119 +99,143 @@ double DacFieldConverter::energy(const DacPoint& p) const {
 
 DacFieldReport DacFieldConverter::convert(std::span<const protocol::WirePoint> field,
                                           std::vector<DacPoint>& out) const {
-  // Written for speed (issue 20: 4000 points in 50 us): no division where a product does, the
-  // runs of equal points written a block at a time into slack at the end of `out` (cut off
-  // before returning), the worst error's division only when it may be the worst.
+  // Written for speed (issue 20: 4000 points in 50 us), in two passes. The first works out each
+  // light alone — its position, settle points, lit points and drive, its delivered energy — with
+  // no branch but the loop's, so that the divisions of successive lights overlap; the second
+  // lays the runs of points out in order and cuts at the field's end. Runs are written two
+  // points at a time into slack at the end of `out` (cut off before returning).
   DacFieldReport rep;
   const std::size_t total = points_per_field_;
-  constexpr std::size_t kBlock = 2;
-  out.resize(total + kBlock);
-  DacPoint* o = out.data();
+  const std::size_t n_in = field.size();
+  lights_.resize(n_in);
+  Light* L = lights_.data();
   const double max = dac_.max_level();
   const double to16 = 65535.0 / max;
   const double gun_to_level = max / 65535.0;
   const double inv_e1 = 1.0 / e1_;
   const double w0 = weights_[0] / 65535.0, w1 = weights_[1] / 65535.0, w2 = weights_[2] / 65535.0;
   const double delivered_per_level = e1_ / max;
-  const auto min_lit = static_cast<std::uint32_t>(dac_.min_dwell_points);
+  const auto min_lit = static_cast<std::int64_t>(dac_.min_dwell_points);
   const bool scaled = dac_.x_scale != 1.0 || dac_.y_scale != 1.0;
-  // A run of n equal points at o + k: whole blocks of kBlock (the last may run into the slack).
-  const auto run = [&](std::size_t k, std::uint32_t n, const DacPoint& p) {
-    std::size_t m = 0;
-    do {
-      for (std::size_t b = 0; b < kBlock; ++b) o[k + m + b] = p;
-      m += kBlock;
-    } while (m < n);
-  };
-  std::size_t k = 0;
-  std::int16_t px = 0, py = 0;  // the beam starts the field at park
   const std::uint16_t* settle_of = settle_by_step_.data();
   const auto step = [](int ax, int ay, int bx, int by) {
     return static_cast<std::size_t>(std::max(std::abs(ax - bx), std::abs(ay - by)));
   };
-  double worst_abs = 0.0;  // |delivered - E| / E of the worst light
-  for (std::size_t j = 0; j < field.size(); ++j) {
+  // Levels are >= 0: truncating x + 0.5 rounds (and needs no floor, which the baseline x86-64
+  // instruction set lacks).
+  const auto nearest = [](double v) {
+    return static_cast<double>(static_cast<std::int64_t>(v + 0.5));
+  };
+  std::int16_t px = 0, py = 0;  // the beam starts the field at park
+  for (std::size_t j = 0; j < n_in; ++j) {
     const protocol::WirePoint& w = field[j];
     std::int16_t x = w.x, y = w.y;
     if (scaled) x = to_dac(w.x, dac_.x_scale), y = to_dac(w.y, dac_.y_scale);
-    const std::uint32_t settle = settle_of[step(px, py, x, y)];
-    const double share = w0 * w.gun[0] + w1 * w.gun[1] + w2 * w.gun[2];
+    // White (every gun full) carries the whole of the white's luminance: s = 1, no division.
+    const bool full = w.gun[0] == protocol::kFullGun && w.gun[1] == protocol::kFullGun &&
+                      w.gun[2] == protocol::kFullGun;
+    const double share = full ? 1.0 : w0 * w.gun[0] + w1 * w.gun[1] + w2 * w.gun[2];
     const bool dark = w.blank || !(share > 0.0);
-    std::uint32_t lit = 0;
-    double energy = 0.0, white = 0.0;
-    if (!dark) {
-      // E(code) = E_lsb (1 + m / 2048) 2^e (protocol/intensity_code.hpp), 2^e E_lsb from a table.
-      energy = code_scale_[w.code >> protocol::kMantissaBits] *
-               (1.0 + (w.code & ((1u << protocol::kMantissaBits) - 1u)) * (1.0 / 2048.0));
-      white = energy / share;
-      const double points = white * inv_e1;
-      lit = static_cast<std::uint32_t>(points);
-      lit += static_cast<double>(lit) < points * (1.0 - 1e-12);  // ceil
-      lit = std::max(lit, min_lit);
+    // E(code) = E_lsb (1 + m / 2048) 2^e (protocol/intensity_code.hpp), 2^e E_lsb from a table.
+    const double energy =
+        code_scale_[w.code >> protocol::kMantissaBits] *
+        (1.0 + (w.code & ((1u << protocol::kMantissaBits) - 1u)) * (1.0 / 2048.0));
+    const double white = full ? energy : energy / (dark ? 1.0 : share);
+    const double points = white * inv_e1;
+    auto n = static_cast<std::int64_t>(points);
+    n += static_cast<double>(n) < points * (1.0 - 1e-12) ? 1 : 0;  // ceil
+    n = std::max(n, min_lit);
+    const auto lit = static_cast<double>(n);
+    // The drive: level = white / (lit e1) of full, each laser its gun's share of it, quantised
+    // (1 / lit from a table for the common short dwells).
+    const double level = std::min(1.0, n < kReciprocals ? points * reciprocal_[n] : points / lit);
+    const double qi = nearest(level * max);
+    const auto i16 = static_cast<std::uint16_t>(qi * to16 + 0.5);
+    Light& l = L[j];
+    double q_luminance = qi;  // Σ w_k q_k: every laser at the intensity's level for white
+    if (full) {
+      l.point = DacPoint{x, y, i16, i16, i16, i16};
+    } else {
+      const double per_gun = level * gun_to_level;
+      const double qr = nearest(per_gun * w.gun[0]);
+      const double qg = nearest(per_gun * w.gun[1]);
+      const double qb = nearest(per_gun * w.gun[2]);
+      l.point = DacPoint{x,
+                         y,
+                         static_cast<std::uint16_t>(qr * to16 + 0.5),
+                         static_cast<std::uint16_t>(qg * to16 + 0.5),
+                         static_cast<std::uint16_t>(qb * to16 + 0.5),
+                         i16};
+      q_luminance = weights_[0] * qr + weights_[1] * qg + weights_[2] * qb;
     }
+    l.settle = settle_of[step(px, py, x, y)];
+    l.home = settle_of[step(x, y, 0, 0)];
+    l.lit = dark ? 0u : static_cast<std::uint32_t>(lit);
+    l.energy = energy;
+    l.delivered = dark ? 0.0 : delivered_per_level * lit * q_luminance;
+    px = x, py = y;
+  }
+  out.resize(total + 2);
+  DacPoint* o = out.data();
+  // A run of n points at o + k, two at a time (the last pair may run into the slack), blanked.
+  const auto run = [o](std::size_t k, std::uint32_t n, std::int16_t x, std::int16_t y) {
+    const DacPoint p{x, y, 0, 0, 0, 0};
+    for (std::uint32_t m = 0; m < n; m += 2) o[k + m] = p, o[k + m + 1] = p;
+  };
+  // The lasers light delay_points after they are driven: a lit run's drive goes out that many
+  // points before its positions, around the field (it is drawn again and again). Every point is
+  // first written blanked, then each lit run's drive d points back — over points already
+  // written; what falls before the field's start goes to its end once the padding is in.
+  const std::size_t d = std::min<std::size_t>(delay_points_, total);
+  struct Wrapped {
+    std::size_t at;
+    DacPoint drive;
+  };
+  std::array<Wrapped, kMaxDelayPoints> wrapped;
+  std::size_t n_wrapped = 0;
+  const auto drive = [&](std::size_t k, std::uint32_t n, const DacPoint& p) {
+    for (std::uint32_t m = 0; m < n; ++m) {
+      if (k + m >= d) {
+        DacPoint& q = o[k + m - d];
+        q.r = p.r, q.g = p.g, q.b = p.b, q.i = p.i;
+      } else {
+        wrapped[n_wrapped++] = {total - d + k + m, p};
+      }
+    }
+  };
+  std::size_t k = 0;
+  double worst_abs = 0.0;  // |delivered - E| / E of the worst light
+  for (std::size_t j = 0; j < n_in; ++j) {
+    const Light& l = L[j];
     // It must leave room for the way back to park, so the next pass starts where it expects.
-    const std::uint32_t home = settle_of[step(x, y, 0, 0)];
-    if (k + settle + lit + home > total) {
-      for (std::size_t r = j; r < field.size(); ++r) rep.cut += !field[r].blank;
+    if (k + l.settle + l.lit + l.home > total) {
+      for (std::size_t r = j; r < n_in; ++r) rep.cut += !field[r].blank;
       break;
     }
-    if (settle > 0) run(k, settle, DacPoint{x, y, 0, 0, 0, 0});
-    k += settle;
-    rep.settle_points += settle;
-    px = x, py = y;
-    if (dark) continue;
-    // The drive: level = white / (lit e1) of full, each laser its gun's share of it, quantised.
-    const double level = std::min(1.0, white * inv_e1 / lit);
-    const double per_gun = level * gun_to_level;
-    // Levels are >= 0: truncating x + 0.5 rounds (and needs no floor, which the baseline x86-64
-    // instruction set lacks).
-    const auto nearest = [](double v) {
-      return static_cast<double>(static_cast<std::int64_t>(v + 0.5));
-    };
-    const double qr = nearest(per_gun * w.gun[0]);
-    const double qg = nearest(per_gun * w.gun[1]);
-    const double qb = nearest(per_gun * w.gun[2]);
-    const double qi = nearest(level * max);
-    const DacPoint p{x,
-                     y,
-                     static_cast<std::uint16_t>(qr * to16 + 0.5),
-                     static_cast<std::uint16_t>(qg * to16 + 0.5),
-                     static_cast<std::uint16_t>(qb * to16 + 0.5),
-                     static_cast<std::uint16_t>(qi * to16 + 0.5)};
-    run(k, lit, p);
-    k += lit;
-    rep.lit_points += lit;
+    run(k, l.settle + l.lit, l.point.x, l.point.y);
+    k += l.settle;
+    rep.settle_points += l.settle;
+    if (l.lit == 0) continue;
+    drive(k, l.lit, l.point);
+    k += l.lit;
+    rep.lit_points += l.lit;
     ++rep.lights;
-    const double delivered =
-        delivered_per_level * lit * (weights_[0] * qr + weights_[1] * qg + weights_[2] * qb);
-    rep.energy_lx += delivered;
-    if (std::abs(delivered - energy) > worst_abs * energy) {
-      rep.worst_energy_error = delivered / energy - 1.0;
+    rep.energy_lx += l.delivered;
+    if (std::abs(l.delivered - l.energy) > worst_abs * l.energy) {
+      rep.worst_energy_error = l.delivered / l.energy - 1.0;
       worst_abs = std::abs(rep.worst_energy_error);
       rep.worst_point = static_cast<std::uint32_t>(j);
     }
   }
   rep.pad_points = total - k;
   std::fill(o + k, o + total, DacPoint{});
+  for (std::size_t w = 0; w < n_wrapped; ++w) {
+    DacPoint& q = o[wrapped[w].at];
+    const DacPoint& p = wrapped[w].drive;
+    q.r = p.r, q.g = p.g, q.b = p.b, q.i = p.i;
+  }
   out.resize(total);
   rep.field_s = static_cast<double>(total) / dac_.point_rate_pps;
-  // The lasers light delay_points after they are driven: each point's drive goes out that many
-  // points earlier, around the field (it is drawn again and again).
-  const std::size_t d = std::min<std::size_t>(delay_points_, total);
-  if (d > 0) {
-    struct Drive {
-      std::uint16_t r, g, b, i;
-    };
-    std::array<Drive, kMaxDelayPoints> head;
-    for (std::size_t n = 0; n < d; ++n) head[n] = {o[n].r, o[n].g, o[n].b, o[n].i};
-    for (std::size_t n = 0; n + d < total; ++n) {
-      o[n].r = o[n + d].r, o[n].g = o[n + d].g, o[n].b = o[n + d].b, o[n].i = o[n + d].i;
-    }
-    for (std::size_t n = 0; n < d; ++n) {
-      DacPoint& p = o[total - d + n];
-      p.r = head[n].r, p.g = head[n].g, p.b = head[n].b, p.i = head[n].i;
-    }
-  }
   return rep;
 }
 

@@ -95,8 +95,9 @@ class DacFieldConverter {
   DacFieldConverter(const DacModel& dac, const CalligraphicProjector& projector);
 
   // The field's wire points (beam order; a blank one is a move) as DAC points, `out` replaced
-  // (its memory reused: no allocation once it has held a field). An empty field is the field of
-  // park points.
+  // (its memory reused: no allocation once it and the converter have held a field this long).
+  // An empty field is the field of park points. One thread at a time (a converter keeps its
+  // scratch).
   DacFieldReport convert(std::span<const protocol::WirePoint> field,
                          std::vector<DacPoint>& out) const;
 
@@ -114,6 +115,15 @@ class DacFieldConverter {
   std::uint32_t delay_points_;
   double e1_;
   std::array<double, 1u << protocol::kExponentBits> code_scale_{};  // E_lsb 2^e by exponent
+  static constexpr std::int64_t kReciprocals = 256;
+  std::array<double, kReciprocals> reciprocal_{};  // 1 / n
+  // Each light of the field being converted (convert's first pass; one thread at a time).
+  struct Light {
+    DacPoint point;  // lit
+    std::uint32_t settle = 0, lit = 0, home = 0;
+    double energy = 0.0, delivered = 0.0;
+  };
+  mutable std::vector<Light> lights_;
   // Settle points by the step's larger axis in DAC codes (0..65535): the table's answer for
   // every step there is, looked up rather than interpolated for each light.
   std::vector<std::uint16_t> settle_by_step_;
