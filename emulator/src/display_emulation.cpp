@@ -255,4 +255,61 @@ BeamFieldReport BeamEmulator::accumulate(std::span<const firmware::BeamCommand> 
   return r;
 }
 
+BeamFieldReport BeamEmulator::accumulate_dac(std::span<const calligraphic::DacPoint> field,
+                                             const calligraphic::DacFieldConverter& dac,
+                                             raster::HdrFrame& frame) const {
+  if (frame.width() != width_ || frame.height() != height_) {
+    throw std::invalid_argument("emulator: the beam's frame is not the channel's size");
+  }
+  const calligraphic::DacModel& m = dac.model();
+  BeamFieldReport r;
+  r.budget_s = r.used_s = static_cast<double>(field.size()) / m.point_rate_pps;
+  const std::size_t n = field.size();
+  const std::size_t d = n == 0 ? 0 : m.blanking_delay_points() % n;
+  const auto drive_of = [&](std::size_t k) -> const calligraphic::DacPoint& {
+    return field[(k + n - d) % n];
+  };
+  const auto lit = [](const calligraphic::DacPoint& p) { return (p.r | p.g | p.b) != 0; };
+  const auto deflection_code = [](std::int16_t v, double scale) {
+    return static_cast<std::int16_t>(
+        std::clamp(std::round(static_cast<double>(v) / scale), -32768.0, 32767.0));
+  };
+  for (std::size_t k = 0; k < n;) {
+    const calligraphic::DacPoint& drive = drive_of(k);
+    if (!lit(drive)) {
+      ++k;
+      continue;
+    }
+    // The run: the same position and drive.
+    double energy = 0.0;
+    std::size_t j = k;
+    const auto same_drive = [&](const calligraphic::DacPoint& p) {
+      return p.r == drive.r && p.g == drive.g && p.b == drive.b && p.i == drive.i;
+    };
+    while (j < n && field[j].x == field[k].x && field[j].y == field[k].y &&
+           same_drive(drive_of(j))) {
+      energy += dac.energy(drive);
+      ++j;
+    }
+    const Landing at =
+        landing(deflection_code(field[k].x, m.x_scale), deflection_code(field[k].y, m.y_scale));
+    const double level = static_cast<double>(std::max({drive.r, drive.g, drive.b})) / 65535.0;
+    const auto& levels = projector_.current_levels;
+    std::size_t current = 0;
+    while (current + 1 < levels.size() && levels[current + 1] <= level) ++current;
+    const std::uint16_t top = std::max({drive.r, drive.g, drive.b});
+    const auto share = [&](std::uint16_t v) {
+      return static_cast<std::uint16_t>(std::lround(65535.0 * v / top));
+    };
+    const raster::Chroma colour = chroma({share(drive.r), share(drive.g), share(drive.b)});
+    ++r.points;
+    r.energy_lx += energy;
+    r.landed_lx += raster::splat(frame, at.x_px, at.y_px, Lux(energy),
+                                 spot(static_cast<std::uint8_t>(current)), colour)
+                       .value();
+    k = j;
+  }
+  return r;
+}
+
 }  // namespace caligo::emulator

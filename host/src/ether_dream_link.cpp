@@ -164,6 +164,13 @@ void EtherDreamLink::finish(std::chrono::milliseconds limit) {
   stats_.lost = stats_.committed - stats_.drawn;
 }
 
+std::chrono::milliseconds EtherDreamLink::drawn_within() const {
+  const double field_s = static_cast<double>(converter_.model().points_per_field()) /
+                         converter_.model().point_rate_pps;
+  return std::chrono::milliseconds(
+      static_cast<long long>(std::ceil(2e3 * (options_.buffer_target_s + 2.0 * field_s))));
+}
+
 LinkStats EtherDreamLink::stats() const {
   const std::lock_guard lock(mutex_);
   return stats_;

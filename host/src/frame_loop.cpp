@@ -51,7 +51,7 @@ double send_fields(std::span<const std::unique_ptr<FieldLink>> links, const Host
   for (std::size_t c = 0; c < links.size() && c < frame.channels.size(); ++c) {
     FieldLink* link = links[c].get();
     if (link == nullptr) continue;
-    if (link->newest() != 0) link->wait_drawn(link->newest(), wait);
+    if (link->newest() != 0) link->wait_drawn(link->newest(), std::max(wait, link->drawn_within()));
     link->commit(frame.channels[c].display_list);
     link->poll(std::chrono::milliseconds(0));
   }

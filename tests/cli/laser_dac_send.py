@@ -90,10 +90,11 @@ else:
 if len(want) != len(field):
     fails.append("two lights of the calligraphic field at one position")
 
-# The run: about 37 ms a frame on an Ether Dream (its buffer ahead of the field clock), 1/60 s
-# on a Helios (its double buffer).
+# The run: about 66 ms a frame on an Ether Dream (its 40 ms buffer ahead of the field clock),
+# 1/60 s on a Helios (its double buffer). The stream is whole fields from its start; it may stop
+# in the middle of the last (the DAC is stopped at the end), which is not looked at.
 long_run = os.environ.get("CALIGO_LONG") == "1"
-frames = (3600 if helios else 1600) if long_run else 120
+frames = (3600 if helios else 900) if long_run else 120
 dac, port = start_dac("run", "--points-out", f"{out}/points.txt")
 r, took = send(port, frames, 300)
 dac_summary = json.loads(dac.communicate(timeout=30)[0])
@@ -120,8 +121,6 @@ if sent and not helios and (sent["dac_underflows"] != 0 or sent["dac_restarts"] 
     fails.append(f"underflows {sent['dac_underflows']}, restarts {sent['dac_restarts']}")
 if sent and sent["frames_executed"] != frames:
     fails.append(f"{sent['frames_executed']} of {frames} fields seen drawn")
-if len(points) % per_field != 0:
-    fails.append(f"{len(points)} points is not whole fields of {per_field}")
 # The run lasted about as long as the DAC's clock says it played.
 if sent and abs(dac_summary["points_played"] / rate - took) > 1.0:
     fails.append(f"{dac_summary['points_played']} points played in {took:.1f} s")

@@ -2,7 +2,11 @@
 #include "caligo/emulator/display_emulation.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -264,6 +268,67 @@ TEST(MeasureLights, KnownLightsComeBackAndBlendsAreFlagged) {
 }
 
 // Same inputs, bit-identical frames, whatever the decoding threads.
+// A laser DAC's field, composited as the DAC draws it, delivers each calligraphic light's energy
+// as the calligraphic beam does: the emulator's hybrid frame on the laser display of
+// tests/data/laser_display.toml, and the DAC points of the same field (its wire points through
+// the display's [dac] model) splatted onto the same lights-off frame, both measured by the
+// verifier's photometer fit. (The energies splatted agree to 1e-12; what differs by up to 1.8 % is
+// the fit's reading, the DAC's spot chosen by its drive level, the beam's by its current.)
+TEST(BeamEmulator, ADacFieldDeliversTheCalligraphicFieldsEnergies) {
+  const std::string path = std::string(CALIGO_TEST_DATA_DIR) + "/laser_display.toml";
+  std::ifstream file(path);
+  const std::string text((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const raster::DisplayProfile display = raster::parse_display(text, path);
+  const calligraphic::CalligraphicProjector projector = *calligraphic::parse_projector(text, path);
+  const calligraphic::DacModel dac = *calligraphic::parse_dac_model(text, path);
+  const Scene scene = default_scene();
+  const IcaoThreshold icao;
+  ConditionInputs in;
+  in.rvr = feet(1200.0);
+  const Conditions c = resolve_conditions(scene, icao, in);
+  const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
+  EmulatorOptions options;
+  options.integration_fields = 2;
+  const HybridEmulator emu(scene, raster::display_channels(display, 1), display, projector, icao,
+                           options);
+  const EmulatedFrame f = emu.emulate(c, eye, DrawMode::mixed);
+  const ChannelEmulation& ch = f.channels[0];
+  ASSERT_GT(ch.calligraphic_lights, 10);
+  std::vector<protocol::WirePoint> wire;
+  for (const calligraphic::FieldPoint& p : ch.field.points) {
+    wire.push_back({p.dac_x, p.dac_y, p.code, false, p.colour.gun});
+  }
+  const calligraphic::DacFieldConverter conv(dac, emu.projector(DrawMode::mixed));
+  std::vector<calligraphic::DacPoint> points;
+  const calligraphic::DacFieldReport rep = conv.convert(wire, points);
+  EXPECT_EQ(rep.cut, 0u);
+  const Channel& geometry = emu.channels()[0];
+  const BeamEmulator beam(projector, geometry.width_px, geometry.height_px,
+                          geometry.horizontal_fov_deg, geometry.vertical_fov_deg);
+  raster::HdrFrame drawn = ch.dark;
+  const BeamFieldReport br = beam.accumulate_dac(points, conv, drawn);
+  EXPECT_EQ(br.points, rep.lights);
+  EXPECT_NEAR(br.energy_lx, rep.energy_lx, 1e-12 * rep.energy_lx);
+  const std::vector<LightMeasurement> by_beam =
+      measure_lights(ch.composite, ch.dark, ch.lights, icao);
+  const std::vector<LightMeasurement> by_dac = measure_lights(drawn, ch.dark, ch.lights, icao);
+  int compared = 0;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < ch.lights.size(); ++k) {
+    if (ch.lights[k].path != DisplayPath::calligraphic || !by_beam[k].resolved ||
+        !by_dac[k].resolved) {
+      continue;
+    }
+    ++compared;
+    const double err = by_dac[k].delivered_lx / by_beam[k].delivered_lx - 1.0;
+    worst = std::max(worst, std::abs(err));
+    EXPECT_NEAR(err, 0.0, 0.02) << "light " << ch.lights[k].id;
+  }
+  EXPECT_GE(compared, ch.calligraphic_lights / 2);
+  std::printf("%d calligraphic lights compared, worst energy difference %.3f %%\n", compared,
+              100.0 * worst);
+}
+
 TEST(HybridEmulator, DeterministicWhateverTheThreadCount) {
   const Scene scene = default_scene();
   const IcaoThreshold icao;

@@ -94,12 +94,12 @@ TEST(EtherDreamLink, StreamsEachListAsWholeFieldsOfTheDacPoints) {
   EXPECT_EQ(s.acked, 3u);
   EXPECT_EQ(s.drawn, 3u);
   EXPECT_EQ(s.lost, 0u);
-  // The stream: passes of 500 points, each one of the fields exactly, in commit order.
+  // The stream: passes of 500 points, each one of the fields exactly, in commit order (the last
+  // may stop part way: the DAC is stopped at the end).
   const std::vector<ed::Point>& got = dac.received();
-  ASSERT_EQ(got.size() % 500, 0u);
   std::size_t which = 0;
   std::vector<int> passes(3, 0);
-  for (std::size_t at = 0; at < got.size(); at += 500) {
+  for (std::size_t at = 0; at + 500 <= got.size(); at += 500) {
     const std::vector<ed::Point> pass(got.begin() + static_cast<std::ptrdiff_t>(at),
                                       got.begin() + static_cast<std::ptrdiff_t>(at + 500));
     while (which < 3 && pass != dac_points(fields[which])) ++which;

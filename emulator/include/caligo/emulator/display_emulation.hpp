@@ -15,6 +15,7 @@
 #include <span>
 #include <vector>
 
+#include "caligo/calligraphic/dac.hpp"
 #include "caligo/calligraphic/projector.hpp"
 #include "caligo/firmware/beam_sequencer.hpp"
 #include "caligo/raster/display.hpp"
@@ -93,6 +94,16 @@ class BeamEmulator {
   BeamFieldReport accumulate(std::span<const firmware::BeamCommand> commands,
                              const firmware::BeamSequencer& sequencer, double budget_s,
                              raster::HdrFrame& frame) const;
+
+  // A laser DAC's field (calligraphic/dac.hpp) as the DAC draws it, drawn again and again: the
+  // light at point k is the drive sent blanking-delay points before it (around the field), its
+  // energy (DacFieldConverter::energy) over the spot of the current level nearest below its drive,
+  // where the point's position lands — the DAC's coordinates back through the [dac] scale to
+  // the deflection, then this projector's geometry inverted. A run of lit points at one place is
+  // one splat. In point order: the same bits every run.
+  BeamFieldReport accumulate_dac(std::span<const calligraphic::DacPoint> field,
+                                 const calligraphic::DacFieldConverter& dac,
+                                 raster::HdrFrame& frame) const;
 
  private:
   calligraphic::CalligraphicProjector projector_;

@@ -37,7 +37,9 @@ namespace caligo::host {
 struct EtherDreamLinkOptions {
   std::chrono::milliseconds greeting_timeout{1000};
   std::chrono::milliseconds reply_timeout{500};
-  double buffer_target_s = 0.020;        // kept in the DAC's buffer
+  // Kept in the DAC's buffer: 40 ms (1200 points of an Ether Dream's 1799 at 30 000 points/s)
+  // carries the stream through 40 ms without the host's thread — a loaded machine's.
+  double buffer_target_s = 0.040;
   std::uint16_t buffer_capacity = 1799;  // the DAC's buffer (an Ether Dream's; its broadcast says)
   std::size_t max_command_points = 600;  // points a data command carries at most
 };
@@ -77,6 +79,9 @@ class EtherDreamLink final : public FieldLink {
   // Waits up to `limit` for the newest list drawn, then stops the DAC and closes the link.
   void finish(std::chrono::milliseconds limit) override;
 
+  // The buffer ahead of the beam, the rest of the field being drawn and the list's own field,
+  // and as much again to spare.
+  [[nodiscard]] std::chrono::milliseconds drawn_within() const override;
   [[nodiscard]] LinkStats stats() const override;
   [[nodiscard]] std::uint32_t newest() const override;
   [[nodiscard]] std::string name() const override { return name_; }

@@ -51,6 +51,13 @@ class FieldLink {
   // was never seen drawn as lost.
   virtual void finish(std::chrono::milliseconds limit) = 0;
 
+  // How long after its commit a list may take to be drawn on this projector, at most, in the
+  // normal course (a DAC's buffer ahead of its beam): the frame loop waits at least this long
+  // to see the last list drawn before committing the next. 0: the loop's own wait.
+  [[nodiscard]] virtual std::chrono::milliseconds drawn_within() const {
+    return std::chrono::milliseconds(0);
+  }
+
   [[nodiscard]] virtual LinkStats stats() const = 0;
   [[nodiscard]] virtual std::uint32_t newest() const = 0;
   [[nodiscard]] virtual std::string name() const = 0;
