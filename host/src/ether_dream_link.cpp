@@ -156,6 +156,15 @@ void EtherDreamLink::set_parameter(protocol::Parameter parameter, std::int32_t v
   changed_.notify_all();
 }
 
+void EtherDreamLink::set_point_rate(std::uint32_t points_per_second) {
+  if (points_per_second == 0) throw LinkError(name_ + ": a point rate must be > 0");
+  {
+    const std::lock_guard lock(mutex_);
+    wanted_rate_ = points_per_second;
+  }
+  changed_.notify_all();
+}
+
 void EtherDreamLink::finish(std::chrono::milliseconds limit) {
   const std::uint32_t id = newest();
   if (id != 0) wait_drawn(id, limit);
@@ -208,6 +217,7 @@ std::vector<FieldLink::DeviceCount> EtherDreamLink::device_counts() const {
           {"dac_buffer_max_points", i(c.buffer_max)},
           {"dac_underflows", i(c.underflows)},
           {"dac_restarts", i(c.restarts)},
+          {"dac_rate_changes", i(c.rate_changes)},
           {"dac_naks_full", i(c.naks_full)},
           {"dac_naks_invalid", i(c.naks_invalid)},
           {"dac_field_points", i(c.field_points)},
@@ -258,7 +268,12 @@ bool EtherDreamLink::exchange(std::vector<std::uint8_t>& bytes, ed::Command comm
 
 void EtherDreamLink::stream() {
   const double rate = converter_.model().point_rate_pps;
-  const auto rate_u = static_cast<std::uint32_t>(std::lround(rate));
+  // The rate the stream begins at (the model's, or the last asked for) and the one the DAC
+  // plays now (its replies'), which the buffer drains at.
+  auto begin_rate = static_cast<std::uint32_t>(std::lround(rate));
+  double playing_rate = rate;
+  bool mark_next = false;  // the next data command's first point takes the queued rate
+  std::uint32_t queued_rate = 0;
   const std::size_t capacity = options_.buffer_capacity;
   const std::size_t chunk =
       std::max<std::size_t>(1, std::min(options_.max_command_points, capacity / 2));
@@ -283,6 +298,7 @@ void EtherDreamLink::stream() {
         (r.status.playback_flags & kPlaybackUnderflow) != 0) {
       ++counts_.underflows;
     }
+    if (r.status.point_rate > 0) counts_.point_rate = r.status.point_rate;
     if (state == ed::PlaybackState::playing && r.command == 'd') {
       counts_.buffer_min = std::min<std::uint32_t>(counts_.buffer_min, r.status.buffer_fullness);
       counts_.buffer_max = std::max<std::uint32_t>(counts_.buffer_max, r.status.buffer_fullness);
@@ -333,6 +349,7 @@ void EtherDreamLink::stream() {
         }
         continue;
       }
+      mark_next = false;  // a prepare empties the DAC's rate queue
       const std::lock_guard lock(mutex_);
       if (prepared_once) ++counts_.restarts;
       prepared_once = true;
@@ -344,18 +361,42 @@ void EtherDreamLink::stream() {
       first_pass_sent_ = false;
       continue;
     }
+    // A point rate asked for: queued at the DAC, then taken from the next point sent on.
+    std::uint32_t wanted = 0;
+    {
+      const std::lock_guard lock(mutex_);
+      wanted = wanted_rate_;
+    }
+    if (wanted != 0 && wanted != begin_rate && !mark_next && state == ed::PlaybackState::playing) {
+      bytes.clear();
+      ed::encode_queue_rate(bytes, wanted);
+      if (!exchange(bytes, ed::Command::queue_rate, reply)) break;
+      note(reply);
+      const std::lock_guard lock(mutex_);
+      if (reply.response == ed::Response::ack) {
+        mark_next = true, queued_rate = wanted;
+      } else {
+        ++counts_.rates_refused;  // beyond the DAC's rates: the stream stays at its own
+        wanted_rate_ = begin_rate;
+      }
+      continue;
+    }
+    if (reply.status.point_rate > 0) playing_rate = reply.status.point_rate;
     const double since = std::chrono::duration<double>(Clock::now() - reply_at).count();
-    const double drained = state == ed::PlaybackState::playing ? since * rate : 0.0;
+    const double drained = state == ed::PlaybackState::playing ? since * playing_rate : 0.0;
     const std::size_t now_full =
         static_cast<std::size_t>(std::max(0.0, static_cast<double>(fullness) - drained));
     if (now_full + refill <= target) {
       const std::size_t n = std::min({target - now_full, chunk, current_->points.size() - cursor_});
       bytes.clear();
       ed::encode_data(bytes, std::span(current_->points).subspan(cursor_, n));
+      // The first point's control word (bytes 3 and 4, little-endian): bit 15 takes the rate.
+      if (mark_next) bytes[ed::kDataHeaderBytes + 1] |= 0x80;
       if (!exchange(bytes, ed::Command::data, reply)) break;
       note(reply);
       if (reply.response == ed::Response::ack) {
         const std::lock_guard lock(mutex_);
+        if (mark_next) mark_next = false, begin_rate = queued_rate, ++counts_.rate_changes;
         if (current_->id != acked_id_) ++stats_.acked, acked_id_ = current_->id;
         cursor_ += n;
         sent_ += n;
@@ -371,7 +412,7 @@ void EtherDreamLink::stream() {
       }
       if (state == ed::PlaybackState::prepared && fullness >= target / 2) {
         bytes.clear();
-        ed::encode_begin(bytes, 0, rate_u);
+        ed::encode_begin(bytes, 0, begin_rate);
         if (!exchange(bytes, ed::Command::begin, reply)) break;
         note(reply);
       }
@@ -380,7 +421,7 @@ void EtherDreamLink::stream() {
     // Full enough: wait until it has drained to the refill mark (a commit, blank or quit wakes
     // it sooner); ping a DAC not heard from for 100 ms, so its count of points played moves on.
     const double wait_s =
-        (static_cast<double>(now_full + refill) - static_cast<double>(target)) / rate;
+        (static_cast<double>(now_full + refill) - static_cast<double>(target)) / playing_rate;
     if (since > 0.1) {
       bytes.clear();
       ed::encode_ping(bytes);

@@ -150,6 +150,29 @@ TEST(EtherDreamLink, BlankStopsTheDacAndOnlyBlankIsAParameter) {
   EXPECT_EQ(link.failure(), std::nullopt);
 }
 
+// A point rate changed mid-stream: queued, taken from the next point sent, played; one beyond
+// the DAC's rates refused and counted, the stream going on at its own.
+TEST(EtherDreamLink, APointRateChangeIsQueuedThenTaken) {
+  auto [host_end, dac_end] = protocol::in_process_pair();
+  ServedDac dac(std::move(dac_end));
+  EtherDreamLink link(std::move(host_end), calligraphic::default_dac_model(),
+                      calligraphic::default_projector());
+  ASSERT_TRUE(link.wait_drawn(link.commit(field_of(4, 1)), 500ms));
+  link.set_point_rate(20000);
+  for (int k = 0; k < 100 && link.counts().point_rate != 20000; ++k) link.poll(5ms);
+  EXPECT_EQ(link.counts().point_rate, 20000u);
+  EXPECT_EQ(link.counts().rate_changes, 1u);
+  link.set_point_rate(200000);  // the emulated DAC plays at most 100 000 points/s
+  for (int k = 0; k < 100 && link.counts().rates_refused == 0; ++k) link.poll(5ms);
+  EXPECT_EQ(link.counts().rates_refused, 1u);
+  EXPECT_TRUE(link.wait_drawn(link.commit(field_of(4, 2)), 500ms));
+  link.finish(500ms);
+  EXPECT_EQ(link.failure(), std::nullopt);
+  dac.join();
+  EXPECT_EQ(dac.dac().last_point_rate(), 20000u);
+  EXPECT_EQ(dac.dac().counters().underruns, 0u);
+}
+
 TEST(EtherDreamLink, AnEmergencyStopFailsTheLinkWithItsReason) {
   auto [host_end, dac_end] = protocol::in_process_pair();
   firmware::EtherDreamFaults faults;

@@ -50,9 +50,11 @@ struct EtherDreamCounts {
   std::uint64_t points_played = 0;
   std::uint64_t data_commands = 0, pings = 0;
   std::uint64_t naks_full = 0, naks_invalid = 0;
-  std::uint64_t underflows = 0;  // the DAC ran dry and stopped: the stream restarted
-  std::uint64_t restarts = 0;    // prepares after the first
-  std::uint32_t point_rate = 0;
+  std::uint64_t underflows = 0;     // the DAC ran dry and stopped: the stream restarted
+  std::uint64_t restarts = 0;       // prepares after the first
+  std::uint64_t rate_changes = 0;   // point rates changed mid-stream (queued, then taken)
+  std::uint64_t rates_refused = 0;  // rates the DAC would not queue
+  std::uint32_t point_rate = 0;     // the DAC's, in its last reply
   std::uint32_t buffer_min = 0, buffer_max = 0;  // fullness seen in replies while playing
   std::size_t field_points = 0;                  // of the last field
   std::size_t lights_cut = 0;                    // in the last field (past its points)
@@ -78,6 +80,10 @@ class EtherDreamLink final : public FieldLink {
                      std::chrono::milliseconds limit = std::chrono::milliseconds(200)) override;
   // Waits up to `limit` for the newest list drawn, then stops the DAC and closes the link.
   void finish(std::chrono::milliseconds limit) override;
+  // Changes the point rate mid-stream: queued at the DAC ('q'), taken from the next point sent
+  // on (its control bit 15). A field's energies do not change (a light is lit the same share of
+  // every field: e1 = peak / points per field); it is drawn point_rate / points times a second.
+  void set_point_rate(std::uint32_t points_per_second);
 
   // The buffer ahead of the beam, the rest of the field being drawn and the list's own field,
   // and as much again to spare.
@@ -115,6 +121,7 @@ class EtherDreamLink final : public FieldLink {
   std::shared_ptr<const Field> pending_;  // committed, not yet taken by the stream
   std::uint32_t newest_ = 0, drawn_through_ = 0;
   bool blank_ = false, quit_ = false, closing_ = false;
+  std::uint32_t wanted_rate_ = 0;  // asked for by set_point_rate (0: the model's)
   std::optional<std::string> failure_;
   LinkStats stats_;
   EtherDreamCounts counts_;
