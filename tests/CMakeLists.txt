@@ -57,12 +57,14 @@ add_executable(caligo_protocol_tests
   protocol/cigi_test.cpp
   protocol/transport_test.cpp
   protocol/ether_dream_test.cpp
+  protocol/helios_test.cpp
 )
 target_link_libraries(caligo_protocol_tests PRIVATE caligo::protocol GTest::gtest_main
                       caligo::warnings)
 gtest_discover_tests(caligo_protocol_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(caligo_firmware_tests firmware/firmware_test.cpp firmware/ether_dream_dac_test.cpp)
+add_executable(caligo_firmware_tests firmware/firmware_test.cpp firmware/ether_dream_dac_test.cpp
+                                     firmware/helios_dac_test.cpp)
 # The test replaces the global operator new with a counting one over malloc (and delete over
 # free), which GCC's pairing check cannot see through.
 set_source_files_properties(firmware/firmware_test.cpp PROPERTIES
