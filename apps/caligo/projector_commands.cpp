@@ -10,6 +10,7 @@
 #include <memory>
 #include <thread>
 
+#include "caligo/emulator/display_emulation.hpp"
 #include "caligo/firmware/ether_dream_dac.hpp"
 #include "caligo/firmware/field_clock.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
@@ -19,6 +20,7 @@
 #include "caligo/host/helios_link.hpp"
 #include "caligo/protocol/transport.hpp"
 #include "caligo/protocol/usb_transport.hpp"
+#include "caligo/raster/image_io.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
 
@@ -142,10 +144,59 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
   print_result(out, json);
 }
 
+// A point the emulated Ether Dream played, into the composite's recorder (its context).
+void played_into_recorder(void* recorder, const protocol::ether_dream::Point& p) {
+  static_cast<emulator::DacFieldRecorder*>(recorder)->played({p.x, p.y, p.r, p.g, p.b, p.i});
+}
+
+// What a laser DAC emulation drew (--composite-out): its last whole field through the beam
+// emulator, the beam alone in cd/m² at the eye ("beam.X/Y/Z" layers), and the summary's keys.
+struct DacComposite {
+  std::unique_ptr<emulator::DacFieldRecorder> recorder;
+  std::string path;
+};
+
+DacComposite dac_composite(const std::string& path, const std::string& display_option) {
+  DacComposite c;
+  if (path.empty()) return c;
+  const raster::DisplayProfile display = display_from_option(display_option);
+  const std::vector<Channel> channels = raster::display_channels(display, 1);
+  try {
+    c.recorder = std::make_unique<emulator::DacFieldRecorder>(
+        dac_from_option(display_option), projector_from_option(display_option), channels.front());
+  } catch (const calligraphic::ProjectorError& e) {
+    throw UsageError(std::string("--display: ") + e.what());
+  }
+  c.path = path;
+  return c;
+}
+
+void finish_dac_composite(const DacComposite& c, Json& out) {
+  if (!c.recorder) return;
+  emulator::BeamFieldReport r;
+  const raster::HdrFrame frame = c.recorder->composite(&r);
+  std::vector<float> x(frame.luminance().size()), z(frame.luminance().size());
+  frame.tristimulus_xz(x, z);
+  const raster::ExrLayer layers[] = {{"beam.X", x}, {"beam.Y", frame.luminance()}, {"beam.Z", z}};
+  const std::vector<raster::ExrNamedAttribute> attrs = {
+      {"caligo.units", std::string("cd/m2 at the eye")},
+      {"caligo.source", std::string("the laser DAC's last whole field played")}};
+  try {
+    raster::write_exr(c.path, frame.width(), frame.height(), layers, attrs);
+  } catch (const raster::ImageError& e) {
+    throw UsageError(std::string("--composite-out: ") + e.what());
+  }
+  out["composite_field"] = c.recorder->has_field();
+  out["composite_spots"] = r.points;
+  out["composite_energy_lx"] = r.energy_lx;
+  out["composite_landed_lx"] = frame.excess_illuminance(CandelaPerM2(0.0)).value();
+}
+
 // `projectord --helios`: a Helios laser DAC behind a USB device emulated with umockdev, its frames
 // played on the wall clock, until SIGINT/SIGTERM (or, with --once, until the host lets it go).
 void serve_helios(const std::string& name, const std::string& device_file,
-                  const std::string& points_out, std::uint64_t unplug_after, bool once, bool json) {
+                  const std::string& points_out, std::uint64_t unplug_after,
+                  const DacComposite& composite, bool once, bool json) {
   if (!firmware::EmulatedHeliosDac::available()) {
     throw UsageError(
         "--helios: the emulated USB device needs umockdev: run 'umockdev-wrapper caligo "
@@ -180,8 +231,17 @@ void serve_helios(const std::string& name, const std::string& device_file,
     std::this_thread::sleep_for(1ms);
     const auto now = Clock::now();
     device->with_dac([&](firmware::HeliosDac& dac) {
-      dac.play(std::chrono::duration<double>(now - last).count(),
-               [](const protocol::helios::Point&) {});
+      dac.play(
+          std::chrono::duration<double>(now - last).count(), [&](const protocol::helios::Point& p) {
+            if (!composite.recorder) return;
+            // 12-bit positions to the middle of their 16-bit cell, 8-bit drive to 16.
+            const auto pos = [](std::uint16_t v) {
+              return static_cast<std::int16_t>((v << 4) + 8 - 32768);
+            };
+            const auto drive = [](std::uint8_t v) { return static_cast<std::uint16_t>(v * 257); };
+            composite.recorder->played(
+                {pos(p.x), pos(p.y), drive(p.r), drive(p.g), drive(p.b), drive(p.i)});
+          });
     });
     last = now;
     if (once && device->device().interface_releases() > 0) break;
@@ -204,6 +264,7 @@ void serve_helios(const std::string& name, const std::string& device_file,
     out["stops"] = c.stops;
   });
   out["out_bytes"] = device->device().out_bytes();
+  finish_dac_composite(composite, out);
   print_result(out, json);
 }
 
@@ -214,7 +275,7 @@ void serve_helios(const std::string& name, const std::string& device_file,
 // b i a line) when given.
 void serve_ether_dream(protocol::StreamListener& listener, bool once, const std::string& log_path,
                        const std::string& points_out, const firmware::EtherDreamFaults& faults,
-                       bool json) {
+                       const DacComposite& composite, bool json) {
   std::ofstream log = open_output("--log", log_path);
   std::ofstream points = open_output("--points-out", points_out);
   const std::atomic<bool>& stop = stop_on_signals();
@@ -233,7 +294,11 @@ void serve_ether_dream(protocol::StreamListener& listener, bool once, const std:
     if (!link) continue;
     ++hosts;
     if (log) log << "host " << link->name() << " connected\n";
-    const std::string gone = firmware::serve_ether_dream(*link, dac, stop, faults);
+    // Each host's stream counts its fields from its start.
+    if (composite.recorder) composite.recorder->restart();
+    const std::string gone = firmware::serve_ether_dream(
+        *link, dac, stop, faults, composite.recorder ? played_into_recorder : nullptr,
+        composite.recorder.get());
     if (log) log << "host gone" << (gone.empty() ? "" : ": " + gone) << "\n";
     if (once) break;
   }
@@ -249,6 +314,7 @@ void serve_ether_dream(protocol::StreamListener& listener, bool once, const std:
   out["naks"] = c.naks;
   out["emergency_stops"] = c.emergency_stops;
   out["invalid_bytes"] = c.invalid_bytes;
+  finish_dac_composite(composite, out);
   print_result(out, json);
 }
 
@@ -267,6 +333,8 @@ void add_projectord_command(CLI::App& app) {
     bool helios = false;
     std::string helios_name = "caligo Helios";
     std::uint64_t unplug_after_bytes = 0;
+    std::string composite_out;
+    std::string display = "default";
     std::string points_out;
     firmware::EtherDreamFaults faults;
     bool json = false;
@@ -318,8 +386,18 @@ void add_projectord_command(CLI::App& app) {
   cmd->add_option("--silent-after-commands", args->faults.silent_after_commands,
                   "with --etherdream, a fault for tests: the DAC answers nothing after this many "
                   "commands");
+  cmd->add_option("--composite-out", args->composite_out,
+                  "with --etherdream or --helios: at exit, write the last whole field the DAC "
+                  "played as the beam emulator composites it (OpenEXR, cd/m2 at the eye)");
+  cmd->add_option("--display", args->display,
+                  "with --composite-out: the display file whose [dac], [calligraphic] and raster "
+                  "geometry the DAC is emulated with, or 'default'")
+      ->capture_default_str();
   cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
   cmd->callback([args] {
+    if (!args->composite_out.empty() && !args->ether_dream && !args->helios) {
+      throw UsageError("--composite-out goes with --etherdream or --helios");
+    }
     if (!args->points_out.empty() && !args->ether_dream && !args->helios) {
       throw UsageError("--points-out goes with --etherdream or --helios");
     }
@@ -333,7 +411,7 @@ void add_projectord_command(CLI::App& app) {
             "--helios takes none of --etherdream, --usb-vid, --drop-every, --max-version");
       }
       serve_helios(args->helios_name, args->device_file, args->points_out, args->unplug_after_bytes,
-                   args->once, args->json);
+                   dac_composite(args->composite_out, args->display), args->once, args->json);
       return;
     }
     if (!args->ether_dream && (args->faults.emergency_stop_after_points != 0 ||
@@ -372,7 +450,7 @@ void add_projectord_command(CLI::App& app) {
     }
     if (args->ether_dream) {
       serve_ether_dream(listener, args->once, args->log, args->points_out, args->faults,
-                        args->json);
+                        dac_composite(args->composite_out, args->display), args->json);
       return;
     }
     std::ofstream log = open_output("--log", args->log);

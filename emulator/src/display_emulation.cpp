@@ -312,4 +312,35 @@ BeamFieldReport BeamEmulator::accumulate_dac(std::span<const calligraphic::DacPo
   return r;
 }
 
+DacFieldRecorder::DacFieldRecorder(const calligraphic::DacModel& dac,
+                                   const calligraphic::CalligraphicProjector& projector,
+                                   const Channel& channel)
+    : converter_(dac, projector),
+      beam_(projector, channel.width_px, channel.height_px, channel.horizontal_fov_deg,
+            channel.vertical_fov_deg),
+      channel_(channel),
+      field_points_(dac.points_per_field()),
+      ring_(2 * dac.points_per_field()) {}
+
+void DacFieldRecorder::played(const calligraphic::DacPoint& p) {
+  ring_[count_ % ring_.size()] = p;
+  ++count_;
+}
+
+raster::HdrFrame DacFieldRecorder::composite(BeamFieldReport* report) const {
+  raster::HdrFrame frame(channel_.width_px, channel_.height_px, channel_.horizontal_fov_deg,
+                         channel_.vertical_fov_deg);
+  frame.fill(CandelaPerM2(0.0));
+  if (!has_field()) return frame;
+  // The last whole field: [(m - 1) N, m N) with m N the last multiple of N played.
+  const std::uint64_t end = count_ / field_points_ * field_points_;
+  std::vector<calligraphic::DacPoint> field(field_points_);
+  for (std::size_t k = 0; k < field_points_; ++k) {
+    field[k] = ring_[(end - field_points_ + k) % ring_.size()];
+  }
+  const BeamFieldReport r = beam_.accumulate_dac(field, converter_, frame);
+  if (report != nullptr) *report = r;
+  return frame;
+}
+
 }  // namespace caligo::emulator

@@ -261,6 +261,8 @@ caligo_cli_test(send_no_helios 2 "--projector: Helios \\(USB 1209:e500\\): no su
   send --projector helios://)
 caligo_cli_test(projectord_helios_needs_umockdev 2 "--helios: the emulated USB device needs umockdev"
   projectord --helios)
+caligo_cli_test(projectord_composite_needs_dac 2 "--composite-out goes with --etherdream or --helios"
+  projectord --composite-out x.exr)
 caligo_cli_test(projectord_unplug_needs_helios 2 "--unplug-after-bytes goes with --helios"
   projectord --unplug-after-bytes 10)
 caligo_cli_test(send_bad_usb_ids 2 "--projector: 'zz:1': give the USB ids as VVVV:PPPP"

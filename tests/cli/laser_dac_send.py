@@ -16,7 +16,9 @@ the drive's luminance a third of each laser without primaries; a Helios's positi
 
   - every field drawn holds exactly the calligraphic field's lights, each within 2 % in energy;
   - the DAC never ran dry and never refused points for want of room (the flow control);
-  - the points the host says it sent are the points the DAC received.
+  - the points the host says it sent are the points the DAC received;
+  - the DAC's own composite of its last whole field (projectord --composite-out, the beam
+    emulator on the points it played) has a spot for each light and the field's energy.
 
 Then the faults: an Ether Dream whose light engine trips to emergency stop mid-stream, one that
 goes silent, a Helios pulled out in the middle of a frame — each reported by `send` (exit 1, the
@@ -95,7 +97,8 @@ if len(want) != len(field):
 # in the middle of the last (the DAC is stopped at the end), which is not looked at.
 long_run = os.environ.get("CALIGO_LONG") == "1"
 frames = (3600 if helios else 900) if long_run else 120
-dac, port = start_dac("run", "--points-out", f"{out}/points.txt")
+dac, port = start_dac("run", "--points-out", f"{out}/points.txt", "--composite-out",
+                      f"{out}/beam.exr", "--display", display)
 r, took = send(port, frames, 300)
 dac_summary = json.loads(dac.communicate(timeout=30)[0])
 if r.returncode != 0:
@@ -124,6 +127,20 @@ if sent and sent["frames_executed"] != frames:
 # The run lasted about as long as the DAC's clock says it played.
 if sent and abs(dac_summary["points_played"] / rate - took) > 1.0:
     fails.append(f"{dac_summary['points_played']} points played in {took:.1f} s")
+
+# The emulated DAC's own composite of the last whole field it played (the beam emulator on its
+# points): a spot for each light, their energy the field's.
+field_lx = sum(p["code_energy_lx"] for p in field)
+if not dac_summary.get("composite_field"):
+    fails.append("the DAC composited no whole field")
+elif dac_summary["composite_spots"] != len(want):
+    fails.append(f"{dac_summary['composite_spots']} spots composited, {len(want)} lights")
+elif abs(dac_summary["composite_landed_lx"] / field_lx - 1.0) > 0.02:
+    fails.append(f"the composite holds {dac_summary['composite_landed_lx']:.6g} lx, the field "
+                 f"{field_lx:.6g} lx")
+else:
+    print(f"the DAC's composite: {dac_summary['composite_spots']} spots, "
+          f"{dac_summary['composite_landed_lx']:.6g} lx landed of the field's {field_lx:.6g} lx")
 
 worst = 0.0
 fields = len(points) // per_field

@@ -17,6 +17,7 @@
 
 #include "caligo/calligraphic/dac.hpp"
 #include "caligo/calligraphic/projector.hpp"
+#include "caligo/core/view.hpp"
 #include "caligo/firmware/beam_sequencer.hpp"
 #include "caligo/raster/display.hpp"
 #include "caligo/raster/framebuffer.hpp"
@@ -110,6 +111,31 @@ class BeamEmulator {
   std::optional<ColourSpace> guns_;  // the guns' colour space, when the projector has colour
   int width_, height_;
   std::vector<raster::PointSpreadProfile> spots_;  // by current level
+};
+
+// What a laser DAC drew, for its emulation (`caligo projectord --etherdream/--helios
+// --composite-out`): the points it played, kept for the last two fields of the model's length,
+// and the last whole field (fields counted from the stream's start, as the host streams them)
+// composited by the beam emulator on a black frame of the channel's geometry.
+class DacFieldRecorder {
+ public:
+  DacFieldRecorder(const calligraphic::DacModel& dac,
+                   const calligraphic::CalligraphicProjector& projector, const Channel& channel);
+  // A point played (the DAC's units brought to DacPoint's: dac.hpp).
+  void played(const calligraphic::DacPoint& p);
+  // The stream began again (a prepare): its fields count from here.
+  void restart() { count_ = 0; }
+  [[nodiscard]] bool has_field() const { return count_ >= field_points_; }
+  // The beam of the last whole field played, in cd/m² at the eye (black without it).
+  [[nodiscard]] raster::HdrFrame composite(BeamFieldReport* report = nullptr) const;
+
+ private:
+  calligraphic::DacFieldConverter converter_;
+  BeamEmulator beam_;
+  Channel channel_;
+  std::size_t field_points_;
+  std::vector<calligraphic::DacPoint> ring_;  // two fields
+  std::uint64_t count_ = 0;                   // points played since the stream began
 };
 
 }  // namespace caligo::emulator
