@@ -141,7 +141,8 @@ DacFieldReport DacFieldConverter::convert(std::span<const protocol::WirePoint> f
         code_scale_[w.code >> protocol::kMantissaBits] *
         (1.0 + (w.code & ((1u << protocol::kMantissaBits) - 1u)) * (1.0 / 2048.0));
     const double white = full ? energy : energy / (dark ? 1.0 : share);
-    const double points = white * inv_e1;
+    // (Bounded before it becomes an integer: a light of more than two fields of points is cut.)
+    const double points = std::min(white * inv_e1, 2.0 * static_cast<double>(total) + 2.0);
     auto n = static_cast<std::int64_t>(points);
     n += static_cast<double>(n) < points * (1.0 - 1e-12) ? 1 : 0;  // ceil
     n = std::max(n, min_lit);

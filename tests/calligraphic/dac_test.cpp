@@ -101,6 +101,20 @@ TEST(DacField, LightsPastTheFieldAreCutAndCounted) {
   EXPECT_EQ(out.size(), 10u);
 }
 
+// A light whose energy would take more points than any field has (a dim laser): cut, counted,
+// and no integer overflows on the way (UBSan would say so).
+TEST(DacField, AnEnergyBeyondAnyFieldIsCut) {
+  const CalligraphicProjector projector = default_projector();
+  DacModel m = small_dac();
+  m.peak_illuminance_lx = 1e-12;  // e1 = 1e-13 lx: the brightest code is ~1e16 points
+  const protocol::WirePoint p = lit(100, 100, protocol::kMaxCode);
+  std::vector<DacPoint> out;
+  const DacFieldReport rep = DacFieldConverter(m, projector).convert(std::span(&p, 1), out);
+  EXPECT_EQ(rep.cut, 1u);
+  EXPECT_EQ(rep.lights, 0u);
+  EXPECT_EQ(rep.pad_points, 10u);
+}
+
 // A coloured light on lasers with primaries: the white-equivalent energy E / s runs the drive,
 // and what the red laser alone delivers is the light's energy within the DAC's step.
 TEST(DacField, AColouredLightDeliversItsLuminanceEnergy) {
