@@ -51,6 +51,14 @@ double send_fields(std::span<const std::unique_ptr<FieldLink>> links, const Host
   for (std::size_t c = 0; c < links.size() && c < frame.channels.size(); ++c) {
     FieldLink* link = links[c].get();
     if (link == nullptr) continue;
+    // The others heard first (what they sent read, heartbeats due sent): waiting up to `wait` on
+    // each projector in turn would otherwise leave one unheard for two waits — past its
+    // watchdog's 100 ms when two lists are late, which blanks it, so that its own list is late
+    // next time, and so on (seen in CI under load: a run at 6.7 frames/s until it ended).
+    for (const auto& other : links) {
+      if (other && other.get() != link && !other->failure())
+        other->poll(std::chrono::milliseconds(0));
+    }
     if (link->newest() != 0) link->wait_drawn(link->newest(), std::max(wait, link->drawn_within()));
     link->commit(frame.channels[c].display_list);
     link->poll(std::chrono::milliseconds(0));

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/served_firmware.hpp"
+
 #include "caligo/core/conditions.hpp"
 #include "caligo/core/scene.hpp"
 #include "caligo/core/threshold.hpp"
@@ -27,52 +29,7 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// The firmware behind one end of a link, a field after every batch received (or every ms),
-// until stopped; its state is read after the thread has ended.
-class ServedFirmware {
- public:
-  ServedFirmware(std::unique_ptr<protocol::Transport> end, const firmware::FirmwareConfig& config)
-      : end_(std::move(end)), fw_(config) {
-    thread_ = std::thread([this] {
-      protocol::FrameReader reader;
-      std::vector<std::uint8_t> buf(64 * 1024);
-      std::uint64_t now = 0;
-      try {
-        while (!stop_) {
-          const std::size_t n = end_->receive(buf, 1ms);
-          now += 1000000;
-          reader.feed(std::span(buf.data(), n));
-          std::size_t rejected = reader.rejected();
-          while (auto d = reader.next()) {
-            if (reader.rejected() != rejected) fw_.reject(reader.last_rejection());
-            rejected = reader.rejected();
-            fw_.handle(*d, now);
-          }
-          if (reader.rejected() != rejected) fw_.reject(reader.last_rejection());
-          fw_.vsync(now);
-          if (!fw_.replies().empty()) {
-            end_->send(fw_.replies());
-            fw_.clear_replies();
-          }
-        }
-      } catch (const protocol::TransportError&) {
-        // the host closed its end
-      }
-    });
-  }
-  ~ServedFirmware() { stop(); }
-  const firmware::ProjectorFirmware& stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-    return fw_;
-  }
-
- private:
-  std::unique_ptr<protocol::Transport> end_;
-  firmware::ProjectorFirmware fw_;
-  std::atomic<bool> stop_{false};
-  std::thread thread_;
-};
+using testing_support::ServedFirmware;
 
 // A three-laser calligraphic projector: 635, 532 and 465 nm (their CIE 1931 spectral
 // chromaticities), white D65.
