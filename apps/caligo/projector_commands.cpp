@@ -231,17 +231,10 @@ void serve_helios(const std::string& name, const std::string& device_file,
     std::this_thread::sleep_for(1ms);
     const auto now = Clock::now();
     device->with_dac([&](firmware::HeliosDac& dac) {
-      dac.play(
-          std::chrono::duration<double>(now - last).count(), [&](const protocol::helios::Point& p) {
-            if (!composite.recorder) return;
-            // 12-bit positions to the middle of their 16-bit cell, 8-bit drive to 16.
-            const auto pos = [](std::uint16_t v) {
-              return static_cast<std::int16_t>((v << 4) + 8 - 32768);
-            };
-            const auto drive = [](std::uint8_t v) { return static_cast<std::uint16_t>(v * 257); };
-            composite.recorder->played(
-                {pos(p.x), pos(p.y), drive(p.r), drive(p.g), drive(p.b), drive(p.i)});
-          });
+      dac.play(std::chrono::duration<double>(now - last).count(),
+               [&](const protocol::helios::Point& p) {
+                 if (composite.recorder) composite.recorder->played(host::from_helios(p));
+               });
     });
     last = now;
     if (once && device->device().interface_releases() > 0) break;

@@ -281,6 +281,7 @@ BeamFieldReport BeamEmulator::accumulate_dac(std::span<const calligraphic::DacPo
       continue;
     }
     // The run: the same position and drive.
+    const double point_lx = dac.energy(drive);
     double energy = 0.0;
     std::size_t j = k;
     const auto same_drive = [&](const calligraphic::DacPoint& p) {
@@ -288,7 +289,7 @@ BeamFieldReport BeamEmulator::accumulate_dac(std::span<const calligraphic::DacPo
     };
     while (j < n && field[j].x == field[k].x && field[j].y == field[k].y &&
            same_drive(drive_of(j))) {
-      energy += dac.energy(drive);
+      energy += point_lx;
       ++j;
     }
     const Landing at =

@@ -27,22 +27,28 @@ HeliosLink::HeliosLink(std::unique_ptr<protocol::HeliosUsb> dac,
 
 HeliosLink::~HeliosLink() = default;
 
+hx::Point to_helios(const calligraphic::DacPoint& p) {
+  return {static_cast<std::uint16_t>((p.x + 32768) >> 4),
+          static_cast<std::uint16_t>((p.y + 32768) >> 4),
+          static_cast<std::uint8_t>(p.r >> 8),
+          static_cast<std::uint8_t>(p.g >> 8),
+          static_cast<std::uint8_t>(p.b >> 8),
+          static_cast<std::uint8_t>(p.i >> 8)};
+}
+
+calligraphic::DacPoint from_helios(const hx::Point& p) {
+  const auto pos = [](std::uint16_t v) { return static_cast<std::int16_t>((v << 4) + 8 - 32768); };
+  const auto drive = [](std::uint8_t v) { return static_cast<std::uint16_t>(v * 257); };
+  return {pos(p.x), pos(p.y), drive(p.r), drive(p.g), drive(p.b), drive(p.i)};
+}
+
 void HeliosLink::encode(std::span<const calligraphic::DacPoint> points, std::uint16_t point_rate,
                         std::vector<std::uint8_t>& out) {
   std::vector<hx::Point> pts(points.size());
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    const calligraphic::DacPoint& p = points[k];
-    // Signed 16-bit to the DAC's 12 bits; the drive's top 8 bits (its level: dac.hpp).
-    pts[k] = {static_cast<std::uint16_t>((p.x + 32768) >> 4),
-              static_cast<std::uint16_t>((p.y + 32768) >> 4),
-              static_cast<std::uint8_t>(p.r >> 8),
-              static_cast<std::uint8_t>(p.g >> 8),
-              static_cast<std::uint8_t>(p.b >> 8),
-              static_cast<std::uint8_t>(p.i >> 8)};
-  }
+  for (std::size_t k = 0; k < points.size(); ++k) pts[k] = to_helios(points[k]);
   // The maker's SDK: the DAC's microcontroller does not take transfers of 45 + 64 k points; such
   // a field goes one park point shorter (its last, blanked).
-  if (!pts.empty() && (pts.size() - 45) % 64 == 0 && pts.size() >= 45) pts.pop_back();
+  if (pts.size() >= 45 && (pts.size() - 45) % 64 == 0) pts.pop_back();
   out.clear();
   hx::encode_frame(out, pts, point_rate);
 }

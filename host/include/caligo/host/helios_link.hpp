@@ -31,6 +31,12 @@ struct HeliosCounts {
   double worst_energy_error = 0.0;
 };
 
+// A DAC point in a Helios's units and back (one home for the mapping): the signed 16-bit
+// position to 12 bits, (v + 32768) >> 4, each drive to its top 8 bits (its level: dac.hpp); back,
+// the 12-bit position to the middle of its 16-bit cell and the 8-bit drive times 257.
+protocol::helios::Point to_helios(const calligraphic::DacPoint& p);
+calligraphic::DacPoint from_helios(const protocol::helios::Point& p);
+
 class HeliosLink final : public FieldLink {
  public:
   // LinkError when the model's field has more points than a frame holds (4095) or a point rate
