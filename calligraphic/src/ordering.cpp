@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 
@@ -16,12 +17,13 @@ constexpr double kEpsilon = 1e-15;  // seconds: a move must gain more than round
 // Every array the ordering of a field uses, kept from field to field: a frame loop then touches
 // no fresh memory (page faults on fresh memory cost more than the ordering itself).
 struct BeamOrderer::Scratch {
-  // Nodes: 0 is the park position, 1..n the points.
+  // Nodes: in the input's numbering 0 is the park position and i + 1 point i; order() renumbers
+  // them along its first curve (below).
   std::vector<double> x, y;
-  // Grid.
+  // Grid (the baseline's exact neighbour search).
   std::vector<int> cell_start, cell_count, items, slot, cell_of;
-  // Neighbour lists, nearest first, and their costs; the ids they were found for, and for how
-  // many calls they have served (0: not to be reused).
+  // Neighbour lists, nearest first, and their costs (found when first asked; < 0 not yet); the
+  // ids they were found for, and for how many calls they have served (0: not to be reused).
   std::vector<std::array<int, kNeighbours>> nb;
   std::vector<std::uint32_t> list_ids;
   int lists_age = 0;
@@ -32,7 +34,17 @@ struct BeamOrderer::Scratch {
   // Improver and constructions.
   std::vector<int> queue;
   std::vector<char> flag;
-  std::vector<std::uint64_t> keys;
+  // The two curves: sorted keys (curve position << 32 | node), the radix sort's buffer, each
+  // node's place on the second curve, and the unvisited nodes' links along each curve (the
+  // construction).
+  std::vector<std::uint64_t> keys, keys2, sort_tmp;
+  std::vector<int> rank2, curve_prev, curve_next, curve2_prev, curve2_next;
+  // The numbering along the first curve (found with the lists, kept with them): node k is input
+  // node original[k], input node i is node renumbered[i] — near nodes lie near in every array.
+  // Where the park went.
+  std::vector<int> original, renumbered;
+  std::vector<double> renumbered_x, renumbered_y;
+  int park = 0;
 };
 
 namespace {
@@ -44,30 +56,23 @@ double distance2(const Scratch& s, int a, int b) {
   return dx * dx + dy * dy;
 }
 
-// The slew table as its affine pieces. A concave table (slopes falling, as for a beam that
-// accelerates and then cruises) is the minimum of its pieces: no search, no branch. Any other
-// table is searched.
+// The slew table as its affine pieces, the piece for a distance found without a branch (the
+// count of the pieces' interior ends below it): a search's branches mispredict, and this is the
+// improver's innermost call.
 class SlewCost {
  public:
   SlewCost(const CalligraphicProjector& p, const Scratch& s) : s_(s) {
     for (std::size_t i = 1; i < p.slew.size(); ++i) {
       const auto& [x0, y0] = p.slew[i - 1];
       const auto& [x1, y1] = p.slew[i];
-      ends_.push_back(x1);
+      if (i + 1 < p.slew.size()) interior_ends_.push_back(x1);  // the last slope carries on
       slope_.push_back((y1 - y0) / (x1 - x0));
       base_.push_back(y0 - slope_.back() * x0);
-      if (i > 1 && slope_.back() > slope_[slope_.size() - 2]) concave_ = false;
     }
-    ends_.back() = std::numeric_limits<double>::infinity();  // the last slope carries on
   }
   [[nodiscard]] double of_distance(double d) const {
-    if (concave_) {
-      double v = base_[0] + slope_[0] * d;
-      for (std::size_t i = 1; i < base_.size(); ++i) v = std::min(v, base_[i] + slope_[i] * d);
-      return v;
-    }
     std::size_t i = 0;
-    while (d > ends_[i]) ++i;
+    for (const double end : interior_ends_) i += d > end ? 1 : 0;
     return base_[i] + slope_[i] * d;
   }
   [[nodiscard]] double operator()(int a, int b) const {
@@ -76,8 +81,7 @@ class SlewCost {
 
  private:
   const Scratch& s_;
-  std::vector<double> ends_, base_, slope_;
-  bool concave_ = true;
+  std::vector<double> interior_ends_, base_, slope_;
 };
 
 // A uniform grid over the nodes' bounding box, about two nodes a cell, in the scratch arrays.
@@ -194,6 +198,208 @@ void neighbour_lists(Scratch& s, const Grid& grid, int k) {
   }
 }
 
+// Position along a Hilbert curve over a 2^16 × 2^16 grid of the unit square, two levels of the
+// curve a table lookup. One level (the classic quadrant recursion): the quadrant's bits (rx, ry)
+// give the digit (3 rx) xor ry, and the quadrants with ry = 0 turn the rest of the square — a
+// swap of x and y, after a complement of both when rx = 1. A state of two bits (swapped,
+// complemented) carries the turns down, so the digit is a lookup of (state, x bits, y bits).
+struct HilbertTable {
+  // [state][x bits (2)][y bits (2)] → 4 digit bits | next state << 4.
+  std::array<std::uint8_t, 64> step{};
+  constexpr HilbertTable() {
+    const auto one_level = [](int state, int bx, int by, int& digit) {
+      int rx = (state & 1) ? by : bx, ry = (state & 1) ? bx : by;
+      if (state & 2) rx ^= 1, ry ^= 1;
+      digit = (3 * rx) ^ ry;
+      if (ry == 0) state ^= (rx == 1 ? 3 : 1);
+      return state;
+    };
+    for (int state = 0; state < 4; ++state) {
+      for (int x = 0; x < 4; ++x) {
+        for (int y = 0; y < 4; ++y) {
+          int high = 0, low = 0;
+          const int mid = one_level(state, x >> 1, y >> 1, high);
+          const int next = one_level(mid, x & 1, y & 1, low);
+          step[(state << 4) | (x << 2) | y] =
+              static_cast<std::uint8_t>((high << 2) | low | next << 4);
+        }
+      }
+    }
+  }
+};
+constexpr HilbertTable kHilbert;
+
+std::uint32_t hilbert_index(double u, double v) {
+  constexpr double kTop = 65535.0;
+  const auto hx = static_cast<std::uint32_t>(std::clamp(u, 0.0, 1.0) * kTop);
+  const auto hy = static_cast<std::uint32_t>(std::clamp(v, 0.0, 1.0) * kTop);
+  std::uint32_t d = 0, state = 0;
+  for (int shift = 14; shift >= 0; shift -= 2) {
+    const std::uint8_t e =
+        kHilbert.step[(state << 4) | (((hx >> shift) & 3u) << 2) | ((hy >> shift) & 3u)];
+    d = (d << 4) | (e & 15u);
+    state = e >> 4;
+  }
+  return d;
+}
+
+// Sorts keys by their upper 32 bits, stably (four passes of a byte), through tmp.
+void radix_sort_upper(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& tmp) {
+  tmp.resize(keys.size());
+  for (int shift = 32; shift < 64; shift += 8) {
+    std::array<std::size_t, 257> start{};
+    for (const std::uint64_t k : keys) ++start[((k >> shift) & 255u) + 1];
+    for (std::size_t b = 0; b < 256; ++b) start[b + 1] += start[b];
+    for (const std::uint64_t k : keys) tmp[start[(k >> shift) & 255u]++] = k;
+    keys.swap(tmp);
+  }
+}
+
+int node_of(std::uint64_t key) {
+  return static_cast<int>(key & 0xffffffffu);
+}
+
+// Every node along two Hilbert curves over the nodes' bounding square — the first on the square
+// itself, the second on a square twice the size shifted by (0.3, 0.35) of it, so that its
+// quadrant boundaries fall where the first's do not — then the nodes renumbered along the
+// first (s.original), and `keys2` the second's order as curve position << 32 | renumbered node.
+// Ties go by node.
+void curve_orders(Scratch& s) {
+  const int n = static_cast<int>(s.x.size());
+  const auto [xmin, xmax] = std::minmax_element(s.x.begin(), s.x.end());
+  const auto [ymin, ymax] = std::minmax_element(s.y.begin(), s.y.end());
+  const double x0 = *xmin, y0 = *ymin;
+  const double side = std::max({*xmax - x0, *ymax - y0, 1e-300});
+  s.keys.resize(n);
+  s.keys2.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double u = (s.x[i] - x0) / side, v = (s.y[i] - y0) / side;
+    const auto index = static_cast<std::uint64_t>(static_cast<std::uint32_t>(i));
+    s.keys[i] = static_cast<std::uint64_t>(hilbert_index(u, v)) << 32 | index;
+    s.keys2[i] =
+        static_cast<std::uint64_t>(hilbert_index(0.5 * u + 0.3, 0.5 * v + 0.35)) << 32 | index;
+  }
+  radix_sort_upper(s.keys, s.sort_tmp);
+  radix_sort_upper(s.keys2, s.sort_tmp);
+  s.original.resize(n);
+  s.renumbered.resize(n);
+  for (int k = 0; k < n; ++k) {
+    s.original[k] = node_of(s.keys[k]);
+    s.renumbered[s.original[k]] = k;
+  }
+  for (std::uint64_t& key : s.keys2) {
+    key = (key & ~std::uint64_t{0xffffffffu}) |
+          static_cast<std::uint32_t>(s.renumbered[node_of(key)]);
+  }
+}
+
+// The points into s.x, s.y in the numbering s.original gives.
+void renumber_points(Scratch& s) {
+  const int n = static_cast<int>(s.x.size());
+  s.renumbered_x.resize(n);
+  s.renumbered_y.resize(n);
+  for (int k = 0; k < n; ++k) {
+    s.renumbered_x[k] = s.x[s.original[k]];
+    s.renumbered_y[k] = s.y[s.original[k]];
+  }
+  s.x.swap(s.renumbered_x);
+  s.y.swap(s.renumbered_y);
+  s.park = s.renumbered[0];
+}
+
+// A candidate neighbour as one integer: (squared distance, as a float's bits) << 32 | node, so
+// that comparing two compares distances, then nodes (a non-negative float's bits order as its
+// value). All ones: none.
+constexpr std::uint64_t kNoCandidate = ~std::uint64_t{0};
+std::uint64_t candidate_key(double d2, int node) {
+  const auto f = static_cast<float>(d2);
+  std::uint32_t bits = 0;
+  std::memcpy(&bits, &f, sizeof bits);
+  return static_cast<std::uint64_t>(bits) << 32 | static_cast<std::uint32_t>(node);
+}
+
+[[gnu::always_inline]] inline void compare_exchange(std::uint64_t& a, std::uint64_t& b) {
+  const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
+  a = lo, b = hi;
+}
+
+// Sorting networks, not branches: which of two candidates is nearer is a coin toss, and the
+// mispredicted branches of an insertion into the eight cost more than the networks (2000
+// random points' lists: 355 µs inserting, 272 µs through the networks, this machine).
+// Batcher's odd-even merge sort of 8 (19 exchanges).
+[[gnu::always_inline]] inline void sort8(std::array<std::uint64_t, 8>& v) {
+  compare_exchange(v[0], v[1]), compare_exchange(v[2], v[3]);
+  compare_exchange(v[4], v[5]), compare_exchange(v[6], v[7]);
+  compare_exchange(v[0], v[2]), compare_exchange(v[1], v[3]);
+  compare_exchange(v[4], v[6]), compare_exchange(v[5], v[7]);
+  compare_exchange(v[1], v[2]), compare_exchange(v[5], v[6]);
+  compare_exchange(v[0], v[4]), compare_exchange(v[1], v[5]);
+  compare_exchange(v[2], v[6]), compare_exchange(v[3], v[7]);
+  compare_exchange(v[2], v[4]), compare_exchange(v[3], v[5]);
+  compare_exchange(v[1], v[2]), compare_exchange(v[3], v[4]), compare_exchange(v[5], v[6]);
+}
+// The 8 least of two sorted eights, sorted: b reversed against a gives a bitonic eight of them,
+// which a bitonic merger sorts (12 exchanges).
+[[gnu::always_inline]] inline void merge8(std::array<std::uint64_t, 8>& a,
+                                          const std::array<std::uint64_t, 8>& b) {
+  for (int q = 0; q < 8; ++q) a[q] = std::min(a[q], b[7 - q]);
+  compare_exchange(a[0], a[4]), compare_exchange(a[1], a[5]);
+  compare_exchange(a[2], a[6]), compare_exchange(a[3], a[7]);
+  compare_exchange(a[0], a[2]), compare_exchange(a[1], a[3]);
+  compare_exchange(a[4], a[6]), compare_exchange(a[5], a[7]);
+  compare_exchange(a[0], a[1]), compare_exchange(a[2], a[3]);
+  compare_exchange(a[4], a[5]), compare_exchange(a[6], a[7]);
+}
+
+// Neighbour lists from the curve orders (after curve_orders): each node's 8 nearest among the
+// kCurveWindow nodes either side of it along each curve. Not the exact 8 nearest — a curve keeps
+// most near points near in its order, and the second curve mends the first's seams — but the
+// improver needs candidates, not a proof, and a window is found without searching the plane:
+// cheap, and as good in a clustered field (a runway in perspective) as in a uniform one.
+constexpr int kCurveWindow = 4;
+static_assert(2 * kCurveWindow == kNeighbours, "each curve's window fills one sorted eight");
+void curve_neighbour_lists(Scratch& s) {
+  const int n = static_cast<int>(s.x.size());
+  s.nb.resize(n);
+  s.rank2.resize(n);
+  for (int r = 0; r < n; ++r) s.rank2[node_of(s.keys2[r])] = r;
+  for (int i = 0; i < n; ++i) {  // node i is the i-th along the first curve
+    const double xi = s.x[i], yi = s.y[i];
+    const auto candidate = [&](int j) {
+      const double dx = xi - s.x[j], dy = yi - s.y[j];
+      return candidate_key(dx * dx + dy * dy, j);
+    };
+    std::array<std::uint64_t, 8> first, second;
+    first.fill(kNoCandidate);
+    second.fill(kNoCandidate);
+    for (int w = 1, m = 0; w <= kCurveWindow; ++w) {
+      for (const int q : {i - w, i + w}) {
+        if (q >= 0 && q < n) first[m] = candidate(q);
+        ++m;
+      }
+    }
+    const int r2 = s.rank2[i];
+    for (int w = 1, m = 0; w <= kCurveWindow; ++w) {
+      for (const int q : {r2 - w, r2 + w}) {
+        if (q >= 0 && q < n) {
+          // A node in the first curve's window too (its number is its place on the first
+          // curve) is offered once.
+          const int j = node_of(s.keys2[q]);
+          const bool seen = static_cast<unsigned>(j - i + kCurveWindow) <= 2u * kCurveWindow;
+          second[m] = candidate(j) | -static_cast<std::uint64_t>(seen);
+        }
+        ++m;
+      }
+    }
+    sort8(first);
+    sort8(second);
+    merge8(first, second);
+    for (int q = 0; q < kNeighbours; ++q) {
+      s.nb[i][q] = first[q] == kNoCandidate ? -1 : node_of(first[q]);
+    }
+  }
+}
+
 // The tour as an array with each node's position, and the cost of the edge leaving each
 // position (kept through reversals, so the improver reads tour edges instead of recomputing them).
 class Tour {
@@ -274,13 +480,7 @@ class Improver {
     s.queue.clear();
     for (int p = 0; p < n; ++p) s.queue.push_back(tour.node_at(p));
     s.flag.assign(n, 1);
-    s.nb_cost.resize(n);
-    for (int a = 0; a < n; ++a) {
-      for (int m = 0; m < kNeighbours; ++m) {
-        const int c = s.nb[a][m];
-        s.nb_cost[a][m] = c < 0 ? 0.0 : cost(a, c);
-      }
-    }
+    s.nb_cost.assign(n, kNotYet);
   }
 
   int run() {
@@ -302,6 +502,19 @@ class Improver {
   }
 
  private:
+  // The cost of the move from a to its m-th neighbour, found when first asked: most of the
+  // lists' far ends are never looked at (the scans stop at the first too dear).
+  static constexpr std::array<double, kNeighbours> kNotYet = [] {
+    std::array<double, kNeighbours> a{};
+    a.fill(-1.0);
+    return a;
+  }();
+  double neighbour_cost(int a, int m) {
+    double& c = s_.nb_cost[a][m];
+    if (c < 0.0) c = cost_(a, s_.nb[a][m]);
+    return c;
+  }
+
   void push(int a) {
     if (!s_.flag[a]) s_.flag[a] = 1, s_.queue.push_back(a);
   }
@@ -313,7 +526,7 @@ class Improver {
       for (int m = 0; m < kNeighbours; ++m) {
         const int c = s_.nb[a][m];
         if (c < 0) break;
-        const double ac = s_.nb_cost[a][m];
+        const double ac = neighbour_cost(a, m);
         if (ac >= ab) break;
         const int d = dir == 0 ? t_.succ(c) : t_.pred(c);
         if (c == b || d == a) continue;
@@ -321,6 +534,7 @@ class Improver {
         const double delta = ac + cost_(b, d) - ab - cd;
         if (delta < -kEpsilon) {
           t_.move2(a, b, c, d);
+
           push(a), push(b), push(c), push(d);
           return true;
         }
@@ -345,17 +559,20 @@ class Improver {
         for (int m = 0; m < kNeighbours; ++m) {
           const int c = s_.nb[anchor][m];
           if (c < 0) break;
-          if (s_.nb_cost[anchor][m] >= removal) break;
+          const double near = neighbour_cost(anchor, m);
+          if (near >= removal) break;
           if (t_.within(s1, len, c)) continue;
           for (int side = 0; side < 2; ++side) {
             const int u = side == 0 ? c : t_.pred(c);
             const int v = side == 0 ? t_.succ(c) : c;
             if (t_.within(s1, len, u) || t_.within(s1, len, v)) continue;  // the removal spot
-            const double uv = t_.succ_cost(u);
-            const double forward = cost_(u, s1) + cost_(s2, v) - uv;   // u s1..s2 v
-            const double reversed = cost_(u, s2) + cost_(s1, v) - uv;  // u s2..s1 v
-            if (std::min(forward, reversed) < removal - kEpsilon) {
-              move_segment(p, s1, s2, nx, u, v, forward < reversed);
+            // The anchor next to c: u anchor..other v (side 0) or u other..anchor v (side 1).
+            const int other = anchor == s1 ? s2 : s1;
+            const double added =
+                near + (side == 0 ? cost_(other, v) : cost_(u, other)) - t_.succ_cost(u);
+            if (added < removal - kEpsilon) {
+              // u s1..s2 v keeps the segment's direction: s1 next to u.
+              move_segment(p, s1, s2, nx, u, v, (side == 0) == (anchor == s1));
               push(p), push(nx), push(s1), push(s2), push(u), push(v);
               return true;
             }
@@ -379,14 +596,19 @@ class Improver {
   const SlewCost& cost_;
 };
 
-// The tour from the park node, as indices into the points, its cost summed afresh.
-OrderingResult result_of(const Tour& t, const SlewCost& cost, int moves) {
+// The tour from the park, as indices into the points, its cost summed afresh. `original`: each
+// node's number in the input (empty: the same).
+OrderingResult result_of(const Tour& t, const SlewCost& cost, int moves, int park,
+                         std::span<const int> original) {
   OrderingResult r;
   r.order.reserve(t.size() - 1);
-  int p = t.position(0);
+  int p = t.position(park);
   for (int k = 0; k < t.size(); ++k, p = t.next_pos(p)) {
     r.slew_s += cost(t.node_at(p), t.node_at(t.next_pos(p)));
-    if (t.node_at(p) != 0) r.order.push_back(static_cast<std::uint32_t>(t.node_at(p) - 1));
+    if (t.node_at(p) != park) {
+      const int node = original.empty() ? t.node_at(p) : original[t.node_at(p)];
+      r.order.push_back(static_cast<std::uint32_t>(node - 1));
+    }
   }
   r.improving_moves = moves;
   return r;
@@ -429,37 +651,57 @@ void nearest_neighbour_tour(Scratch& s, Grid& grid) {
   }
 }
 
-// Position along a Hilbert curve over a 2^16 × 2^16 grid of the deflection square.
-std::uint64_t hilbert_index(double x, double y) {
-  constexpr std::uint32_t kSide = 1u << 16;
-  const auto cell = [](double v) {
-    return static_cast<std::uint32_t>(std::clamp((v + 1.0) / 2.0, 0.0, 1.0) * (kSide - 1));
-  };
-  std::uint32_t hx = cell(x), hy = cell(y);
-  std::uint64_t d = 0;
-  for (std::uint32_t q = kSide / 2; q > 0; q /= 2) {
-    const std::uint32_t rx = (hx & q) ? 1 : 0, ry = (hy & q) ? 1 : 0;
-    d += static_cast<std::uint64_t>(q) * q * ((3 * rx) ^ ry);
-    if (ry == 0) {  // rotate the quadrant
-      if (rx == 1) hx = kSide - 1 - hx, hy = kSide - 1 - hy;
-      std::swap(hx, hy);
-    }
-  }
-  return d;
-}
-
-// The construction the improver starts from, into s.at: the park node, then the points along a
-// Hilbert curve — about as good a start for 2-opt and Or-opt as nearest neighbour, for one sort.
-// Keys: the curve position (32 bits) above the node index (up to 2^32 nodes), so ties go by index.
-void space_filling_tour(Scratch& s) {
+// Nearest neighbour over the lists into s.at (the nodes renumbered along the first curve),
+// from the park: the nearest unvisited node of the current one's list; when the whole list has
+// been visited, the nearest of the unvisited nodes just before and just after it along either
+// curve. The unvisited nodes are a linked list in each curve's order; the current node, taken
+// out last, still links to the unvisited ones either side of it, so that step costs nothing —
+// where the plain nearest neighbour searches the plane (most of its time on clustered fields).
+void nearest_neighbour_curve_tour(Scratch& s) {
   const int n = static_cast<int>(s.x.size());
-  s.keys.resize(n - 1);
-  for (int i = 1; i < n; ++i) {
-    s.keys[i - 1] = (hilbert_index(s.x[i], s.y[i]) << 32) | static_cast<std::uint32_t>(i);
+  s.curve_prev.resize(n);
+  s.curve_next.resize(n);
+  s.curve2_prev.resize(n);
+  s.curve2_next.resize(n);
+  for (int k = 0; k < n; ++k) {
+    s.curve_prev[k] = k - 1;
+    s.curve_next[k] = k + 1 < n ? k + 1 : -1;
+    const int r = s.rank2[k];
+    s.curve2_prev[k] = r > 0 ? node_of(s.keys2[r - 1]) : -1;
+    s.curve2_next[k] = r + 1 < n ? node_of(s.keys2[r + 1]) : -1;
   }
-  std::sort(s.keys.begin(), s.keys.end());
-  s.at.assign(1, 0);
-  for (std::uint64_t k : s.keys) s.at.push_back(static_cast<int>(k & 0xffffffffu));
+  s.flag.assign(n, 0);
+  s.at.clear();
+  const auto visit = [&](int a) {
+    int p = s.curve_prev[a], q = s.curve_next[a];
+    if (p >= 0) s.curve_next[p] = q;
+    if (q >= 0) s.curve_prev[q] = p;
+    p = s.curve2_prev[a], q = s.curve2_next[a];
+    if (p >= 0) s.curve2_next[p] = q;
+    if (q >= 0) s.curve2_prev[q] = p;
+    s.flag[a] = 1;
+    s.at.push_back(a);
+  };
+  int at = s.park;
+  visit(at);
+  for (int step = 1; step < n; ++step) {
+    int best = -1;
+    for (const int c : s.nb[at]) {  // nearest first
+      if (c >= 0 && !s.flag[c]) {
+        best = c;
+        break;
+      }
+    }
+    if (best < 0) {
+      double best_d = std::numeric_limits<double>::infinity();
+      for (const int c :
+           {s.curve_prev[at], s.curve_next[at], s.curve2_prev[at], s.curve2_next[at]}) {
+        if (c >= 0 && distance2(s, at, c) < best_d) best_d = distance2(s, at, c), best = c;
+      }
+    }
+    visit(best);
+    at = best;
+  }
 }
 
 void load_points(Scratch& s, std::span<const Deflection> points) {
@@ -503,13 +745,14 @@ OrderingResult BeamOrderer::nearest_neighbour(std::span<const Deflection> points
   const int n = static_cast<int>(s.x.size());
   Grid grid(s);
   neighbour_lists(s, grid, std::min(kNeighbours, n - 1));
+  s.lists_age = 0;  // the lists are in this call's numbering now
   if (n > 1) {
     nearest_neighbour_tour(s, grid);
   } else {
     s.at.assign(1, 0);
   }
   const Tour t(s, cost);
-  return result_of(t, cost, 0);
+  return result_of(t, cost, 0, 0, {});
 }
 
 OrderingResult BeamOrderer::order(std::span<const Deflection> points,
@@ -519,43 +762,53 @@ OrderingResult BeamOrderer::order(std::span<const Deflection> points,
   load_points(s, points);
   const SlewCost cost(projector_, s);
   const int n = static_cast<int>(s.x.size());
-  if (seed.empty()) {
-    space_filling_tour(s);
-  } else {
+  if (!ids.empty() && ids.size() != points.size()) {
+    throw std::invalid_argument("beam ordering: one id per point");
+  }
+  if (!seed.empty()) {
     if (seed.size() != points.size()) {
       throw std::invalid_argument("beam ordering: the seed must order every point once");
     }
     s.flag.assign(n, 0);
-    s.at.assign(1, 0);
-    for (std::uint32_t i : seed) {
+    for (const std::uint32_t i : seed) {
       if (i >= points.size() || s.flag[i + 1]) {
         throw std::invalid_argument("beam ordering: the seed must order every point once");
       }
       s.flag[i + 1] = 1;
-      s.at.push_back(static_cast<int>(i) + 1);
     }
+  }
+  // The lists (and the numbering they are in) are kept while a seeded frame loop sends the same
+  // lights; otherwise both are found afresh.
+  const bool keep_lists = !seed.empty() && n >= 5 && !ids.empty() && s.lists_age > 0 &&
+                          s.lists_age < kNeighbourListFields &&
+                          std::equal(ids.begin(), ids.end(), s.list_ids.begin(), s.list_ids.end());
+  if (!keep_lists) curve_orders(s);
+  renumber_points(s);
+  if (keep_lists) {
+    ++s.lists_age;
+  } else if (n >= 5) {
+    curve_neighbour_lists(s);
+    s.list_ids.assign(ids.begin(), ids.end());
+    s.lists_age = ids.empty() ? 0 : 1;
+  } else {
+    s.lists_age = 0;
+  }
+  if (!seed.empty()) {
+    s.at.assign(1, s.park);
+    for (const std::uint32_t i : seed) s.at.push_back(s.renumbered[i + 1]);
+  } else if (n >= 5) {
+    nearest_neighbour_curve_tour(s);
+  } else {
+    s.at.resize(n);  // along the curve
+    for (int k = 0; k < n; ++k) s.at[k] = k;
   }
   Tour t(s, cost);
   int moves = 0;
-  if (!ids.empty() && ids.size() != points.size()) {
-    throw std::invalid_argument("beam ordering: one id per point");
-  }
   if (n >= 5) {
-    const bool same_lights =
-        !ids.empty() && s.lists_age > 0 && s.lists_age < kNeighbourListFields &&
-        std::equal(ids.begin(), ids.end(), s.list_ids.begin(), s.list_ids.end());
-    if (same_lights) {
-      ++s.lists_age;
-    } else {
-      const Grid grid(s);
-      neighbour_lists(s, grid, std::min(kNeighbours, n - 1));
-      s.list_ids.assign(ids.begin(), ids.end());
-      s.lists_age = ids.empty() ? 0 : 1;
-    }
     Improver improver(s, t, cost);
     moves = improver.run();
   }
-  return result_of(t, cost, moves);
+  return result_of(t, cost, moves, s.park, s.original);
 }
 
 }  // namespace caligo::calligraphic

@@ -1,6 +1,8 @@
 #include "caligo/calligraphic/ordering.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -94,6 +96,115 @@ TEST(BeamOrdering, FrameLoopKeepsItsNeighbourLists) {
   std::vector<std::uint32_t> fewer_ids(ids.begin(), ids.begin() + 500);
   EXPECT_TRUE(is_permutation_of(orderer.order(fewer, {}, fewer_ids).order, fewer.size()));
   EXPECT_THROW((void)orderer.order(fewer, {}, ids), std::invalid_argument);
+}
+
+// Fields where the order matters: a runway in perspective — edge rows 60 m apart and a
+// centreline, `rows` lights each, `step_m` apart from `first_m` ahead, converging on the horizon
+// (spacing shrinking as 1/distance), and `bars` crossbars of 17 approach lights from 40 m ahead,
+// seen from `eye_m` up with a half field of view `fov_deg`, the runway `x0` right of centre.
+std::vector<Deflection> perspective_runway(double eye_m, double fov_deg, double first_m,
+                                           double step_m, int bars, double x0) {
+  std::vector<Deflection> p;
+  const double t = std::tan(fov_deg * 3.14159265358979323846 / 180.0);
+  const auto at = [&](double lateral_m, double ahead_m) {
+    p.push_back({lateral_m / ahead_m / t + x0, 0.25 - eye_m / ahead_m / t});
+  };
+  for (int k = 0; k < 250; ++k) {
+    const double ahead = first_m + step_m * k;
+    at(-30.0, ahead), at(30.0, ahead), at(0.0, ahead + step_m / 2.0);
+  }
+  for (int bar = 0; bar < bars; ++bar) {
+    for (int c = -8; c <= 8; ++c) at(1.5 * c, 40.0 + 5.5 * bar);
+  }
+  return p;
+}
+
+// On approach (eye 20 m up, the threshold 300 m ahead): nearest neighbour's greed strands lights
+// across the rows, and the orderer from scratch must gain at least 3 % over it (it gains 4.0 %;
+// the orderer before the curve lists, 4.3 %).
+TEST(BeamOrdering, GainsOverNearestNeighbourOnARunway) {
+  const CalligraphicProjector proj = default_projector();
+  const BeamOrderer orderer(proj);
+  const std::vector<Deflection> pts = perspective_runway(20.0, 20.0, 300.0, 30.0, 10, 0.3);
+  const OrderingResult ours = orderer.order(pts);
+  ASSERT_TRUE(is_permutation_of(ours.order, pts.size()));
+  EXPECT_NEAR(orderer.tour_slew_s(pts, ours.order), ours.slew_s, 1e-12);
+  const OrderingResult nn = orderer.nearest_neighbour(pts);
+  EXPECT_LE(ours.slew_s, 0.97 * nn.slew_s) << "ours " << ours.slew_s << " nn " << nn.slew_s;
+}
+
+// The gain over nearest neighbour on several fields (docs/calligraphic.md's table), printed;
+// never a loss.
+TEST(BeamOrdering, NeverWorseThanNearestNeighbour) {
+  const CalligraphicProjector proj = default_projector();
+  const BeamOrderer orderer(proj);
+  const auto two_runways = [] {
+    std::vector<Deflection> p = perspective_runway(8.0, 25.0, 150.0, 12.0, 20, -0.4);
+    const std::vector<Deflection> q = perspective_runway(8.0, 25.0, 150.0, 12.0, 0, 0.5);
+    p.insert(p.end(), q.begin(), q.end());
+    return p;
+  };
+  const std::vector<std::pair<const char*, std::vector<Deflection>>> fields{
+      {"uniform random, seed 11", random_points(2000, 11)},
+      {"uniform random, seed 12", random_points(2000, 12)},
+      {"uniform random, seed 13", random_points(2000, 13)},
+      {"runway, eye 20 m, threshold 300 m", perspective_runway(20.0, 20.0, 300.0, 30.0, 10, 0.3)},
+      {"runway, eye 3 m, lights 60 m apart", perspective_runway(3.0, 30.0, 60.0, 60.0, 30, 0.0)},
+      {"runway, eye 5 m, threshold 20 m", perspective_runway(5.0, 30.0, 20.0, 10.0, 40, 0.0)},
+      {"runway, eye 8 m, threshold 150 m", perspective_runway(8.0, 25.0, 150.0, 12.0, 20, 0.0)},
+      {"two runways side by side", two_runways()},
+  };
+  for (const auto& [name, pts] : fields) {
+    const double ours = orderer.order(pts).slew_s, nn = orderer.nearest_neighbour(pts).slew_s;
+    EXPECT_LT(ours, nn) << name;
+    std::printf("%-36s %4zu points: nearest neighbour %.4f ms, ordered %.4f ms (%.1f %% less)\n",
+                name, pts.size(), nn * 1e3, ours * 1e3, 100.0 * (1.0 - ours / nn));
+  }
+}
+
+// Lights in two tight clusters far apart (two runways' approach lights): the tour crosses
+// between them once each way, so its slew is the four long moves (park → A → B → park, give or
+// take a cluster's width) and the short hops inside.
+TEST(BeamOrdering, ClustersAreVisitedWhole) {
+  const CalligraphicProjector proj = default_projector();
+  const BeamOrderer orderer(proj);
+  std::vector<Deflection> pts = random_points(600, 8);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const double cx = i % 2 == 0 ? -0.8 : 0.8;  // interleaved: input order helps nobody
+    pts[i] = {cx + 0.01 * pts[i].x, 0.6 + 0.01 * pts[i].y};
+  }
+  const OrderingResult r = orderer.order(pts);
+  ASSERT_TRUE(is_permutation_of(r.order, pts.size()));
+  int crossings = 0;
+  for (std::size_t k = 1; k < r.order.size(); ++k) {
+    crossings += (pts[r.order[k]].x < 0.0) != (pts[r.order[k - 1]].x < 0.0) ? 1 : 0;
+  }
+  EXPECT_EQ(crossings, 1);
+}
+
+// Every light at one place: any order is best, and the tour is park → there → park.
+TEST(BeamOrdering, CoincidentLights) {
+  const CalligraphicProjector proj = default_projector();
+  const BeamOrderer orderer(proj);
+  const std::vector<Deflection> pts(300, Deflection{0.3, -0.4});
+  const OrderingResult r = orderer.order(pts);
+  ASSERT_TRUE(is_permutation_of(r.order, pts.size()));
+  EXPECT_NEAR(r.slew_s, 2.0 * proj.slew_time(0.5), 1e-15);
+}
+
+// The baseline's own neighbour lists (nearest_neighbour) must not be taken for the frame loop's
+// kept ones: the next seeded field finds its lists afresh and stays as good.
+TEST(BeamOrdering, BaselineCallLeavesTheFrameLoopsListsAlone) {
+  const CalligraphicProjector proj = default_projector();
+  const BeamOrderer orderer(proj);
+  const std::vector<Deflection> pts = random_points(1000, 4);
+  std::vector<std::uint32_t> ids(pts.size());
+  std::iota(ids.begin(), ids.end(), 0u);
+  const OrderingResult first = orderer.order(pts, {}, ids);
+  const OrderingResult nn = orderer.nearest_neighbour(pts);
+  // Seeded by the baseline's order, which the improver must bring down to the first's.
+  const OrderingResult next = orderer.order(pts, nn.order, ids);
+  EXPECT_LE(next.slew_s, 1.01 * first.slew_s) << "nearest neighbour " << nn.slew_s;
 }
 
 TEST(BeamOrdering, SmallFieldsAndBadSeeds) {

@@ -2,11 +2,13 @@
 //
 // The tour starts and ends at the park position (deflection 0, 0), where the beam waits between
 // fields. Cost of a move: the projector's slew time for its deflection distance (settle and dwell
-// are the same whatever the order). Construction: the points along a Hilbert curve (one sort;
-// as good a start for the improver as nearest neighbour, which stays as the baseline). Local
-// improvement: 2-opt and Or-opt (segments of 1 to 3 points, either way round) over each point's
-// 8 nearest neighbours, with don't-look bits, to convergence. A previous field's order can seed
-// the improver instead, which then has little left to do when the lights have moved a little.
+// are the same whatever the order). Neighbour lists: each point's 8 nearest among its neighbours
+// along two shifted Hilbert curves (no search of the plane: as cheap on a clustered runway as on
+// uniform points). Construction: nearest neighbour over the lists (the plain one, with an exact
+// neighbour search, stays as the baseline). Local improvement: 2-opt and Or-opt (segments of 1
+// to 3 points, either way round) over the lists, with don't-look bits, to convergence. A previous
+// field's order can seed the improver instead, which then has little left to do when the lights
+// have moved a little. docs/calligraphic.md has the figures.
 //
 // An orderer keeps its working arrays from field to field (a frame loop then allocates nothing
 // once they have grown): use one orderer per thread.
