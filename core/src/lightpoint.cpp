@@ -69,6 +69,18 @@ double BeamPattern::fraction_at_angles(double horizontal_deg, double vertical_de
   return fraction(std::cos(v) * std::cos(h), std::cos(v) * std::sin(h), std::sin(v));
 }
 
+void ElevationSector::validate() const {
+  require(std::isfinite(elevation_deg) && elevation_deg >= -10.0 && elevation_deg <= 45.0,
+          "sector: elevation must lie in -10..45 degrees");
+}
+
+bool ElevationSector::shines_toward(double horizontal, double up) const {
+  // up / horizontal >= tan(elevation), multiplied through by horizontal >= 0 (straight up is
+  // above every angle).
+  const bool at_or_above = up >= std::tan(elevation_deg * kDeg) * horizontal;
+  return at_or_above == above;
+}
+
 void FlashSequence::validate() const {
   require(std::isfinite(period_s) && period_s > 0.0 && period_s <= 3600.0,
           "flash: period must lie in (0, 3600] s");
@@ -159,6 +171,7 @@ void LightDefinition::validate() const {
   try {
     beam.validate();
     if (flash) flash->validate();
+    if (sector) sector->validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(who + e.what());
   }

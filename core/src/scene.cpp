@@ -288,10 +288,26 @@ void add_approach(EndBuilder& b, ApproachSystem system) {
   }
 }
 
+// A two-colour approach-slope unit (PAPI, VASI) as two lights at one place: white at and above
+// its transition angle, red below it at kRedSectorShare of the white's intensity [C] (a red
+// filter in front of the same lamp passes some 15–20 % of its white light).
+constexpr double kRedSectorShare = 0.15;
+void add_two_colour_unit(EndBuilder& b, const std::string& name, double cd, BeamPattern beam,
+                         int significance, double transition_deg, LightKind kind, double x,
+                         double y, double up) {
+  LightDefinition white = def(name, cd, 0.2, SignalColour::white, beam, significance, kEdgeGroup);
+  white.sector = ElevationSector{transition_deg, true};
+  LightDefinition red = def(name + " red sector", cd * kRedSectorShare, 0.2, SignalColour::red,
+                            beam, significance, kEdgeGroup);
+  red.sector = ElevationSector{transition_deg, false};
+  b.light(define(b.scene, std::move(white)), kind, x, y, up);
+  b.light(define(b.scene, std::move(red)), kind, x, y, up);
+}
+
 // PAPI: four units 9 m apart across a bar at x, `inner_y` the unit nearest the runway and `out`
 // (+1 left, -1 right) the way out from it; transition angles 30' and 10' either side of the
 // glide path, the highest nearest the runway (FAA AC 150/5340-30: 3°30', 3°10', 2°50', 2°30'
-// about 3°). The red sector below each unit's transition is not drawn apart (white throughout).
+// about 3°): on the path the two inner units show red and the two outer white.
 void add_papi_units(EndBuilder& b, double x, double inner_y, double out, double glide_path_deg) {
   const double offsets[4] = {0.5, 10.0 / 60.0, -10.0 / 60.0, -0.5};
   for (int k = 0; k < 4; ++k) {
@@ -304,9 +320,8 @@ void add_papi_units(EndBuilder& b, double x, double inner_y, double out, double 
       std::snprintf(name, sizeof name, " (%.2f deg path)", glide_path_deg);
       full += name;
     }
-    const std::uint32_t unit = define(
-        b.scene, def(full, 15000, 0.2, SignalColour::white, papi_beam(transition), 9, kEdgeGroup));
-    b.light(unit, LightKind::papi, x, inner_y + out * 9.0 * k, 0.5);
+    add_two_colour_unit(b, full, 15000, papi_beam(transition), 9, transition, LightKind::papi, x,
+                        inner_y + out * 9.0 * k, 0.5);
   }
 }
 
@@ -541,14 +556,16 @@ void add_lighting_object(Scene& scene, const LightingObject& o) {
     case LightingObject::Type::vasi: {
       // Two bars 700 ft apart about the point, 3 units abreast 1.5 m apart; the downwind bar's
       // transition half a degree below the path, the upwind bar's half a degree above (FAA AC
-      // 150/5340-30's 2-bar VASI), white throughout as the PAPI's.
+      // 150/5340-30's 2-bar VASI): on the path, white over red.
       for (int bar = 0; bar < 2; ++bar) {
         const double transition = g + (bar == 0 ? -0.5 : 0.5);
-        const std::uint32_t d = define(
-            scene, def(std::string(bar == 0 ? "VASI downwind" : "VASI upwind") + " bar (" +
-                           std::to_string(static_cast<int>(std::lround(g * 100))) + " cdeg path)",
-                       8000, 0.2, SignalColour::white, papi_beam(transition), 8, kEdgeGroup));
-        b.bar(d, LightKind::vasi, (bar == 0 ? -350.0 : 350.0) * kFoot, -1.5, 1.5, 3, 0.5);
+        const std::string name = std::string(bar == 0 ? "VASI downwind" : "VASI upwind") +
+                                 " bar (" + std::to_string(static_cast<int>(std::lround(g * 100))) +
+                                 " cdeg path)";
+        for (int unit = 0; unit < 3; ++unit) {
+          add_two_colour_unit(b, name, 8000, papi_beam(transition), 8, transition, LightKind::vasi,
+                              (bar == 0 ? -350.0 : 350.0) * kFoot, -1.5 + 1.5 * unit, 0.5);
+        }
       }
       return;
     }
@@ -789,7 +806,7 @@ void read_pair(const Reader& in, const toml::table& t, std::string_view key, dou
 
 LightDefinition read_definition(const Reader& in, const toml::table& t) {
   in.refuse_unknown_keys(t, {"name", "intensity_cd", "lens_diameter_m", "colour", "chromaticity",
-                             "mode", "significance", "step_group", "beam", "flash"});
+                             "mode", "significance", "step_group", "beam", "flash", "sector"});
   LightDefinition d;
   d.name = in.string(t, "name", "[[definition]]");
   d.intensity = Candela(in.number(t, "intensity_cd", "[[definition]]"));
@@ -818,6 +835,17 @@ LightDefinition read_definition(const Reader& in, const toml::table& t) {
     in.refuse_unknown_keys(*f, {"period_s", "on_s", "phase_s"});
     d.flash = FlashSequence{in.number(*f, "period_s", "flash"), in.number(*f, "on_s", "flash"),
                             in.number_in(*f, "phase_s", -1e6, 1e6, 0.0)};
+  }
+  if (const toml::table* c = in.optional_table(t, "sector")) {
+    in.refuse_unknown_keys(*c, {"elevation_deg", "shines"});
+    ElevationSector sector;
+    sector.elevation_deg = in.number_in(*c, "elevation_deg", -10, 45, 0);
+    const std::string shines = in.optional_string(*c, "shines").value_or("above");
+    if (shines != "above" && shines != "below") {
+      in.fail(*c->get("shines"), "shines", "must be above or below");
+    }
+    sector.above = shines == "above";
+    d.sector = sector;
   }
   try {
     d.validate();
@@ -1087,6 +1115,10 @@ std::string write_scene_toml(const Scene& scene) {
     if (d.flash) {
       o += "flash = { period_s = " + exact(d.flash->period_s) + ", on_s = " + exact(d.flash->on_s) +
            ", phase_s = " + exact(d.flash->phase_s) + " }\n";
+    }
+    if (d.sector) {
+      o += "sector = { elevation_deg = " + exact(d.sector->elevation_deg) +
+           ", shines = " + (d.sector->above ? "\"above\"" : "\"below\"") + " }\n";
     }
   }
   for (const LightPoint& p : scene.lights) {

@@ -75,7 +75,8 @@ elif case == "features":
     d = run_json("qtg", "features", "--visibility", "5sm")
     check(d["pass"], "5 sm, night: every item passes")
     papi = {i["item"]: i for i in d["items"]}["2.b"]
-    check(papi["applicable"] and papi["lights_in_scene"] == 4, "2.b: the default airport's PAPI")
+    check(papi["applicable"] and papi["lights_in_scene"] == 8,  # 4 units, white and red sectors
+      "2.b: the default airport's PAPI")
     for item in d["items"]:
         if not item["applicable"]:
             check(item["lights_in_scene"] == 0, f"{item['item']}: not applicable (none in the scene)")

@@ -47,14 +47,20 @@ TEST(DefaultScene, IsACatIIIRunwayWithEverySystem) {
   EXPECT_EQ(n.at(LightKind::end), 2 * 9);
   EXPECT_EQ(n.at(LightKind::reil), 2);
   // PAPI on 28: four units on the left (y > 0 in the end's frame), abeam 304.8 m, 15 m outside
-  // the edge and 9 m apart, their transition angles 3°30' to 2°30' from the runway outward.
-  ASSERT_EQ(n.at(LightKind::papi), 4);
+  // the edge and 9 m apart, their transition angles 3°30' to 2°30' from the runway outward; each
+  // unit two lights, white at and above its angle, red below it.
+  ASSERT_EQ(n.at(LightKind::papi), 8);
   {
     const RunwayEnd& e = s.runway_ends[0];
     const double h = e.heading_deg * kPi / 180.0;
     std::vector<std::pair<double, double>> units;  // lateral left of the centreline, elevation
     for (const LightPoint& p : s.lights) {
       if (p.kind != LightKind::papi) continue;
+      const LightDefinition& d = s.definitions[p.definition];
+      ASSERT_TRUE(d.sector.has_value());
+      EXPECT_EQ(d.signal, d.sector->above ? SignalColour::white : SignalColour::red);
+      EXPECT_DOUBLE_EQ(d.sector->elevation_deg, d.beam.elevation_setting_deg);
+      if (!d.sector->above) continue;
       const double pe = p.east_m - e.threshold_east_m, pn = p.north_m - e.threshold_north_m;
       EXPECT_NEAR(pe * std::sin(h) + pn * std::cos(h), 304.8, 1e-9);
       units.emplace_back(-pe * std::cos(h) + pn * std::sin(h),
@@ -161,6 +167,11 @@ void expect_no_coincident_lights(const Scene& s, const std::string& what) {
         if (!omni &&
             std::fabs(std::remainder(p.axis_azimuth_deg - q.axis_azimuth_deg, 360.0)) > 90.0)
           continue;
+        // A two-colour unit is two lights in complementary elevation sectors: never seen
+        // together either.
+        const auto& ps = s.definitions[p.definition].sector;
+        const auto& qs = s.definitions[q.definition].sector;
+        if (ps && qs && ps->elevation_deg == qs->elevation_deg && ps->above != qs->above) continue;
         EXPECT_GT(
             std::hypot(p.east_m - q.east_m, p.north_m - q.north_m) + std::fabs(p.up_m - q.up_m),
             0.3)
@@ -240,6 +251,30 @@ TEST(DefaultScene, LightsHaveTheirAnnex14Colours) {
   }
 }
 
+TEST(SceneFile, ATwoColourUnitsSectors) {
+  const Scene s = parse_scene(std::string(kHeader) + R"(
+[[definition]]
+name = "PAPI white"
+intensity_cd = 15000
+sector = { elevation_deg = 3.5 }
+[[definition]]
+name = "PAPI red"
+intensity_cd = 2250
+colour = "red"
+sector = { elevation_deg = 3.5, shines = "below" }
+[[light]]
+definition = "PAPI white"
+east_m = 1
+north_m = 2
+)",
+                              "s.toml");
+  ASSERT_EQ(s.definitions.size(), 2U);
+  ASSERT_TRUE(s.definitions[0].sector.has_value() && s.definitions[1].sector.has_value());
+  EXPECT_TRUE(s.definitions[0].sector->above);  // the default
+  EXPECT_FALSE(s.definitions[1].sector->above);
+  EXPECT_DOUBLE_EQ(s.definitions[1].sector->elevation_deg, 3.5);
+}
+
 TEST(SceneFile, ErrorsNameFileLineAndKey) {
   EXPECT_EQ(scene_error(std::string(kHeader) + "[[runway]]\nheading_deg = 90\nlenght_m = 3\n"),
             "s.toml:5: key 'lenght_m' is not part of the format");
@@ -265,6 +300,12 @@ TEST(SceneFile, ErrorsNameFileLineAndKey) {
                                                "beam = { main_deg = [20, 5] }\n")
                 .find("must grow from the main beam"),
             std::string::npos);
+  EXPECT_EQ(scene_error(std::string(kHeader) + "[[definition]]\nname = \"x\"\nintensity_cd = 10\n"
+                                               "sector = { elevation_deg = 3, shines = \"up\" }\n"),
+            "s.toml:6: key 'shines' must be above or below");
+  EXPECT_EQ(scene_error(std::string(kHeader) + "[[definition]]\nname = \"x\"\nintensity_cd = 10\n"
+                                               "sector = { elevation_deg = 50 }\n"),
+            "s.toml:6: key 'elevation_deg' must lie in -10..45");
   EXPECT_NE(scene_error(std::string(kHeader) + "[[light\n").find("s.toml:3:"), std::string::npos);
   EXPECT_NE(scene_error("version = 1\n").find("key 'format'"), std::string::npos);
   EXPECT_NE(scene_error(std::string(kHeader)).find("no lights"), std::string::npos);
@@ -337,14 +378,19 @@ TEST(RunwayLighting, PapiAtAPointStepsItsAnglesOutwardFromTheRunway) {
     o.heading_deg = 0.0;  // approach flying north: the runway left of a PAPI-4R, right of a 4L
     o.glide_path_deg = 3.25;
     add_lighting_object(s, o);
-    ASSERT_EQ(s.lights.size(), 4U);
+    ASSERT_EQ(s.lights.size(), 8U);  // each unit its white and its red sector
     // From the unit nearest the runway outward: path + 30', +10', -10', -30'.
     const double sign = type == LightingObject::Type::papi_left ? 1.0 : -1.0;
     const double want[4] = {3.75, 3.25 + 1.0 / 6, 3.25 - 1.0 / 6, 2.75};
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 8; ++k) {
+      const int unit = k / 2;  // the white sector, then the red, at one place
       const LightPoint& p = s.lights[static_cast<std::size_t>(k)];
-      EXPECT_NEAR(p.east_m, sign * (13.5 - 9.0 * k), 1e-9);  // 4L: the nearest unit east (right)
-      EXPECT_NEAR(s.definitions[p.definition].beam.elevation_setting_deg, want[k], 1e-12);
+      const LightDefinition& d = s.definitions[p.definition];
+      EXPECT_NEAR(p.east_m, sign * (13.5 - 9.0 * unit), 1e-9);  // 4L: the nearest unit east
+      EXPECT_NEAR(d.beam.elevation_setting_deg, want[unit], 1e-12);
+      ASSERT_TRUE(d.sector.has_value());
+      EXPECT_EQ(d.sector->above, k % 2 == 0);
+      EXPECT_NEAR(d.sector->elevation_deg, want[unit], 1e-12);
       EXPECT_NEAR(p.axis_azimuth_deg, 180.0, 1e-9);  // facing the approach
     }
   }

@@ -146,8 +146,10 @@ TEST(Scheduler, KernelAgreesWithTheScalarBeamAndAllard) {
         const double vx = f.eye.east_m - p.east_m, vy = f.eye.north_m - p.north_m,
                      vz = f.eye.up_m - p.up_m;
         const double range = std::sqrt(vx * vx + vy * vy + vz * vz);
+        const double shines =
+            !d.sector || d.sector->shines_toward(std::hypot(vx, vy), vz) ? 1.0 : 0.0;
         const double i = intensity_at_step(d.intensity, f.light_steps.of(d.step_group)).value() *
-                         beam_fraction(d, p.axis_azimuth_deg, vx, vy, vz);
+                         beam_fraction(d, p.axis_azimuth_deg, vx, vy, vz) * shines;
         EXPECT_NEAR(l.range_m / range, 1.0, 1e-6);
         EXPECT_NEAR(l.intensity_cd, i, 1e-4 * i + 1e-3);
         const double e = allard_illuminance(Candela(i), f.sigma, Metres(range)).value();
@@ -387,6 +389,58 @@ TEST(Scheduler, SeenFromBehindItsBeamALightDeliversNothing) {
   EXPECT_EQ(drawn(180.0), 1);  // shining south, toward the eye
   EXPECT_EQ(drawn(0.0), 0);    // shining north, away from it
   EXPECT_EQ(drawn(90.0), 0);   // sideways: 90° off axis
+}
+
+// The PAPI's signal (FAA AC 150/5340-30; ICAO Annex 14 5.3.5): from an eye at an elevation
+// angle θ seen from the bar (3° path; transitions 3°30', 3°10', 2°50', 2°30' from the runway
+// outward), each unit shows white when θ is at or above its transition, red below — on the path
+// two white (outer) and two red (inner), one red more for each step below. Counted from what the
+// scheduler draws, at night in clear air 2 km out, each unit its white or its red light, never
+// both (the transition is a step).
+TEST(Scheduler, ThePapiShowsWhiteAboveEachUnitsAngleAndRedBelow) {
+  const Scene scene = default_scene();
+  const RunwayEnd& e = scene.runway_ends[0];
+  const LightpointScheduler scheduler(scene, side_by_side_channels(1));
+  double bar_up = 0.0;
+  for (const LightPoint& p : scene.lights) {
+    if (p.kind == LightKind::papi) bar_up = p.up_m;
+  }
+  // θ, then the red units the signal has: nearest the runway first.
+  const std::vector<std::pair<double, std::vector<bool>>> cases{{4.0, {false, false, false, false}},
+                                                                {3.3, {true, false, false, false}},
+                                                                {3.0, {true, true, false, false}},
+                                                                {2.7, {true, true, true, false}},
+                                                                {2.0, {true, true, true, true}}};
+  for (const auto& [theta_deg, red] : cases) {
+    FrameConditions f = night_frame(scene, 6000, Metres(500.0));
+    f.sigma = PerMetre(1e-5);
+    const double d = 2000.0;  // from the bar, along the centreline extended
+    const double h = e.heading_deg * kDeg, x = kAimingPointM - d;
+    f.eye.east_m = e.threshold_east_m + x * std::sin(h);
+    f.eye.north_m = e.threshold_north_m + x * std::cos(h);
+    f.eye.up_m = bar_up + d * std::tan(theta_deg * kDeg);
+    f.eye.pitch_deg = -theta_deg;
+    std::map<double, std::pair<int, int>> by_unit;  // lateral offset → (white, red) drawn
+    for (const ChannelLights& c : scheduler.schedule(f).channels) {
+      for (const auto* list : {&c.raster, &c.calligraphic}) {
+        for (const ScheduledLight& l : *list) {
+          const LightPoint& p = scene.lights[l.id];
+          if (p.kind != LightKind::papi) continue;
+          const double lateral = -(p.east_m - e.threshold_east_m) * std::cos(h) +
+                                 (p.north_m - e.threshold_north_m) * std::sin(h);
+          auto& [white, reds] = by_unit[std::round(lateral)];
+          (scene.definitions[p.definition].signal == SignalColour::red ? reds : white) += 1;
+        }
+      }
+    }
+    ASSERT_EQ(by_unit.size(), 4U) << "at " << theta_deg << " deg";
+    std::size_t k = 0;  // by_unit is ordered by lateral offset: nearest the runway first
+    for (const auto& [lateral, drawn] : by_unit) {
+      EXPECT_EQ(drawn, red[k] ? std::make_pair(0, 1) : std::make_pair(1, 0))
+          << "at " << theta_deg << " deg, the unit " << lateral << " m left of the centreline";
+      ++k;
+    }
+  }
 }
 
 // The beam sampled through every piece of its curve (inside the main curve, between the main and

@@ -57,6 +57,20 @@ struct FlashSequence {
   [[nodiscard]] bool on_during(double t_s, double frame_s, double extra_phase_s = 0.0) const;
 };
 
+// A light that shines into part of the sky only: toward directions whose elevation seen from
+// the light (the angle above the horizontal plane) is at or above `elevation_deg` (`above`), or
+// below it. Two such lights at one place, white above the angle and red below, make a PAPI or
+// VASI unit, whose colour changes at its transition angle — sharply, as Annex 14 asks (within 3′
+// of arc; here a step).
+struct ElevationSector {
+  double elevation_deg = 0.0;
+  bool above = true;
+  void validate() const;  // elevation within -10..45 degrees
+  // Whether the light shines toward a direction `horizontal` (its length in the horizontal plane,
+  // >= 0) and `up` (any length).
+  [[nodiscard]] bool shines_toward(double horizontal, double up) const;
+};
+
 enum class DisplayMode : std::uint8_t { raster, calligraphic, either };
 std::string_view to_string(DisplayMode m);
 DisplayMode parse_display_mode(std::string_view text);  // std::invalid_argument
@@ -99,7 +113,8 @@ struct LightDefinition {
   int significance = 5;  // higher is more important; the last to be shed under stress
   int step_group = 0;    // which intensity-step circuit the light is on
   std::optional<FlashSequence> flash;
-  void validate() const;  // std::invalid_argument naming the definition and field
+  std::optional<ElevationSector> sector;  // none: every direction its beam reaches
+  void validate() const;                  // std::invalid_argument naming the definition and field
 };
 
 // A light placed in the world (local east-north-up metres around the airport reference point).
