@@ -108,11 +108,13 @@ class Grid {
       s.items[s.slot[i]] = i;
     }
   }
-  [[nodiscard]] int cx(int i) const {
-    return std::min(side_ - 1, static_cast<int>((s_.x[i] - x0_) / cell_));
-  }
-  [[nodiscard]] int cy(int i) const {
-    return std::min(side_ - 1, static_cast<int>((s_.y[i] - y0_) / cell_));
+  [[nodiscard]] int cx(int i) const { return cell_index((s_.x[i] - x0_) / cell_); }
+  [[nodiscard]] int cy(int i) const { return cell_index((s_.y[i] - y0_) / cell_); }
+  // A cell coordinate into 0..side - 1, NaN to 0 (points spread over more than a double's
+  // range give inf / inf), before the conversion to an integer.
+  [[nodiscard]] int cell_index(double t) const {
+    const double top = side_ - 1;
+    return static_cast<int>(t > 0.0 ? (t < top ? t : top) : 0.0);
   }
   [[nodiscard]] int side() const { return side_; }
   [[nodiscard]] double cell() const { return cell_; }
@@ -230,9 +232,12 @@ struct HilbertTable {
 constexpr HilbertTable kHilbert;
 
 std::uint32_t hilbert_index(double u, double v) {
-  constexpr double kTop = 65535.0;
-  const auto hx = static_cast<std::uint32_t>(std::clamp(u, 0.0, 1.0) * kTop);
-  const auto hy = static_cast<std::uint32_t>(std::clamp(v, 0.0, 1.0) * kTop);
+  // Into [0, 1], NaN to 0 (points spread over more than a double's range give inf / inf): the
+  // conversion to an integer must see a number in range.
+  const auto cell = [](double w) {
+    return static_cast<std::uint32_t>((w > 0.0 ? (w < 1.0 ? w : 1.0) : 0.0) * 65535.0);
+  };
+  const std::uint32_t hx = cell(u), hy = cell(v);
   std::uint32_t d = 0, state = 0;
   for (int shift = 14; shift >= 0; shift -= 2) {
     const std::uint8_t e =

@@ -231,6 +231,12 @@ TEST(BeamOrdering, SmallFieldsAndBadSeeds) {
   EXPECT_THROW((void)orderer.order(line, dup), std::invalid_argument);
   const std::vector<Deflection> bad{{NAN, 0.0}};
   EXPECT_THROW((void)orderer.order(bad), std::invalid_argument);
+  // Finite but spread over more than a double's range (their differences overflow): still an
+  // order of every point.
+  const std::vector<Deflection> huge{{1e308, -1e308},  {-1e308, 1e308}, {0.0, 0.0},  {1e308, 1e308},
+                                     {-1e308, -1e308}, {5.0, 5.0},      {1e300, 0.0}};
+  EXPECT_TRUE(is_permutation_of(orderer.order(huge).order, huge.size()));
+  EXPECT_TRUE(is_permutation_of(orderer.nearest_neighbour(huge).order, huge.size()));
 }
 
 }  // namespace
