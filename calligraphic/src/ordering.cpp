@@ -329,8 +329,8 @@ std::uint64_t candidate_key(double d2, int node) {
 }
 
 // Sorting networks, not branches: which of two candidates is nearer is a coin toss, and the
-// mispredicted branches of an insertion into the eight cost more than the networks (2000
-// random points' lists: 355 µs inserting, 272 µs through the networks, this machine).
+// mispredicted branches of an insertion into the eight cost more than the networks (about a
+// third more for 2000 random points' lists, timed once with an instrumented build).
 // Batcher's odd-even merge sort of 8 (19 exchanges).
 [[gnu::always_inline]] inline void sort8(std::array<std::uint64_t, 8>& v) {
   compare_exchange(v[0], v[1]), compare_exchange(v[2], v[3]);
