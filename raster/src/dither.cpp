@@ -258,19 +258,20 @@ std::size_t dither_row_packed(const float* in, std::uint8_t* out, int width, con
 struct WindowTables {
   const float* light;  // L(c), c = 0..255, then +∞ (a window reads 16 from any base <= 248)
   const float* next;   // L(c + 1), L(255) at 255 (its step is 0), then +∞
+  const float* step;   // L(c + 1) - L(c) as the other rows subtract it, 0 from 255 on
   const std::int32_t* start;
   std::uint32_t key0, keys;
 };
 constexpr int kWindowCodes = 8;
 constexpr int kWindowPadding = 16;
 
-// The window's first code for the block at p: the bucket codes of its first and last pixels
-// (any float: a key out of the table reads its last bucket, and the block then fails the check).
+// The window's first code for the block at p: three below the bucket code of its middle pixel,
+// whose code is that or the next, so the window reaches three codes either side of it; one
+// lookup a block (any float: a key out of the table reads its last bucket, and the block then
+// fails the check).
 inline int window_base(const float* p, const WindowTables& w) {
-  const auto code = [&w](float v) {
-    return w.start[std::min((std::bit_cast<std::uint32_t>(v) >> kShiftBits) - w.key0, w.keys - 1)];
-  };
-  return std::clamp(std::min(code(p[0]), code(p[15])) - 1, 0, 256 - kWindowCodes);
+  const std::uint32_t key = (std::bit_cast<std::uint32_t>(p[8]) >> kShiftBits) - w.key0;
+  return std::clamp(w.start[std::min(key, w.keys - 1)] - 3, 0, 256 - kWindowCodes);
 }
 
 // The rows of the portable and AVX2 kernels, chosen once a frame: the generic search where a
@@ -287,24 +288,25 @@ struct OtherRows {
 };
 
 // One block: the code by binary search in the window (L(base + 4), then the permuted L at
-// i + 2 and i + 1), then up one against the threshold as in the other rows.
-#define CALIGO_WINDOW_BLOCK(L, BASE, THRESHOLD, OUT)                                               \
-  do {                                                                                             \
-    const __m512 wl = _mm512_loadu_ps(w.light + (BASE)), wn = _mm512_loadu_ps(w.next + (BASE));    \
-    __m512i i = _mm512_maskz_mov_epi32(                                                            \
-        _mm512_cmp_ps_mask(L, _mm512_set1_ps(w.light[(BASE) + 4]), _CMP_GE_OQ), four);             \
-    i = _mm512_mask_add_epi32(                                                                     \
-        i, _mm512_cmp_ps_mask(L, _mm512_permutexvar_ps(_mm512_add_epi32(i, two), wl), _CMP_GE_OQ), \
-        i, two);                                                                                   \
-    i = _mm512_mask_add_epi32(                                                                     \
-        i, _mm512_cmp_ps_mask(L, _mm512_permutexvar_ps(_mm512_add_epi32(i, one), wl), _CMP_GE_OQ), \
-        i, one);                                                                                   \
-    const __m512 below = _mm512_permutexvar_ps(i, wl), above = _mm512_permutexvar_ps(i, wn);       \
-    const __mmask16 up =                                                                           \
-        _mm512_cmp_ps_mask(_mm512_mul_ps(_mm512_loadu_ps(THRESHOLD), _mm512_sub_ps(above, below)), \
-                           _mm512_sub_ps(L, below), _CMP_LT_OQ);                                   \
-    const __m512i code = _mm512_add_epi32(i, _mm512_set1_epi32(BASE));                             \
-    OUT = _mm512_cvtepi32_epi8(_mm512_mask_add_epi32(code, up, code, one));                        \
+// i + 2 and i + 1), then up one against the threshold as in the other rows (the step to the next
+// code from its table: the same single-precision difference, found once).
+#define CALIGO_WINDOW_BLOCK(L, BASE, THRESHOLD, OUT)                                              \
+  do {                                                                                            \
+    const __m512 wl = _mm512_loadu_ps(w.light + (BASE)), ws = _mm512_loadu_ps(w.step + (BASE));   \
+    __m512i i = _mm512_maskz_mov_epi32(                                                           \
+        _mm512_cmp_ps_mask(L, _mm512_set1_ps(w.light[(BASE) + 4]), _CMP_GE_OQ), four);            \
+    const __m512i i2 = _mm512_add_epi32(i, two);                                                  \
+    i = _mm512_mask_blend_epi32(_mm512_cmp_ps_mask(L, _mm512_permutexvar_ps(i2, wl), _CMP_GE_OQ), \
+                                i, i2);                                                           \
+    const __m512i i1 = _mm512_add_epi32(i, one);                                                  \
+    i = _mm512_mask_blend_epi32(_mm512_cmp_ps_mask(L, _mm512_permutexvar_ps(i1, wl), _CMP_GE_OQ), \
+                                i, i1);                                                           \
+    const __m512 below = _mm512_permutexvar_ps(i, wl);                                            \
+    const __mmask16 up = _mm512_cmp_ps_mask(                                                      \
+        _mm512_mul_ps(_mm512_loadu_ps(THRESHOLD), _mm512_permutexvar_ps(i, ws)),                  \
+        _mm512_sub_ps(L, below), _CMP_LT_OQ);                                                     \
+    const __m512i code = _mm512_add_epi32(i, _mm512_set1_epi32(BASE));                            \
+    OUT = _mm512_cvtepi32_epi8(_mm512_mask_add_epi32(code, up, code, one));                       \
   } while (false)
 
 // GCC 12's AVX-512 headers trip its own -Wmaybe-uninitialized (GCC bug 105593: the intrinsics'
@@ -313,18 +315,18 @@ struct OtherRows {
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
-// `bases` has room for width / 16 blocks.
-[[gnu::target("avx512f")]] std::size_t dither_row_window_avx512(
-    const float* in, std::uint8_t* out, int width, const float* threshold, const WindowTables& w,
-    std::int32_t* bases, const OtherRows& fallback, int& pairs_handed_on) {
+[[gnu::target("avx512f")]] std::size_t dither_row_window_avx512(const float* in, std::uint8_t* out,
+                                                                int width, const float* threshold,
+                                                                const WindowTables& w,
+                                                                const OtherRows& fallback,
+                                                                int& pairs_handed_on) {
   const __m512i four = _mm512_set1_epi32(4), two = _mm512_set1_epi32(2), one = _mm512_set1_epi32(1);
   const int pairs = width / 32;
-  for (int k = 0; k < 2 * pairs; ++k) bases[k] = window_base(in + 16 * k, w);
   std::size_t count = 0;
   for (int p = 0; p < pairs; ++p) {
     const int x = 32 * p;
     const __m512 l0 = _mm512_loadu_ps(in + x), l1 = _mm512_loadu_ps(in + x + 16);
-    const int b0 = bases[2 * p], b1 = bases[2 * p + 1];
+    const int b0 = window_base(in + x, w), b1 = window_base(in + x + 16, w);
     // Inside the window: L(base) <= l < L(base + 8); so also not NaN, >= 0 and below the top.
     const __mmask16 inside =
         _mm512_cmp_ps_mask(l0, _mm512_set1_ps(w.light[b0]), _CMP_GE_OQ) &
@@ -419,11 +421,10 @@ struct RowDitherer::Tables {
   // The light of every code, once, and the step to the next (0 above the top code); padded for
   // the window rows, which read 16 codes from any base up to 248.
   std::array<float, 256 + kWindowPadding> code_light{}, code_next{}, window_next{};
-  std::array<float, 256> code_step{};
+  std::array<float, 256 + kWindowPadding> code_step{};
   std::vector<std::int32_t> start;
   std::array<float, kCells> threshold{};
   std::vector<Bucket> buckets;
-  std::vector<std::int32_t> bases;
   RowTables tables{};
   OtherRows rows{};
   WindowTables window{};
@@ -491,9 +492,12 @@ RowDitherer::RowDitherer(const Eotf& eotf, std::uint64_t frame, int width, Dithe
             key0,
             bottom,
             top};
-  t.window = {code_light.data(), t.window_next.data(), t.start.data(), key0,
+  t.window = {code_light.data(),
+              t.window_next.data(),
+              t.code_step.data(),
+              t.start.data(),
+              key0,
               static_cast<std::uint32_t>(t.start.size())};
-  if (t.kernel == DitherKernel::avx512) t.bases.resize(static_cast<std::size_t>(width / 16) + 1);
 }
 
 RowDitherer::~RowDitherer() = default;
@@ -515,8 +519,8 @@ std::size_t RowDitherer::row_part(const float* in, std::uint8_t* out, int y, int
   bool& pay = t.windows_pay[static_cast<std::size_t>(std::clamp(stream, 0, 2))];
   if (t.kernel == DitherKernel::avx512 && (pay || y % 8 == 0)) {
     int handed_on = 0;
-    const std::size_t count = dither_row_window_avx512(in, out, n, row_threshold, t.window,
-                                                       t.bases.data(), t.rows, handed_on);
+    const std::size_t count =
+        dither_row_window_avx512(in, out, n, row_threshold, t.window, t.rows, handed_on);
     pay = 4 * handed_on < n / 32;
     return count;
   }
@@ -585,10 +589,57 @@ void interleave_portable(const std::uint8_t* r, const std::uint8_t* g, const std
   interleave_portable(r + x, g + x, b + x, out + 3 * x, n - x);
 }
 
+// The same, 64 pixels at a time with AVX-512 VBMI's byte permutes: output byte p of a 64-byte
+// part is byte p / 3 of plane p % 3 — R and G by one two-table permute, B merged in by a second.
+struct InterleaveIndices {
+  std::array<std::array<std::uint8_t, 64>, 3> rg{}, b{};
+  std::array<std::uint64_t, 3> b_lanes{};
+};
+constexpr InterleaveIndices kInterleave = [] {
+  InterleaveIndices t;
+  for (std::size_t part = 0; part < 3; ++part) {
+    for (std::size_t j = 0; j < 64; ++j) {
+      const std::size_t p = 64 * part + j, plane = p % 3, at = p / 3;
+      // Two tables: indices 0..63 read R, 64..127 read G.
+      t.rg[part][j] = static_cast<std::uint8_t>(plane == 1 ? 64 + at : at);
+      t.b[part][j] = static_cast<std::uint8_t>(at);
+      if (plane == 2) t.b_lanes[part] |= std::uint64_t{1} << j;
+    }
+  }
+  return t;
+}();
+
+[[gnu::target("avx512f,avx512bw,avx512vbmi")]] void interleave_avx512vbmi(const std::uint8_t* r,
+                                                                          const std::uint8_t* g,
+                                                                          const std::uint8_t* b,
+                                                                          std::uint8_t* out,
+                                                                          std::size_t n) {
+  __m512i rg[3], bi[3];
+  for (std::size_t part = 0; part < 3; ++part) {
+    rg[part] = _mm512_loadu_si512(kInterleave.rg[part].data());
+    bi[part] = _mm512_loadu_si512(kInterleave.b[part].data());
+  }
+  std::size_t x = 0;
+  for (; x + 64 <= n; x += 64) {
+    const __m512i pr = _mm512_loadu_si512(r + x), pg = _mm512_loadu_si512(g + x),
+                  pb = _mm512_loadu_si512(b + x);
+    for (std::size_t part = 0; part < 3; ++part) {
+      const __m512i v = _mm512_mask_permutexvar_epi8(_mm512_permutex2var_epi8(pr, rg[part], pg),
+                                                     kInterleave.b_lanes[part], bi[part], pb);
+      _mm512_storeu_si512(out + 3 * x + 64 * part, v);
+    }
+  }
+  interleave_ssse3(r + x, g + x, b + x, out + 3 * x, n - x);
+}
+
 void interleave(const std::uint8_t* r, const std::uint8_t* g, const std::uint8_t* b,
                 std::uint8_t* out, std::size_t n) {
+  static const bool vbmi = __builtin_cpu_supports("avx512vbmi") &&
+                           __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512f");
   static const bool ssse3 = __builtin_cpu_supports("ssse3");
-  if (ssse3) {
+  if (vbmi) {
+    interleave_avx512vbmi(r, g, b, out, n);
+  } else if (ssse3) {
     interleave_ssse3(r, g, b, out, n);
   } else {
     interleave_portable(r, g, b, out, n);
