@@ -467,27 +467,15 @@ void add_projectord_command(CLI::App& app) {
       try {
         while (!stop) {
           const std::size_t n = link->receive(buf, clock.wait(Clock::now()));
-          if (n > 0) {
-            reader.feed(std::span(buf.data(), n));
-            std::size_t rejected = reader.rejected();
-            while (auto d = reader.next()) {
-              if (reader.rejected() != rejected) fw.reject(reader.last_rejection());
-              rejected = reader.rejected();
-              if (args->drop_every > 0 && ++received % args->drop_every == 0) {
-                if (log)
-                  log << "dropped " << protocol::to_string(d->header.type) << " seq "
-                      << d->header.sequence << "\n";
-                ++dropped;
-                continue;
-              }
-              fw.handle(*d, now_ns());
-              if (log) {
-                log << "frame " << protocol::to_string(d->header.type) << " seq "
-                    << d->header.sequence << "\n";
-              }
+          fw.receive(reader, std::span(buf.data(), n), now_ns(), [&](const protocol::Decoded& d) {
+            const bool drop = args->drop_every > 0 && ++received % args->drop_every == 0;
+            if (log) {
+              log << (drop ? "dropped " : "frame ") << protocol::to_string(d.header.type) << " seq "
+                  << d.header.sequence << "\n";
             }
-            if (reader.rejected() != rejected) fw.reject(reader.last_rejection());
-          }
+            dropped += drop ? 1 : 0;
+            return !drop;
+          });
           const firmware::FieldClock::Event e = clock.take(Clock::now());
           if (e == firmware::FieldClock::Event::vsync) {
             fw.vsync(now_ns());

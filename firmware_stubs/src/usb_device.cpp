@@ -377,19 +377,7 @@ bool ProjectorUsbFunction::has_endpoint(std::uint8_t type, std::uint8_t endpoint
 }
 
 void ProjectorUsbFunction::out(std::uint8_t /*endpoint*/, std::span<const std::uint8_t> bytes) {
-  constexpr std::size_t kSlice =
-      protocol::kHeaderSize + protocol::kMaxPayload + protocol::kTrailerSize;
-  std::size_t at = 0;
-  while (at < bytes.size()) {
-    const std::size_t k = std::min(kSlice, bytes.size() - at);
-    reader_.feed(bytes.subspan(at, k));
-    at += k;
-    while (auto d = reader_.next()) fw_.handle(*d, now_());
-    while (rejected_seen_ < reader_.rejected()) {
-      fw_.reject(reader_.last_rejection());
-      ++rejected_seen_;
-    }
-  }
+  fw_.receive(reader_, bytes, now_());
   collect();
 }
 

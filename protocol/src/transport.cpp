@@ -228,16 +228,25 @@ bool FrameReader::drop_partial() {
   return true;
 }
 
-std::optional<Decoded> FrameReader::next() {
-  while (begin_ < end_) {
-    const Decoded d = decode_frame(std::span(buf_.data() + begin_, end_ - begin_));
-    if (d.status == DecodeStatus::need_more) return std::nullopt;
-    begin_ += d.size;
-    if (d.status == DecodeStatus::frame) return d;
+std::optional<Decoded> FrameReader::next_or_rejection() {
+  if (begin_ >= end_) {
+    begin_ = end_ = 0;  // (the views of a frame returned last stay valid: nothing is moved)
+    return std::nullopt;
+  }
+  const Decoded d = decode_frame(std::span(buf_.data() + begin_, end_ - begin_));
+  if (d.status == DecodeStatus::need_more) return std::nullopt;
+  begin_ += d.size;
+  if (d.status != DecodeStatus::frame) {
     ++rejected_;
     last_bad_ = d;
   }
-  begin_ = end_ = 0;
+  return d;
+}
+
+std::optional<Decoded> FrameReader::next() {
+  while (std::optional<Decoded> d = next_or_rejection()) {
+    if (d->status == DecodeStatus::frame) return d;
+  }
   return std::nullopt;
 }
 

@@ -64,15 +64,6 @@ struct Host {
   }
 };
 
-// Delivers bytes to the firmware through a frame reader, as a transport would.
-void deliver(ProjectorFirmware& fw, FrameReader& reader, std::span<const std::uint8_t> bytes,
-             std::uint64_t now) {
-  reader.feed(bytes);
-  const std::size_t before = reader.rejected();
-  while (auto d = reader.next()) fw.handle(*d, now);
-  if (reader.rejected() != before) fw.reject(reader.last_rejection());
-}
-
 std::vector<Decoded> replies_of(ProjectorFirmware& fw, std::vector<std::uint8_t>& keep) {
   keep.assign(fw.replies().begin(), fw.replies().end());
   fw.clear_replies();
@@ -106,7 +97,7 @@ TEST(Firmware, SessionCommitAndSwapAtTheField) {
   host.send(Hello{1, 1}, false);
   const auto pts = list_points(1000, 1);
   host.send_list(7, pts, 3, 2);  // current at field 2
-  deliver(fw, reader, host.frames, 0);
+  fw.receive(reader, host.frames, 0);
   std::vector<std::uint8_t> keep;
   const auto r = replies_of(fw, keep);
   ASSERT_EQ(r.size(), 5u);  // capabilities, three chunk ACKs, the commit ACK
@@ -133,7 +124,7 @@ TEST(Firmware, NegotiatesTheNewestCommonVersionAndAVersionOnePeerRefusesColour) 
     FrameReader reader;
     Host host;
     host.send(hello, false);
-    deliver(fw, reader, host.frames, 0);
+    fw.receive(reader, host.frames, 0);
     std::vector<std::uint8_t> keep;
     const auto r = replies_of(fw, keep);
     EXPECT_EQ(r.size(), 1u);
@@ -156,7 +147,7 @@ TEST(Firmware, NegotiatesTheNewestCommonVersionAndAVersionOnePeerRefusesColour) 
     FrameReader reader;
     Host host;
     host.send_list(1, pts, 1, 1, kVersion);  // white records: both take them
-    deliver(fw, reader, host.frames, 0);
+    fw.receive(reader, host.frames, 0);
     fw.vsync(1 * kMs);
     ASSERT_EQ(fw.executing_list_id(), 1u) << int(fw_max);
     for (const WirePoint& q : fw.executing()) {
@@ -167,7 +158,7 @@ TEST(Firmware, NegotiatesTheNewestCommonVersionAndAVersionOnePeerRefusesColour) 
     Host colour;
     colour.sequence = 100;
     colour.send_list(2, pts, 2, 2, kColourVersion);
-    deliver(fw, reader, colour.frames, 2 * kMs);
+    fw.receive(reader, colour.frames, 2 * kMs);
     fw.vsync(2 * kMs);
     const auto r = replies_of(fw, keep);
     ASSERT_EQ(r.size(), 3u);
@@ -223,13 +214,41 @@ TEST(BeamSequencer, ColourSharesTheBeamAndKeepsTheLuminanceEnergy) {
   }
 }
 
+// Frames the reader rejects are NAKed one by one, each with its own reason, in their place
+// between the frames around them — also when they come together in one reception (a receiver
+// that NAKs once a batch, with the last reason, would give ACK, NAK bad_magic, ACK).
+TEST(Firmware, EachRejectedFrameIsNakedInItsPlace) {
+  ProjectorFirmware fw;
+  FrameReader reader;
+  std::vector<std::uint8_t> stream = encode_frame(Heartbeat{1}, 1, kFlagAckRequested);
+  std::vector<std::uint8_t> bad_crc = encode_frame(Heartbeat{2}, 2, kFlagAckRequested);
+  bad_crc[kHeaderSize] ^= 0xff;  // a payload byte: the frame's CRC fails
+  std::vector<std::uint8_t> bad_version = encode_frame(Heartbeat{3}, 3, kFlagAckRequested);
+  bad_version[4] = 99;  // its header refused; the rest of it is not a frame (no magic)
+  const std::vector<std::uint8_t> good = encode_frame(Heartbeat{4}, 4, kFlagAckRequested);
+  for (const std::vector<std::uint8_t>& f : {bad_crc, bad_version, good}) {
+    stream.insert(stream.end(), f.begin(), f.end());
+  }
+  fw.receive(reader, stream, 1 * kMs);
+  std::vector<std::uint8_t> keep;
+  const std::vector<Decoded> r = replies_of(fw, keep);
+  ASSERT_EQ(r.size(), 5u);
+  EXPECT_EQ(std::get<Ack>(r[0].message).sequence, 1u);
+  EXPECT_EQ(std::get<Nak>(r[1].message), (Nak{2, NakReason::bad_crc, 0}));
+  EXPECT_EQ(std::get<Nak>(r[2].message), (Nak{3, NakReason::unsupported_version, 99}));
+  EXPECT_EQ(std::get<Nak>(r[3].message).reason, NakReason::bad_magic);
+  EXPECT_EQ(std::get<Ack>(r[4].message).sequence, 4u);
+  EXPECT_EQ(fw.status().frames_rejected, 3u);
+  EXPECT_EQ(reader.rejected(), 3u);
+}
+
 TEST(Firmware, BadListsAreRefusedAndThePreviousListHeld) {
   ProjectorFirmware fw;
   FrameReader reader;
   Host host;
   const auto a = list_points(100, 2), b = list_points(100, 3);
   host.send_list(1, a, 2, 1);
-  deliver(fw, reader, host.frames, 0);
+  fw.receive(reader, host.frames, 0);
   fw.vsync(1 * kMs);
   ASSERT_EQ(fw.executing_list_id(), 1u);
   std::vector<std::uint8_t> keep;
@@ -241,7 +260,7 @@ TEST(Firmware, BadListsAreRefusedAndThePreviousListHeld) {
   c.points = PointsView::of(std::span(b).first(50));
   host.send(c);
   host.send(Commit{2, 100, points_crc(b), 2});
-  deliver(fw, reader, host.frames, 2 * kMs);
+  fw.receive(reader, host.frames, 2 * kMs);
   auto r = replies_of(fw, keep);
   ASSERT_EQ(r.size(), 2u);
   EXPECT_EQ(std::get<Nak>(r[1].message).reason, NakReason::incomplete_list);
@@ -260,7 +279,7 @@ TEST(Firmware, BadListsAreRefusedAndThePreviousListHeld) {
   overlap.chunk_index = 0, overlap.first_point = 40;
   overlap.points = PointsView::of(std::span(a).subspan(40, 20));
   host.send(overlap);
-  deliver(fw, reader, host.frames, 4 * kMs);
+  fw.receive(reader, host.frames, 4 * kMs);
   r = replies_of(fw, keep);
   ASSERT_EQ(r.size(), 3u);
   EXPECT_EQ(std::get<Nak>(r[1].message).reason, NakReason::list_crc_mismatch);
@@ -270,7 +289,7 @@ TEST(Firmware, BadListsAreRefusedAndThePreviousListHeld) {
   // A corrupted frame: NAKed with bad CRC, counted.
   auto bad = encode_frame(Heartbeat{1}, 99, kFlagAckRequested);
   bad[18] ^= 0xff;
-  deliver(fw, reader, bad, 6 * kMs);
+  fw.receive(reader, bad, 6 * kMs);
   r = replies_of(fw, keep);
   ASSERT_EQ(r.size(), 1u);
   EXPECT_EQ(std::get<Nak>(r[0].message).reason, NakReason::bad_crc);
@@ -280,7 +299,7 @@ TEST(Firmware, BadListsAreRefusedAndThePreviousListHeld) {
   host.send(ParamSet{Parameter::intensity_step, 3});
   host.send(ParamSet{Parameter::intensity_step, 9});
   host.send(ParamGet{static_cast<Parameter>(77)});
-  deliver(fw, reader, host.frames, 7 * kMs);
+  fw.receive(reader, host.frames, 7 * kMs);
   r = replies_of(fw, keep);
   EXPECT_EQ(fw.intensity_step(), 3);
   ASSERT_EQ(r.size(), 4u);
@@ -297,14 +316,14 @@ TEST(Firmware, WatchdogBlanksWithin100msOfSilenceAndRecovers) {
   Host host;
   const auto pts = list_points(50, 4);
   host.send_list(1, pts, 1, 1);
-  deliver(fw, reader, host.frames, 0);
+  fw.receive(reader, host.frames, 0);
   fw.vsync(1 * kMs);
   std::uint64_t t = 1 * kMs, last_heard = 0;
   for (; t < 500 * kMs; t += kMs) {
     if (t % (20 * kMs) == 0) {
       host.frames.clear();
       host.send(Heartbeat{t}, false);
-      deliver(fw, reader, host.frames, t);
+      fw.receive(reader, host.frames, t);
       last_heard = t;
     }
     fw.tick(t);
@@ -322,7 +341,7 @@ TEST(Firmware, WatchdogBlanksWithin100msOfSilenceAndRecovers) {
   EXPECT_EQ(fw.status().watchdog_blanks, 1u);
   host.frames.clear();
   host.send_list(2, pts, 1, fw.field() + 1);
-  deliver(fw, reader, host.frames, t);
+  fw.receive(reader, host.frames, t);
   fw.vsync(t + kMs);
   EXPECT_FALSE(fw.blanked());
   EXPECT_EQ(fw.executing_list_id(), 2u);
@@ -355,7 +374,7 @@ TEST(Firmware, StatusReportsTheLastFieldsBeamTimeAndCutFields) {
   Host host;
   const std::vector<WirePoint> edge{{32767, 0, 0, false}};
   host.send_list(1, edge, 1, 1);
-  deliver(fw, reader, host.frames, 0);
+  fw.receive(reader, host.frames, 0);
   EXPECT_EQ(fw.status().last_beam_time_ns, 0u);  // nothing drawn yet
   fw.vsync(1 * kMs);
   EXPECT_EQ(fw.status().last_beam_time_ns, 29700u);
@@ -369,7 +388,7 @@ TEST(Firmware, StatusReportsTheLastFieldsBeamTimeAndCutFields) {
   }
   host.frames.clear();
   host.send_list(2, far, 1, fw.field() + 1);
-  deliver(fw, reader, host.frames, 2 * kMs);
+  fw.receive(reader, host.frames, 2 * kMs);
   fw.vsync(3 * kMs);
   EXPECT_EQ(fw.executing_list_id(), 2u);
   EXPECT_EQ(fw.status().fields_cut, 1u);
@@ -386,7 +405,7 @@ TEST(Firmware, TestPatternModeDrawsTheDocumentedGrid) {
   const auto pts = list_points(30, 9);
   host.send_list(1, pts, 1, 1);
   host.send(ParamSet{Parameter::mode, 2});
-  deliver(fw, reader, host.frames, 0);
+  fw.receive(reader, host.frames, 0);
   fw.vsync(1 * kMs);
   const auto pattern = fw.executing();
   ASSERT_EQ(pattern.size(), 25u);
@@ -412,7 +431,7 @@ TEST(Firmware, TestPatternModeDrawsTheDocumentedGrid) {
   EXPECT_GT(fw.status().last_beam_time_ns, 0u);
   host.frames.clear();
   host.send(ParamSet{Parameter::mode, 1});
-  deliver(fw, reader, host.frames, 2 * kMs);
+  fw.receive(reader, host.frames, 2 * kMs);
   ASSERT_EQ(fw.executing().size(), pts.size());
   EXPECT_TRUE(std::equal(pts.begin(), pts.end(), fw.executing().begin()));
 }
@@ -448,7 +467,7 @@ TEST(Firmware, ATickBeforeTheLastFrameIsNotSilence) {
   FrameReader reader;
   Host host;
   host.send_list(1, list_points(10, 2), 1, 1);
-  deliver(fw, reader, host.frames, 50 * kMs);
+  fw.receive(reader, host.frames, 50 * kMs);
   fw.vsync(50 * kMs + 1);
   fw.tick(50 * kMs - 1000);  // read before the frame came in
   EXPECT_FALSE(fw.blanked());
@@ -546,22 +565,12 @@ TEST(Firmware, FaultyLinkNeverDrawsAWrongList) {
         kFlagAckRequested));
     frames.push_back(encode_frame(Heartbeat{now}, seq++));
     const std::vector<std::uint8_t> to_fw = carry(frames);
-    fw_reader.feed(to_fw);
-    std::size_t rejected = fw_reader.rejected();
-    while (auto d = fw_reader.next()) {
-      fw.handle(*d, now);
-      if (fw_reader.rejected() != rejected) fw.reject(fw_reader.last_rejection());
-      rejected = fw_reader.rejected();
-    }
-    if (fw_reader.rejected() != rejected) fw.reject(fw_reader.last_rejection());
+    fw.receive(fw_reader, to_fw, now);
     // The link is quiet until the next field: a frame still incomplete was cut or lied about its
     // length.
-    if (fw_reader.drop_partial()) {
+    while (fw_reader.drop_partial()) {
       fw.reject(fw_reader.last_rejection());
-      while (auto d = fw_reader.next()) fw.handle(*d, now);
-      while (fw_reader.drop_partial()) {
-        while (auto d = fw_reader.next()) fw.handle(*d, now);
-      }
+      fw.receive(fw_reader, {}, now);
     }
     // Replies back over the faulty link.
     std::vector<std::vector<std::uint8_t>> reply_frames;
@@ -614,7 +623,10 @@ TEST(Firmware, FaultyLinkNeverDrawsAWrongList) {
     if (acked.count(list) && !was_drawn) ++acked_not_drawn;
   }
   EXPECT_EQ(acked_not_drawn, 0);
-  EXPECT_GT(drawn.size(), kFields * 7 / 10u);  // most lists make it through
+  // Most lists make it through: about 70 % (6959 to 7051 of 10 000 over six seeds of the link;
+  // a list of 1 to 3 chunks and its commit each pass with 0.95 x 0.95), a binomial spread of
+  // about 46; 65 % is 10 of those below.
+  EXPECT_GT(drawn.size(), kFields * 65 / 100u);
   std::printf(
       "10000 fields over a 5 %% drop/corrupt/duplicate/reorder link: %zu drawn, %d lost "
       "(all reported), %u frames rejected by the projector\n",

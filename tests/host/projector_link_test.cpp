@@ -149,14 +149,7 @@ class BenchProjector {
       const std::size_t n = end_->receive(buf, 1ms);
       if (n > 0) {
         quiet = 0;
-        reader.feed(std::span(buf.data(), n));
-        std::size_t rejected = reader.rejected();
-        while (auto d = reader.next()) {
-          if (reader.rejected() != rejected) fw.reject(reader.last_rejection());
-          rejected = reader.rejected();
-          fw.handle(*d, now_ns());
-        }
-        if (reader.rejected() != rejected) fw.reject(reader.last_rejection());
+        fw.receive(reader, std::span(buf.data(), n), now_ns());
       } else if (reader.pending() > 0 && ++quiet >= 20) {
         reader.drop_partial();  // 20 ms quiet inside a frame: its length was corrupted
       }

@@ -40,14 +40,7 @@ class ServedFirmware {
                                                    std::chrono::steady_clock::now() - start)
                                                    .count())
                   : now + 1000000;
-          reader.feed(std::span(buf.data(), n));
-          std::size_t rejected = reader.rejected();
-          while (auto d = reader.next()) {
-            if (reader.rejected() != rejected) fw_.reject(reader.last_rejection());
-            rejected = reader.rejected();
-            fw_.handle(*d, now);
-          }
-          if (reader.rejected() != rejected) fw_.reject(reader.last_rejection());
+          fw_.receive(reader, std::span(buf.data(), n), now);
           if (options.draws) fw_.vsync(now);
           if (!fw_.replies().empty()) {
             end_->send(fw_.replies());

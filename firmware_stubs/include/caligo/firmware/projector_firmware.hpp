@@ -5,7 +5,9 @@
 // start-up (a test proves it), and nothing on its paths throws.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "caligo/protocol/can.hpp"
 #include "caligo/protocol/codec.hpp"
 #include "caligo/protocol/messages.hpp"
+#include "caligo/protocol/transport.hpp"
 
 namespace caligo::firmware {
 
@@ -41,7 +44,37 @@ class ProjectorFirmware {
  public:
   explicit ProjectorFirmware(const FirmwareConfig& config = {});
 
-  // A frame the reader decoded, received at `now_ns` (any monotonic clock).
+  // Bytes of the host's stream as a transport received them, any amount, received at `now_ns`
+  // (any monotonic clock), through the reader that keeps a frame cut between receptions: each
+  // complete frame handled and each frame the reader rejects NAKed with its own reason, in the
+  // order they came. `admit` sees each complete frame first and drops it by returning false (a
+  // lossy link emulated, a log). Fed in slices of a maximal frame, each taken before the next:
+  // the reader never passes its bound, so nothing throws and nothing is allocated. No bytes:
+  // the frames the reader already holds (after its drop_partial()).
+  template <class Admit>
+  void receive(protocol::FrameReader& reader, std::span<const std::uint8_t> bytes,
+               std::uint64_t now_ns, Admit&& admit) {
+    constexpr std::size_t kSlice =
+        protocol::kHeaderSize + protocol::kMaxPayload + protocol::kTrailerSize;
+    std::size_t at = 0;
+    do {  // (no bytes: what the reader holds, taken)
+      const std::size_t k = std::min(kSlice, bytes.size() - at);
+      reader.feed(bytes.subspan(at, k));
+      at += k;
+      while (const std::optional<protocol::Decoded> d = reader.next_or_rejection()) {
+        if (d->status != protocol::DecodeStatus::frame) {
+          reject(*d);
+        } else if (admit(*d)) {
+          handle(*d, now_ns);
+        }
+      }
+    } while (at < bytes.size());
+  }
+  void receive(protocol::FrameReader& reader, std::span<const std::uint8_t> bytes,
+               std::uint64_t now_ns) {
+    receive(reader, bytes, now_ns, [](const protocol::Decoded&) { return true; });
+  }
+  // A frame the reader decoded, received at `now_ns`.
   void handle(const protocol::Decoded& frame, std::uint64_t now_ns) noexcept;
   // A frame the reader rejected: counted and NAKed with its reason.
   void reject(const protocol::Decoded& bad) noexcept;

@@ -93,7 +93,6 @@ class ProjectorUsbFunction final : public UsbFunction {
   ProjectorFirmware fw_;
   std::function<std::uint64_t()> now_;
   protocol::FrameReader reader_;
-  std::size_t rejected_seen_ = 0;
   std::deque<std::uint8_t> replies_;
 };
 

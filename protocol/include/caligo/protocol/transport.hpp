@@ -88,6 +88,10 @@ class FrameReader {
   // The next complete frame, or nullopt. The frame's views (a chunk's points) stay valid until
   // the next call to next() or feed().
   std::optional<Decoded> next();
+  // The same, but a rejected frame is returned too, in its place in the stream (its status says
+  // why; counted in rejected() as next() counts it): a receiver that NAKs each one with its own
+  // reason, in order.
+  std::optional<Decoded> next_or_rejection();
   // The stream went quiet in the middle of a frame (its length may have been corrupted): drop
   // what is pending up to the next magic. Returns whether anything was dropped.
   bool drop_partial();
