@@ -496,8 +496,7 @@ TEST(Firmware, NoHeapAllocationAfterStartUp) {
   g_allocations = 0;
   g_counting = true;
   for (std::uint32_t k = 0; k < frames.size(); ++k) {
-    reader.feed(frames[k]);
-    while (auto d = reader.next()) fw.handle(*d, k * kMs);
+    fw.receive(reader, frames[k], k * kMs);
     fw.vsync(k * kMs + kMs / 2);
     fw.tick(k * kMs + kMs / 2);
     fw.clear_replies();
