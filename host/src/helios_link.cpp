@@ -43,8 +43,8 @@ calligraphic::DacPoint from_helios(const hx::Point& p) {
 }
 
 void HeliosLink::encode(std::span<const calligraphic::DacPoint> points, std::uint16_t point_rate,
-                        std::vector<std::uint8_t>& out) {
-  std::vector<hx::Point> pts(points.size());
+                        std::vector<hx::Point>& pts, std::vector<std::uint8_t>& out) {
+  pts.resize(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) pts[k] = to_helios(points[k]);
   // The maker's SDK: the DAC's microcontroller does not take transfers of 45 + 64 k points; such
   // a field goes one park point shorter (its last, blanked).
@@ -69,7 +69,7 @@ std::uint32_t HeliosLink::commit(std::span<const protocol::WirePoint> points) {
   }
   if (failure_) return id;
   if (pending_id_ != 0) ++stats_.lost;  // replaced before it was written
-  encode(scratch_, rate_, pending_);
+  encode(scratch_, rate_, helios_points_, pending_);
   pending_id_ = id;
   step();
   return id;

@@ -61,6 +61,7 @@ TEST(DacField, AFieldWorkedOutByHand) {
   const double err_a = ea / enc.energy(field[0].code) - 1.0;
   const double err_b = eb / enc.energy(field[1].code) - 1.0;
   EXPECT_NEAR(rep.worst_energy_error, std::abs(err_a) > std::abs(err_b) ? err_a : err_b, 1e-12);
+  EXPECT_EQ(rep.worst_point, std::abs(err_a) > std::abs(err_b) ? 0u : 1u);  // the field's index
   EXPECT_NEAR(conv.energy(out[1]) * 2.0, ea, 1e-15);
 }
 

@@ -138,7 +138,8 @@ TEST(HeliosLink, EachListOneFrameOfTheConvertedPoints) {
   calligraphic::DacFieldConverter(helios_model(), calligraphic::default_projector())
       .convert(field, pts);
   std::vector<std::uint8_t> want;
-  host::HeliosLink::encode(pts, 30000, want);
+  std::vector<hx::Point> scratch;
+  host::HeliosLink::encode(pts, 30000, scratch, want);
   const hx::Frame frame = hx::decode_frame(want);
   ASSERT_EQ(received.size(), 3 * frame.points.size());
   for (std::size_t k = 0; k < received.size(); ++k) {

@@ -20,6 +20,7 @@
 
 #include "caligo/calligraphic/dac.hpp"
 #include "caligo/host/field_link.hpp"
+#include "caligo/protocol/helios.hpp"
 #include "caligo/protocol/usb_transport.hpp"
 
 namespace caligo::host {
@@ -61,8 +62,10 @@ class HeliosLink final : public FieldLink {
   [[nodiscard]] std::vector<DeviceCount> device_counts() const override;
   [[nodiscard]] const HeliosCounts& counts() const { return counts_; }
 
-  // The frame a list's DAC points make (exposed for tests: the exact bytes on the wire).
+  // The frame a list's DAC points make (exposed for tests: the exact bytes on the wire), through
+  // `points_scratch` (kept by the caller: a field allocates nothing once the vectors have grown).
   static void encode(std::span<const calligraphic::DacPoint> points, std::uint16_t point_rate,
+                     std::vector<protocol::helios::Point>& points_scratch,
                      std::vector<std::uint8_t>& out);
 
  private:
@@ -75,6 +78,7 @@ class HeliosLink final : public FieldLink {
   calligraphic::DacFieldConverter converter_;
   std::uint16_t rate_ = 0;
   std::vector<calligraphic::DacPoint> scratch_;
+  std::vector<protocol::helios::Point> helios_points_;
   std::vector<std::uint8_t> pending_, last_;  // frames' bytes
   std::uint32_t pending_id_ = 0, written_id_ = 0, drawn_through_ = 0;
   std::uint32_t newest_ = 0;
