@@ -269,8 +269,9 @@ constexpr int kWindowPadding = 16;
 // whose code is that or the next, so the window reaches three codes either side of it; one
 // lookup a block (any float: a key out of the table reads its last bucket, and the block then
 // fails the check).
+template <int kMiddle>
 inline int window_base(const float* p, const WindowTables& w) {
-  const std::uint32_t key = (std::bit_cast<std::uint32_t>(p[8]) >> kShiftBits) - w.key0;
+  const std::uint32_t key = (std::bit_cast<std::uint32_t>(p[kMiddle]) >> kShiftBits) - w.key0;
   return std::clamp(w.start[std::min(key, w.keys - 1)] - 3, 0, 256 - kWindowCodes);
 }
 
@@ -326,7 +327,7 @@ struct OtherRows {
   for (int p = 0; p < pairs; ++p) {
     const int x = 32 * p;
     const __m512 l0 = _mm512_loadu_ps(in + x), l1 = _mm512_loadu_ps(in + x + 16);
-    const int b0 = window_base(in + x, w), b1 = window_base(in + x + 16, w);
+    const int b0 = window_base<8>(in + x, w), b1 = window_base<8>(in + x + 16, w);
     // Inside the window: L(base) <= l < L(base + 8); so also not NaN, >= 0 and below the top.
     const __mmask16 inside =
         _mm512_cmp_ps_mask(l0, _mm512_set1_ps(w.light[b0]), _CMP_GE_OQ) &
@@ -353,6 +354,72 @@ struct OtherRows {
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
 #endif
+
+// The window rows with AVX2: blocks of 8 pixels, the window's 8 codes one register, so the
+// permutes of the AVX-512 rows are AVX2's 8-lane ones; the same search, decision and hand-on.
+// One block into `OUT` (the codes as 32-bit lanes).
+#define CALIGO_WINDOW_BLOCK8(L, BASE, THRESHOLD, OUT)                                              \
+  do {                                                                                             \
+    const __m256 wl = _mm256_loadu_ps(w.light + (BASE)), ws = _mm256_loadu_ps(w.step + (BASE));    \
+    __m256i i = _mm256_and_si256(                                                                  \
+        _mm256_castps_si256(_mm256_cmp_ps(L, _mm256_set1_ps(w.light[(BASE) + 4]), _CMP_GE_OQ)),    \
+        four);                                                                                     \
+    const __m256i i2 = _mm256_add_epi32(i, two);                                                   \
+    i = _mm256_blendv_epi8(                                                                        \
+        i, i2,                                                                                     \
+        _mm256_castps_si256(_mm256_cmp_ps(L, _mm256_permutevar8x32_ps(wl, i2), _CMP_GE_OQ)));      \
+    const __m256i i1 = _mm256_add_epi32(i, one);                                                   \
+    i = _mm256_blendv_epi8(                                                                        \
+        i, i1,                                                                                     \
+        _mm256_castps_si256(_mm256_cmp_ps(L, _mm256_permutevar8x32_ps(wl, i1), _CMP_GE_OQ)));      \
+    const __m256 below = _mm256_permutevar8x32_ps(wl, i);                                          \
+    const __m256 up =                                                                              \
+        _mm256_cmp_ps(_mm256_mul_ps(_mm256_loadu_ps(THRESHOLD), _mm256_permutevar8x32_ps(ws, i)),  \
+                      _mm256_sub_ps(L, below), _CMP_LT_OQ);                                        \
+    /* base + i, and one more where up (the mask is -1 there) */                                   \
+    OUT = _mm256_sub_epi32(_mm256_add_epi32(i, _mm256_set1_epi32(BASE)), _mm256_castps_si256(up)); \
+  } while (false)
+
+[[gnu::target("avx2")]] std::size_t dither_row_window_avx2(const float* in, std::uint8_t* out,
+                                                           int width, const float* threshold,
+                                                           const WindowTables& w,
+                                                           const OtherRows& fallback,
+                                                           int& pairs_handed_on) {
+  const __m256i four = _mm256_set1_epi32(4), two = _mm256_set1_epi32(2), one = _mm256_set1_epi32(1);
+  // The two blocks' codes, packed to 16-bit and 8-bit lanes per 128-bit half, put in order.
+  const __m256i order = _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7);
+  const int pairs = width / 16;
+  std::size_t count = 0;
+  for (int p = 0; p < pairs; ++p) {
+    const int x = 16 * p;
+    const __m256 l0 = _mm256_loadu_ps(in + x), l1 = _mm256_loadu_ps(in + x + 8);
+    const int b0 = window_base<4>(in + x, w), b1 = window_base<4>(in + x + 8, w);
+    // Inside the window: L(base) <= l < L(base + 8); so also not NaN, >= 0 and below the top.
+    const __m256 inside = _mm256_and_ps(
+        _mm256_and_ps(_mm256_cmp_ps(l0, _mm256_set1_ps(w.light[b0]), _CMP_GE_OQ),
+                      _mm256_cmp_ps(l0, _mm256_set1_ps(w.next[b0 + kWindowCodes - 1]), _CMP_LT_OQ)),
+        _mm256_and_ps(
+            _mm256_cmp_ps(l1, _mm256_set1_ps(w.light[b1]), _CMP_GE_OQ),
+            _mm256_cmp_ps(l1, _mm256_set1_ps(w.next[b1 + kWindowCodes - 1]), _CMP_LT_OQ)));
+    const float* t = threshold + (x & (kN - 1));
+    if (_mm256_movemask_ps(inside) != 0xFF) {
+      count += fallback.row(in + x, out + x, 16, t);
+      ++pairs_handed_on;
+      continue;
+    }
+    __m256i c0, c1;
+    CALIGO_WINDOW_BLOCK8(l0, b0, t, c0);
+    CALIGO_WINDOW_BLOCK8(l1, b1, t + 8, c1);
+    // Per half: c0 then c1, 4 codes each, as 16 bits then 8; the dwords 0 4 1 5 hold them in order.
+    const __m256i w16 = _mm256_packus_epi32(c0, c1);
+    const __m256i bytes = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(w16, w16), order);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + x), _mm256_castsi256_si128(bytes));
+  }
+  const int x = 16 * pairs;
+  if (x < width) count += fallback.row(in + x, out + x, width - x, threshold + (x & (kN - 1)));
+  return count;
+}
+#undef CALIGO_WINDOW_BLOCK8
 
 std::size_t dither_row(const float* in, std::uint8_t* out, int width, const float* threshold,
                        const RowTables& t) {
@@ -522,6 +589,13 @@ std::size_t RowDitherer::row_part(const float* in, std::uint8_t* out, int y, int
     const std::size_t count =
         dither_row_window_avx512(in, out, n, row_threshold, t.window, t.rows, handed_on);
     pay = 4 * handed_on < n / 32;
+    return count;
+  }
+  if (t.kernel == DitherKernel::avx2 && (pay || y % 8 == 0)) {
+    int handed_on = 0;
+    const std::size_t count =
+        dither_row_window_avx2(in, out, n, row_threshold, t.window, t.rows, handed_on);
+    pay = 4 * handed_on < n / 16;
     return count;
   }
   return t.rows.row(in, out, n, row_threshold);
