@@ -266,6 +266,39 @@ void BM_PlainFloatRgbTo8bit_Floor(benchmark::State& state) {
 }
 BENCHMARK(BM_PlainFloatRgbTo8bit_Floor)->Unit(benchmark::kMillisecond);
 
+// The emulated display's PNG preview (what `caligo emulate --png` and the demo write): the
+// coloured frame's three channels through each one's inverse EOTF, rounded. Against the same
+// codes found value by value with the EOTF's power (preview_code), in the same run.
+void BM_PreviewRgb8(benchmark::State& state) {
+  ColourFrame& f = colour_frame();
+  for (auto _ : state) {
+    std::vector<std::uint8_t> png = raster::preview_rgb8(f.display, f.profile);
+    benchmark::DoNotOptimize(png.data());
+  }
+}
+BENCHMARK(BM_PreviewRgb8)->Unit(benchmark::kMillisecond);
+
+void BM_PreviewRgb8_PowerPerValue(benchmark::State& state) {
+  ColourFrame& f = colour_frame();
+  const raster::VideoColourMap map = raster::VideoColourMap::of(f.profile.colour_space());
+  const auto w = static_cast<std::size_t>(f.display.width());
+  std::vector<float> values(w);
+  std::vector<std::uint8_t> png(3 * w * static_cast<std::size_t>(f.display.height()));
+  for (auto _ : state) {
+    for (int y = 0; y < f.display.height(); ++y) {
+      for (int c = 0; c < 3; ++c) {
+        raster::channel_row(f.display, map, c, y, values.data());
+        for (std::size_t x = 0; x < w; ++x) {
+          png[3 * (static_cast<std::size_t>(y) * w + x) + static_cast<std::size_t>(c)] =
+              raster::preview_code(f.profile.channel_eotf(c), values[x]);
+        }
+      }
+    }
+    benchmark::DoNotOptimize(png.data());
+  }
+}
+BENCHMARK(BM_PreviewRgb8_PowerPerValue)->Unit(benchmark::kMillisecond);
+
 #ifdef CALIGO_BENCH_OPENCV
 // A peer from outside: OpenCV's plain gamma tone map (cv::Tonemap, gamma 2.2: normalise by the
 // frame's maximum, then the power) and its conversion to 8 bits, on the rendered day-fog frame

@@ -817,20 +817,58 @@ void colour_rows(const float* lum, const float* px, const float* pz, const Video
 
 }  // namespace
 
+std::uint8_t preview_code(const Eotf& eotf, float value) {
+  const double v = std::isfinite(value) ? value : 0.0;
+  return static_cast<std::uint8_t>(std::lround(255.0 * eotf.drive(CandelaPerM2(v))));
+}
+
+PreviewCodes::PreviewCodes(const Eotf& eotf) {
+  // The code only rises with the value (drive is monotone, and so are the scaling and the
+  // rounding), and non-negative floats order as their bits: each code's first float by bisection
+  // of the bits, 0 to the largest finite float.
+  first_[0] = -std::numeric_limits<float>::infinity();
+  const std::uint32_t largest = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::max());
+  for (int c = 1; c < 256; ++c) {
+    if (preview_code(eotf, std::numeric_limits<float>::max()) < c) {
+      first_[static_cast<std::size_t>(c)] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    std::uint32_t lo = 0, hi = largest;  // code(lo) may be below c, code(hi) is not
+    if (preview_code(eotf, 0.0f) >= c) hi = 0;
+    while (lo < hi) {
+      const std::uint32_t mid = lo + (hi - lo) / 2;
+      if (preview_code(eotf, std::bit_cast<float>(mid)) >= c) {
+        hi = mid;
+      } else {
+        lo = mid + 1;
+      }
+    }
+    first_[static_cast<std::size_t>(c)] = std::bit_cast<float>(hi);
+  }
+}
+
+std::uint8_t PreviewCodes::operator()(float value) const {
+  const float v = std::isfinite(value) ? value : 0.0f;
+  // The largest code whose first float is at or below v: eight halvings, no branch.
+  std::size_t c = 0;
+  for (std::size_t step = 128; step > 0; step >>= 1) c += first_[c + step] <= v ? step : 0;
+  return static_cast<std::uint8_t>(c);
+}
+
 std::vector<std::uint8_t> preview_rgb8(const HdrFrame& frame, const DisplayProfile& display) {
   const auto w = static_cast<std::size_t>(frame.width());
   const VideoColourMap map = VideoColourMap::of(display.colour_space());
   std::vector<std::uint8_t> out(3 * w * static_cast<std::size_t>(frame.height()));
   std::vector<float> values(w);
+  const std::array<PreviewCodes, 3> codes = {PreviewCodes(display.channel_eotf(0)),
+                                             PreviewCodes(display.channel_eotf(1)),
+                                             PreviewCodes(display.channel_eotf(2))};
   for (int y = 0; y < frame.height(); ++y) {
     for (int c = 0; c < 3; ++c) {
       channel_row(frame, map, c, y, values.data());
-      const Eotf& eotf = display.channel_eotf(c);
-      for (std::size_t x = 0; x < w; ++x) {
-        const double v = std::isfinite(values[x]) ? values[x] : 0.0;
-        out[3 * (static_cast<std::size_t>(y) * w + x) + static_cast<std::size_t>(c)] =
-            static_cast<std::uint8_t>(std::lround(255.0 * eotf.drive(CandelaPerM2(v))));
-      }
+      const PreviewCodes& code = codes[static_cast<std::size_t>(c)];
+      std::uint8_t* row = &out[3 * static_cast<std::size_t>(y) * w + static_cast<std::size_t>(c)];
+      for (std::size_t x = 0; x < w; ++x) row[3 * x] = code(values[x]);
     }
   }
   return out;

@@ -1,6 +1,9 @@
 #include "caligo/raster/dither.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <set>
 #include <string>
 #include <vector>
@@ -179,6 +182,46 @@ TEST(Dither, AutomaticIsTheWidestKernelAndGivesItsBytes) {
   dither_to_8bit(ramp, 64, 64, eotf, 3, b, DitherKernel::portable);
   EXPECT_EQ(a, b);
   EXPECT_TRUE(dither_kernel_available(DitherKernel::portable));
+}
+
+// The preview's table of codes against the inverse EOTF rounded (preview_code, which calls
+// Eotf::drive for each value): every float within 64 ulps of each code's boundary (the luminance
+// of drive (c - 1/2) / 255), 100 000 values log-uniform over 1e-5..1e4 cd/m², and zero, negative
+// and non-finite values; on a gamma display, a steep one and a measured table.
+TEST(Preview, CodesAreTheInverseEotfRounded) {
+  const Eotf eotfs[] = {
+      default_display().eotf, Eotf::gamma(2.6, CandelaPerM2(0.001), CandelaPerM2(300.0)),
+      Eotf::table({{0.0, 0.05}, {0.2, 0.3}, {0.5, 2.0}, {0.8, 9.0}, {1.0, 16.0}})};
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  const auto uniform = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (const Eotf& eotf : eotfs) {
+    const PreviewCodes codes(eotf);
+    std::size_t differ = 0, checked = 0;
+    const auto check = [&](float v) {
+      ++checked;
+      differ += codes(v) != preview_code(eotf, v);
+    };
+    for (int c = 1; c < 256; ++c) {
+      const auto at = std::bit_cast<std::uint32_t>(
+          static_cast<float>(eotf.luminance((c - 0.5) / 255.0).value()));
+      for (std::uint32_t u = at - 64; u <= at + 64; ++u) check(std::bit_cast<float>(u));
+    }
+    for (int k = 0; k < 100000; ++k)
+      check(static_cast<float>(std::pow(10.0, -5.0 + 9.0 * uniform())));
+    for (const float v :
+         {0.0f, -0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
+          std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
+          std::numeric_limits<float>::max(), std::numeric_limits<float>::denorm_min()}) {
+      check(v);
+    }
+    EXPECT_EQ(differ, 0u) << "of " << checked;
+    // Both ends of the range: black shows as 0, the peak and above as 255.
+    EXPECT_EQ(codes(static_cast<float>(eotf.black().value())), 0);
+    EXPECT_EQ(codes(static_cast<float>(eotf.peak().value()) * 2.0f), 255);
+  }
 }
 
 // RGB video: each channel's codes are dither_to_8bit's of that channel's values (the frame's XYZ

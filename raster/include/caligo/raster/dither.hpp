@@ -90,6 +90,20 @@ void channel_row(const HdrFrame& frame, const VideoColourMap& map, int channel, 
 // clamped to the display's range (no dither); 3 bytes a pixel, row-major from the top-left.
 std::vector<std::uint8_t> preview_rgb8(const HdrFrame& frame, const DisplayProfile& display);
 
+// The preview's code of one value: round(255 drive(v)), half away from zero; a value that is
+// not finite shows as 0 cd/m².
+std::uint8_t preview_code(const Eotf& eotf, float value);
+// The same codes without the inverse EOTF's power per value: each code's smallest float, found
+// once, and a search among them (the same code for every float; 255 bisections to make).
+class PreviewCodes {
+ public:
+  explicit PreviewCodes(const Eotf& eotf);
+  std::uint8_t operator()(float value) const;
+
+ private:
+  std::array<float, 256> first_{};  // the smallest float of each code (+inf: none reaches it)
+};
+
 // The display frame to 8-bit RGB video (3 bytes a pixel, row-major from the top-left): each
 // channel's value dithered through that channel's EOTF with the pixel's one threshold, so a
 // neutral pixel on a D65 display gives R = G = B, the code dither_to_8bit gives its luminance.
