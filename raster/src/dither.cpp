@@ -855,6 +855,39 @@ std::uint8_t PreviewCodes::operator()(float value) const {
   return static_cast<std::uint8_t>(c);
 }
 
+namespace {
+
+// The same code with AVX-512: of the 16 codes 0, 16, .., 240 the count whose first float is at
+// or below v gives the block of 16 codes, and the count in that block the code (the first floats
+// rise with the code, so a count is the search's answer).
+[[gnu::target("avx512f,popcnt")]] void preview_row_avx512(const float* first, const float* in,
+                                                          std::uint8_t* out, std::size_t n,
+                                                          std::size_t stride) {
+  alignas(64) float every16th[16];
+  for (int k = 0; k < 16; ++k) every16th[k] = first[16 * k];
+  const __m512 blocks = _mm512_load_ps(every16th);
+  for (std::size_t x = 0; x < n; ++x) {
+    const float v = std::isfinite(in[x]) ? in[x] : 0.0f;
+    const __m512 vv = _mm512_set1_ps(v);
+    const int block = __builtin_popcount(_mm512_cmp_ps_mask(blocks, vv, _CMP_LE_OQ)) - 1;
+    const int within =
+        __builtin_popcount(_mm512_cmp_ps_mask(_mm512_loadu_ps(first + 16 * block), vv, _CMP_LE_OQ));
+    out[x * stride] = static_cast<std::uint8_t>(16 * block + within - 1);
+  }
+}
+
+}  // namespace
+
+void PreviewCodes::row(const float* in, std::uint8_t* out, std::size_t n,
+                       std::size_t stride) const {
+  static const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("popcnt");
+  if (avx512) {
+    preview_row_avx512(first_.data(), in, out, n, stride);
+    return;
+  }
+  for (std::size_t x = 0; x < n; ++x) out[x * stride] = (*this)(in[x]);
+}
+
 std::vector<std::uint8_t> preview_rgb8(const HdrFrame& frame, const DisplayProfile& display) {
   const auto w = static_cast<std::size_t>(frame.width());
   const VideoColourMap map = VideoColourMap::of(display.colour_space());
@@ -866,9 +899,9 @@ std::vector<std::uint8_t> preview_rgb8(const HdrFrame& frame, const DisplayProfi
   for (int y = 0; y < frame.height(); ++y) {
     for (int c = 0; c < 3; ++c) {
       channel_row(frame, map, c, y, values.data());
-      const PreviewCodes& code = codes[static_cast<std::size_t>(c)];
-      std::uint8_t* row = &out[3 * static_cast<std::size_t>(y) * w + static_cast<std::size_t>(c)];
-      for (std::size_t x = 0; x < w; ++x) row[3 * x] = code(values[x]);
+      codes[static_cast<std::size_t>(c)].row(
+          values.data(), &out[3 * static_cast<std::size_t>(y) * w + static_cast<std::size_t>(c)], w,
+          3);
     }
   }
   return out;

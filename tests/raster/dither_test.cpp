@@ -187,7 +187,8 @@ TEST(Dither, AutomaticIsTheWidestKernelAndGivesItsBytes) {
 // The preview's table of codes against the inverse EOTF rounded (preview_code, which calls
 // Eotf::drive for each value): every float within 64 ulps of each code's boundary (the luminance
 // of drive (c - 1/2) / 255), 100 000 values log-uniform over 1e-5..1e4 cd/m², and zero, negative
-// and non-finite values; on a gamma display, a steep one and a measured table.
+// and non-finite values — one at a time and as a row (the AVX-512 counts where the CPU has them);
+// on a gamma display, a steep one and a measured table.
 TEST(Preview, CodesAreTheInverseEotfRounded) {
   const Eotf eotfs[] = {
       default_display().eotf, Eotf::gamma(2.6, CandelaPerM2(0.001), CandelaPerM2(300.0)),
@@ -199,24 +200,32 @@ TEST(Preview, CodesAreTheInverseEotfRounded) {
   };
   for (const Eotf& eotf : eotfs) {
     const PreviewCodes codes(eotf);
-    std::size_t differ = 0, checked = 0;
-    const auto check = [&](float v) {
-      ++checked;
-      differ += codes(v) != preview_code(eotf, v);
-    };
+    std::vector<float> values;
     for (int c = 1; c < 256; ++c) {
       const auto at = std::bit_cast<std::uint32_t>(
           static_cast<float>(eotf.luminance((c - 0.5) / 255.0).value()));
-      for (std::uint32_t u = at - 64; u <= at + 64; ++u) check(std::bit_cast<float>(u));
+      for (std::uint32_t u = at - 64; u <= at + 64; ++u) values.push_back(std::bit_cast<float>(u));
     }
-    for (int k = 0; k < 100000; ++k)
-      check(static_cast<float>(std::pow(10.0, -5.0 + 9.0 * uniform())));
+    for (int k = 0; k < 100000; ++k) {
+      values.push_back(static_cast<float>(std::pow(10.0, -5.0 + 9.0 * uniform())));
+    }
     for (const float v :
          {0.0f, -0.0f, -1.0f, std::numeric_limits<float>::quiet_NaN(),
           std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(),
           std::numeric_limits<float>::max(), std::numeric_limits<float>::denorm_min()}) {
-      check(v);
+      values.push_back(v);
     }
+    // One value at a time, and a row (every other byte, as into interleaved video).
+    std::vector<std::uint8_t> row(2 * values.size());
+    codes.row(values.data(), row.data(), values.size(), 2);
+    std::size_t differ = 0, differ_row = 0;
+    const std::size_t checked = values.size();
+    for (std::size_t k = 0; k < values.size(); ++k) {
+      const std::uint8_t want = preview_code(eotf, values[k]);
+      differ += codes(values[k]) != want;
+      differ_row += row[2 * k] != want;
+    }
+    EXPECT_EQ(differ_row, 0u) << "of " << checked;
     EXPECT_EQ(differ, 0u) << "of " << checked;
     // Both ends of the range: black shows as 0, the peak and above as 255.
     EXPECT_EQ(codes(static_cast<float>(eotf.black().value())), 0);

@@ -99,6 +99,8 @@ class PreviewCodes {
  public:
   explicit PreviewCodes(const Eotf& eotf);
   std::uint8_t operator()(float value) const;
+  // n values' codes to out[0], out[stride], ..: the same codes, 16 at a compare with AVX-512.
+  void row(const float* in, std::uint8_t* out, std::size_t n, std::size_t stride) const;
 
  private:
   std::array<float, 256> first_{};  // the smallest float of each code (+inf: none reaches it)
