@@ -584,18 +584,13 @@ std::size_t RowDitherer::row_part(const float* in, std::uint8_t* out, int y, int
   // A row whose blocks mostly left their windows (noise, fine texture) sends the next rows of its
   // stream straight to the other rows, trying the windows again every 8th row.
   bool& pay = t.windows_pay[static_cast<std::size_t>(std::clamp(stream, 0, 2))];
-  if (t.kernel == DitherKernel::avx512 && (pay || y % 8 == 0)) {
+  // The windows pay while fewer than a quarter of a row's pairs of blocks are handed on.
+  const bool wide = t.kernel == DitherKernel::avx512;
+  if ((wide || t.kernel == DitherKernel::avx2) && (pay || y % 8 == 0)) {
     int handed_on = 0;
-    const std::size_t count =
-        dither_row_window_avx512(in, out, n, row_threshold, t.window, t.rows, handed_on);
-    pay = 4 * handed_on < n / 32;
-    return count;
-  }
-  if (t.kernel == DitherKernel::avx2 && (pay || y % 8 == 0)) {
-    int handed_on = 0;
-    const std::size_t count =
-        dither_row_window_avx2(in, out, n, row_threshold, t.window, t.rows, handed_on);
-    pay = 4 * handed_on < n / 16;
+    const std::size_t count = (wide ? dither_row_window_avx512 : dither_row_window_avx2)(
+        in, out, n, row_threshold, t.window, t.rows, handed_on);
+    pay = 4 * handed_on < n / (wide ? 32 : 16);
     return count;
   }
   return t.rows.row(in, out, n, row_threshold);
@@ -828,13 +823,13 @@ PreviewCodes::PreviewCodes(const Eotf& eotf) {
   // of the bits, 0 to the largest finite float.
   first_[0] = -std::numeric_limits<float>::infinity();
   const std::uint32_t largest = std::bit_cast<std::uint32_t>(std::numeric_limits<float>::max());
+  const int top = preview_code(eotf, std::numeric_limits<float>::max());
   for (int c = 1; c < 256; ++c) {
-    if (preview_code(eotf, std::numeric_limits<float>::max()) < c) {
+    if (top < c) {
       first_[static_cast<std::size_t>(c)] = std::numeric_limits<float>::infinity();
       continue;
     }
     std::uint32_t lo = 0, hi = largest;  // code(lo) may be below c, code(hi) is not
-    if (preview_code(eotf, 0.0f) >= c) hi = 0;
     while (lo < hi) {
       const std::uint32_t mid = lo + (hi - lo) / 2;
       if (preview_code(eotf, std::bit_cast<float>(mid)) >= c) {
