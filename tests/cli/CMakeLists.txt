@@ -498,3 +498,13 @@ caligo_cli_test(qtg_help 0 "vgs.*features" qtg --help)
 # docs/aircraft-format.md's example is the default aircraft: the same segment.
 caligo_cli_test(qtg_aircraft_file 0 "\"vgs_near_m\": 114\\.47889"
   qtg vgs --json --aircraft ${DATA}/aircraft_narrow_body.toml)
+
+# Outputs held byte for byte to recorded hashes (tests/data/golden_outputs.sha256): the demo's
+# files, check, render, calligraphic and schedule. A plain build only: the sanitizers' builds run
+# the same code more slowly, and the fuzz build is not a user's.
+if(NOT CALIGO_SANITIZE AND NOT CALIGO_FUZZ)
+  add_test(NAME cli.golden_outputs
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/golden_outputs.sh $<TARGET_FILE:caligo> ${DATA}
+                   ${CMAKE_CURRENT_BINARY_DIR}/golden_outputs ${DATA}/golden_outputs.sha256)
+  set_tests_properties(cli.golden_outputs PROPERTIES TIMEOUT 600 COST 600)
+endif()
