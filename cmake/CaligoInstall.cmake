@@ -1,11 +1,11 @@
 # Install rules: the libraries as a CMake package (find_package(caligo) gives caligo::core,
-# caligo::raster, caligo::protocol, caligo::calligraphic, caligo::firmware, caligo::host,
+# caligo::geodesy, caligo::raster, caligo::protocol, caligo::calligraphic, caligo::firmware, caligo::host,
 # caligo::airports, caligo::emulator, caligo::viewer), a pkg-config file (caligo.pc), the public headers, the caligo executable and the docs.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(CALIGO_MODULES core raster protocol calligraphic firmware host airports emulator viewer)
-set(CALIGO_HEADER_DIRS core raster protocol calligraphic firmware_stubs host airports emulator viewer)
+set(CALIGO_MODULES core geodesy raster protocol calligraphic firmware host airports emulator viewer)
+set(CALIGO_HEADER_DIRS core geodesy raster protocol calligraphic firmware_stubs host airports emulator viewer)
 set(CALIGO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/caligo)
 
 foreach(module IN LISTS CALIGO_MODULES)

@@ -2,7 +2,6 @@ add_library(caligo_host
   src/hybrid_host.cpp
   src/cigi_host.cpp
   src/frame_loop.cpp
-  src/geodesy.cpp
   src/image_generator.cpp
   src/ether_dream_link.cpp
   src/helios_link.cpp
@@ -13,9 +12,5 @@ add_library(caligo::host ALIAS caligo_host)
 target_include_directories(caligo_host PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(caligo_host
-  PUBLIC caligo::core caligo::raster caligo::calligraphic caligo::protocol
+  PUBLIC caligo::core caligo::geodesy caligo::raster caligo::calligraphic caligo::protocol
   PRIVATE $<BUILD_INTERFACE:caligo::warnings>)
-# GeographicLib (Debian's libgeographiclib-dev, by its pkg-config file): the scene's WGS-84 frame.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET geographiclib)
-target_link_libraries(caligo_host PRIVATE PkgConfig::GEOGRAPHICLIB)

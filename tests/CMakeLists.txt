@@ -136,7 +136,6 @@ endif()
 add_executable(caligo_host_tests
   host/host_test.cpp
   host/timeline_test.cpp
-  host/geodesy_test.cpp
   host/image_generator_test.cpp
   host/projector_link_test.cpp
   host/colour_session_test.cpp
@@ -150,10 +149,15 @@ target_compile_definitions(caligo_host_tests PRIVATE CALIGO_EXE="$<TARGET_FILE:c
 add_dependencies(caligo_host_tests caligo)
 gtest_discover_tests(caligo_host_tests DISCOVERY_TIMEOUT 60)
 
+# The scene's WGS-84 frame against GeographicLib's own and published values.
+add_executable(caligo_geodesy_tests geodesy/geodesy_test.cpp)
+target_link_libraries(caligo_geodesy_tests PRIVATE caligo::geodesy GTest::gtest_main caligo::warnings)
+gtest_discover_tests(caligo_geodesy_tests DISCOVERY_TIMEOUT 60)
+
 # Real airports: the apt.dat reader against the fixtures, and its airports as scenes.
 add_executable(caligo_airports_tests airports/apt_dat_test.cpp)
 find_package(ZLIB REQUIRED)
-target_link_libraries(caligo_airports_tests PRIVATE caligo::airports caligo::host ZLIB::ZLIB
+target_link_libraries(caligo_airports_tests PRIVATE caligo::airports ZLIB::ZLIB
                       GTest::gtest_main caligo::warnings)
 target_compile_definitions(caligo_airports_tests PRIVATE
   CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -7,12 +7,11 @@
 #include <stdexcept>
 
 #include "caligo/core/units.hpp"
-#include "caligo/host/geodesy.hpp"
+#include "caligo/geodesy/geodesy.hpp"
 
 namespace caligo::airports {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr int kBezierSteps = 16;  // straight pieces a curved segment is laid along
 constexpr double kAirportReachM =
     30e3;  // the farthest an airport's point may lie from its reference
@@ -79,7 +78,7 @@ double wrap360(double deg) {
 using Enu = std::array<double, 3>;
 
 // One airport's lights into `scene`, in the frame about the scene's origin.
-void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& a,
+void add_airport(Scene& scene, const geodesy::SceneFrame& frame, const AptAirport& a,
                  const std::string& prefix) {
   const double ground_height_m = feet(a.elevation_ft).value();
   // Every point of the airport lies within kAirportReachM of its reference point: a point
@@ -226,7 +225,7 @@ void add_airport(Scene& scene, const host::SceneFrame& frame, const AptAirport& 
   // lifted or lowered to the ellipsoid's surface at the airport's elevation, the light's height
   // above the ground kept.
   const auto drape = [&](double& east, double& north, double& up) {
-    const host::GeodeticPoint g = frame.to_geodetic(east, north, 0.0);
+    const geodesy::GeodeticPoint g = frame.to_geodetic(east, north, 0.0);
     const Enu p = frame.to_scene({g.lat_deg, g.lon_deg, ground_height_m + up});
     east = p[0], north = p[1], up = p[2];
   };
@@ -292,7 +291,7 @@ Scene airport_scene(const AptAirport& airport, const std::string& in_use_end) {
   Scene scene;
   scene.name = airport.icao + " " + airport.name + " (apt.dat)";
   scene.origin = origin_at(*ref, feet(airport.elevation_ft).value());
-  const host::SceneFrame frame(scene.origin);
+  const geodesy::SceneFrame frame(scene.origin);
   add_airport(scene, frame, airport, "");
   if (scene.lights.empty()) {
     throw std::invalid_argument("airport " + airport.icao + " has no lights caligo draws");
@@ -334,11 +333,11 @@ Scene airports_scene(const std::vector<AptAirport>& airports, LatLon origin) {
     const std::optional<LatLon> ref = a.reference();
     if (!ref) continue;
     const double d =
-        host::geodesic_inverse(origin.lat_deg, origin.lon_deg, ref->lat_deg, ref->lon_deg).length_m;
+        geodesy::geodesic_inverse(origin.lat_deg, origin.lon_deg, ref->lat_deg, ref->lon_deg).length_m;
     if (d < nearest) nearest = d, elevation_m = feet(a.elevation_ft).value();
   }
   scene.origin = origin_at(origin, elevation_m);
-  const host::SceneFrame frame(scene.origin);
+  const geodesy::SceneFrame frame(scene.origin);
   for (const AptAirport& a : airports) {
     if (a.reference()) add_airport(scene, frame, a, a.icao + "/");  // one with no place: left out
   }

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "caligo/host/geodesy.hpp"
+#include "caligo/geodesy/geodesy.hpp"
 
 namespace caligo::airports {
 namespace {
@@ -283,7 +283,7 @@ bool within(const AptAirport& a, const AptDatReader::Near& near, double margin_m
   const double radius = near.radius_m + margin_m;
   // A cheap bound first: a degree of latitude is at least 110.5 km.
   if (std::fabs(ref->lat_deg - near.centre.lat_deg) * 110.5e3 > radius) return false;
-  return host::geodesic_inverse(near.centre.lat_deg, near.centre.lon_deg, ref->lat_deg,
+  return geodesy::geodesic_inverse(near.centre.lat_deg, near.centre.lon_deg, ref->lat_deg,
                                 ref->lon_deg)
              .length_m <= radius;
 }

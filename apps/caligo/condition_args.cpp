@@ -229,7 +229,6 @@ PipelineSetup ConditionArgs::resolve() const {
   p.scene = scene_from_options(scene, light_overrides, scene_within, scene_of);
   p.threshold = threshold.build();
   p.inputs = inputs(p.scene);
-  p.rvr_m = p.inputs.rvr.value();
   p.conditions = resolve_or_usage(p.scene, *p.threshold, p.inputs);
   // The eye.
   if (!eye.empty() && !eye_distance.empty()) {
@@ -264,7 +263,7 @@ Json conditions_json(const PipelineSetup& p) {
   const Conditions& c = p.conditions;
   Json out;
   out["scene"] = p.scene.name;
-  out["rvr_m"] = p.rvr_m;
+  out["rvr_m"] = c.rvr.value();
   out["sigma_per_m"] = c.extinction.sigma.value();
   out["mor_m"] = c.extinction.mor.value();
   out["governing"] = std::string(to_string(c.extinction.governing));

@@ -26,7 +26,6 @@ struct PipelineSetup {
   Conditions conditions;
   EyePoint eye;
   std::vector<Channel> channels;
-  double rvr_m = 0.0;
   ConditionInputs inputs;  // what `conditions` was resolved from (a timeline changes them)
 };
 

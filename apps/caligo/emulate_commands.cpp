@@ -357,7 +357,7 @@ void add_check_command(CLI::App& app) {
     PipelineSetup setup = args->conditions.resolve();
     const auto emu = make_emulator(setup, args->display, args->conditions.channels);
     const emulator::Verification v =
-        emulator::verify(*emu, setup.conditions, setup.eye, setup.rvr_m);
+        emulator::verify(*emu, setup.conditions, setup.eye);
     if (!args->dump_lights.empty()) {
       Json modes = Json::object();
       for (const emulator::ModeVerification& m : v.modes) {
@@ -369,7 +369,7 @@ void add_check_command(CLI::App& app) {
       const auto curves = report_curves(setup);
       emulator::ReportInput r = report_input(setup, *emu, curves);
       r.title = "caligo check";
-      r.cases.push_back({"RVR " + std::to_string(static_cast<int>(std::lround(setup.rvr_m))) + " m",
+      r.cases.push_back({"RVR " + std::to_string(static_cast<int>(std::lround(setup.conditions.rvr.value()))) + " m",
                          v, setup.conditions.background.value(),
                          setup.conditions.extinction.sigma.value()});
       write_text(args->report, emulator::html_report(r), "--report");
@@ -475,7 +475,7 @@ void add_demo_command(CLI::App& app) {
       }
       // The three modes, each written, then verified.
       emulator::Verification v;
-      v.rvr_set_m = setup.rvr_m;
+      v.rvr_set_m = setup.conditions.rvr.value();
       std::vector<emulator::EmulatedFrame> frames;
       for (const emulator::DrawMode m : emulator::kDrawModes) {
         frames.push_back(emu->emulate(setup.conditions, setup.eye, m));
@@ -496,7 +496,7 @@ void add_demo_command(CLI::App& app) {
       } catch (const calligraphic::IldaError& e) {
         throw UsageError(std::string("--out: ") + e.what());
       }
-      v = emulator::verify_frames(frames, emu->threshold(), setup.conditions, setup.rvr_m);
+      v = emulator::verify_frames(frames, emu->threshold(), setup.conditions);
       all_pass = all_pass && v.pass;
       report.cases.push_back({std::string(c.category) + " by " + c.light, v,
                               setup.conditions.background.value(),

@@ -344,7 +344,7 @@ void add_cigi_host(CLI::App& app) {
     options.frames = args->frames;
     options.pace = args->pace == "sof" ? host::HostPace::start_of_frame : host::HostPace::realtime;
     std::ofstream log = open_output("--log", args->log);
-    const host::SceneFrame frame(scene.origin);
+    const geodesy::SceneFrame frame(scene.origin);
     const std::atomic<bool>& stop = stop_on_signals();
     auto last_progress = Clock::now();
     const auto on_frame = [&](const host::HostFrameSent& f) {

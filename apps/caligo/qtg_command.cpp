@@ -176,7 +176,6 @@ CaseResult features_case(const ConditionArgs& conditions, const std::string& vis
     setup.inputs.mor = visibility;
   }
   setup.conditions = resolve_or_usage(setup.scene, *setup.threshold, setup.inputs);
-  setup.rvr_m = setup.conditions.rvr.value();
   const raster::DisplayProfile display = display_from_option(display_option);
   const auto emu =
       emulator_on(setup, display, display_option, raster::display_channels(display, 1).front());

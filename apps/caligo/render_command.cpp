@@ -28,7 +28,7 @@ std::vector<raster::ExrNamedAttribute> exr_condition_attributes(
     const PipelineSetup& setup, const raster::DisplayProfile& display) {
   const Conditions& c = setup.conditions;
   return {{"caligo.scene", setup.scene.name},
-          {"caligo.rvr_m", setup.rvr_m},
+          {"caligo.rvr_m", setup.conditions.rvr.value()},
           {"caligo.sigma_per_m", c.extinction.sigma.value()},
           {"caligo.mor_m", c.extinction.mor.value()},
           {"caligo.governing", std::string(to_string(c.extinction.governing))},

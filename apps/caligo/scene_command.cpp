@@ -14,7 +14,7 @@
 
 #include "caligo/airports/airport_scene.hpp"
 #include "caligo/core/scene.hpp"
-#include "caligo/host/geodesy.hpp"
+#include "caligo/geodesy/geodesy.hpp"
 #include "cli_support.hpp"
 #include "condition_args.hpp"
 
@@ -37,7 +37,7 @@ void add_scene_command(CLI::App& app) {
   info->add_flag("--json", args->json, "print as JSON");
   info->callback([args] {
     const Scene scene = args->scene.load();
-    const host::SceneFrame frame(scene.origin);
+    const geodesy::SceneFrame frame(scene.origin);
     Json out;
     out["scene"] = scene.name;
     out["origin"] = {{"lat", scene.origin.latitude_deg},
@@ -48,14 +48,14 @@ void add_scene_command(CLI::App& app) {
     for (std::size_t k = 0; k < scene.runway_ends.size(); k += 2) {
       Json designators = Json::array(), ends = Json::array();
       // The runway's physical ends (a displaced threshold's distance behind each threshold).
-      std::vector<host::GeodeticPoint> physical;
+      std::vector<geodesy::GeodeticPoint> physical;
       for (std::size_t j = k; j < k + 2 && j < scene.runway_ends.size(); ++j) {
         const RunwayEnd& e = scene.runway_ends[j];
-        const double h = e.heading_deg * std::numbers::pi / 180.0;
+        const double h = e.heading_deg * kDeg;
         physical.push_back(frame.to_geodetic(
             e.threshold_east_m - e.displaced_threshold_m * std::sin(h),
             e.threshold_north_m - e.displaced_threshold_m * std::cos(h), e.elevation_m));
-        const host::GeodeticPoint g =
+        const geodesy::GeodeticPoint g =
             frame.to_geodetic(e.threshold_east_m, e.threshold_north_m, e.elevation_m);
         designators.push_back(e.designator);
         ends.push_back({{"designator", e.designator},
@@ -73,7 +73,7 @@ void add_scene_command(CLI::App& app) {
       if (physical.size() == 2) {
         // On the ellipsoid, end to end (GeographicLib's geodesic): the true heading is the
         // azimuth at the first end toward the second.
-        const host::GeodesicLine g = host::geodesic_inverse(
+        const geodesy::GeodesicLine g = geodesy::geodesic_inverse(
             physical[0].lat_deg, physical[0].lon_deg, physical[1].lat_deg, physical[1].lon_deg);
         runway["length_m"] = g.length_m;
         runway["true_heading_deg"] = g.azimuth1_deg;

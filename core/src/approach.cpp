@@ -9,7 +9,6 @@
 namespace caligo {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 using Reader = toml_support::Reader<AircraftError>;
 

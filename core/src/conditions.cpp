@@ -44,7 +44,7 @@ double coalesced_lights(Metres distance, Radians element, Metres spacing, double
     throw std::invalid_argument(
         "coalesced lights: distance, spacing > 0, element >= 0, 0 < γ < 90");
   }
-  return std::max(1.0, element_rad * d / (std::tan(glide_path_deg * kPi / 180.0) * s));
+  return std::max(1.0, element_rad * d / (std::tan(glide_path_deg * kDeg) * s));
 }
 
 namespace {
@@ -139,10 +139,7 @@ Conditions resolve_homogeneous(const Scene& scene, const ThresholdModel& thresho
     c.extinction.mor = *in.mor;
     c.extinction.sigma_koschmieder =
         koschmieder_extinction(r.rvr, in.instrument.contrast_threshold);
-    c.extinction.sigma_allard =
-        PerMetre(-std::log(r.rvr.value() * r.rvr.value() * r.threshold.value() /
-                           c.instrument_intensity.value()) /
-                 r.rvr.value());
+    c.extinction.sigma_allard = allard_extinction(c.instrument_intensity, r.rvr, r.threshold);
     c.extinction.governing = r.governing;
     c.extinction.threshold = r.threshold;
     return c;

@@ -8,7 +8,6 @@
 namespace caligo {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 double wrap360(double deg) {
   const double r = std::fmod(deg, 360.0);

@@ -7,7 +7,6 @@
 namespace caligo {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);

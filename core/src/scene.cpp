@@ -13,7 +13,6 @@
 namespace caligo {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 constexpr double kFoot = kMetresPerFoot;
 
 // The intensity-step circuits of the generated lighting, each on its own as towers run them

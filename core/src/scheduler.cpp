@@ -17,7 +17,6 @@
 namespace caligo {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 constexpr int kMaxChannels = 16;
 // Lights that coalesce are evaluated down to this fraction of the cull ratio: a group of up to
 // a thousand such lights could reach it together.

@@ -7,7 +7,6 @@
 
 namespace caligo {
 namespace {
-constexpr double kDeg = kPi / 180.0;
 
 // v turned by `angle` about the unit axis k (Rodrigues): v cos θ + (k × v) sin θ + k (k·v)(1 - cos
 // θ).

@@ -12,7 +12,6 @@
 namespace caligo::emulator {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 // Along the landing direction from the threshold, and to its right.
 struct RunwayFrame {

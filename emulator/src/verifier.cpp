@@ -361,17 +361,15 @@ ModeVerification verify_mode(const EmulatedFrame& frame, const ThresholdModel& t
 }
 
 Verification verify(const HybridEmulator& emulator, const Conditions& conditions,
-                    const EyePoint& eye, double rvr_set_m, std::uint64_t frame_number,
-                    VerificationLimits limits) {
+                    const EyePoint& eye, std::uint64_t frame_number, VerificationLimits limits) {
   std::vector<EmulatedFrame> frames;
   for (const DrawMode m : kDrawModes)
     frames.push_back(emulator.emulate(conditions, eye, m, frame_number));
-  return verify_frames(frames, emulator.threshold(), conditions, rvr_set_m, limits);
+  return verify_frames(frames, emulator.threshold(), conditions, limits);
 }
 
 Verification verify_frames(std::span<const EmulatedFrame> frames, const ThresholdModel& threshold,
-                           const Conditions& conditions, double rvr_set_m,
-                           VerificationLimits limits) {
+                           const Conditions& conditions, VerificationLimits limits) {
   bool in_order = frames.size() == kDrawModeCount;
   for (std::size_t k = 0; in_order && k < kDrawModeCount; ++k) {
     in_order = frames[k].mode == kDrawModes[k];
@@ -381,6 +379,7 @@ Verification verify_frames(std::span<const EmulatedFrame> frames, const Threshol
         "verifier: give the raster, calligraphic, mixed and split frames, in order");
   }
   Verification out;
+  const double rvr_set_m = conditions.rvr.value();
   out.rvr_set_m = rvr_set_m;
   out.edge_spacing_m = kEdgeLightSpacing.value();  // the generator's
   out.lights_govern = conditions.extinction.governing == GoverningLaw::allard;

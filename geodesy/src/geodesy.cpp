@@ -1,4 +1,4 @@
-#include "caligo/host/geodesy.hpp"
+#include "caligo/geodesy/geodesy.hpp"
 
 #include <GeographicLib/Geodesic.hpp>
 #include <GeographicLib/LocalCartesian.hpp>
@@ -12,10 +12,9 @@
 #include <stdexcept>
 #include <vector>
 
-namespace caligo::host {
+namespace caligo::geodesy {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 
 using Vec = glm::dvec3;
 struct Axes {
@@ -126,4 +125,4 @@ Attitude SceneFrame::local_attitude(const GeodeticPoint& at, const EyePoint& eye
   return a;
 }
 
-}  // namespace caligo::host
+}  // namespace caligo::geodesy

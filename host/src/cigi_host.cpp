@@ -39,7 +39,7 @@ void CigiHostScript::validate() const {
   }
 }
 
-std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const SceneFrame& frame,
+std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const geodesy::SceneFrame& frame,
                                         const Trajectory& trajectory, long long k,
                                         std::uint32_t last_ig_frame, HostFrameSent* sent) {
   HostFrameSent s;
@@ -71,7 +71,7 @@ std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const Scen
   {
     const double dt = 1.0 / script.rate_hz;
     const EyePoint next = trajectory.at(s.t_s + dt);
-    const SceneFrame here(
+    const geodesy::SceneFrame here(
         Observer{s.ownship.lat_deg, s.ownship.lon_deg, Metres(s.ownship.height_m)});
     const auto enu = here.to_scene(frame.to_geodetic(next.east_m, next.north_m, next.up_m));
     cigi::RateControl r;
@@ -108,7 +108,7 @@ std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const Scen
   return d;
 }
 
-CigiHostSummary run_cigi_host(const CigiHostScript& script, const SceneFrame& frame,
+CigiHostSummary run_cigi_host(const CigiHostScript& script, const geodesy::SceneFrame& frame,
                               const Trajectory& trajectory, const CigiHostOptions& options,
                               const std::atomic<bool>& stop,
                               const std::function<void(const HostFrameSent&)>& on_frame) {

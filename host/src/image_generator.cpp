@@ -370,9 +370,9 @@ IgSession::Ownship IgSession::moved(const Ownship& o, double t_s) const {
   // Linear: the displacement as an offset from the entity's last position, in the body axes
   // (Local) or in the local level frame (World/Parent: x north, y east, z down, which is the
   // body frame of a level attitude heading north).
-  BodyOffset move;
+  geodesy::BodyOffset move;
   move.x_m = r.x_m_s * dt, move.y_m = r.y_m_s * dt, move.z_m = r.z_m_s * dt;
-  const EyePoint p = frame_.eye(o.at, r.coordinate_system ? o.attitude : Attitude{}, move);
+  const EyePoint p = frame_.eye(o.at, r.coordinate_system ? o.attitude : geodesy::Attitude{}, move);
   out.at = frame_.to_geodetic(p.east_m, p.north_m, p.up_m);
   return out;
 }

@@ -12,7 +12,6 @@
 namespace caligo::host {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 // Where the roll-out must have stopped by: this far before the runway's far end.
 constexpr double kStopMarginM = 100.0;
 

@@ -73,8 +73,8 @@ CandelaPerM2 Eotf::peak() const {
 }
 
 double DisplayProfile::vertical_fov_deg() const {
-  const double h = horizontal_fov_deg * kPi / 180.0;
-  return 2.0 * std::atan(std::tan(h / 2.0) * height_px / width_px) * 180.0 / kPi;
+  const double h = horizontal_fov_deg * kDeg;
+  return 2.0 * std::atan(std::tan(h / 2.0) * height_px / width_px) / kDeg;
 }
 
 std::vector<Channel> display_channels(const DisplayProfile& display, int count) {

@@ -13,7 +13,6 @@
 namespace caligo::raster {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 // FAA AC 150/5340-1M precision-runway markings, metres (the feet they come from in
 // docs/surfaces.md).

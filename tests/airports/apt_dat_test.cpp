@@ -17,7 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "caligo/airports/airport_scene.hpp"
-#include "caligo/host/geodesy.hpp"
+#include "caligo/geodesy/geodesy.hpp"
 
 namespace caligo::airports {
 namespace {
@@ -267,7 +267,7 @@ TEST(AptDat, UnknownRowsAreSkippedAndCounted) {
 TEST(AirportScene, LightsStandOnTheEllipsoidsGround) {
   const AptAirport a = find_airport(kData + "/fixture_1000.dat", "XKLA");
   const Scene s = airport_scene(a);
-  const host::SceneFrame frame(s.origin);
+  const geodesy::SceneFrame frame(s.origin);
   const double ground = a.elevation_ft * 0.3048;
   for (const LightPoint& l : s.lights) {
     if (l.kind != LightKind::edge) continue;
@@ -286,7 +286,7 @@ TEST(AirportScene, LightsStandOnTheEllipsoidsGround) {
 TEST(AirportScene, DisplacedThresholdAndItsRedEdgeLights) {
   const AptAirport a = find_airport(kData + "/fixture_1000.dat", "XKLA");
   const Scene s = airport_scene(a);
-  const host::SceneFrame frame(s.origin);
+  const geodesy::SceneFrame frame(s.origin);
   const RunwayEnd& e28 = s.runway_ends[*find_runway_end(s, "28")];
   EXPECT_DOUBLE_EQ(e28.displaced_threshold_m, 300.0);
   // The threshold lies 300 m from the runway's end given in the file.
@@ -319,7 +319,7 @@ TEST(AirportScene, TheInUseRunwayComesFirstWithItsReciprocal) {
 TEST(AirportScene, CurvedLineLightsLieOnTheirBezier) {
   const AptAirport a = find_airport(kData + "/fixture_1200.dat", "XBEZ");
   const Scene s = airport_scene(a);
-  const host::SceneFrame frame(s.origin);
+  const geodesy::SceneFrame frame(s.origin);
   const double h = a.elevation_ft * 0.3048;
   const AptChain& c = a.features[0].chains[0];
   const auto at = [&](const LatLon& p) { return frame.to_scene({p.lat_deg, p.lon_deg, h}); };

@@ -10,7 +10,6 @@
 namespace caligo {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 RunwayEnd north_runway() {
   RunwayEnd e;

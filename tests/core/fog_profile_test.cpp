@@ -14,7 +14,6 @@
 namespace caligo {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 // ∫ σ(z(s)) ds along the line, composite Simpson on pieces split at the profile's kinks (the
 // layer's top and, linear, the transition's end), where σ is smooth.

@@ -14,7 +14,6 @@
 namespace caligo {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 // Beam-frame components of the direction from a light to the eye, built independently of the
 // scheduler: forward along the axis (azimuth, elevation setting), right horizontal, up = r × f.

@@ -48,7 +48,7 @@ TEST_P(ColourOnBothPaths, EveryLightShowsItsColourAndThePathsAgree) {
   const Conditions c = resolve_conditions(scene, icao, in);
   const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(250.0));
   const HybridEmulator emu(scene, raster::display_channels(display, 1), display, *projector, icao);
-  const Verification v = verify(emu, c, eye, in.rvr.value());
+  const Verification v = verify(emu, c, eye);
 
   int beam_checked = 0, raster_checked = 0, raster_out_of_gamut = 0;
   for (const ModeVerification& m : v.modes) {

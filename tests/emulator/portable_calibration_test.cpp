@@ -49,8 +49,8 @@ TEST_P(PortableCalibration, TwoDisplaysGiveTheSameVerdicts) {
   const HybridEmulator a(scene, raster::display_channels(def, 1), def,
                          calligraphic::default_projector(), icao);
   const HybridEmulator b(scene, raster::display_channels(other, 1), other, *other_projector, icao);
-  const Verification va = verify(a, c, eye, in.rvr.value());
-  const Verification vb = verify(b, c, eye, in.rvr.value());
+  const Verification va = verify(a, c, eye);
+  const Verification vb = verify(b, c, eye);
   EXPECT_TRUE(va.pass);
   EXPECT_TRUE(vb.pass);
   int compared = 0;

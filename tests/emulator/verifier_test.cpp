@@ -41,7 +41,7 @@ TEST_P(OnTheEmulatedDisplay, EveryModeShowsTheRvrAndTheSameEnergies) {
   const Conditions c = resolve_conditions(scene, icao, in);
   ASSERT_EQ(c.extinction.governing, GoverningLaw::allard);
   const EyePoint eye = eye_on_approach(scene.runway_ends[0], Metres(0.0));
-  const Verification v = verify(emu, c, eye, in.rvr.value());
+  const Verification v = verify(emu, c, eye);
   ASSERT_EQ(v.modes.size(), 4u);
   for (const ModeVerification& m : v.modes) {
     SCOPED_TRACE(std::string(to_string(m.mode)));
@@ -173,7 +173,7 @@ struct OffItsModel {
     o.physical_projector = std::move(physical);
     const HybridEmulator emu(scene, raster::display_channels(display, 1), display,
                              calligraphic::default_projector(), icao, o);
-    return verify(emu, conditions, eye, feet(1200.0).value());
+    return verify(emu, conditions, eye);
   }
 };
 

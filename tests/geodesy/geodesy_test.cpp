@@ -1,7 +1,7 @@
 // The scene's WGS-84 frame against closed forms: the ellipsoid's radii of curvature for small
 // offsets, the Earth's curvature drop, meridian convergence, and the eye's axes against
 // core/view.hpp's own basis.
-#include "caligo/host/geodesy.hpp"
+#include "caligo/geodesy/geodesy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,9 @@
 
 #include "caligo/core/scene.hpp"
 
-namespace caligo::host {
+namespace caligo::geodesy {
 namespace {
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 // WGS-84: a = 6 378 137 m, f = 1 / 298.257223563.
 constexpr double kA = 6378137.0;
 constexpr double kF = 1.0 / 298.257223563;
@@ -131,4 +130,4 @@ TEST(SceneFrame, TheDefaultSceneHasAnOrigin) {
 }
 
 }  // namespace
-}  // namespace caligo::host
+}  // namespace caligo::geodesy

@@ -239,9 +239,9 @@ struct Drawn {
 };
 // One host frame of that flight: the ownship `north_m` north of the scene's origin, 100 m up,
 // flying north at 70 m/s, stamped `stamp_10us`.
-cigi::DecodedMessage flying_north(const SceneFrame& frame, double north_m,
+cigi::DecodedMessage flying_north(const geodesy::SceneFrame& frame, double north_m,
                                   std::uint32_t stamp_10us) {
-  const GeodeticPoint p = frame.to_geodetic(0.0, north_m, 100.0);
+  const geodesy::GeodeticPoint p = frame.to_geodetic(0.0, north_m, 100.0);
   cigi::EntityControl e;
   e.lat_deg = p.lat_deg, e.lon_deg = p.lon_deg, e.alt_m = p.height_m;
   cigi::RateControl r;
@@ -257,7 +257,7 @@ std::vector<Drawn> fly_north(const Scene& scene, const ThresholdModel& threshold
                              std::uint32_t first_10us, Delay delay_s, double seconds = 4.0) {
   constexpr double kSpeed = 70.0, kPeriod = 0.05;
   IgSession s(scene, threshold, ConditionInputs{});
-  const SceneFrame frame(scene.origin);
+  const geodesy::SceneFrame frame(scene.origin);
   std::vector<Drawn> out;
   long long k = 0;
   const auto arrival = [&](long long j) { return static_cast<double>(j) * kPeriod + delay_s(j); };
@@ -309,7 +309,7 @@ TEST_F(IgSessionTest, TheHostClockIsFollowedWhenItDriftsOrRestarts) {
   // The host restarts with its timestamps from zero, 20 s into the session: the IG reads its
   // clock afresh instead of taking every frame as 20 s old.
   IgSession s(scene, icao, ConditionInputs{});
-  const SceneFrame frame(scene.origin);
+  const geodesy::SceneFrame frame(scene.origin);
   const auto send = [&](double host_s, double arrival_s, double north_m) {
     s.apply(flying_north(frame, north_m, static_cast<std::uint32_t>(std::llround(host_s * 1e5))),
             arrival_s);

@@ -8,7 +8,6 @@
 namespace caligo::raster {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 TEST(HdrFrame, PixelSolidAnglesAddUpToTheFrustum) {
   const HdrFrame f(192, 108, 60.0, 35.98);

@@ -25,7 +25,6 @@ namespace caligo::viewer {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kDeg = kPi / 180.0;
 
 std::string utc_now() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());

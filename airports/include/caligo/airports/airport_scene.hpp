@@ -1,7 +1,7 @@
 // An apt.dat airport as a caligo scene: its runways, lighting objects, beacons and taxiway lines
 // laid out by the core generator (core/scene.hpp, docs/scene-format.md's layout table) in the
 // east-north-up frame about the airport's reference point, through GeographicLib's WGS-84
-// (host/geodesy.hpp). docs/apt-dat.md says which code gives which lights.
+// (geodesy/geodesy.hpp). docs/apt-dat.md says which code gives which lights.
 //
 // Each light is set on the ground it stands on: the ellipsoid's surface at the airport's
 // elevation, which falls below the frame's plane as d²/2R (0.7 m at 3 km).

@@ -93,7 +93,7 @@ struct Scene {
   std::string name;
   // The geodetic origin of the east-north-up frame (WGS-84, elevation above mean sea level): the
   // airport reference point. The frame is the plane tangent to the ellipsoid there, its y axis
-  // true north; runway headings are true headings in it (host/geodesy.hpp converts).
+  // true north; runway headings are true headings in it (geodesy/geodesy.hpp converts).
   Observer origin;
   std::vector<LightDefinition> definitions;
   std::vector<LightPoint> lights;

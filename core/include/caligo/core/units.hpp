@@ -70,6 +70,9 @@ constexpr CandelaPerM2 foot_lamberts(double fl) {
 constexpr double to_foot_lamberts(CandelaPerM2 b) {
   return b.value() / kCdM2PerFootLambert;
 }
+// Radians per degree: the one conversion between the degrees of files, CIGI and reports and the
+// radians inside (`heading_deg * kDeg`).
+inline constexpr double kDeg = kPi / 180.0;
 constexpr Radians arc_minutes(double a) {
   return Radians(a * kPi / (180.0 * 60.0));
 }

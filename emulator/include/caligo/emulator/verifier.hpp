@@ -153,16 +153,16 @@ struct Verification {
   bool pass = false;
 };
 
-// Runs the four modes at these conditions and compares them.
+// Runs the four modes at these conditions and compares them; the RVR set is the conditions'
+// (Conditions::rvr, the one carrier of it).
 Verification verify(const HybridEmulator& emulator, const Conditions& conditions,
-                    const EyePoint& eye, double rvr_set_m, std::uint64_t frame_number = 0,
+                    const EyePoint& eye, std::uint64_t frame_number = 0,
                     VerificationLimits limits = {});
 
 // The same from frames already emulated at those conditions: raster, calligraphic, mixed and
 // split, in that order, each with its dark frame (std::invalid_argument otherwise).
 Verification verify_frames(std::span<const EmulatedFrame> frames, const ThresholdModel& threshold,
-                           const Conditions& conditions, double rvr_set_m,
-                           VerificationLimits limits = {});
+                           const Conditions& conditions, VerificationLimits limits = {});
 
 // One mode's measurements (the frame with its dark frame).
 ModeVerification verify_mode(const EmulatedFrame& frame, const ThresholdModel& threshold);

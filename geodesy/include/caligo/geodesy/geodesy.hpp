@@ -14,7 +14,7 @@
 #include "caligo/core/ephemeris.hpp"
 #include "caligo/core/view.hpp"
 
-namespace caligo::host {
+namespace caligo::geodesy {
 
 struct GeodeticPoint {
   double lat_deg = 0.0, lon_deg = 0.0;
@@ -70,4 +70,4 @@ class SceneFrame {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace caligo::host
+}  // namespace caligo::geodesy

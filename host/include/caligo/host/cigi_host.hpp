@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "caligo/core/time.hpp"
-#include "caligo/host/geodesy.hpp"
+#include "caligo/geodesy/geodesy.hpp"
 #include "caligo/host/timeline.hpp"
 #include "caligo/protocol/cigi.hpp"
 #include "caligo/protocol/udp.hpp"
@@ -38,11 +38,11 @@ struct HostFrameSent {
   std::uint32_t host_frame = 0;
   double t_s = 0.0;
   EyePoint eye;           // meant, in the scene frame
-  GeodeticPoint ownship;  // sent
-  Attitude attitude;      // sent
+  geodesy::GeodeticPoint ownship;  // sent
+  geodesy::Attitude attitude;      // sent
 };
 
-std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const SceneFrame& frame,
+std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const geodesy::SceneFrame& frame,
                                         const Trajectory& trajectory, long long k,
                                         std::uint32_t last_ig_frame, HostFrameSent* sent = nullptr);
 
@@ -70,7 +70,7 @@ struct CigiHostSummary {
   double elapsed_s = 0.0;
 };
 
-CigiHostSummary run_cigi_host(const CigiHostScript& script, const SceneFrame& frame,
+CigiHostSummary run_cigi_host(const CigiHostScript& script, const geodesy::SceneFrame& frame,
                               const Trajectory& trajectory, const CigiHostOptions& options,
                               const std::atomic<bool>& stop,
                               const std::function<void(const HostFrameSent&)>& on_frame = {});

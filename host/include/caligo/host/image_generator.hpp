@@ -22,7 +22,7 @@
 #include "caligo/core/conditions.hpp"
 #include "caligo/core/scene.hpp"
 #include "caligo/host/frame_loop.hpp"
-#include "caligo/host/geodesy.hpp"
+#include "caligo/geodesy/geodesy.hpp"
 #include "caligo/host/hybrid_host.hpp"
 #include "caligo/host/projector_link.hpp"
 #include "caligo/protocol/cigi.hpp"
@@ -81,7 +81,7 @@ class IgSession {
   // Packets applied, and those read but not used (another entity, another class, ...).
   [[nodiscard]] std::uint64_t applied() const { return applied_; }
   [[nodiscard]] std::uint64_t ignored() const { return ignored_; }
-  [[nodiscard]] const SceneFrame& frame() const { return frame_; }
+  [[nodiscard]] const geodesy::SceneFrame& frame() const { return frame_; }
 
  private:
   void apply(const protocol::cigi::Packet& p);
@@ -94,14 +94,14 @@ class IgSession {
   const ThresholdModel& threshold_;
   ConditionInputs base_, inputs_;
   IgSessionOptions options_;
-  SceneFrame frame_;
+  geodesy::SceneFrame frame_;
   protocol::cigi::IgMode mode_ = protocol::cigi::IgMode::reset_standby;
   std::uint32_t host_frame_ = 0;
   std::int8_t database_ = 0;
   // The ownship as the host placed it, at host time `at_s`.
   struct Ownship {
-    GeodeticPoint at;
-    Attitude attitude;
+    geodesy::GeodeticPoint at;
+    geodesy::Attitude attitude;
     double at_s = 0.0;
   };
   // The ownship moved on by its rates to host time `t_s`.
@@ -124,7 +124,7 @@ class IgSession {
   HostClock host_clock_;
   double now_s_ = 0.0;      // while a message is applied: its arrival on the IG's clock
   double message_s_ = 0.0;  // and its time on the host's
-  BodyOffset view_;
+  geodesy::BodyOffset view_;
   std::optional<double> global_visibility_m_;
   std::optional<protocol::cigi::WeatherControl> ground_fog_;
   bool calligraphic_ = true;
