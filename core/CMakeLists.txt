@@ -22,7 +22,9 @@ add_library(caligo::core ALIAS caligo_core)
 target_include_directories(caligo_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(caligo_core
-  PUBLIC glm::glm tomlplusplus::tomlplusplus  # toml_reader.hpp is public: other modules read TOML
+  # toml_reader.hpp is public (other modules read TOML); result.hpp is nlohmann-json's ordered
+  # document (every module describes its results in it)
+  PUBLIC glm::glm tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
   PRIVATE $<BUILD_INTERFACE:caligo::warnings>)
 target_compile_features(caligo_core PUBLIC cxx_std_20)
 # The scheduler's per-light kernel must vectorise: sqrt without the errno path, and compares

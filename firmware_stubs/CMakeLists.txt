@@ -4,6 +4,7 @@ add_library(caligo_firmware
   src/helios_dac.cpp
   src/field_clock.cpp
   src/projector_firmware.cpp
+  src/projector_server.cpp
 )
 add_library(caligo::firmware ALIAS caligo_firmware)
 target_include_directories(caligo_firmware PUBLIC

@@ -1,11 +1,14 @@
 add_library(caligo_host
   src/hybrid_host.cpp
   src/cigi_host.cpp
+  src/display_setup.cpp
   src/frame_loop.cpp
   src/image_generator.cpp
   src/ether_dream_link.cpp
   src/helios_link.cpp
+  src/link_factory.cpp
   src/projector_link.cpp
+  src/results.cpp
   src/timeline.cpp
 )
 add_library(caligo::host ALIAS caligo_host)

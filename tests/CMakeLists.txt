@@ -141,6 +141,7 @@ add_executable(caligo_host_tests
   host/colour_session_test.cpp
   host/ether_dream_link_test.cpp
   host/frame_loop_test.cpp
+  host/link_factory_test.cpp
 )
 target_link_libraries(caligo_host_tests PRIVATE caligo::host caligo::firmware caligo::emulator
   GTest::gtest_main

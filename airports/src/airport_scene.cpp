@@ -333,7 +333,8 @@ Scene airports_scene(const std::vector<AptAirport>& airports, LatLon origin) {
     const std::optional<LatLon> ref = a.reference();
     if (!ref) continue;
     const double d =
-        geodesy::geodesic_inverse(origin.lat_deg, origin.lon_deg, ref->lat_deg, ref->lon_deg).length_m;
+        geodesy::geodesic_inverse(origin.lat_deg, origin.lon_deg, ref->lat_deg, ref->lon_deg)
+            .length_m;
     if (d < nearest) nearest = d, elevation_m = feet(a.elevation_ft).value();
   }
   scene.origin = origin_at(origin, elevation_m);

@@ -284,7 +284,7 @@ bool within(const AptAirport& a, const AptDatReader::Near& near, double margin_m
   // A cheap bound first: a degree of latitude is at least 110.5 km.
   if (std::fabs(ref->lat_deg - near.centre.lat_deg) * 110.5e3 > radius) return false;
   return geodesy::geodesic_inverse(near.centre.lat_deg, near.centre.lon_deg, ref->lat_deg,
-                                ref->lon_deg)
+                                   ref->lon_deg)
              .length_m <= radius;
 }
 // How far an airport's reference point may still move once its first runways are read (later

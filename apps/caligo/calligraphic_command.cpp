@@ -93,8 +93,9 @@ void add_calligraphic_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
-    const raster::DisplayProfile display = display_from_option(args->display);
-    const calligraphic::CalligraphicProjector projector = projector_from_option(args->display);
+    const host::DisplaySetup display_setup = display_setup_from_option(args->display);
+    const raster::DisplayProfile& display = display_setup.profile;
+    const calligraphic::CalligraphicProjector& projector = projector_of(display_setup);
     // The host frame without video: the fields over the displayed background at each light.
     const auto host = host_of_display(setup, display, projector, args->conditions.channels);
     const host::HostFrame frame = host->frame(setup.conditions, setup.eye, 0, nullptr, false);

@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "caligo/core/result.hpp"
 #include "caligo/core/units.hpp"
 
 namespace caligo::cli {
@@ -33,7 +34,7 @@ class CheckFailed : public std::exception {
   [[nodiscard]] const char* what() const noexcept override { return "a check failed"; }
 };
 
-using Json = nlohmann::ordered_json;
+using Json = Result;  // core/result.hpp: the one vocabulary of results
 
 // Parse `text`, given for `option`, with one of the core unit parsers; a failure becomes a
 // UsageError naming the option.

@@ -1,52 +1,28 @@
 // `caligo display-threshold`: the paper's 12.54 / 8.47 cd/m² check, on any display profile.
 #include "display_command.hpp"
 
-#include "caligo/calligraphic/dac.hpp"
-
 #include <memory>
 
-#include "caligo/core/toml_reader.hpp"
 #include "caligo/raster/display.hpp"
 #include "cli_support.hpp"
 #include "instrument_args.hpp"
 
 namespace caligo::cli {
 
-raster::DisplayProfile display_from_option(const std::string& value) {
+host::DisplaySetup display_setup_from_option(const std::string& value) {
   try {
-    return value == "default" ? raster::default_display() : raster::load_display(value);
-  } catch (const raster::DisplayError& e) {
+    return host::load_display_setup(value);
+  } catch (const host::DisplaySetupError& e) {
     throw UsageError(std::string("--display: ") + e.what());
   }
 }
 
-std::optional<calligraphic::CalligraphicProjector> optional_projector_from_option(
-    const std::string& value) {
-  if (value == "default") return calligraphic::default_projector();
+const calligraphic::CalligraphicProjector& projector_of(const host::DisplaySetup& display) {
   try {
-    const std::string text =
-        toml_support::read_text_file<calligraphic::ProjectorError>(value, "display file");
-    return calligraphic::parse_projector(text, value);
-  } catch (const calligraphic::ProjectorError& e) {
+    return display.require_projector();
+  } catch (const host::DisplaySetupError& e) {
     throw UsageError(std::string("--display: ") + e.what());
   }
-}
-
-calligraphic::DacModel dac_from_option(const std::string& value) {
-  if (value == "default") return calligraphic::default_dac_model();
-  try {
-    const std::string text =
-        toml_support::read_text_file<calligraphic::ProjectorError>(value, "display file");
-    return calligraphic::parse_dac_model(text, value).value_or(calligraphic::default_dac_model());
-  } catch (const calligraphic::ProjectorError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-}
-
-calligraphic::CalligraphicProjector projector_from_option(const std::string& value) {
-  std::optional<calligraphic::CalligraphicProjector> p = optional_projector_from_option(value);
-  if (!p) throw UsageError("--display: " + value + " has no [calligraphic] table");
-  return *p;
 }
 
 std::unique_ptr<host::HybridHost> host_of_display(
@@ -90,7 +66,7 @@ void add_display_command(CLI::App& app) {
   args->threshold.add(*cmd, "--threshold", false);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
-    const raster::DisplayProfile display = display_from_option(args->display);
+    const raster::DisplayProfile display = display_setup_from_option(args->display).profile;
     const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
     const double size = parse_positive_number("--size-arcmin", args->size_arcmin);
     const auto model = args->threshold.build();

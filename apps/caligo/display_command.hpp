@@ -7,28 +7,20 @@
 
 #include <CLI/CLI.hpp>
 
-#include "caligo/calligraphic/dac.hpp"
 #include "caligo/calligraphic/projector.hpp"
 #include "caligo/core/view.hpp"
+#include "caligo/host/display_setup.hpp"
 #include "caligo/host/hybrid_host.hpp"
 #include "caligo/raster/display.hpp"
 #include "condition_args.hpp"
 
 namespace caligo::cli {
 
-// The profile a --display option names: a TOML file or "default"; errors become UsageError.
-raster::DisplayProfile display_from_option(const std::string& option_value);
-
-// The calligraphic projector of a --display option: the [calligraphic] table of the file, or the
-// embedded default for "default"; UsageError when the file has none or it is wrong.
-calligraphic::CalligraphicProjector projector_from_option(const std::string& option_value);
-// The display file's laser DAC ([dac] table, docs/dac.md); the default DAC where it has none.
-calligraphic::DacModel dac_from_option(const std::string& option_value);
-
-// The projector of a --display option when it has one: the embedded default for "default", the
-// file's [calligraphic] table, or none (a raster-only display); UsageError when it is wrong.
-std::optional<calligraphic::CalligraphicProjector> optional_projector_from_option(
-    const std::string& option_value);
+// The display a --display option names (a TOML file or "default"), read once: its profile,
+// projector and DAC (host/display_setup.hpp); errors become UsageError "--display: ...".
+host::DisplaySetup display_setup_from_option(const std::string& option_value);
+// Its calligraphic projector; UsageError "--display: FILE has no [calligraphic] table" without.
+const calligraphic::CalligraphicProjector& projector_of(const host::DisplaySetup& display);
 
 // The hybrid host every pipeline command runs: `channel_count` channels of `display` side by side
 // (also written to setup.channels), drawing on `projector` where there is one; with

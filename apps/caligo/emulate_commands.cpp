@@ -30,11 +30,10 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 std::unique_ptr<emulator::HybridEmulator> make_emulator(PipelineSetup& setup,
                                                         const std::string& display_option,
                                                         int channel_count) {
-  const raster::DisplayProfile display = display_from_option(display_option);
-  calligraphic::CalligraphicProjector projector = projector_from_option(display_option);
-  setup.channels = raster::display_channels(display, channel_count);
-  return std::make_unique<emulator::HybridEmulator>(setup.scene, setup.channels, display,
-                                                    std::move(projector), *setup.threshold);
+  const host::DisplaySetup display = display_setup_from_option(display_option);
+  setup.channels = raster::display_channels(display.profile, channel_count);
+  return std::make_unique<emulator::HybridEmulator>(setup.scene, setup.channels, display.profile,
+                                                    projector_of(display), *setup.threshold);
 }
 
 // Channels side by side in one row-major image.
@@ -356,8 +355,7 @@ void add_check_command(CLI::App& app) {
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
     const auto emu = make_emulator(setup, args->display, args->conditions.channels);
-    const emulator::Verification v =
-        emulator::verify(*emu, setup.conditions, setup.eye);
+    const emulator::Verification v = emulator::verify(*emu, setup.conditions, setup.eye);
     if (!args->dump_lights.empty()) {
       Json modes = Json::object();
       for (const emulator::ModeVerification& m : v.modes) {
@@ -369,9 +367,10 @@ void add_check_command(CLI::App& app) {
       const auto curves = report_curves(setup);
       emulator::ReportInput r = report_input(setup, *emu, curves);
       r.title = "caligo check";
-      r.cases.push_back({"RVR " + std::to_string(static_cast<int>(std::lround(setup.conditions.rvr.value()))) + " m",
-                         v, setup.conditions.background.value(),
-                         setup.conditions.extinction.sigma.value()});
+      r.cases.push_back(
+          {"RVR " + std::to_string(static_cast<int>(std::lround(setup.conditions.rvr.value()))) +
+               " m",
+           v, setup.conditions.background.value(), setup.conditions.extinction.sigma.value()});
       write_text(args->report, emulator::html_report(r), "--report");
     }
     Json out = verification_json(v);

@@ -12,6 +12,7 @@
 #include "caligo/core/time.hpp"
 #include "caligo/host/cigi_host.hpp"
 #include "caligo/host/image_generator.hpp"
+#include "caligo/host/results.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
 #include "frame_log.hpp"
@@ -35,13 +36,6 @@ std::uint32_t address_option(const std::string& option, const std::string& text,
     throw UsageError(option + ": " + text + " is not loopback; add --allow-remote to serve it");
   }
   return a;
-}
-
-Json link_json(const host::LinkStats& s) {
-  return {{"fields_committed", s.committed}, {"fields_acked", s.acked},
-          {"fields_drawn", s.drawn},         {"fields_lost", s.lost},
-          {"retransmits", s.retransmits},    {"latency_p50_s", s.latency_p50_s},
-          {"latency_p99_s", s.latency_p99_s}};
 }
 
 void add_ig(CLI::App& app) {
@@ -112,26 +106,20 @@ void add_ig(CLI::App& app) {
       throw UsageError("--eye: the host places the eye (the ownship, entity 0)");
     }
     PipelineSetup setup = args->conditions.resolve();
-    const raster::DisplayProfile display = display_from_option(args->display);
-    const std::optional<calligraphic::CalligraphicProjector> projector =
-        optional_projector_from_option(args->display);
+    const host::DisplaySetup display = display_setup_from_option(args->display);
     if (args->channel > args->conditions.channels) {
       throw UsageError("--channel: " + std::to_string(args->channel) + " of " +
                        std::to_string(args->conditions.channels) + " channels");
     }
-    const auto hybrid = host_of_display(setup, display, projector, args->conditions.channels, {},
-                                        args->channel - 1);
+    const auto hybrid = host_of_display(setup, display.profile, display.projector,
+                                        args->conditions.channels, {}, args->channel - 1);
     std::unique_ptr<host::HybridHost> raster_only;
-    if (projector) {
-      raster_only = std::make_unique<host::HybridHost>(setup.scene, setup.channels, display,
+    if (display.projector) {
+      raster_only = std::make_unique<host::HybridHost>(setup.scene, setup.channels, display.profile,
                                                        std::nullopt, *setup.threshold);
     }
     const std::size_t channels = setup.channels.size();
-    if (args->projectors.size() > channels) {
-      throw UsageError("--projector: " + std::to_string(args->projectors.size()) +
-                       " projectors for " + std::to_string(channels) + " channels drawn");
-    }
-    if (!args->projectors.empty() && !projector) {
+    if (!args->projectors.empty() && !display.projector) {
       throw UsageError("--projector: the display " + args->display +
                        " has no [calligraphic] table to drive a projector with");
     }
@@ -155,8 +143,7 @@ void add_ig(CLI::App& app) {
       }
     };
     std::vector<std::unique_ptr<host::FieldLink>> links =
-        open_projector_links(args->projectors, channels, args->display,
-                             projector ? *projector : calligraphic::default_projector());
+        open_projector_links(args->projectors, channels, display);
     std::ofstream log = open_output("--log", args->log);
     host::IgSessionOptions session_options;
     session_options.visibility_is =
@@ -217,15 +204,13 @@ void add_ig(CLI::App& app) {
     out["sof_latency_p50_s"] = s.sof_latency_p50_s;
     out["sof_latency_p99_s"] = s.sof_latency_p99_s;
     out["sof_latency_max_s"] = s.sof_latency_max_s;
-    out["fields_committed"] = s.total.committed;
-    out["fields_drawn"] = s.total.drawn;
-    out["fields_lost"] = s.total.lost;
+    out.update(host::link_stats_result(s.total));
     Json projectors = Json::array();
     for (std::size_t c = 0; c < links.size(); ++c) {
       if (!links[c]) continue;
-      Json p = link_json(s.links[c]);
-      p["channel"] = first_channel + static_cast<int>(c) + 1;
-      p["projector"] = args->projectors[c];
+      Json p = {{"channel", first_channel + static_cast<int>(c) + 1},
+                {"projector", args->projectors[c]}};
+      p.update(host::link_stats_result(s.links[c]));
       p["failure"] = links[c]->failure() ? Json(*links[c]->failure()) : Json();
       projectors.push_back(p);
     }

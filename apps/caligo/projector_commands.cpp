@@ -14,10 +14,13 @@
 #include "caligo/firmware/ether_dream_dac.hpp"
 #include "caligo/firmware/field_clock.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
+#include "caligo/firmware/projector_server.hpp"
 #include "caligo/firmware/usb_device.hpp"
 #include "caligo/host/ether_dream_link.hpp"
 #include "caligo/host/frame_loop.hpp"
 #include "caligo/host/helios_link.hpp"
+#include "caligo/host/link_factory.hpp"
+#include "caligo/host/results.hpp"
 #include "caligo/protocol/transport.hpp"
 #include "caligo/protocol/usb_transport.hpp"
 #include "caligo/raster/image_io.hpp"
@@ -27,57 +30,27 @@
 namespace caligo::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-std::uint64_t now_ns() {
-  return static_cast<std::uint64_t>(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
-          .count());
-}
-
-// "HOST:PORT" (listen) with the port allowed to be 0.
-std::pair<std::string, int> host_port(const std::string& option, const std::string& text) {
-  const auto colon = text.rfind(':');
-  if (colon == std::string::npos || colon == 0) {
-    throw UsageError(option + ": give HOST:PORT, e.g. 127.0.0.1:7700");
-  }
-  int port = -1;
-  try {
-    std::size_t used = 0;
-    port = std::stoi(text.substr(colon + 1), &used);
-    if (used != text.size() - colon - 1) port = -1;
-  } catch (const std::exception&) {
-    port = -1;
-  }
-  if (port < 0 || port > 65535) throw UsageError(option + ": port must lie in 0..65535");
-  return {text.substr(0, colon), port};
-}
-
-}  // namespace
-
-namespace {
-
-// The projector's own counts at exit, as both kinds of projectord print them.
-void add_status(Json& out, const protocol::Status& s) {
-  out["fields"] = s.field;
-  out["fields_drawn"] = s.fields_drawn;
-  out["current_list"] = s.current_list;
-  out["frames_rejected"] = s.frames_rejected;
-  out["lists_lost"] = s.lists_lost;
-  out["watchdog_blanks"] = s.watchdog_blanks;
-}
-
-// A watchdog blank, logged with the host's silence that caused it (daemon clock).
-void log_watchdog(std::ofstream& log, const firmware::ProjectorFirmware& fw,
-                  std::uint32_t& blanks_seen, std::uint64_t now) {
-  const std::uint32_t blanks = fw.status().watchdog_blanks;
-  if (blanks == blanks_seen) return;
-  blanks_seen = blanks;
-  if (log) {
-    log << "watchdog blank field " << fw.field() << " after "
-        << static_cast<double>(now - fw.last_heard_ns()) * 1e-6 << " ms of host silence\n";
-  }
+// The served projector's events as lines of --log (none when it is not open).
+firmware::ProjectorServeEvents log_events(std::ofstream& log) {
+  firmware::ProjectorServeEvents e;
+  if (!log) return e;
+  e.context = &log;
+  e.frame = [](void* c, const protocol::Decoded& d, bool dropped) {
+    *static_cast<std::ofstream*>(c)
+        << (dropped ? "dropped " : "frame ") << protocol::to_string(d.header.type) << " seq "
+        << d.header.sequence << "\n";
+  };
+  e.field = [](void* c, std::uint32_t field, std::uint32_t list) {
+    *static_cast<std::ofstream*>(c) << "field " << field << " list " << list << "\n";
+  };
+  e.watchdog = [](void* c, std::uint32_t field, std::uint64_t silence_ns) {
+    *static_cast<std::ofstream*>(c)
+        << "watchdog blank field " << field << " after " << static_cast<double>(silence_ns) * 1e-6
+        << " ms of host silence\n";
+  };
+  return e;
 }
 
 // `projectord --usb-vid/--usb-pid`: the firmware behind a USB device emulated with umockdev, its
@@ -112,27 +85,7 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
     log.open(log_path);
     if (!log) throw UsageError("--log: cannot write " + log_path);
   }
-  const std::atomic<bool>& stop = stop_on_signals();
-  firmware::FieldClock clock(std::chrono::nanoseconds(firmware::FirmwareConfig{}.field_period_ns),
-                             Clock::now());
-  std::uint32_t blanks_seen = 0;
-  while (!stop) {
-    std::this_thread::sleep_until(clock.next());
-    const firmware::FieldClock::Event e = clock.take(Clock::now());
-    if (e == firmware::FieldClock::Event::none) continue;
-    if (e == firmware::FieldClock::Event::vsync) {
-      device->vsync();
-    } else {
-      device->tick();
-    }
-    device->with_firmware([&](firmware::ProjectorFirmware& fw) {
-      log_watchdog(log, fw, blanks_seen, device->now_ns());
-      if (log && e == firmware::FieldClock::Event::vsync) {
-        log << "field " << fw.field() << " list " << fw.executing_list_id() << "\n";
-      }
-    });
-    if (once && device->interface_releases() > 0) break;
-  }
+  firmware::serve_usb_projector(*device, stop_on_signals(), once, log_events(log));
   protocol::Status s;
   device->with_firmware([&](firmware::ProjectorFirmware& fw) { s = fw.status(); });
   Json out;
@@ -140,13 +93,18 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
   out["devnode"] = device->devnode();
   out["out_bytes"] = device->out_bytes();
   out["in_bytes"] = device->in_bytes();
-  add_status(out, s);
+  out.update(host::projector_status_result(s));
   print_result(out, json);
 }
 
 // A point the emulated Ether Dream played, into the composite's recorder (its context).
 void played_into_recorder(void* recorder, const protocol::ether_dream::Point& p) {
   static_cast<emulator::DacFieldRecorder*>(recorder)->played({p.x, p.y, p.r, p.g, p.b, p.i});
+}
+
+// A point the emulated Helios played, into the composite's recorder (its context).
+void helios_into_recorder(void* recorder, const protocol::helios::Point& p) {
+  static_cast<emulator::DacFieldRecorder*>(recorder)->played(host::from_helios(p));
 }
 
 // What a laser DAC emulation drew (--composite-out): its last whole field through the beam
@@ -159,11 +117,11 @@ struct DacComposite {
 DacComposite dac_composite(const std::string& path, const std::string& display_option) {
   DacComposite c;
   if (path.empty()) return c;
-  const raster::DisplayProfile display = display_from_option(display_option);
-  const std::vector<Channel> channels = raster::display_channels(display, 1);
+  const host::DisplaySetup display = display_setup_from_option(display_option);
+  const std::vector<Channel> channels = raster::display_channels(display.profile, 1);
   try {
     c.recorder = std::make_unique<emulator::DacFieldRecorder>(
-        dac_from_option(display_option), projector_from_option(display_option), channels.front());
+        display.dac_or_default(), projector_of(display), channels.front());
   } catch (const calligraphic::ProjectorError& e) {
     throw UsageError(std::string("--display: ") + e.what());
   }
@@ -225,20 +183,9 @@ void serve_helios(const std::string& name, const std::string& device_file,
     });
   }
   if (unplug_after > 0) device->device().unplug_after(unplug_after);
-  const std::atomic<bool>& stop = stop_on_signals();
-  auto last = Clock::now();
-  while (!stop) {
-    std::this_thread::sleep_for(1ms);
-    const auto now = Clock::now();
-    device->with_dac([&](firmware::HeliosDac& dac) {
-      dac.play(std::chrono::duration<double>(now - last).count(),
-               [&](const protocol::helios::Point& p) {
-                 if (composite.recorder) composite.recorder->played(host::from_helios(p));
-               });
-    });
-    last = now;
-    if (once && device->device().interface_releases() > 0) break;
-  }
+  firmware::serve_helios(*device, stop_on_signals(), once,
+                         composite.recorder ? helios_into_recorder : nullptr,
+                         composite.recorder.get());
   Json out;
   device->with_dac([&](firmware::HeliosDac& dac) {
     const firmware::HeliosDacCounters& c = dac.counters();
@@ -423,9 +370,14 @@ void add_projectord_command(CLI::App& app) {
       return;
     }
     // (Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.)
-    const std::pair<std::string, int> where = host_port("--listen", args->listen);
-    const std::string host = where.first;
-    const int port = where.second;
+    host::HostPort where;
+    try {
+      where = host::parse_host_port(args->listen);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--listen: ") + e.what());
+    }
+    const std::string host = where.host;
+    const int port = where.port;
     if (host != "127.0.0.1" && !args->allow_remote) {
       throw UsageError("--listen: " + host + " is not loopback; add --allow-remote to serve it");
     }
@@ -451,137 +403,31 @@ void add_projectord_command(CLI::App& app) {
     firmware::FirmwareConfig config;
     config.max_version = static_cast<std::uint8_t>(args->max_version);
     firmware::ProjectorFirmware fw(config);
-    const auto period = std::chrono::nanoseconds(config.field_period_ns);
-    std::uint32_t blanks_seen = 0;
+    firmware::ProjectorServeFaults faults;
+    faults.drop_every = static_cast<std::uint32_t>(args->drop_every);
+    firmware::ProjectorServeCounts counts;
     int hosts = 0;
-    std::uint64_t received = 0, dropped = 0;
-    std::uint64_t fields_in_colour = 0;  // fields whose list had a lit point not white
-    std::vector<std::uint8_t> buf(64 * 1024);
     while (!stop) {
       std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
       if (!link) continue;
       ++hosts;
       if (log) log << "host " << link->name() << " connected\n";
-      protocol::FrameReader reader;
-      firmware::FieldClock clock(period, Clock::now());
-      try {
-        while (!stop) {
-          const std::size_t n = link->receive(buf, clock.wait(Clock::now()));
-          fw.receive(reader, std::span(buf.data(), n), now_ns(), [&](const protocol::Decoded& d) {
-            const bool drop = args->drop_every > 0 && ++received % args->drop_every == 0;
-            if (log) {
-              log << (drop ? "dropped " : "frame ") << protocol::to_string(d.header.type) << " seq "
-                  << d.header.sequence << "\n";
-            }
-            dropped += drop ? 1 : 0;
-            return !drop;
-          });
-          const firmware::FieldClock::Event e = clock.take(Clock::now());
-          if (e == firmware::FieldClock::Event::vsync) {
-            fw.vsync(now_ns());
-            constexpr std::array<std::uint16_t, 3> kWhite{protocol::kFullGun, protocol::kFullGun,
-                                                          protocol::kFullGun};
-            const std::span<const protocol::WirePoint> list = fw.executing();
-            fields_in_colour += std::any_of(list.begin(), list.end(), [&](const auto& q) {
-              return !q.blank && q.gun != kWhite;
-            });
-            if (log) log << "field " << fw.field() << " list " << fw.executing_list_id() << "\n";
-          } else if (e == firmware::FieldClock::Event::tick) {
-            fw.tick(now_ns());
-          }
-          log_watchdog(log, fw, blanks_seen, now_ns());
-          if (!fw.replies().empty()) {
-            link->send(fw.replies());
-            fw.clear_replies();
-          }
-        }
-      } catch (const protocol::TransportError& e) {
-        if (log) log << "host gone: " << e.what() << "\n";
-      }
+      const std::string gone =
+          firmware::serve_projector(*link, fw, stop, faults, counts, log_events(log));
+      if (log && !gone.empty()) log << "host gone: " << gone << "\n";
       if (args->once) break;
     }
     const protocol::Status s = fw.status();
     Json out;
     out["port"] = listener.port();
     out["hosts"] = hosts;
-    out["frames_dropped"] = dropped;
+    out["frames_dropped"] = counts.frames_dropped;
     out["max_version"] = args->max_version;
-    out["fields_in_colour"] = fields_in_colour;
-    add_status(out, s);
+    out["fields_in_colour"] = counts.fields_in_colour;
+    out.update(host::projector_status_result(s));
     print_result(out, args->json);
   });
 }
-
-std::unique_ptr<protocol::Transport> open_projector(const std::string& option,
-                                                    const std::string& url) {
-  const std::string tcp = "tcp://", usb = "usb://";
-  try {
-    if (url.rfind(usb, 0) == 0) {
-      protocol::UsbDeviceId id;
-      try {
-        id = protocol::parse_usb_id(url.substr(usb.size()));
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(option + ": " + e.what());
-      }
-      return protocol::UsbTransport::open(id);
-    }
-    if (url.rfind(tcp, 0) != 0) {
-      throw UsageError(option +
-                       ": give tcp://HOST:PORT, usb://VVVV:PPPP, etherdream://HOST[:PORT] or "
-                       "helios://[NAME] (not '" +
-                       url + "')");
-    }
-    const std::pair<std::string, int> where = host_port(option, url.substr(tcp.size()));
-    if (where.second == 0) throw UsageError(option + ": port must lie in 1..65535");
-    return protocol::StreamTransport::connect_tcp(where.first, where.second);
-  } catch (const protocol::TransportError& e) {
-    throw UsageError(option + ": " + e.what());
-  }
-}
-
-namespace {
-
-// One --projector URL opened (open_projector_links).
-std::unique_ptr<host::FieldLink> open_link(const std::string& url, const std::string& display,
-                                           const calligraphic::CalligraphicProjector& projector) {
-  const std::string ether = "etherdream://";
-  try {
-    if (url.rfind(ether, 0) == 0) {
-      std::string where = url.substr(ether.size());
-      if (where.find(':') == std::string::npos) {
-        where += ":" + std::to_string(protocol::ether_dream::kTcpPort);
-      }
-      const std::pair<std::string, int> hp = host_port("--projector", where);
-      if (hp.second == 0) throw UsageError("--projector: port must lie in 1..65535");
-      std::unique_ptr<protocol::Transport> t;
-      try {
-        t = protocol::StreamTransport::connect_tcp(hp.first, hp.second);
-      } catch (const protocol::TransportError& e) {
-        throw UsageError(std::string("--projector: ") + e.what());
-      }
-      return std::make_unique<host::EtherDreamLink>(std::move(t), dac_from_option(display),
-                                                    projector);
-    }
-    const std::string helios = "helios://";
-    if (url.rfind(helios, 0) == 0) {
-      std::unique_ptr<protocol::HeliosUsb> dac;
-      try {
-        dac = protocol::HeliosUsb::open(url.substr(helios.size()));
-      } catch (const protocol::TransportError& e) {
-        throw UsageError(std::string("--projector: ") + e.what());
-      } catch (const protocol::helios::ParseError& e) {
-        throw UsageError(std::string("--projector: the Helios answered: ") + e.what());
-      }
-      return std::make_unique<host::HeliosLink>(std::move(dac), dac_from_option(display),
-                                                projector);
-    }
-    return std::make_unique<host::ProjectorLink>(open_projector("--projector", url));
-  } catch (const host::LinkError& e) {
-    throw UsageError(std::string("--projector: ") + e.what());
-  }
-}
-
-}  // namespace
 
 void add_send_command(CLI::App& app) {
   struct Args {
@@ -613,9 +459,9 @@ void add_send_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
-    const raster::DisplayProfile display = display_from_option(args->display);
-    const auto host = host_of_display(setup, display, projector_from_option(args->display),
-                                      args->conditions.channels);
+    const host::DisplaySetup display = display_setup_from_option(args->display);
+    const auto host =
+        host_of_display(setup, display.profile, projector_of(display), args->conditions.channels);
     const int ch = args->channel < 0 ? static_cast<int>(setup.channels.size()) / 2 : args->channel;
     if (ch >= static_cast<int>(setup.channels.size())) {
       throw UsageError("--channel: there are " + std::to_string(setup.channels.size()) +
@@ -624,7 +470,7 @@ void add_send_command(CLI::App& app) {
     // The frame loop from a fixed eye, with this channel's projector alone.
     std::vector<std::unique_ptr<host::FieldLink>> links(setup.channels.size());
     links[static_cast<std::size_t>(ch)] =
-        open_link(args->projector, args->display, projector_from_option(args->display));
+        std::move(open_projector_links({args->projector}, 1, display).front());
     host::FrameLoopOptions options;
     options.frames = args->frames;
     const std::atomic<bool> never{false};
@@ -643,16 +489,9 @@ void add_send_command(CLI::App& app) {
     Json out;
     out["projector"] = args->projector;
     out["points_per_list"] = points;
-    out["frames_sent"] = s.committed;
-    out["frames_acked"] = s.acked;
-    out["frames_executed"] = s.drawn;
-    out["retransmits"] = s.retransmits;
-    out["heartbeats"] = s.heartbeats;
-    out["lost"] = s.lost;
-    out["latency_p50_s"] = s.latency_p50_s;
-    out["latency_p99_s"] = s.latency_p99_s;
+    out.update(host::link_stats_result(s));
     out["elapsed_s"] = summary.elapsed_s;
-    add_device_counts(out, *links[static_cast<std::size_t>(ch)]);
+    host::add_device_counts(out, *links[static_cast<std::size_t>(ch)]);
     const std::optional<std::string> failure = links[static_cast<std::size_t>(ch)]->failure();
     out["failure"] = failure ? Json(*failure) : Json();
     out["conditions"] = conditions_json(setup);
@@ -665,20 +504,15 @@ void add_send_command(CLI::App& app) {
   });
 }
 
-void add_device_counts(Json& out, const host::FieldLink& link) {
-  for (const auto& [name, value] : link.device_counts()) {
-    std::visit([&, key = name](auto v) { out[key] = v; }, value);
-  }
-}
-
 std::vector<std::unique_ptr<host::FieldLink>> open_projector_links(
-    const std::vector<std::string>& urls, std::size_t channels, const std::string& display,
-    const calligraphic::CalligraphicProjector& projector) {
-  std::vector<std::unique_ptr<host::FieldLink>> links(channels);
-  for (std::size_t k = 0; k < urls.size() && k < channels; ++k) {
-    links[k] = open_link(urls[k], display, projector);
+    const std::vector<std::string>& urls, std::size_t channels, const host::DisplaySetup& display) {
+  try {
+    return host::open_field_links(urls, channels, display);
+  } catch (const host::LinkError& e) {
+    throw UsageError(std::string("--projector: ") + e.what());
+  } catch (const host::DisplaySetupError& e) {
+    throw UsageError(std::string("--display: ") + e.what());
   }
-  return links;
 }
 
 }  // namespace caligo::cli

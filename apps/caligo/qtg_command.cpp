@@ -31,14 +31,12 @@ AircraftGeometry aircraft_from_option(const std::string& path) {
   }
 }
 
-// The emulated display (`display`, loaded from `display_option`) with `channel` as its only
-// channel.
+// The emulated display with `channel` as its only channel.
 std::unique_ptr<emulator::HybridEmulator> emulator_on(const PipelineSetup& setup,
-                                                      const raster::DisplayProfile& display,
-                                                      const std::string& display_option,
+                                                      const host::DisplaySetup& display,
                                                       const Channel& channel) {
   return std::make_unique<emulator::HybridEmulator>(setup.scene, std::vector<Channel>{channel},
-                                                    display, projector_from_option(display_option),
+                                                    display.profile, projector_of(display),
                                                     *setup.threshold);
 }
 
@@ -144,10 +142,10 @@ CaseResult vgs_case(const ConditionArgs& conditions, const std::string& aircraft
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--height: ") + e.what());
   }
-  const raster::DisplayProfile display = display_from_option(display_option);
+  const host::DisplaySetup display = display_setup_from_option(display_option);
   const Channel channel =
-      emulator::cockpit_channel(raster::display_channels(display, 1).front(), aircraft);
-  const auto emu = emulator_on(setup, display, display_option, channel);
+      emulator::cockpit_channel(raster::display_channels(display.profile, 1).front(), aircraft);
+  const auto emu = emulator_on(setup, display, channel);
   const emulator::VgsResult r =
       emulator::run_vgs(*emu, setup.scene, setup.conditions, position, setup.inputs.instrument);
   Json out = vgs_json(r);
@@ -176,9 +174,9 @@ CaseResult features_case(const ConditionArgs& conditions, const std::string& vis
     setup.inputs.mor = visibility;
   }
   setup.conditions = resolve_or_usage(setup.scene, *setup.threshold, setup.inputs);
-  const raster::DisplayProfile display = display_from_option(display_option);
+  const host::DisplaySetup display = display_setup_from_option(display_option);
   const auto emu =
-      emulator_on(setup, display, display_option, raster::display_channels(display, 1).front());
+      emulator_on(setup, display, raster::display_channels(display.profile, 1).front());
   std::vector<emulator::FeatureResult> results =
       emulator::run_features(*emu, setup.scene, setup.conditions, emulator::part60_feature_items());
   Json out = features_json(results);

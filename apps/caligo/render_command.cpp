@@ -126,7 +126,8 @@ void add_render_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
-    const raster::DisplayProfile display = display_from_option(args->display);
+    const host::DisplaySetup display_setup = display_setup_from_option(args->display);
+    const raster::DisplayProfile& display = display_setup.profile;
     Json background_source;
     if (!args->background_exr.empty()) {
       background_source =
@@ -137,10 +138,9 @@ void add_render_command(CLI::App& app) {
     // beam and the video is what is drawn under them.
     host::HostOptions options;
     options.samples = args->samples;
-    const auto host = host_of_display(
-        setup, display,
-        args->all_raster ? std::nullopt : optional_projector_from_option(args->display),
-        args->conditions.channels, options);
+    const auto host =
+        host_of_display(setup, display, args->all_raster ? std::nullopt : display_setup.projector,
+                        args->conditions.channels, options);
     const host::HostFrame frame = host->frame(setup.conditions, setup.eye, args->frame);
 
     const int w = display.width_px, h = display.height_px;

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "caligo/host/frame_loop.hpp"
+#include "caligo/host/results.hpp"
 #include "caligo/raster/image_io.hpp"
 #include "condition_args.hpp"
 #include "display_command.hpp"
@@ -79,16 +80,11 @@ void add_run_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print the summary as JSON");
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
-    const raster::DisplayProfile display = display_from_option(args->display);
-    const std::optional<calligraphic::CalligraphicProjector> projector =
-        optional_projector_from_option(args->display);
-    const auto host = host_of_display(setup, display, projector, args->conditions.channels);
+    const host::DisplaySetup display = display_setup_from_option(args->display);
+    const auto host =
+        host_of_display(setup, display.profile, display.projector, args->conditions.channels);
     const std::size_t channels = setup.channels.size();
-    if (args->projectors.size() > channels) {
-      throw UsageError("--projector: " + std::to_string(args->projectors.size()) +
-                       " projectors for " + std::to_string(channels) + " channels");
-    }
-    if (!args->projectors.empty() && !projector) {
+    if (!args->projectors.empty() && !display.projector) {
       throw UsageError("--projector: the display " + args->display +
                        " has no [calligraphic] table to drive a projector with");
     }
@@ -158,8 +154,7 @@ void add_run_command(CLI::App& app) {
 
     // The projectors, one per channel in order.
     std::vector<std::unique_ptr<host::FieldLink>> links =
-        open_projector_links(args->projectors, channels, args->display,
-                             projector ? *projector : calligraphic::default_projector());
+        open_projector_links(args->projectors, channels, display);
     std::ofstream log = open_output("--log", args->log);
     if (!args->video_dir.empty()) {
       std::error_code ec;
@@ -178,7 +173,7 @@ void add_run_command(CLI::App& app) {
     const auto on_frame = [&](const host::LoopFrame& lf) {
       const host::HostFrame& f = *lf.frame;
       if (options.video) {
-        const int w = display.width_px, h = display.height_px;
+        const int w = display.profile.width_px, h = display.profile.height_px;
         const int total_w = w * static_cast<int>(channels);
         std::vector<std::uint8_t> image(3 * static_cast<std::size_t>(total_w) * h);
         for (std::size_t c = 0; c < channels; ++c) {
@@ -221,18 +216,10 @@ void add_run_command(CLI::App& app) {
     for (std::size_t c = 0; c < links.size(); ++c) {
       if (!links[c]) continue;
       const host::LinkStats& s = summary.links[c];
-      Json p = {{"channel", c},
-                {"projector", args->projectors[c]},
-                {"fields_committed", s.committed},
-                {"fields_acked", s.acked},
-                {"fields_drawn", s.drawn},
-                {"fields_lost", s.lost},
-                {"retransmits", s.retransmits},
-                {"heartbeats", s.heartbeats},
-                {"latency_p50_s", s.latency_p50_s},
-                {"latency_p99_s", s.latency_p99_s},
-                {"failure", links[c]->failure() ? Json(*links[c]->failure()) : Json()}};
-      add_device_counts(p, *links[c]);
+      Json p = {{"channel", c}, {"projector", args->projectors[c]}};
+      p.update(host::link_stats_result(s));
+      p["failure"] = links[c]->failure() ? Json(*links[c]->failure()) : Json();
+      host::add_device_counts(p, *links[c]);
       projectors.push_back(std::move(p));
     }
     Json out;
@@ -242,13 +229,7 @@ void add_run_command(CLI::App& app) {
     out["interrupted"] = summary.interrupted;
     out["rate_hz"] = rate_hz;
     out["channel_count"] = channels;
-    out["fields_committed"] = total.committed;
-    out["fields_acked"] = total.acked;
-    out["fields_drawn"] = total.drawn;
-    out["fields_lost"] = total.lost;
-    out["retransmits"] = total.retransmits;
-    out["latency_p50_s"] = total.latency_p50_s;
-    out["latency_p99_s"] = total.latency_p99_s;
+    out.update(host::link_stats_result(total));
     out["link_errors"] = summary.link_errors;
     out["stage_s"] = {
         {"schedule", summary.stage_s.schedule}, {"background", summary.stage_s.background},

@@ -150,8 +150,9 @@ void add_view_command(CLI::App& app) {
       const char* user = std::getenv("USER");
       setup.author = user != nullptr ? user : "caligo view";
     }
-    setup.display = display_from_option(args->display);
-    setup.projector = projector_from_option(args->display);
+    const host::DisplaySetup display = display_setup_from_option(args->display);
+    setup.display = display.profile;
+    setup.projector = projector_of(display);
     setup.threshold = pipeline.threshold.get();
     setup.inputs = pipeline.inputs;
     setup.eye = pipeline.eye;

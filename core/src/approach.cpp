@@ -9,7 +9,6 @@
 namespace caligo {
 namespace {
 
-
 using Reader = toml_support::Reader<AircraftError>;
 
 BodyOffset read_offset(const Reader& in, const toml::table& doc, std::string_view key) {

@@ -8,7 +8,6 @@
 namespace caligo {
 namespace {
 
-
 double wrap360(double deg) {
   const double r = std::fmod(deg, 360.0);
   return r < 0.0 ? r + 360.0 : r;

@@ -7,7 +7,6 @@
 namespace caligo {
 namespace {
 
-
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }

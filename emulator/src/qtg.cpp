@@ -12,7 +12,6 @@
 namespace caligo::emulator {
 namespace {
 
-
 // Along the landing direction from the threshold, and to its right.
 struct RunwayFrame {
   double east, north, up, s, c;

@@ -35,8 +35,7 @@ TEST(HybridDisplay, ShowsTheRvrTheInstructorSet) {
   const caligo::Conditions conditions = caligo::resolve_conditions(scene, icao, in);
   const caligo::EyePoint eye = caligo::eye_on_approach(scene.runway_ends[0], caligo::Metres(0.0));
 
-  const caligo::emulator::Verification v =
-      caligo::emulator::verify(emulator, conditions, eye);
+  const caligo::emulator::Verification v = caligo::emulator::verify(emulator, conditions, eye);
   for (const auto& mode : v.modes) {
     std::printf("%-12s RVR seen %.1f m (set %.1f m), %d lights seen\n",
                 std::string(caligo::emulator::to_string(mode.mode)).c_str(), mode.rvr_seen_m,

@@ -14,7 +14,9 @@
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
+#include "caligo/firmware/field_clock.hpp"
 #include "caligo/protocol/helios.hpp"
 #include "caligo/protocol/transport.hpp"
 
@@ -473,6 +475,59 @@ EmulatedHeliosDac::~EmulatedHeliosDac() = default;
 
 void EmulatedHeliosDac::with_dac(const std::function<void(HeliosDac&)>& f) {
   device_->with_function([&](UsbFunction&) { f(function_.dac()); });
+}
+
+void serve_usb_projector(EmulatedUsbProjector& device, const std::atomic<bool>& stop,
+                         bool until_released, const ProjectorServeEvents& events) {
+  using Clock = std::chrono::steady_clock;
+  std::chrono::nanoseconds period{};
+  std::uint32_t blanks_seen = 0;
+  device.with_firmware([&](ProjectorFirmware& fw) {
+    period = std::chrono::nanoseconds(fw.config().field_period_ns);
+    blanks_seen = fw.status().watchdog_blanks;
+  });
+  FieldClock clock(period, Clock::now());
+  while (!stop) {
+    std::this_thread::sleep_until(clock.next());
+    const FieldClock::Event e = clock.take(Clock::now());
+    if (e == FieldClock::Event::none) continue;
+    if (e == FieldClock::Event::vsync) {
+      device.vsync();
+    } else {
+      device.tick();
+    }
+    device.with_firmware([&](ProjectorFirmware& fw) {
+      const std::uint32_t blanks = fw.status().watchdog_blanks;
+      if (blanks != blanks_seen) {
+        blanks_seen = blanks;
+        if (events.watchdog != nullptr) {
+          events.watchdog(events.context, fw.field(), device.now_ns() - fw.last_heard_ns());
+        }
+      }
+      if (e == FieldClock::Event::vsync && events.field != nullptr) {
+        events.field(events.context, fw.field(), fw.executing_list_id());
+      }
+    });
+    if (until_released && device.interface_releases() > 0) break;
+  }
+}
+
+void serve_helios(EmulatedHeliosDac& device, const std::atomic<bool>& stop, bool until_released,
+                  HeliosPlayedObserver played, void* played_context) {
+  using Clock = std::chrono::steady_clock;
+  auto last = Clock::now();
+  while (!stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const auto now = Clock::now();
+    device.with_dac([&](HeliosDac& dac) {
+      dac.play(std::chrono::duration<double>(now - last).count(),
+               [&](const protocol::helios::Point& p) {
+                 if (played != nullptr) played(played_context, p);
+               });
+    });
+    last = now;
+    if (until_released && device.device().interface_releases() > 0) break;
+  }
 }
 
 }  // namespace caligo::firmware

@@ -15,7 +15,6 @@
 namespace caligo::geodesy {
 namespace {
 
-
 using Vec = glm::dvec3;
 struct Axes {
   Vec forward, right, up;

@@ -39,7 +39,8 @@ void CigiHostScript::validate() const {
   }
 }
 
-std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const geodesy::SceneFrame& frame,
+std::vector<std::uint8_t> host_datagram(const CigiHostScript& script,
+                                        const geodesy::SceneFrame& frame,
                                         const Trajectory& trajectory, long long k,
                                         std::uint32_t last_ig_frame, HostFrameSent* sent) {
   HostFrameSent s;

@@ -8,7 +8,6 @@
 namespace caligo::raster {
 namespace {
 
-
 // Solid angle subtended at the origin by the rectangle [0, u] × [0, v] of the plane at unit
 // distance, signed by the signs of u and v.
 double corner(double u, double v) {

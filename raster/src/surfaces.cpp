@@ -13,7 +13,6 @@
 namespace caligo::raster {
 namespace {
 
-
 // FAA AC 150/5340-1M precision-runway markings, metres (the feet they come from in
 // docs/surfaces.md).
 constexpr double kThresholdSetback = 6.1;      // 20 ft from the threshold to the stripes

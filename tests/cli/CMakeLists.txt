@@ -338,7 +338,7 @@ caligo_cli_test(run_fixed_eye_needs_frames 2 "--frames: the eye is fixed"
   run --eye-distance 1km)
 caligo_cli_test(run_bad_timeline 2 "--timeline: /nonexistent.toml: cannot read"
   run --timeline /nonexistent.toml --frames 2)
-caligo_cli_test(run_no_projector 0 "frames +3\n.*fields_committed +0"
+caligo_cli_test(run_no_projector 0 "frames +3\n.*lists_committed +0"
   run --frames 3 --approach-from 500m)
 
 # caligo sky: the sun's and moon's topocentric positions and the moon's illuminated fraction at
@@ -508,3 +508,9 @@ if(NOT CALIGO_SANITIZE AND NOT CALIGO_FUZZ)
                    ${CMAKE_CURRENT_BINARY_DIR}/golden_outputs ${DATA}/golden_outputs.sha256)
   set_tests_properties(cli.golden_outputs PROPERTIES TIMEOUT 600 COST 600)
 endif()
+
+# Each display file read once per command (host/display_setup.hpp): the opens counted by strace.
+add_test(NAME cli.display_opens
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/display_opens.sh $<TARGET_FILE:caligo> ${DATA}
+                 ${CMAKE_CURRENT_BINARY_DIR}/display_opens)
+set_tests_properties(cli.display_opens PROPERTIES TIMEOUT 300)

@@ -346,9 +346,9 @@ def channels():
             p.kill()
     for c, s in zip((1, 2, 3), summaries):
         check(s["host_frames"] == 120, f"channel {c}: {s['host_frames']} host frames")
-        check(s["fields_drawn"] > 0 and s["fields_lost"] == 0,
-              f"channel {c}: its projector drew {s['fields_drawn']} fields, "
-              f"{s['fields_lost']} lost")
+        check(s["lists_drawn"] > 0 and s["lists_lost"] == 0,
+              f"channel {c}: its projector drew {s['lists_drawn']} fields, "
+              f"{s['lists_lost']} lost")
     per = [{d["host_frame"]: d for d in log(f"ig{c}")} for c in (1, 2, 3)]
     every = {d["host_frame"]: d for d in log("all")}
     frames_checked, lights_checked, twice, missing = 0, 0, 0, 0

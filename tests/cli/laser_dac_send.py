@@ -122,8 +122,8 @@ if sent and host_points != len(points):
     fails.append(f"send says {host_points} points sent, the DAC has {len(points)}")
 if sent and not helios and (sent["dac_underflows"] != 0 or sent["dac_restarts"] != 0):
     fails.append(f"underflows {sent['dac_underflows']}, restarts {sent['dac_restarts']}")
-if sent and sent["frames_executed"] != frames:
-    fails.append(f"{sent['frames_executed']} of {frames} fields seen drawn")
+if sent and sent["lists_drawn"] != frames:
+    fails.append(f"{sent['lists_drawn']} of {frames} fields seen drawn")
 # The run lasted about as long as the DAC's clock says it played.
 if sent and abs(dac_summary["points_played"] / rate - took) > 1.0:
     fails.append(f"{dac_summary['points_played']} points played in {took:.1f} s")

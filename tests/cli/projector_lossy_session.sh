@@ -16,10 +16,10 @@ printf '%s\n' "$out"
 cat "$work/projectord.json"
 [ $code -eq 0 ] || { echo "send exited $code"; exit 1; }
 num() { [[ "$out" =~ \"$1\":\ ([0-9]+) ]] && echo "${BASH_REMATCH[1]}"; }
-acked=$(num frames_acked); lost=$(num lost); retransmits=$(num retransmits)
+acked=$(num lists_acked); lost=$(num lists_lost); retransmits=$(num retransmits)
 # The host's "drawn" against the projector's own log of the lists it drew: the host never counts a
 # list drawn that the projector did not draw, and every list it did not see drawn is reported lost.
-executed=$(num frames_executed)
+executed=$(num lists_drawn)
 drawn=$(grep -o '^field [0-9]* list [1-9][0-9]*' "$work/projectord.log" | awk '{print $4}' | sort -u | wc -l)
 [ "$executed" -le "$drawn" ] || { echo "host saw $executed drawn, the projector drew $drawn"; exit 1; }
 # Every list the projector never drew is among those the host reports lost (none lost silently).

@@ -20,7 +20,7 @@ wait $daemon
 printf '%s\n' "$out"
 cat "$work/projectord.json"
 [ $code -eq 0 ] || { echo "send exited $code"; exit 1; }
-for want in '"frames_sent": 40' '"frames_acked": 40' '"lost": 0'; do
+for want in '"lists_committed": 40' '"lists_acked": 40' '"lists_lost": 0'; do
   [[ "$out" == *"$want"* ]] || { echo "missing $want"; exit 1; }
 done
 drawn=$(drawn_or_lost "$work/projectord.log" "$work/projectord.json" 40) || { echo "$drawn"; exit 1; }

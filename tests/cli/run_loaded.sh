@@ -31,9 +31,9 @@ num() { [[ "$out" =~ \"$1\":\ ([0-9]+) ]] && echo "${BASH_REMATCH[1]}"; }
 [[ "$out" =~ \"interrupted\":\ true ]] || { echo "the summary does not say interrupted"; exit 1; }
 frames=$(num frames)
 [ "$frames" -gt 100 ] && [ "$frames" -lt 100000 ] || { echo "$frames frames before SIGINT"; exit 1; }
-[ "$(num fields_committed)" -eq "$frames" ] || { echo "committed $(num fields_committed) of $frames"; exit 1; }
+[ "$(num lists_committed)" -eq "$frames" ] || { echo "committed $(num lists_committed) of $frames"; exit 1; }
 drew=$(grep -o '^field [0-9]* list [1-9][0-9]*' "$work/d1.log" | awk '{print $4}' | sort -u | wc -l)
-drawn=$(num fields_drawn); lost=$(num fields_lost)
+drawn=$(num lists_drawn); lost=$(num lists_lost)
 [ "$drawn" -le "$drew" ] || { echo "the run counts $drawn drawn, the projector drew $drew"; exit 1; }
 [ "$lost" -ge $((frames - drew)) ] || { echo "lost $lost < $frames - $drew never drawn: a silent loss"; exit 1; }
 grep -q '^frame param_set' "$work/d1.log" || { echo "no blank (PARAM_SET) after SIGINT"; exit 1; }

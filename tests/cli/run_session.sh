@@ -30,9 +30,9 @@ printf '%s\n' "$out"
 [ $code -eq 0 ] || { echo "run exited $code"; cat "$work/progress"; exit 1; }
 num() { [[ "$out" =~ \"$1\":\ ([0-9]+) ]] && echo "${BASH_REMATCH[1]}"; }
 want=$((3 * frames))
-[ "$(num fields_committed)" -eq $want ] || { echo "committed $(num fields_committed) != $want"; exit 1; }
-[ "$(num fields_drawn)" -eq $want ] || { echo "drawn $(num fields_drawn) of $want on a quiet link"; exit 1; }
-[ "$(num fields_lost)" -eq 0 ] || { echo "lost $(num fields_lost)"; exit 1; }
+[ "$(num lists_committed)" -eq $want ] || { echo "committed $(num lists_committed) != $want"; exit 1; }
+[ "$(num lists_drawn)" -eq $want ] || { echo "drawn $(num lists_drawn) of $want on a quiet link"; exit 1; }
+[ "$(num lists_lost)" -eq 0 ] || { echo "lost $(num lists_lost)"; exit 1; }
 for k in 1 2 3; do
   drawn=$(grep -o '^field [0-9]* list [1-9][0-9]*' "$work/d$k.log" | awk '{print $4}' | sort -u | wc -l)
   [ "$drawn" -eq "$frames" ] || { echo "projector $k drew $drawn distinct lists of $frames"; exit 1; }

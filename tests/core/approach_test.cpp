@@ -10,7 +10,6 @@
 namespace caligo {
 namespace {
 
-
 RunwayEnd north_runway() {
   RunwayEnd e;
   e.designator = "36";

@@ -14,7 +14,6 @@
 namespace caligo {
 namespace {
 
-
 // ∫ σ(z(s)) ds along the line, composite Simpson on pieces split at the profile's kinks (the
 // layer's top and, linear, the transition's end), where σ is smooth.
 double numerical_depth(const FogProfile& f, double z1, double z2, double length) {

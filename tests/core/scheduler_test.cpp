@@ -14,7 +14,6 @@
 namespace caligo {
 namespace {
 
-
 // Beam-frame components of the direction from a light to the eye, built independently of the
 // scheduler: forward along the axis (azimuth, elevation setting), right horizontal, up = r × f.
 double beam_fraction(const LightDefinition& d, double axis_azimuth_deg, double vx, double vy,

@@ -8,7 +8,6 @@
 namespace caligo::raster {
 namespace {
 
-
 TEST(HdrFrame, PixelSolidAnglesAddUpToTheFrustum) {
   const HdrFrame f(192, 108, 60.0, 35.98);
   double sum = 0.0;

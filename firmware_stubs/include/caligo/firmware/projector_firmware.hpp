@@ -115,6 +115,7 @@ class ProjectorFirmware {
   [[nodiscard]] std::uint32_t fields_cut() const noexcept { return fields_cut_; }
   // When the last valid frame from the host came (the watchdog's reference).
   [[nodiscard]] std::uint64_t last_heard_ns() const noexcept { return last_valid_ns_; }
+  [[nodiscard]] const FirmwareConfig& config() const noexcept { return config_; }
 
  private:
   void reply(const protocol::Message& m) noexcept;

@@ -9,6 +9,7 @@
 // says whether it is.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -20,6 +21,7 @@
 
 #include "caligo/firmware/helios_dac.hpp"
 #include "caligo/firmware/projector_firmware.hpp"
+#include "caligo/firmware/projector_server.hpp"
 #include "caligo/protocol/transport.hpp"
 
 namespace caligo::firmware {
@@ -164,5 +166,19 @@ class EmulatedHeliosDac {
   HeliosUsbFunction function_;
   std::unique_ptr<EmulatedUsbDevice> device_;
 };
+
+// The emulated USB projector's fields on the steady clock at its firmware's field period (a
+// vertical sync each field, FieldClock's ticks between), until `stop` is set or, with
+// `until_released`, a host has released the device (closed it): `caligo projectord --usb-vid`.
+// Of `events`, field and watchdog are told (frames arrive on umockdev's thread, unlogged).
+void serve_usb_projector(EmulatedUsbProjector& device, const std::atomic<bool>& stop,
+                         bool until_released, const ProjectorServeEvents& events = {});
+
+// The emulated Helios played on the steady clock in steps of about a millisecond, each point
+// played told to `played` (when given), until `stop` is set or, with `until_released`, a host has
+// released the device: `caligo projectord --helios`.
+using HeliosPlayedObserver = void (*)(void* context, const protocol::helios::Point& p);
+void serve_helios(EmulatedHeliosDac& device, const std::atomic<bool>& stop, bool until_released,
+                  HeliosPlayedObserver played = nullptr, void* played_context = nullptr);
 
 }  // namespace caligo::firmware

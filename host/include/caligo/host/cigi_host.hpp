@@ -37,12 +37,13 @@ struct CigiHostScript {
 struct HostFrameSent {
   std::uint32_t host_frame = 0;
   double t_s = 0.0;
-  EyePoint eye;           // meant, in the scene frame
+  EyePoint eye;                    // meant, in the scene frame
   geodesy::GeodeticPoint ownship;  // sent
   geodesy::Attitude attitude;      // sent
 };
 
-std::vector<std::uint8_t> host_datagram(const CigiHostScript& script, const geodesy::SceneFrame& frame,
+std::vector<std::uint8_t> host_datagram(const CigiHostScript& script,
+                                        const geodesy::SceneFrame& frame,
                                         const Trajectory& trajectory, long long k,
                                         std::uint32_t last_ig_frame, HostFrameSent* sent = nullptr);
 

@@ -21,8 +21,8 @@
 
 #include "caligo/core/conditions.hpp"
 #include "caligo/core/scene.hpp"
-#include "caligo/host/frame_loop.hpp"
 #include "caligo/geodesy/geodesy.hpp"
+#include "caligo/host/frame_loop.hpp"
 #include "caligo/host/hybrid_host.hpp"
 #include "caligo/host/projector_link.hpp"
 #include "caligo/protocol/cigi.hpp"

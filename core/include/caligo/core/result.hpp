@@ -1,0 +1,14 @@
+// A result as named values in the order a reader meets them: what a command prints with --json,
+// what its text form flattens into aligned "a.b  value" lines, and what a program embedding caligo
+// reads. Each module describes its own results (host/results.hpp, emulator/results.hpp), so a key
+// means the same wherever it appears: keys carry their unit (`latency_p99_s`, `range_m`), and
+// docs/command-line.md lists them (docs/changelog.md the ones renamed).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+namespace caligo {
+
+using Result = nlohmann::ordered_json;
+
+}  // namespace caligo

@@ -1,0 +1,77 @@
+#include "caligo/firmware/projector_server.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <vector>
+
+#include "caligo/firmware/field_clock.hpp"
+
+namespace caligo::firmware {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::uint64_t now_ns() {
+  return static_cast<std::uint64_t>(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+          .count());
+}
+
+// Whether the list drawn has a lit point whose guns are not all full (a colour, not white).
+bool in_colour(std::span<const protocol::WirePoint> list) {
+  constexpr std::array<std::uint16_t, 3> kWhite{protocol::kFullGun, protocol::kFullGun,
+                                                protocol::kFullGun};
+  return std::any_of(list.begin(), list.end(),
+                     [&](const protocol::WirePoint& q) { return !q.blank && q.gun != kWhite; });
+}
+
+}  // namespace
+
+std::string serve_projector(protocol::Transport& link, ProjectorFirmware& fw,
+                            const std::atomic<bool>& stop, const ProjectorServeFaults& faults,
+                            ProjectorServeCounts& counts, const ProjectorServeEvents& events) {
+  std::vector<std::uint8_t> buf(64 * 1024);
+  protocol::FrameReader reader;
+  FieldClock clock(std::chrono::nanoseconds(fw.config().field_period_ns), Clock::now());
+  std::uint32_t blanks_seen = fw.status().watchdog_blanks;
+  std::string gone;
+  try {
+    while (!stop) {
+      const std::size_t n = link.receive(buf, clock.wait(Clock::now()));
+      fw.receive(reader, std::span(buf.data(), n), now_ns(), [&](const protocol::Decoded& d) {
+        ++counts.frames_received;
+        const bool drop = faults.drop_every > 0 && counts.frames_received % faults.drop_every == 0;
+        counts.frames_dropped += drop ? 1 : 0;
+        if (events.frame != nullptr) events.frame(events.context, d, drop);
+        return !drop;
+      });
+      const FieldClock::Event e = clock.take(Clock::now());
+      if (e == FieldClock::Event::vsync) {
+        fw.vsync(now_ns());
+        counts.fields_in_colour += in_colour(fw.executing()) ? 1 : 0;
+        if (events.field != nullptr) {
+          events.field(events.context, fw.field(), fw.executing_list_id());
+        }
+      } else if (e == FieldClock::Event::tick) {
+        fw.tick(now_ns());
+      }
+      const std::uint32_t blanks = fw.status().watchdog_blanks;
+      if (blanks != blanks_seen) {
+        blanks_seen = blanks;
+        if (events.watchdog != nullptr) {
+          events.watchdog(events.context, fw.field(), now_ns() - fw.last_heard_ns());
+        }
+      }
+      if (!fw.replies().empty()) {
+        link.send(fw.replies());
+        fw.clear_replies();
+      }
+    }
+  } catch (const protocol::TransportError& e) {
+    gone = e.what();
+  }
+  return gone;
+}
+
+}  // namespace caligo::firmware
