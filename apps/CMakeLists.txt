@@ -7,6 +7,7 @@ add_executable(caligo
   caligo/display_command.cpp
   caligo/emulate_commands.cpp
   caligo/frame_log.cpp
+  caligo/instrument_args.cpp
   caligo/projector_commands.cpp
   caligo/qtg_command.cpp
   caligo/render_command.cpp
@@ -18,5 +19,5 @@ add_executable(caligo
   caligo/sky_command.cpp
   caligo/view_command.cpp
 )
-target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware caligo::firmware_usb caligo::host caligo::airports caligo::emulator caligo::viewer CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(caligo PRIVATE caligo::core caligo::raster caligo::calligraphic caligo::firmware caligo::firmware_usb caligo::host caligo::airports caligo::setup caligo::emulator caligo::viewer CLI11::CLI11 nlohmann_json::nlohmann_json
                                      caligo::warnings)

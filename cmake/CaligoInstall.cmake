@@ -4,8 +4,8 @@
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(CALIGO_MODULES core geodesy raster protocol calligraphic firmware host airports emulator viewer)
-set(CALIGO_HEADER_DIRS core geodesy raster protocol calligraphic firmware_stubs host airports emulator viewer)
+set(CALIGO_MODULES core geodesy raster protocol calligraphic firmware host airports setup emulator viewer)
+set(CALIGO_HEADER_DIRS core geodesy raster protocol calligraphic firmware_stubs host airports setup emulator viewer)
 set(CALIGO_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/caligo)
 
 foreach(module IN LISTS CALIGO_MODULES)

@@ -164,6 +164,13 @@ target_compile_definitions(caligo_airports_tests PRIVATE
   CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(caligo_airports_tests DISCOVERY_TIMEOUT 60)
 
+# A pipeline from a user's settings (caligo::setup).
+add_executable(caligo_setup_tests setup/setup_test.cpp)
+target_link_libraries(caligo_setup_tests PRIVATE caligo::setup GTest::gtest_main caligo::warnings)
+target_compile_definitions(caligo_setup_tests PRIVATE
+  CALIGO_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(caligo_setup_tests DISCOVERY_TIMEOUT 60)
+
 # The viewer: the GPU raster path against the CPU path, and the script parser. The GPU tests run
 # in a hidden GLFW window on an X server of their own (xvfb-run, Mesa's llvmpipe).
 add_executable(caligo_viewer_tests

@@ -448,21 +448,13 @@ void add_demo_command(CLI::App& app) {
       std::fflush(stderr);
       const auto t0 = std::chrono::steady_clock::now();
       // The case as the pipeline commands' own options would give it.
-      ConditionArgs ca;
-      CLI::App parser;
-      ca.add(parser);
-      std::vector<std::string> words{"demo",         "--rvr",       c.rvr,
-                                     "--background", c.background,  "--eye-distance",
-                                     "0m",           "--threshold", args->threshold};
-      if (!args->light_overrides.empty()) {
-        words.insert(words.end(), {"--light-overrides", args->light_overrides});
-      }
-      if (!args->calibration.empty()) {
-        words.insert(words.end(), {"--calibration", args->calibration});
-      }
-      std::vector<const char*> argv;
-      for (const std::string& w : words) argv.push_back(w.c_str());
-      parser.parse(static_cast<int>(argv.size()), argv.data());
+      setup::ConditionSettings ca;
+      ca.rvr = c.rvr;
+      ca.background = c.background;
+      ca.eye_distance = "0m";
+      ca.threshold.model = args->threshold;
+      ca.threshold.calibration = args->calibration;
+      ca.light_overrides = args->light_overrides;
       // Every case's setup is kept: the emulator refers to the first one's threshold model.
       setups.push_back(std::make_unique<PipelineSetup>(ca.resolve()));
       PipelineSetup& setup = *setups.back();

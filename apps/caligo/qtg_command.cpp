@@ -173,7 +173,7 @@ CaseResult features_case(const ConditionArgs& conditions, const std::string& vis
   } else {
     setup.inputs.mor = visibility;
   }
-  setup.conditions = resolve_or_usage(setup.scene, *setup.threshold, setup.inputs);
+  setup.conditions = setup::resolve_conditions_setting(setup.scene, *setup.threshold, setup.inputs);
   const host::DisplaySetup display = display_setup_from_option(display_option);
   const auto emu =
       emulator_on(setup, display, raster::display_channels(display.profile, 1).front());

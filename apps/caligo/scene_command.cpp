@@ -118,7 +118,7 @@ void add_scene_command(CLI::App& app) {
   if (!airports::parse_apt_scene_name(name)) {
     throw UsageError("file '" + imp->file + "': an apt.dat's name ends .dat or .dat.gz");
   }
-  const Scene scene = scene_from_option(name);
+  const Scene scene = setup::load_scene_setting(name);
   const std::string text = write_scene_toml(scene);
   std::ofstream file(imp->out, std::ios::binary);
   file << text;

@@ -135,8 +135,8 @@ void add_view_command(CLI::App& app) {
     }
     window.visible = !args->offscreen;
     // The scene as loaded and the overrides apart: the light tool edits them over the scene.
-    setup.scene = scene_from_option(args->conditions.scene, args->conditions.scene_within,
-                                    args->conditions.scene_of);
+    setup.scene = setup::load_scene_setting(args->conditions.scene, args->conditions.scene_within,
+                                            args->conditions.scene_of);
     setup.scene_name = args->conditions.scene;
     if (!args->conditions.light_overrides.empty()) {
       try {

@@ -1,0 +1,135 @@
+// caligo::setup: a pipeline from a user's settings, the one reading the command line, Python and
+// test matrices share. Values against independent ones (the unit factors' definitions, the
+// scene's own runway), and each error naming the option at fault, word for word.
+#include "caligo/setup/pipeline_setup.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+
+namespace caligo::setup {
+namespace {
+
+// The option a setting's error names, and its message.
+std::pair<std::string, std::string> error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const SettingError& e) {
+    return {e.option(), e.what()};
+  }
+  return {"", "no error"};
+}
+
+TEST(ConditionSettings, ResolveTheDefaultsAsTheCommandLineDoes) {
+  const ConditionSettings s;  // --rvr 1200ft, night, the default airport, eye on the runway
+  const PipelineSetup p = s.resolve();
+  EXPECT_DOUBLE_EQ(p.conditions.rvr.value(), 1200 * 0.3048);  // 1 ft = 0.3048 m exactly
+  EXPECT_EQ(p.scene.name, default_scene().name);
+  EXPECT_EQ(p.channels.size(), 3u);
+  EXPECT_EQ(std::string(p.threshold->name()), "icao");
+  // The eye: on the landing end's runway, at the aiming point, 5 m up (eye_on_approach at 0).
+  const EyePoint want = eye_on_approach(p.scene.runway_ends[p.conditions.runway_end], Metres(0));
+  EXPECT_EQ(p.eye.east_m, want.east_m);
+  EXPECT_EQ(p.eye.up_m, want.up_m);
+  const Result r = conditions_result(p);
+  EXPECT_DOUBLE_EQ(r["rvr_m"].get<double>(), 365.76);
+  EXPECT_EQ(r["threshold_model"], "icao");
+  EXPECT_EQ(r.begin().key(), "scene");  // key order as documented
+}
+
+TEST(ConditionSettings, AnEyeGivenByPositionAndHeading) {
+  ConditionSettings s;
+  s.eye = "10,-20,30.5";
+  s.heading = "280deg";
+  s.pitch = "-3";
+  const PipelineSetup p = s.resolve();
+  EXPECT_EQ(p.eye.east_m, 10.0);
+  EXPECT_EQ(p.eye.north_m, -20.0);
+  EXPECT_EQ(p.eye.up_m, 30.5);
+  EXPECT_EQ(p.eye.heading_deg, 280.0);
+  EXPECT_EQ(p.eye.pitch_deg, -3.0);
+}
+
+TEST(ConditionSettings, EachBadSettingNamesItsOption) {
+  const auto with = [](const std::function<void(ConditionSettings&)>& change) {
+    return error_of([&] {
+      ConditionSettings s;
+      change(s);
+      (void)s.resolve();
+    });
+  };
+  EXPECT_EQ(with([](auto& s) { s.rvr = "0m"; }),
+            std::make_pair(std::string("--rvr"),
+                           std::string("--rvr: '0m': a length must be greater than zero")));
+  EXPECT_EQ(with([](auto& s) { s.background = "8"; }).first, "--background");
+  EXPECT_EQ(with([](auto& s) { s.eye = "1,2"; }),
+            std::make_pair(std::string("--heading"),
+                           std::string("--heading: required with --eye (degrees east of north)")));
+  EXPECT_EQ(with([](auto& s) {
+              s.eye = "1,2";
+              s.heading = "0";
+            }),
+            std::make_pair(std::string("--eye"),
+                           std::string("--eye: '1,2' is not x,y,z (three numbers)")));
+  EXPECT_EQ(with([](auto& s) {
+              s.eye = "1,2,3";
+              s.eye_distance = "1km";
+            }).first,
+            "--eye");
+  EXPECT_EQ(with([](auto& s) { s.sky.lat = "47"; }),
+            std::make_pair(std::string("--lat"),
+                           std::string("--lat/--lon: give --time too (the sky needs a time)")));
+  EXPECT_EQ(with([](auto& s) { s.sky.time = "yesterday"; }).first, "--time");
+  EXPECT_EQ(with([](auto& s) { s.light.circuit_steps = "edge=9"; }).first, "--step");
+  EXPECT_EQ(with([](auto& s) { s.fog.top = "-1m"; }).first, "--fog-top");
+  EXPECT_EQ(with([](auto& s) { s.runway = "99X"; }).first, "--runway");
+  EXPECT_EQ(with([](auto& s) { s.threshold.model = "custom"; }),
+            std::make_pair(std::string("--calibration"),
+                           std::string("--calibration: the custom threshold model needs a "
+                                       "calibration file")));
+  EXPECT_EQ(with([](auto& s) { s.scene = "/nonexistent.toml"; }).first, "--scene");
+  EXPECT_EQ(with([](auto& s) { s.scene_within = "10km"; }),
+            std::make_pair(std::string("--within"),
+                           std::string("--within and --of go with --scene PATH:* (an apt.dat's "
+                                       "airports)")));
+}
+
+TEST(SceneSetting, AnAptDatAirportAndItsRadiusForms) {
+  const std::string apt = std::string(CALIGO_TEST_DATA_DIR) + "/apt/fixture_1000.dat";
+  const Scene s = load_scene_setting(apt + ":XKLA:16");
+  ASSERT_FALSE(s.runway_ends.empty());
+  EXPECT_EQ(s.runway_ends.front().designator, "16");
+  EXPECT_EQ(error_of([&] { (void)load_scene_setting(apt + ":*"); }),
+            std::make_pair(std::string("--scene"),
+                           "--scene " + apt + ":*: give --within DISTANCE and --of LAT,LON"));
+  EXPECT_EQ(error_of([&] { (void)load_scene_setting(apt + ":*", "10km", "91,0"); }).first, "--of");
+  EXPECT_EQ(error_of([&] { (void)load_scene_setting(apt + ":*", "ten", "0,0"); }).first,
+            "--within");
+}
+
+TEST(Settings, ReadTheirUnitsOnce) {
+  LightSettings l;
+  l.light = "10kcd";
+  l.step = 5;
+  EXPECT_DOUBLE_EQ(l.intensity().value(), 10000.0);
+  SkySettings sky;
+  sky.lat = "47.45";
+  sky.lon = "8.56";
+  sky.elevation = "1000ft";
+  EXPECT_DOUBLE_EQ(sky.observer().elevation.value(), 304.8);
+  sky.lat = "91";
+  EXPECT_EQ(
+      error_of([&] { (void)sky.observer(); }),
+      std::make_pair(std::string("--lat"), std::string("--lat: 91 is outside -90..90 degrees")));
+  FogSettings fog;
+  EXPECT_FALSE(fog.shape());
+  fog.top = "100ft";
+  ASSERT_TRUE(fog.shape());
+  EXPECT_DOUBLE_EQ(fog.shape()->top.value(), 30.48);
+  ThresholdSettings t;
+  t.night_switch = "dusk";
+  EXPECT_EQ(error_of([&] { (void)t.build(); }).first, "--night-switch");
+}
+
+}  // namespace
+}  // namespace caligo::setup
