@@ -13,6 +13,7 @@
 #include "caligo/calligraphic/ilda.hpp"
 #include "caligo/emulator/emulator.hpp"
 #include "caligo/emulator/report.hpp"
+#include "caligo/emulator/results.hpp"
 #include "caligo/emulator/verifier.hpp"
 #include "caligo/raster/dither.hpp"
 #include "caligo/raster/image_io.hpp"
@@ -95,130 +96,6 @@ void write_emulation(const emulator::EmulatedFrame& f, const PipelineSetup& setu
   }
 }
 
-// A drawn or measured light's identity, place and intent: the keys emulate --json and
-// check --json share (DrawnLight and LightMeasurement name them alike).
-template <class Light>
-Json light_json(const Light& l, double intended_display_visibility) {
-  return {{"id", l.id},
-          {"kind", std::string(to_string(l.kind))},
-          {"path", std::string(to_string(l.path))},
-          {"channel", l.channel},
-          {"range_m", l.range_m},
-          {"x_px", l.x_px},
-          {"y_px", l.y_px},
-          {"visibility", l.visibility},
-          {"intended_lx", l.target_lx},
-          {"intended_display_visibility", intended_display_visibility},
-          {"clipped", l.clipped},
-          {"cut", l.cut}};
-}
-
-// Every light a frame drew, with what its path meant to deliver (emulate --json; check --json
-// adds what was measured).
-Json drawn_lights_json(const emulator::EmulatedFrame& f, const ThresholdModel& threshold) {
-  Json lights = Json::array();
-  for (const emulator::ChannelEmulation& c : f.channels) {
-    for (const emulator::DrawnLight& l : c.lights) {
-      const double e_t = threshold.threshold(CandelaPerM2(l.background_cd_m2)).value();
-      Json j = light_json(l, e_t > 0.0 ? l.target_lx / e_t : 0.0);
-      j["background_cd_m2"] = l.background_cd_m2;  // the displayed background it was drawn on
-      lights.push_back(std::move(j));
-    }
-  }
-  return lights;
-}
-
-Json emulation_json(const emulator::EmulatedFrame& f) {
-  int raster = 0, beam = 0, shed = 0, clipped_r = 0, clipped_c = 0;
-  double used = 0.0, budget = 0.0, peak = 0.0;
-  double raster_s = 0.0, field_s = 0.0, firmware_s = 0.0, emulate_s = 0.0;
-  bool overrun = false;
-  Json channels = Json::array();
-  for (const emulator::ChannelEmulation& c : f.channels) {
-    raster += c.raster_lights, beam += c.calligraphic_lights, shed += c.shed_to_raster;
-    clipped_r += c.clipped_raster, clipped_c += c.clipped_calligraphic;
-    overrun = overrun || c.beam.overrun;
-    used = std::max(used, c.beam.used_s), budget = c.beam.budget_s;
-    raster_s += c.raster_s, field_s += c.field_s, firmware_s += c.firmware_s,
-        emulate_s += c.emulate_s;
-    const auto lum = c.composite.luminance();
-    const double channel_peak = lum.empty() ? 0.0 : *std::max_element(lum.begin(), lum.end());
-    peak = std::max(peak, channel_peak);
-    channels.push_back({{"raster_lights", c.raster_lights},
-                        {"calligraphic_lights", c.calligraphic_lights},
-                        {"shed_to_raster", c.shed_to_raster},
-                        {"beam_used_s", c.beam.used_s},
-                        {"beam_energy_lx", c.beam.energy_lx},
-                        {"firmware_list", c.firmware_list},
-                        {"peak_cd_m2", channel_peak}});
-  }
-  Json out;
-  out["mode"] = std::string(emulator::to_string(f.mode));
-  out["raster_lights"] = raster;
-  out["calligraphic_lights"] = beam;
-  out["shed_to_raster"] = shed;
-  out["clipped_raster"] = clipped_r;
-  out["clipped_calligraphic"] = clipped_c;
-  out["beam_budget_s"] = budget;
-  out["beam_used_s"] = used;
-  out["beam_overrun"] = overrun;
-  out["peak_cd_m2"] = peak;
-  out["stage_s"] = {{"schedule", f.schedule_s},
-                    {"raster", raster_s},
-                    {"display_list", field_s},
-                    {"firmware", firmware_s},
-                    {"emulate", emulate_s}};
-  out["channels"] = channels;
-  return out;
-}
-
-Json verification_json(const emulator::Verification& v) {
-  Json modes;
-  for (std::size_t i = 0; i < v.modes.size(); ++i) {
-    const emulator::ModeVerification& m = v.modes[i];
-    modes[std::string(emulator::to_string(m.mode))] = {
-        {"farthest_visible_m", farthest_json(m.farthest_seen_m)},
-        {"rvr_seen_m", m.rvr_seen_m},
-        {"lights_drawn", m.lights_drawn},
-        {"lights_seen", m.lights_seen},
-        {"lights_unresolved", m.lights_unresolved},
-        {"lights_cut", m.lights_cut},
-        {"raster_lights", m.raster_lights},
-        {"calligraphic_lights", m.calligraphic_lights},
-        {"beam_used_s", m.beam_used_s},
-        {"beam_budget_s", m.beam_budget_s},
-        {"max_energy_error", i == 2   ? v.mixed_max_energy_error
-                             : i == 3 ? v.split_max_energy_error
-                                      : v.max_energy_error},
-        {"pass", v.rvr_pass[i] && !m.beam_overrun && v.energy_pass && v.beam_fell_short == 0 &&
-                     v.colour_pass}};
-  }
-  Json out;
-  out["rvr_set_m"] = v.rvr_set_m;
-  out["lights_govern"] = v.lights_govern;
-  out["edge_spacing_m"] = v.edge_spacing_m;
-  out["modes"] = modes;
-  out["lights_compared"] = v.compared;
-  out["max_energy_error"] = v.max_energy_error;
-  out["mixed_max_energy_error"] = v.mixed_max_energy_error;
-  out["split_max_energy_error"] = v.split_max_energy_error;
-  out["above_raster_ceiling"] = v.above_raster_ceiling;
-  out["beam_fell_short"] = v.beam_fell_short;
-  out["beam_keeps_rising"] = v.beam_keeps_rising;
-  out["positions"] = {{"spots_located", v.spots_located},
-                      {"max_error_px", v.max_position_error_px},
-                      {"pass", v.position_pass}};
-  out["colour"] = {{"lights_checked", v.colour_checked},
-                   {"max_error_uv", v.colour_max_error_uv},
-                   {"lights_checked_in_gamut", v.colour_checked_in_gamut},
-                   {"specified_max_error_uv", v.colour_specified_max_error_uv},
-                   {"paths_compared", v.colour_paths_compared},
-                   {"paths_max_error_uv", v.colour_paths_max_error_uv},
-                   {"pass", v.colour_pass}};
-  out["pass"] = v.pass;
-  return out;
-}
-
 std::vector<std::pair<std::string, std::unique_ptr<ThresholdModel>>> report_curves(
     const PipelineSetup& setup) {
   std::vector<std::pair<std::string, std::unique_ptr<ThresholdModel>>> c;
@@ -251,35 +128,6 @@ void write_text(const std::string& path, const std::string& text, const std::str
   f << text;
   f.close();
   if (!f) throw UsageError(what + ": cannot write " + path);
-}
-
-Json measurements_json(const emulator::ModeVerification& m) {
-  Json lights = Json::array();
-  for (const emulator::LightMeasurement& l : m.lights) {
-    Json j = light_json(l, l.intended_display_visibility);
-    j["delivered_lx"] = l.delivered_lx;
-    j["background_cd_m2"] = l.background_cd_m2;  // as measured
-    j["display_threshold_lx"] = l.display_threshold_lx;
-    j["display_visibility"] = l.display_visibility;
-    j["resolved"] = l.resolved;
-    j["seen"] = l.seen;
-    if (l.colour_measured) j["measured_xy"] = {l.measured_colour.x, l.measured_colour.y};
-    if (l.located) {
-      j["located_px"] = {l.located_x_px, l.located_y_px};
-      j["position_error_px"] = l.position_error_px;
-    }
-    lights.push_back(std::move(j));
-  }
-  return lights;
-}
-
-Json farthest_json(const std::array<double, kLightKindCount>& farthest_m) {
-  Json far;
-  for (int k = 0; k < kLightKindCount; ++k) {
-    far[std::string(to_string(static_cast<LightKind>(k)))] =
-        farthest_m[static_cast<std::size_t>(k)];
-  }
-  return far;
 }
 
 void add_emulate_command(CLI::App& app) {
@@ -321,8 +169,8 @@ void add_emulate_command(CLI::App& app) {
         setup.conditions, setup.eye, emulator::parse_draw_mode(args->mode), args->frame);
     const auto t0 = std::chrono::steady_clock::now();
     write_emulation(f, setup, emu->display(), args->exr, args->png);
-    Json out = emulation_json(f);
-    if (args->json) out["lights"] = drawn_lights_json(f, *setup.threshold);
+    Json out = emulator::emulation_result(f);
+    if (args->json) out["lights"] = emulator::drawn_lights_result(f, *setup.threshold);
     out["width"] = emu->display().width_px * static_cast<int>(f.channels.size());
     out["height"] = emu->display().height_px;
     out["exr"] = args->exr;
@@ -359,7 +207,7 @@ void add_check_command(CLI::App& app) {
     if (!args->dump_lights.empty()) {
       Json modes = Json::object();
       for (const emulator::ModeVerification& m : v.modes) {
-        modes[std::string(emulator::to_string(m.mode))] = measurements_json(m);
+        modes[std::string(emulator::to_string(m.mode))] = emulator::measurements_result(m);
       }
       write_text(args->dump_lights, modes.dump(1) + "\n", "--dump-lights");
     }
@@ -373,10 +221,11 @@ void add_check_command(CLI::App& app) {
            v, setup.conditions.background.value(), setup.conditions.extinction.sigma.value()});
       write_text(args->report, emulator::html_report(r), "--report");
     }
-    Json out = verification_json(v);
+    Json out = emulator::verification_result(v);
     if (args->json) {  // every light drawn in each mode, as intended and as measured
       for (const emulator::ModeVerification& m : v.modes) {
-        out["modes"][std::string(emulator::to_string(m.mode))]["lights"] = measurements_json(m);
+        out["modes"][std::string(emulator::to_string(m.mode))]["lights"] =
+            emulator::measurements_result(m);
       }
     }
     if (!args->report.empty()) out["report"] = args->report;
@@ -494,7 +343,7 @@ void add_demo_command(CLI::App& app) {
                               setup.conditions.extinction.sigma.value()});
       const double s = seconds_since(t0);
       std::fprintf(stderr, " %s (%.1f s)\n", v.pass ? "pass" : "FAIL", s);
-      Json row = verification_json(v);
+      Json row = emulator::verification_result(v);
       row["case"] = std::string(c.category) + " by " + c.light;
       row["rvr_set_ft"] = c.rvr_ft;
       row["background_cd_m2"] = setup.conditions.background.value();

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "caligo/emulator/display_emulation.hpp"
+#include "caligo/emulator/results.hpp"
 #include "caligo/firmware/ether_dream_dac.hpp"
 #include "caligo/firmware/field_clock.hpp"
 #include "caligo/firmware/projector_firmware.hpp"

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "caligo/core/light_overrides.hpp"
+#include "caligo/emulator/results.hpp"
 #include "caligo/host/timeline.hpp"
 #include "caligo/raster/image_io.hpp"
 #include "caligo/viewer/viewer.hpp"
@@ -37,7 +38,7 @@ Json overlay_json(const viewer::Overlay& o) {
   j["mode"] = std::string(emulator::to_string(o.mode));
   j["rvr_set_m"] = o.rvr_set_m;
   j["rvr_seen_m"] = o.rvr_seen_m;
-  j["farthest_seen_m"] = farthest_json(o.farthest_seen_m);
+  j["farthest_seen_m"] = emulator::farthest_result(o.farthest_seen_m);
   j["lights_drawn"] = o.lights_drawn;
   j["lights_seen"] = o.lights_seen;
   j["raster_lights"] = o.raster_lights;
@@ -182,7 +183,7 @@ void add_view_command(CLI::App& app) {
             if (e.verification != nullptr) {
               Json modes;
               modes[std::string(emulator::to_string(e.verification->mode))] =
-                  measurements_json(*e.verification);
+                  emulator::measurements_result(*e.verification);
               write_text(e.path, modes.dump(1) + "\n", "dump-lights");
               j["lights"] = e.path;
             }
