@@ -1,6 +1,8 @@
 add_library(caligo_emulator
+  src/demo.cpp
   src/display_emulation.cpp
   src/emulator.cpp
+  src/frame_files.cpp
   src/qtg.cpp
   src/qtg_matrix.cpp
   src/qtg_run.cpp

@@ -24,24 +24,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-std::vector<raster::ExrNamedAttribute> exr_condition_attributes(
-    const PipelineSetup& setup, const raster::DisplayProfile& display) {
-  const Conditions& c = setup.conditions;
-  return {{"caligo.scene", setup.scene.name},
-          {"caligo.rvr_m", setup.conditions.rvr.value()},
-          {"caligo.sigma_per_m", c.extinction.sigma.value()},
-          {"caligo.mor_m", c.extinction.mor.value()},
-          {"caligo.governing", std::string(to_string(c.extinction.governing))},
-          {"caligo.background_cd_m2", c.background.value()},
-          {"caligo.ambient_lx", c.ambient_illuminance().value()},
-          {"caligo.threshold_model", std::string(setup.threshold->name())},
-          {"caligo.light_step", static_cast<double>(c.light_steps.all)},
-          {"caligo.time", c.sky ? format_iso8601(c.sky->time) : std::string("none")},
-          {"caligo.display", display.name},
-          {"caligo.display_peak_cd_m2", display.eotf.peak().value()},
-          {"caligo.display_black_cd_m2", display.eotf.black().value()}};
-}
-
 namespace {
 
 // An image generator's frame as each channel's surfaces: the file's layer (scene-linear cd/m²),
@@ -169,10 +151,10 @@ void add_render_command(CLI::App& app) {
       const auto lum = f.display.luminance();
       const double channel_peak = *std::max_element(lum.begin(), lum.end());
       peak = std::max(peak, channel_peak);
-      blit<std::uint8_t>(f.video, 3 * w, h, video, 3 * total_w, 3 * k * w);
+      raster::blit<std::uint8_t>(f.video, 3 * w, h, video, 3 * total_w, 3 * k * w);
       if (!args->exr.empty()) {
-        blit<float>(f.scene.luminance(), w, h, scene_y, total_w, k * w);
-        blit<float>(f.display.luminance(), w, h, display_y, total_w, k * w);
+        raster::blit<float>(f.scene.luminance(), w, h, scene_y, total_w, k * w);
+        raster::blit<float>(f.display.luminance(), w, h, display_y, total_w, k * w);
         std::vector<float> row(static_cast<std::size_t>(w));
         for (int c = 0; c < 3; ++c) {
           for (int y = 0; y < h; ++y) {

@@ -177,8 +177,8 @@ void add_run_command(CLI::App& app) {
         const int total_w = w * static_cast<int>(channels);
         std::vector<std::uint8_t> image(3 * static_cast<std::size_t>(total_w) * h);
         for (std::size_t c = 0; c < channels; ++c) {
-          blit<std::uint8_t>(f.channels[c].raster->video, 3 * w, h, image, 3 * total_w,
-                             3 * static_cast<int>(c) * w);
+          raster::blit<std::uint8_t>(f.channels[c].raster->video, 3 * w, h, image, 3 * total_w,
+                                     3 * static_cast<int>(c) * w);
         }
         char name[32];
         std::snprintf(name, sizeof name, "frame_%06lld.png", lf.number);

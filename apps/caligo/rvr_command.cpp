@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "caligo/core/approach_categories.hpp"
 #include "caligo/core/atmosphere.hpp"
 #include "caligo/core/instrument.hpp"
 #include "caligo/core/threshold.hpp"
@@ -212,21 +213,6 @@ void add_inverse(CLI::App& rvr) {
 
 // --- rvr table ----------------------------------------------------------------------------------
 
-struct Category {
-  const char* name;
-  double minimum_rvr_ft;
-};
-// Minimum RVR by approach category, from the RVR paper's table of approach categories.
-constexpr std::array kCategories{Category{"nonprecision", 2400}, Category{"CAT I", 1800},
-                                 Category{"CAT II", 1200}, Category{"CAT IIIa", 700},
-                                 Category{"CAT IIIb", 150}};
-struct Lighting {
-  const char* name;
-  double background_cd_m2;
-};
-constexpr std::array kLightings{Lighting{"day", 1e4}, Lighting{"twilight", 10.0},
-                                Lighting{"night", 1e-3}};
-
 void add_table(CLI::App& rvr) {
   struct Args {
     ThresholdArgs threshold;
@@ -249,17 +235,17 @@ void add_table(CLI::App& rvr) {
     const auto model = args->threshold.build();
     const Candela light = args->light.intensity();
     // The three standard lightings, or the one background given.
-    std::vector<Lighting> lightings(kLightings.begin(), kLightings.end());
+    std::vector<StandardLighting> lightings(kStandardLightings.begin(), kStandardLightings.end());
     Json sky;
     if (args->background.given()) {
       const CandelaPerM2 b = args->background.resolve(sky);
-      lightings = {Lighting{sky.empty() ? "given" : "sky", b.value()}};
+      lightings = {StandardLighting{sky.empty() ? "given" : "sky", b}};
     }
     Json rows = Json::array();
-    for (const Category& c : kCategories) {
-      for (const Lighting& l : lightings) {
+    for (const ApproachCategory& c : kApproachCategories) {
+      for (const StandardLighting& l : lightings) {
         const Metres rvr_m = feet(c.minimum_rvr_ft);
-        const CandelaPerM2 b(l.background_cd_m2);
+        const CandelaPerM2 b = l.background;
         Json row;
         row["category"] = c.name;
         row["rvr_ft"] = c.minimum_rvr_ft;

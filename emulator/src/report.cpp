@@ -458,4 +458,29 @@ std::string html_report(const ReportInput& in) {
   return h.str();
 }
 
+ReportCurves report_curves(const ThresholdModel& chosen) {
+  ReportCurves c;
+  c.emplace_back("FAA", std::make_unique<FaaThreshold>());
+  c.emplace_back("ICAO", std::make_unique<IcaoThreshold>());
+  c.emplace_back("Blackwell (F = 1)", std::make_unique<BlackwellThreshold>());
+  if (const auto* custom = dynamic_cast<const CustomThreshold*>(&chosen)) {
+    c.emplace_back("custom: " + custom->label(), std::make_unique<CustomThreshold>(*custom));
+  }
+  return c;
+}
+
+ReportInput report_input(const std::string& scene, const ThresholdModel& chosen,
+                         const HybridEmulator& emulator, const ReportCurves& curves) {
+  ReportInput r;
+  r.scene = scene;
+  r.display = emulator.display().name + " + " + emulator.projector().name;
+  r.gamuts.emplace_back("raster display", emulator.display().primaries);
+  if (emulator.projector().primaries) {
+    r.gamuts.emplace_back("beam", *emulator.projector().primaries);
+  }
+  r.threshold_model = std::string(chosen.name());
+  for (const auto& [label, model] : curves) r.thresholds.emplace_back(label, model.get());
+  return r;
+}
+
 }  // namespace caligo::emulator

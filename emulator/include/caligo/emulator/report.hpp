@@ -8,6 +8,7 @@
 // across its top, so that a test can find each plot in a screenshot of the page.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -15,6 +16,7 @@
 
 #include "caligo/core/colour.hpp"
 #include "caligo/core/threshold.hpp"
+#include "caligo/emulator/emulator.hpp"
 #include "caligo/emulator/verifier.hpp"
 
 namespace caligo::emulator {
@@ -37,6 +39,15 @@ struct ReportInput {
 };
 
 std::string html_report(const ReportInput& input);
+
+// The threshold curves a report plots: FAA, ICAO, Blackwell (F = 1), and the chosen model when it
+// is a custom one (labelled by its calibration).
+using ReportCurves = std::vector<std::pair<std::string, std::unique_ptr<ThresholdModel>>>;
+ReportCurves report_curves(const ThresholdModel& chosen);
+// A report's head: the scene, the display (its profile and projector), their gamuts, the chosen
+// threshold model and `curves` (which must outlive the input).
+ReportInput report_input(const std::string& scene, const ThresholdModel& chosen,
+                         const HybridEmulator& emulator, const ReportCurves& curves);
 
 // Text for HTML: & < > " as entities (every report's one escape).
 std::string html_escape(std::string_view text);
