@@ -575,7 +575,10 @@ FrameSchedule LightpointScheduler::schedule(const FrameConditions& f) const {
   return out;
 }
 
-void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule& out) const {
+namespace {
+
+// Stage 0: the frame's conditions, checked (std::invalid_argument).
+void check_frame(const FrameConditions& f) {
   if (!std::isfinite(f.sigma.value()) || f.sigma.value() < 0.0) {
     throw std::invalid_argument("schedule: sigma must be finite and >= 0");
   }
@@ -588,7 +591,6 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
   if (!std::isfinite(f.coalesce_rad) || f.coalesce_rad < 0.0 || f.coalesce_rad > 0.1) {
     throw std::invalid_argument("schedule: the coalescing angle must lie in 0..0.1 rad");
   }
-  const bool coalesce = f.coalesce_rad > 0.0;
   if (!std::isfinite(f.threshold.value()) || !(f.threshold.value() > 0.0)) {
     throw std::invalid_argument("schedule: threshold illuminance must be finite and > 0");
   }
@@ -596,83 +598,58 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
       !std::isfinite(f.time_s) || !(f.frame_s > 0.0)) {
     throw std::invalid_argument("schedule: eye position, time and frame period must be finite");
   }
-  out.channels.resize(channels_.size());
-  for (ChannelLights& c : out.channels) {
-    c.raster.clear(), c.calligraphic.clear();
-    c.shed_to_raster = 0, c.calligraphic_estimated_s = 0.0;
-  }
-  out.counts = FrameCounts{};
-  out.farthest_visible_m.fill(0.0);
-  out.counts.lights_total = static_cast<int>(id_.size());
-  const double radius = cull_radius_m(f);
-  out.cull_radius_m = radius;
+}
 
-  std::vector<DefinitionFrame> defs(definitions_.size());
-  for (std::size_t d = 0; d < defs.size(); ++d) {
-    const LightDefinition& ld = definitions_[d];
-    defs[d].intensity_cd = static_cast<float>(
-        intensity_at_step(ld.intensity, f.light_steps.of(ld.step_group), f.step_table).value());
-    const double a[3] = {ld.beam.main_horizontal_deg, ld.beam.half_horizontal_deg,
-                         ld.beam.tenth_horizontal_deg};
-    const double b[3] = {ld.beam.main_vertical_deg, ld.beam.half_vertical_deg,
-                         ld.beam.tenth_vertical_deg};
-    for (int k = 0; k < 3; ++k) {
-      defs[d].inv_tan_h[k] = static_cast<float>(1.0 / std::tan(a[k] * kDeg));
-      defs[d].inv_tan_v[k] = static_cast<float>(1.0 / std::tan(b[k] * kDeg));
-    }
-    defs[d].omni = ld.beam.omnidirectional;
-    const auto sin_of = [](double deg) { return static_cast<float>(std::sin(deg * kDeg)); };
-    const std::optional<ElevationSector>& sector = ld.sector;
-    defs[d].sector_low_sin = sector && sector->above ? sin_of(sector->elevation_deg) : -2.0f;
-    defs[d].sector_high_sin = !sector             ? 2.0f
-                              : !sector->above    ? sin_of(sector->elevation_deg)
-                              : sector->up_to_deg ? sin_of(*sector->up_to_deg)
-                                                  : 2.0f;
+// A definition's constants this frame: its intensity at the frame's step, its beam's inverse
+// tangents, its elevation sector as a band of sines.
+DefinitionFrame definition_frame(const LightDefinition& ld, const FrameConditions& f) {
+  DefinitionFrame d;
+  d.intensity_cd = static_cast<float>(
+      intensity_at_step(ld.intensity, f.light_steps.of(ld.step_group), f.step_table).value());
+  const double a[3] = {ld.beam.main_horizontal_deg, ld.beam.half_horizontal_deg,
+                       ld.beam.tenth_horizontal_deg};
+  const double b[3] = {ld.beam.main_vertical_deg, ld.beam.half_vertical_deg,
+                       ld.beam.tenth_vertical_deg};
+  for (int k = 0; k < 3; ++k) {
+    d.inv_tan_h[k] = static_cast<float>(1.0 / std::tan(a[k] * kDeg));
+    d.inv_tan_v[k] = static_cast<float>(1.0 / std::tan(b[k] * kDeg));
   }
-  std::vector<ChannelFrame> chans;
-  for (const Channel& c : channels_) {
-    const ViewBasis v = channel_basis(f.eye, c);
-    chans.push_back({static_cast<float>(v.right[0]), static_cast<float>(v.right[1]),
-                     static_cast<float>(v.right[2]), static_cast<float>(v.up[0]),
-                     static_cast<float>(v.up[1]), static_cast<float>(v.up[2]),
-                     static_cast<float>(v.forward[0]), static_cast<float>(v.forward[1]),
-                     static_cast<float>(v.forward[2]),
-                     static_cast<float>(1.0 / std::tan(c.horizontal_fov_deg * kDeg / 2.0)),
-                     static_cast<float>(1.0 / std::tan(c.vertical_fov_deg * kDeg / 2.0))});
-  }
+  d.omni = ld.beam.omnidirectional;
+  const auto sin_of = [](double deg) { return static_cast<float>(std::sin(deg * kDeg)); };
+  const std::optional<ElevationSector>& sector = ld.sector;
+  d.sector_low_sin = sector && sector->above ? sin_of(sector->elevation_deg) : -2.0f;
+  d.sector_high_sin = !sector             ? 2.0f
+                      : !sector->above    ? sin_of(sector->elevation_deg)
+                      : sector->up_to_deg ? sin_of(*sector->up_to_deg)
+                                          : 2.0f;
+  return d;
+}
 
-  // The runs in reach: cell rows that the square around the eye covers.
-  std::vector<Run> runs;
-  {
-    const auto clamp_cell = [](double v, int n) {
-      return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(n - 1)));
-    };
-    const double ex = f.eye.east_m - grid_x0_, ey = f.eye.north_m - grid_y0_;
-    if (ex + radius >= 0 && ey + radius >= 0 && ex - radius <= nx_ * cell_ &&
-        ey - radius <= ny_ * cell_ && !id_.empty()) {
-      const int ix0 = clamp_cell((ex - radius) / cell_, nx_);
-      const int ix1 = clamp_cell((ex + radius) / cell_, nx_);
-      const int iy0 = clamp_cell((ey - radius) / cell_, ny_);
-      const int iy1 = clamp_cell((ey + radius) / cell_, ny_);
-      for (int iy = iy0; iy <= iy1; ++iy) {
-        const std::size_t row = static_cast<std::size_t>(iy) * nx_;
-        for (std::uint32_t r = cell_first_run_[row + ix0]; r < cell_first_run_[row + ix1 + 1];
-             ++r) {
-          runs.push_back(runs_[r]);
-        }
-      }
-    }
-  }
+// A channel's axes from the eye and its inverse half-field tangents, in float as the kernel
+// reads them.
+ChannelFrame channel_frame(const EyePoint& eye, const Channel& c) {
+  const ViewBasis v = channel_basis(eye, c);
+  return {static_cast<float>(v.right[0]),
+          static_cast<float>(v.right[1]),
+          static_cast<float>(v.right[2]),
+          static_cast<float>(v.up[0]),
+          static_cast<float>(v.up[1]),
+          static_cast<float>(v.up[2]),
+          static_cast<float>(v.forward[0]),
+          static_cast<float>(v.forward[1]),
+          static_cast<float>(v.forward[2]),
+          static_cast<float>(1.0 / std::tan(c.horizontal_fov_deg * kDeg / 2.0)),
+          static_cast<float>(1.0 / std::tan(c.vertical_fov_deg * kDeg / 2.0))};
+}
 
-  const KernelArrays arrays{x_.data(),  y_.data(),  z_.data(),  fx_.data(), fy_.data(), fz_.data(),
-                            rx_.data(), ry_.data(), ux_.data(), uy_.data(), uz_.data()};
-  KernelFrame kf{
-      f.eye.east_m,
-      f.eye.north_m,
-      f.eye.up_m,
-      static_cast<float>(f.sigma.value()),
-      static_cast<float>(1.0 / f.threshold.value()),
-      static_cast<float>(options_.cull_visibility_ratio * (coalesce ? kCoalesceFloor : 1.0))};
+// The eye, the atmosphere and the layered fog as the kernel reads them.
+KernelFrame kernel_frame(const FrameConditions& f, double cull_ratio) {
+  KernelFrame kf{f.eye.east_m,
+                 f.eye.north_m,
+                 f.eye.up_m,
+                 static_cast<float>(f.sigma.value()),
+                 static_cast<float>(1.0 / f.threshold.value()),
+                 static_cast<float>(cull_ratio)};
   if (f.fog) {
     const FogProfile& fog = *f.fog;
     kf.fog_ground = static_cast<float>(f.fog_ground_up_m);
@@ -685,128 +662,211 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
     kf.eye_column = static_cast<float>(fog.column(Metres(f.eye.up_m - f.fog_ground_up_m)));
     kf.linear = fog.transition == FogTransition::linear;
   }
-  const float threshold_lx = static_cast<float>(f.threshold.value());
-  const int channel_count = static_cast<int>(chans.size());
-  const Kernel kernel = kernel_for(channel_count, f.fog.has_value());
-  static const GatherDrawn gather_drawn = gather_drawn_for_cpu();
-  // Pass 2: the lights in view, bright enough, and lit this frame become scheduled lights.
-  struct Part {
-    std::vector<ScheduledLight> lights;
-    std::vector<Candidate> candidates;  // calligraphic candidates, when gathered here
-    FrameCounts counts;
-    std::array<double, kLightKindCount> farthest{};
-  };
-  // With one thread and one channel the calligraphic candidates are gathered as the lights are
-  // made, saving a pass over the list.
-  const bool gather_candidates = channels_.size() == 1 && channels_[0].calligraphic && !coalesce;
-  std::vector<float> half_width, half_height;  // pixels, per channel
-  for (const Channel& c : channels_) {
-    half_width.push_back(0.5f * static_cast<float>(c.width_px));
-    half_height.push_back(0.5f * static_cast<float>(c.height_px));
-  }
-  // Pass 1 over a block (vectorised), then pass 2 over its results while they are in cache.
-  const auto evaluate_run = [&](const Run& run, BlockResults& block, Part& part) {
-    const LightDefinition& ld = definitions_[run.definition];
-    const double arcmin_per_rad = 180.0 * 60.0 / kPi;
-    const float lens_arcmin = static_cast<float>(ld.lens_diameter.value() * arcmin_per_rad);
-    const bool flashes = ld.flash.has_value();
-    const bool candidates_here = gather_candidates && calligraphic_allowed_[run.definition] != 0;
-    const int significance = significance_[run.definition];
-    const float eye_cell_x = static_cast<float>(f.eye.east_m - run.cell_x);
-    const float eye_cell_y = static_cast<float>(f.eye.north_m - run.cell_y);
-    const float eye_z = static_cast<float>(f.eye.up_m);
-    part.counts.evaluated += static_cast<int>(run.end - run.begin);
-    for (std::uint32_t b = run.begin; b < run.end; b += kBlock) {
-      const std::uint32_t e = std::min(run.end, b + kBlock);
-      // Pass 2 reads the ids and kinds of the drawn lights, a few scattered over most of the
-      // block's cache lines, which pass 1 does not touch: ask for them now, so that they arrive
-      // while the kernel runs (a third of pass 2's time was spent waiting for them).
-      for (std::uint32_t k = b; k < e; k += 64 / sizeof(std::uint32_t)) {
-        __builtin_prefetch(&id_[k]);
-      }
-      for (std::uint32_t k = b; k < e; k += 64) __builtin_prefetch(&kind_[k]);
-      kernel(arrays, block, kf, defs[run.definition], chans.data(), channel_count, run.cell_x,
-             run.cell_y, b, e);
-      const std::uint32_t n_drawn = gather_drawn(block.channel, e - b, block.drawn);
-      part.counts.in_view += static_cast<int>(block.in_view);
-      for (std::uint32_t j = 0; j < n_drawn; ++j) {
-        const std::uint32_t i = block.drawn[j];
-        const std::uint32_t k = b + i;
-        if (flashes && !ld.flash->on_during(f.time_s, f.frame_s, flash_phase_[k])) {
-          ++part.counts.flash_off;
-          continue;
-        }
-        const std::uint32_t c = block.channel[i] - 1;
-        const float v_ratio = block.visibility[i];
-        float nx = 0.0f, ny = 0.0f;
-        if (channel_count == 1) {  // the kernel decided inside/outside only
-          // The light as seen from the eye, in float as in the kernel.
-          const ChannelFrame& ch = chans[0];
-          const float dx = x_[k] - eye_cell_x, dy = y_[k] - eye_cell_y, dz = z_[k] - eye_z;
-          const float inv_z = 1.0f / (dx * ch.fx + dy * ch.fy + dz * ch.fz);
-          nx = (dx * ch.rx + dy * ch.ry + dz * ch.rz) * inv_z * ch.inv_tan_h;
-          ny = (dx * ch.ux + dy * ch.uy + dz * ch.uz) * inv_z * ch.inv_tan_v;
-        } else {
-          nx = block.ndc_x[i], ny = block.ndc_y[i];
-        }
-        if (candidates_here) {
-          part.candidates.push_back(
-              {significance, v_ratio, id_[k], static_cast<std::uint32_t>(part.lights.size())});
-        }
-        const LightKind kind = kind_[k];
-        const float range = block.range[i];
-        // Made whole in registers and stored once (emplace_back would zero it first).
-        part.lights.push_back({id_[k], run.definition, kind, DisplayPath::raster,
-                               static_cast<std::uint16_t>(c), range, block.intensity[i],
-                               v_ratio * threshold_lx, v_ratio, (nx + 1.0f) * half_width[c],
-                               (1.0f - ny) * half_height[c], lens_arcmin / range});
-        if (v_ratio >= 1.0f) {
-          ++part.counts.visible;
-          double& far = part.farthest[static_cast<int>(kind)];
-          far = std::max(far, static_cast<double>(range));
+  return kf;
+}
+
+// A calligraphic candidate: its budget's sort keys and its place in the raster list.
+struct ScheduleCandidate {
+  int significance;
+  float visibility;
+  std::uint32_t id, index;
+};
+
+// The budget's order: the most significant, then the brightest, then the lowest id — a total
+// order, so the choice is deterministic.
+bool before(const ScheduleCandidate& a, const ScheduleCandidate& b) {
+  if (a.significance != b.significance) return a.significance > b.significance;
+  if (a.visibility != b.visibility) return a.visibility > b.visibility;
+  return a.id < b.id;
+}
+
+// Stage 4: the channel's calligraphic candidates within its budget move from its raster list to
+// its calligraphic list (in raster-list order); the rest stay raster, counted as shed.
+void choose_calligraphic(ChannelLights& lists, std::vector<ScheduleCandidate>& candidates,
+                         double budget_s, double point_cost_s) {
+  std::vector<ScheduledLight>& lights = lists.raster;
+  const auto fit = static_cast<std::size_t>(std::floor(budget_s / point_cost_s + 1e-9));
+  if (candidates.size() > fit) {
+    // The `fit` first in that order, kept in a heap over the front of the array with the
+    // weakest on top: most candidates cost one comparison with it (cheaper than nth_element
+    // over them all when the budget is small); the same set, since the order is total.
+    const auto heap_end = candidates.begin() + static_cast<std::ptrdiff_t>(fit);
+    if (fit > 0) {
+      std::make_heap(candidates.begin(), heap_end, before);
+      for (auto it = heap_end; it != candidates.end(); ++it) {
+        if (before(*it, candidates.front())) {
+          std::pop_heap(candidates.begin(), heap_end, before);
+          *(heap_end - 1) = *it;
+          std::push_heap(candidates.begin(), heap_end, before);
         }
       }
     }
-  };
+    lists.shed_to_raster = static_cast<int>(candidates.size() - fit);
+    candidates.resize(fit);
+  }
+  // Move the chosen lights to the calligraphic list (in raster-list order), and fill their
+  // places from the end of the raster list, highest place first: O(chosen), deterministic.
+  std::sort(
+      candidates.begin(), candidates.end(),
+      [](const ScheduleCandidate& a, const ScheduleCandidate& b) { return a.index < b.index; });
+  lists.calligraphic.reserve(candidates.size());
+  for (const ScheduleCandidate& k : candidates) {
+    lights[k.index].path = DisplayPath::calligraphic;
+    lists.calligraphic.push_back(lights[k.index]);
+  }
+  for (auto it = candidates.rbegin(); it != candidates.rend(); ++it) {
+    lights[it->index] = lights.back();
+    lights.pop_back();
+  }
+  lists.calligraphic_estimated_s = static_cast<double>(lists.calligraphic.size()) * point_cost_s;
+}
 
-  // Split the runs into contiguous parts of about equal light counts, one per thread.
-  const int threads = std::max(1, std::min<int>(options_.threads, static_cast<int>(runs.size())));
+// The runs split into contiguous parts of about equal light counts, one per thread: part p
+// holds runs [first[p], first[p + 1]).
+template <class RunT>
+std::vector<std::size_t> part_bounds(const std::vector<RunT>& runs, int threads) {
   std::size_t total = 0;
-  for (const Run& r : runs) total += r.end - r.begin;
-  std::vector<std::size_t> part_first(threads + 1, runs.size());
-  part_first[0] = 0;
-  {
-    std::size_t acc = 0;
-    int p = 1;
-    for (std::size_t r = 0; r < runs.size() && p < threads; ++r) {
-      acc += runs[r].end - runs[r].begin;
-      if (acc * threads >= total * p) part_first[p++] = r + 1;
-    }
+  for (const RunT& r : runs) total += r.end - r.begin;
+  std::vector<std::size_t> first(threads + 1, runs.size());
+  first[0] = 0;
+  std::size_t acc = 0;
+  int p = 1;
+  for (std::size_t r = 0; r < runs.size() && p < threads; ++r) {
+    acc += runs[r].end - runs[r].begin;
+    if (acc * threads >= total * p) first[p++] = r + 1;
   }
-  std::vector<Part> parts(threads);
-  // Reuse the previous frame's list memory for the first part. Candidates are kept per thread
-  // from frame to frame, so that a frame loop does not allocate.
-  thread_local std::vector<Candidate> candidates;
-  parts[0].lights.swap(out.channels[0].raster);
-  parts[0].lights.clear();
-  parts[0].candidates.swap(candidates);
-  parts[0].candidates.clear();
-  const auto work = [&](int p) {
-    BlockResults block;
-    for (std::size_t r = part_first[p]; r < part_first[p + 1]; ++r) {
-      evaluate_run(runs[r], block, parts[p]);
-    }
-  };
-  if (threads == 1) {
-    work(0);
-  } else {
-    std::vector<std::thread> pool;
-    for (int p = 0; p < threads; ++p) pool.emplace_back(work, p);
-    for (std::thread& t : pool) t.join();
-  }
+  return first;
+}
 
-  // Join the parts in order into each channel's raster list; then the budget moves the chosen
-  // calligraphic lights out of it.
+}  // namespace
+
+// One frame's working state between the stages of schedule_into.
+struct LightpointScheduler::Frame {
+  explicit Frame(const FrameConditions& conditions) : f(conditions) {}
+  const FrameConditions& f;
+  bool coalesce = false;
+  std::vector<DefinitionFrame> defs;
+  std::vector<ChannelFrame> chans;
+  std::vector<Run> runs;  // in reach of the eye
+  KernelFrame kf;
+  Kernel kernel = nullptr;
+  bool gather_candidates = false;  // one channel, one part: candidates gathered in pass 2
+  std::vector<float> half_width, half_height;  // pixels, per channel
+};
+
+// One block's results, reused from block to block by a thread.
+struct LightpointScheduler::Block : BlockResults {};
+
+// What one thread's part of the runs gave.
+struct LightpointScheduler::Part {
+  std::vector<ScheduledLight> lights;
+  std::vector<ScheduleCandidate> candidates;  // calligraphic candidates, when gathered here
+  FrameCounts counts;
+  std::array<double, kLightKindCount> farthest{};
+};
+
+std::vector<LightpointScheduler::Run> LightpointScheduler::runs_in_reach(const EyePoint& eye,
+                                                                         double radius) const {
+  // The cell rows that the square around the eye covers.
+  std::vector<Run> runs;
+  const auto clamp_cell = [](double v, int n) {
+    return static_cast<int>(std::clamp(std::floor(v), 0.0, static_cast<double>(n - 1)));
+  };
+  const double ex = eye.east_m - grid_x0_, ey = eye.north_m - grid_y0_;
+  if (ex + radius < 0 || ey + radius < 0 || ex - radius > nx_ * cell_ ||
+      ey - radius > ny_ * cell_ || id_.empty()) {
+    return runs;
+  }
+  const int ix0 = clamp_cell((ex - radius) / cell_, nx_);
+  const int ix1 = clamp_cell((ex + radius) / cell_, nx_);
+  const int iy0 = clamp_cell((ey - radius) / cell_, ny_);
+  const int iy1 = clamp_cell((ey + radius) / cell_, ny_);
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    const std::size_t row = static_cast<std::size_t>(iy) * nx_;
+    for (std::uint32_t r = cell_first_run_[row + ix0]; r < cell_first_run_[row + ix1 + 1]; ++r) {
+      runs.push_back(runs_[r]);
+    }
+  }
+  return runs;
+}
+
+// Stage 2: pass 1 over a block (vectorised), then pass 2 over its results while they are in
+// cache: the lights in view, bright enough and lit this frame become scheduled lights.
+void LightpointScheduler::evaluate_run(const Frame& w, const Run& run, Block& block,
+                                       Part& part) const {
+  const FrameConditions& f = w.f;
+  static const GatherDrawn gather_drawn = gather_drawn_for_cpu();
+  const KernelArrays arrays{x_.data(),  y_.data(),  z_.data(),  fx_.data(), fy_.data(), fz_.data(),
+                            rx_.data(), ry_.data(), ux_.data(), uy_.data(), uz_.data()};
+  const float threshold_lx = static_cast<float>(f.threshold.value());
+  const int channel_count = static_cast<int>(w.chans.size());
+  const LightDefinition& ld = definitions_[run.definition];
+  const double arcmin_per_rad = 180.0 * 60.0 / kPi;
+  const float lens_arcmin = static_cast<float>(ld.lens_diameter.value() * arcmin_per_rad);
+  const bool flashes = ld.flash.has_value();
+  const bool candidates_here = w.gather_candidates && calligraphic_allowed_[run.definition] != 0;
+  const int significance = significance_[run.definition];
+  const float eye_cell_x = static_cast<float>(f.eye.east_m - run.cell_x);
+  const float eye_cell_y = static_cast<float>(f.eye.north_m - run.cell_y);
+  const float eye_z = static_cast<float>(f.eye.up_m);
+  part.counts.evaluated += static_cast<int>(run.end - run.begin);
+  for (std::uint32_t b = run.begin; b < run.end; b += kBlock) {
+    const std::uint32_t e = std::min(run.end, b + kBlock);
+    // Pass 2 reads the ids and kinds of the drawn lights, a few scattered over most of the
+    // block's cache lines, which pass 1 does not touch: ask for them now, so that they arrive
+    // while the kernel runs (a third of pass 2's time was spent waiting for them).
+    for (std::uint32_t k = b; k < e; k += 64 / sizeof(std::uint32_t)) {
+      __builtin_prefetch(&id_[k]);
+    }
+    for (std::uint32_t k = b; k < e; k += 64) __builtin_prefetch(&kind_[k]);
+    w.kernel(arrays, block, w.kf, w.defs[run.definition], w.chans.data(), channel_count, run.cell_x,
+             run.cell_y, b, e);
+    const std::uint32_t n_drawn = gather_drawn(block.channel, e - b, block.drawn);
+    part.counts.in_view += static_cast<int>(block.in_view);
+    for (std::uint32_t j = 0; j < n_drawn; ++j) {
+      const std::uint32_t i = block.drawn[j];
+      const std::uint32_t k = b + i;
+      if (flashes && !ld.flash->on_during(f.time_s, f.frame_s, flash_phase_[k])) {
+        ++part.counts.flash_off;
+        continue;
+      }
+      const std::uint32_t c = block.channel[i] - 1;
+      const float v_ratio = block.visibility[i];
+      float nx = 0.0f, ny = 0.0f;
+      if (channel_count == 1) {  // the kernel decided inside/outside only
+        // The light as seen from the eye, in float as in the kernel.
+        const ChannelFrame& ch = w.chans[0];
+        const float dx = x_[k] - eye_cell_x, dy = y_[k] - eye_cell_y, dz = z_[k] - eye_z;
+        const float inv_z = 1.0f / (dx * ch.fx + dy * ch.fy + dz * ch.fz);
+        nx = (dx * ch.rx + dy * ch.ry + dz * ch.rz) * inv_z * ch.inv_tan_h;
+        ny = (dx * ch.ux + dy * ch.uy + dz * ch.uz) * inv_z * ch.inv_tan_v;
+      } else {
+        nx = block.ndc_x[i], ny = block.ndc_y[i];
+      }
+      if (candidates_here) {
+        part.candidates.push_back(
+            {significance, v_ratio, id_[k], static_cast<std::uint32_t>(part.lights.size())});
+      }
+      const LightKind kind = kind_[k];
+      const float range = block.range[i];
+      // Made whole in registers and stored once (emplace_back would zero it first).
+      part.lights.push_back({id_[k], run.definition, kind, DisplayPath::raster,
+                             static_cast<std::uint16_t>(c), range, block.intensity[i],
+                             v_ratio * threshold_lx, v_ratio, (nx + 1.0f) * w.half_width[c],
+                             (1.0f - ny) * w.half_height[c], lens_arcmin / range});
+      if (v_ratio >= 1.0f) {
+        ++part.counts.visible;
+        double& far = part.farthest[static_cast<int>(kind)];
+        far = std::max(far, static_cast<double>(range));
+      }
+    }
+  }
+}
+
+// Stage 3: the parts' counts summed and their lights joined in order into each channel's
+// raster list (coalesced groups deciding, in flight visibility).
+void LightpointScheduler::join_parts(const Frame& w, std::vector<Part>& parts,
+                                     FrameSchedule& out) const {
   for (const Part& part : parts) {
     out.counts.evaluated += part.counts.evaluated;
     out.counts.in_view += part.counts.in_view;
@@ -823,72 +883,91 @@ void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule&
       for (const ScheduledLight& l : part.lights) out.channels[l.channel].raster.push_back(l);
     }
   }
-  if (coalesce) {
+  if (w.coalesce) {
     // The lights were evaluated below the cull; their groups decide, and the counts follow.
     out.counts.visible = 0;
     out.farthest_visible_m.fill(0.0);
     for (std::size_t c = 0; c < channels_.size(); ++c) {
-      coalesce_lights(out.channels[c].raster, channels_[c], f.coalesce_rad,
+      coalesce_lights(out.channels[c].raster, channels_[c], w.f.coalesce_rad,
                       static_cast<float>(options_.cull_visibility_ratio), out);
     }
   }
+}
+
+LightpointScheduler::Frame LightpointScheduler::begin_frame(const FrameConditions& f,
+                                                            double radius) const {
+  Frame w(f);
+  w.coalesce = f.coalesce_rad > 0.0;
+  for (const LightDefinition& ld : definitions_) w.defs.push_back(definition_frame(ld, f));
+  for (const Channel& c : channels_) {
+    w.chans.push_back(channel_frame(f.eye, c));
+    w.half_width.push_back(0.5f * static_cast<float>(c.width_px));
+    w.half_height.push_back(0.5f * static_cast<float>(c.height_px));
+  }
+  w.runs = runs_in_reach(f.eye, radius);
+  w.kf = kernel_frame(f, options_.cull_visibility_ratio * (w.coalesce ? kCoalesceFloor : 1.0));
+  w.kernel = kernel_for(static_cast<int>(w.chans.size()), f.fog.has_value());
+  // With one thread and one channel the calligraphic candidates are gathered as the lights are
+  // made, saving a pass over the list.
+  w.gather_candidates = channels_.size() == 1 && channels_[0].calligraphic && !w.coalesce;
+  return w;
+}
+
+void LightpointScheduler::schedule_into(const FrameConditions& f, FrameSchedule& out) const {
+  check_frame(f);  // stage 0
+  out.channels.resize(channels_.size());
+  for (ChannelLights& c : out.channels) {
+    c.raster.clear(), c.calligraphic.clear();
+    c.shed_to_raster = 0, c.calligraphic_estimated_s = 0.0;
+  }
+  out.counts = FrameCounts{};
+  out.farthest_visible_m.fill(0.0);
+  out.counts.lights_total = static_cast<int>(id_.size());
+  out.cull_radius_m = cull_radius_m(f);
+  const Frame w = begin_frame(f, out.cull_radius_m);  // stage 1
+
+  // Stage 2, the runs in parts, one per thread. The first part reuses the previous frame's list
+  // memory; candidates are kept per thread from frame to frame, so a frame loop does not
+  // allocate.
+  const int threads = std::max(1, std::min<int>(options_.threads, static_cast<int>(w.runs.size())));
+  const std::vector<std::size_t> first = part_bounds(w.runs, threads);
+  std::vector<Part> parts(threads);
+  thread_local std::vector<ScheduleCandidate> candidates;
+  parts[0].lights.swap(out.channels[0].raster);
+  parts[0].lights.clear();
+  parts[0].candidates.swap(candidates);
+  parts[0].candidates.clear();
+  const auto work = [&](int p) {
+    Block block;
+    for (std::size_t r = first[p]; r < first[p + 1]; ++r)
+      evaluate_run(w, w.runs[r], block, parts[p]);
+  };
+  if (threads == 1) {
+    work(0);
+  } else {
+    std::vector<std::thread> pool;
+    for (int p = 0; p < threads; ++p) pool.emplace_back(work, p);
+    for (std::thread& t : pool) t.join();
+  }
+  join_parts(w, parts, out);  // stage 3
+
+  // Stage 4, each channel's budget: the chosen calligraphic lights move out of its raster list.
   for (std::size_t c = 0; c < channels_.size(); ++c) {
     ChannelLights& lists = out.channels[c];
-    std::vector<ScheduledLight>& lights = lists.raster;
-    // Calligraphic candidates with their sort keys; the budget keeps the most significant, then
-    // the brightest, then the lowest id: a total order, so the choice is deterministic.
     candidates.clear();
-    if (gather_candidates && parts.size() == 1) {
+    if (w.gather_candidates && parts.size() == 1) {
       candidates.swap(parts[0].candidates);
     } else if (channels_[c].calligraphic) {
-      for (std::size_t i = 0; i < lights.size(); ++i) {
-        const std::uint32_t d = lights[i].definition;
+      for (std::size_t i = 0; i < lists.raster.size(); ++i) {
+        const std::uint32_t d = lists.raster[i].definition;
         if (calligraphic_allowed_[d]) {
-          candidates.push_back({significance_[d], lights[i].visibility_ratio, lights[i].id,
-                                static_cast<std::uint32_t>(i)});
+          candidates.push_back({significance_[d], lists.raster[i].visibility_ratio,
+                                lists.raster[i].id, static_cast<std::uint32_t>(i)});
         }
       }
     }
-    const auto before = [](const Candidate& a, const Candidate& b) {
-      if (a.significance != b.significance) return a.significance > b.significance;
-      if (a.visibility != b.visibility) return a.visibility > b.visibility;
-      return a.id < b.id;
-    };
-    const double cost = options_.calligraphic_point_cost_s;
-    const auto fit =
-        static_cast<std::size_t>(std::floor(channels_[c].calligraphic_budget_s / cost + 1e-9));
-    if (candidates.size() > fit) {
-      // The `fit` first in that order, kept in a heap over the front of the array with the
-      // weakest on top: most candidates cost one comparison with it (cheaper than nth_element
-      // over them all when the budget is small); the same set, since the order is total.
-      const auto heap_end = candidates.begin() + static_cast<std::ptrdiff_t>(fit);
-      if (fit > 0) {
-        std::make_heap(candidates.begin(), heap_end, before);
-        for (auto it = heap_end; it != candidates.end(); ++it) {
-          if (before(*it, candidates.front())) {
-            std::pop_heap(candidates.begin(), heap_end, before);
-            *(heap_end - 1) = *it;
-            std::push_heap(candidates.begin(), heap_end, before);
-          }
-        }
-      }
-      lists.shed_to_raster = static_cast<int>(candidates.size() - fit);
-      candidates.resize(fit);
-    }
-    // Move the chosen lights to the calligraphic list (in raster-list order), and fill their
-    // places from the end of the raster list, highest place first: O(chosen), deterministic.
-    std::sort(candidates.begin(), candidates.end(),
-              [](const Candidate& a, const Candidate& b) { return a.index < b.index; });
-    lists.calligraphic.reserve(candidates.size());
-    for (const Candidate& k : candidates) {
-      lights[k.index].path = DisplayPath::calligraphic;
-      lists.calligraphic.push_back(lights[k.index]);
-    }
-    for (auto it = candidates.rbegin(); it != candidates.rend(); ++it) {
-      lights[it->index] = lights.back();
-      lights.pop_back();
-    }
-    lists.calligraphic_estimated_s = static_cast<double>(lists.calligraphic.size()) * cost;
+    choose_calligraphic(lists, candidates, channels_[c].calligraphic_budget_s,
+                        options_.calligraphic_point_cost_s);
     out.counts.raster += static_cast<int>(lists.raster.size());
     out.counts.calligraphic += static_cast<int>(lists.calligraphic.size());
     out.counts.shed_to_raster += lists.shed_to_raster;

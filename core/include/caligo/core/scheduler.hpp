@@ -140,6 +140,16 @@ class LightpointScheduler {
     std::uint32_t begin, end, definition;
     double cell_x, cell_y;  // the cell's centre, world
   };
+  // schedule_into's stages (scheduler.cpp): 0 the frame checked, 1 its per-definition and
+  // per-channel constants and the runs in reach (begin_frame), 2 each run's lights evaluated
+  // (evaluate_run, over threads), 3 the parts joined (join_parts), 4 each channel's budget.
+  struct Frame;
+  struct Part;
+  struct Block;
+  [[nodiscard]] Frame begin_frame(const FrameConditions& f, double cull_radius_m) const;
+  [[nodiscard]] std::vector<Run> runs_in_reach(const EyePoint& eye, double radius_m) const;
+  void evaluate_run(const Frame& w, const Run& run, Block& block, Part& part) const;
+  void join_parts(const Frame& w, std::vector<Part>& parts, FrameSchedule& out) const;
   std::vector<LightDefinition> definitions_;
   std::vector<Channel> channels_;
   SchedulerOptions options_;
@@ -151,12 +161,7 @@ class LightpointScheduler {
   std::vector<std::uint32_t> id_;
   std::vector<LightKind> kind_;
   std::vector<Run> runs_;
-  std::vector<std::uint32_t> cell_first_run_;  // size cells + 1
-  struct Candidate {
-    int significance;
-    float visibility;
-    std::uint32_t id, index;
-  };
+  std::vector<std::uint32_t> cell_first_run_;       // size cells + 1
   std::vector<int> significance_;                   // by definition
   std::vector<std::uint8_t> calligraphic_allowed_;  // by definition: mode is not raster
   double grid_x0_ = 0, grid_y0_ = 0, cell_ = 250;
