@@ -2,6 +2,7 @@ add_library(caligo_host
   src/hybrid_host.cpp
   src/cigi_host.cpp
   src/display_setup.cpp
+  src/frame_images.cpp
   src/frame_loop.cpp
   src/image_generator.cpp
   src/ether_dream_link.cpp

@@ -9,6 +9,7 @@
 #include <string>
 #include <variant>
 
+#include "caligo/host/frame_images.hpp"
 #include "caligo/host/hybrid_host.hpp"
 #include "caligo/raster/dither.hpp"
 #include "caligo/raster/image_io.hpp"
@@ -125,88 +126,24 @@ void add_render_command(CLI::App& app) {
                         args->conditions.channels, options);
     const host::HostFrame frame = host->frame(setup.conditions, setup.eye, args->frame);
 
-    const int w = display.width_px, h = display.height_px;
-    const auto n = static_cast<int>(setup.channels.size());
-    const int total_w = w * n;
-    const std::size_t pixels = static_cast<std::size_t>(total_w) * h;
-    std::vector<std::uint8_t> video(3 * pixels);
-    std::vector<float> scene_y, display_y;
-    std::array<std::vector<float>, 3> display_rgb;
-    if (!args->exr.empty()) {
-      scene_y.resize(pixels), display_y.resize(pixels);
-      for (auto& c : display_rgb) c.resize(pixels);
-    }
-    const raster::VideoColourMap colour_map = raster::VideoColourMap::of(display.colour_space());
-    int raster_lights = 0, clipped = 0;
-    std::size_t out_of_range = 0;
-    double peak = 0.0;
-    CandelaPerM2 shown_background{0.0};
-    Json channels = Json::array();
-    for (int k = 0; k < n; ++k) {
-      const host::HostChannel& hc = frame.channels[static_cast<std::size_t>(k)];
-      const raster::ChannelFrame& f = *hc.raster;
-      raster_lights += f.raster_lights, clipped += f.clipped_lights;
-      out_of_range += f.video_out_of_range;
-      shown_background = f.display_background;
-      const auto lum = f.display.luminance();
-      const double channel_peak = *std::max_element(lum.begin(), lum.end());
-      peak = std::max(peak, channel_peak);
-      raster::blit<std::uint8_t>(f.video, 3 * w, h, video, 3 * total_w, 3 * k * w);
-      if (!args->exr.empty()) {
-        raster::blit<float>(f.scene.luminance(), w, h, scene_y, total_w, k * w);
-        raster::blit<float>(f.display.luminance(), w, h, display_y, total_w, k * w);
-        std::vector<float> row(static_cast<std::size_t>(w));
-        for (int c = 0; c < 3; ++c) {
-          for (int y = 0; y < h; ++y) {
-            raster::channel_row(f.display, colour_map, c, y, row.data());
-            std::copy(row.begin(), row.end(),
-                      display_rgb[static_cast<std::size_t>(c)].begin() +
-                          static_cast<std::ptrdiff_t>(static_cast<std::size_t>(y) * total_w +
-                                                      static_cast<std::size_t>(k * w)));
-          }
-        }
-      }
-      channels.push_back({{"name", setup.channels[static_cast<std::size_t>(k)].name},
-                          {"raster_lights", f.raster_lights},
-                          {"clipped_lights", f.clipped_lights},
-                          {"calligraphic_lights", hc.field.points.size()},
-                          {"shed_to_raster", hc.field.shed_to_raster.size()},
-                          {"peak_cd_m2", channel_peak}});
-    }
-
+    const host::FrameImages images = host::frame_images(frame, display, !args->exr.empty());
+    host::FrameSummary summary = host::frame_summary(frame, display, setup.channels);
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      raster::write_png_rgb8(args->out, total_w, h, video);
+      raster::write_png_rgb8(args->out, images.width, images.height, images.video);
       if (!args->exr.empty()) {
-        const raster::ExrLayer layers[] = {{"scene.Y", scene_y},
-                                           {"display.Y", display_y},
-                                           {"display.R", display_rgb[0]},
-                                           {"display.G", display_rgb[1]},
-                                           {"display.B", display_rgb[2]}};
         std::vector<raster::ExrNamedAttribute> attrs = exr_condition_attributes(setup, display);
-        attrs.push_back({"caligo.display_background_cd_m2", shown_background.value()});
+        attrs.push_back({"caligo.display_background_cd_m2", summary.display_background_cd_m2});
         attrs.push_back({"caligo.frame", static_cast<double>(args->frame)});
-        attrs.push_back({"caligo.channels", static_cast<double>(n)});
-        raster::write_exr(args->exr, total_w, h, layers, attrs);
+        attrs.push_back({"caligo.channels", static_cast<double>(frame.channels.size())});
+        raster::write_exr(args->exr, images.width, images.height, images.exr_layers(), attrs);
       }
     } catch (const raster::ImageError& e) {
       throw UsageError(e.what());
     }
     const double write_s = seconds_since(t0);
 
-    Json out;
-    out["width"] = total_w;
-    out["height"] = h;
-    out["channel_count"] = n;
-    out["display"] = display.name;
-    out["display_peak_cd_m2"] = display.eotf.peak().value();
-    out["peak_cd_m2"] = peak;
-    out["background_cd_m2"] = shown_background.value();
-    out["raster_lights"] = raster_lights;
-    out["clipped_lights"] = clipped;
-    out["calligraphic_lights"] = frame.calligraphic_lights();
-    out["shed_to_raster"] = frame.shed();
-    out["video_out_of_range_values"] = out_of_range;
+    Json& out = summary.result;
     out["frame"] = args->frame;
     out["out"] = args->out;
     if (!args->exr.empty()) out["exr"] = args->exr;
@@ -214,7 +151,7 @@ void add_render_command(CLI::App& app) {
     out["stage_s"] = {{"schedule", frame.stage_s.schedule}, {"field", frame.stage_s.field},
                       {"surfaces", frame.stage_s.surfaces}, {"lights", frame.stage_s.lights},
                       {"video", frame.stage_s.video},       {"write", write_s}};
-    out["channels"] = channels;
+    out["channels"] = summary.channels;
     out["conditions"] = conditions_json(setup);
     print_result(out, args->json);
   });

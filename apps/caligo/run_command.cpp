@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 
+#include "caligo/host/frame_images.hpp"
 #include "caligo/host/frame_loop.hpp"
 #include "caligo/host/results.hpp"
 #include "caligo/raster/image_io.hpp"
@@ -173,18 +174,12 @@ void add_run_command(CLI::App& app) {
     const auto on_frame = [&](const host::LoopFrame& lf) {
       const host::HostFrame& f = *lf.frame;
       if (options.video) {
-        const int w = display.profile.width_px, h = display.profile.height_px;
-        const int total_w = w * static_cast<int>(channels);
-        std::vector<std::uint8_t> image(3 * static_cast<std::size_t>(total_w) * h);
-        for (std::size_t c = 0; c < channels; ++c) {
-          raster::blit<std::uint8_t>(f.channels[c].raster->video, 3 * w, h, image, 3 * total_w,
-                                     3 * static_cast<int>(c) * w);
-        }
+        const host::FrameImages images = host::frame_images(f, display.profile, false);
         char name[32];
         std::snprintf(name, sizeof name, "frame_%06lld.png", lf.number);
         try {
-          raster::write_png_rgb8((std::filesystem::path(args->video_dir) / name).string(), total_w,
-                                 h, image);
+          raster::write_png_rgb8((std::filesystem::path(args->video_dir) / name).string(),
+                                 images.width, images.height, images.video);
         } catch (const raster::ImageError& e) {
           throw UsageError(std::string("--video-dir: ") + e.what());
         }

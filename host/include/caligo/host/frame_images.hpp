@@ -1,0 +1,45 @@
+// A host frame's channels side by side (raster/side_by_side.hpp) as the files caligo writes of
+// it (docs/image-formats.md): the 8-bit RGB video (`render --out`, `run --video-dir`) and, when
+// asked, the HDR layers `render --exr` writes — scene.Y (scene-referred cd/m²), display.Y and
+// display.R/G/B (what the display shows, cd/m² and its channels' linear values). And the frame's
+// result in the keys `render --json` prints.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "caligo/core/result.hpp"
+#include "caligo/host/hybrid_host.hpp"
+#include "caligo/raster/display.hpp"
+#include "caligo/raster/image_io.hpp"
+
+namespace caligo::host {
+
+struct FrameImages {
+  int width = 0, height = 0;              // every channel side by side
+  std::vector<std::uint8_t> video;        // RGB, 3 bytes a pixel
+  std::vector<float> scene_y, display_y;  // with the HDR layers only
+  std::array<std::vector<float>, 3> display_rgb;
+  // The HDR layers as OpenEXR layers (views of this object's vectors).
+  [[nodiscard]] std::vector<raster::ExrLayer> exr_layers() const;
+};
+
+// The frame's video (every channel with raster video) and, with `hdr_layers`, its HDR layers.
+FrameImages frame_images(const HostFrame& frame, const raster::DisplayProfile& display,
+                         bool hdr_layers);
+
+// What `render --json` says of a frame before its file names and timings: width, height,
+// channel_count, display, display_peak_cd_m2, peak_cd_m2, background_cd_m2, raster_lights,
+// clipped_lights, calligraphic_lights, shed_to_raster, video_out_of_range_values; and each
+// channel's (name, raster_lights, clipped_lights, calligraphic_lights, shed_to_raster,
+// peak_cd_m2) in `channels` (put at the end by the caller).
+struct FrameSummary {
+  Result result;
+  Result channels = Result::array();
+  double display_background_cd_m2 = 0.0;  // the last channel's displayed background
+};
+FrameSummary frame_summary(const HostFrame& frame, const raster::DisplayProfile& display,
+                           const std::vector<Channel>& channels);
+
+}  // namespace caligo::host
