@@ -1,8 +1,13 @@
 // The USB transport — our real libusb code — against the projector firmware behind a USB device
 // emulated with umockdev (firmware_stubs/usb_device.hpp). Run under umockdev-wrapper (CTest
 // does); without it every test is skipped with the reason.
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <mutex>
 #include <optional>
+#include <set>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -10,6 +15,7 @@
 #include "../support/ci.hpp"
 
 #include "caligo/firmware/usb_device.hpp"
+#include "caligo/host/projector_link.hpp"
 #include "caligo/protocol/codec.hpp"
 #include "caligo/protocol/usb_transport.hpp"
 
@@ -91,6 +97,56 @@ TEST(UsbProjector, FoundByIdReceivesDisplayListsAndAnswersStatus) {
   EXPECT_EQ(std::get<protocol::Status>(*status).current_list, 7u);
   EXPECT_GE(device.out_bytes(), points.size() * protocol::kPointSize);
   EXPECT_GT(device.in_bytes(), 0u);
+}
+
+// projectord --usb-vid's loop (firmware::serve_usb_projector) under the host's own link over our
+// libusb code: the lists the host saw drawn are the lists the device's fields drew (its field
+// events, by id), and with until_released the loop ends once the host has closed the device.
+TEST(UsbProjector, TheServeLoopDrawsTheHostsListsAndEndsWhenReleased) {
+  SKIP_WITHOUT_UMOCKDEV();
+  firmware::EmulatedUsbProjector device(kId.vendor, kId.product);
+  std::atomic<bool> stop{false};
+  std::mutex lock;
+  std::set<std::uint32_t> drawn_by_device;
+  firmware::ProjectorServeEvents events;
+  struct Seen {
+    std::mutex* lock;
+    std::set<std::uint32_t>* ids;
+  } seen{&lock, &drawn_by_device};
+  events.context = &seen;
+  events.field = [](void* c, std::uint32_t, std::uint32_t list) {
+    auto& s = *static_cast<Seen*>(c);
+    const std::lock_guard g(*s.lock);
+    if (list != 0) s.ids->insert(list);
+  };
+  std::atomic<bool> ended{false};
+  std::thread loop([&] {
+    firmware::serve_usb_projector(device, stop, true, events);
+    ended = true;
+  });
+  std::vector<std::uint32_t> drawn_by_host;
+  {
+    host::ProjectorLink link(protocol::UsbTransport::open(kId));
+    for (std::uint32_t k = 1; k <= 8; ++k) {
+      const std::uint32_t id = link.commit(test_list(50 + k));
+      if (link.wait_drawn(id, 1000ms)) drawn_by_host.push_back(id);
+    }
+    link.finish(200ms);
+  }  // the device closed: the loop ends by itself
+  // It ends by itself within a second of the release (stop is only the test's guard).
+  const auto until = std::chrono::steady_clock::now() + 1s;
+  while (!ended && std::chrono::steady_clock::now() < until) std::this_thread::sleep_for(5ms);
+  EXPECT_TRUE(ended) << "the loop ran on after the host released the device";
+  stop = true;
+  loop.join();
+  EXPECT_GT(device.interface_releases(), 0);
+  ASSERT_EQ(drawn_by_host.size(), 8u);
+  const std::lock_guard g(lock);
+  for (const std::uint32_t id : drawn_by_host) EXPECT_EQ(drawn_by_device.count(id), 1u) << id;
+  for (const std::uint32_t id : drawn_by_device) {
+    EXPECT_NE(std::find(drawn_by_host.begin(), drawn_by_host.end(), id), drawn_by_host.end())
+        << "the device drew list " << id << " that the host never saw drawn";
+  }
 }
 
 // Nothing to say: a receive times out cleanly (libusb cancels the transfer; the device gives
