@@ -38,21 +38,147 @@ std::uint32_t address_option(const std::string& option, const std::string& text,
   return a;
 }
 
-void add_ig(CLI::App& app) {
-  struct Args {
-    ConditionArgs conditions;
-    std::string display = "default";
-    int cigi_port = 8004, host_port = 8005;
-    std::string bind = "127.0.0.1";
-    bool allow_remote = false;
-    std::string sync = "host", rate = "60Hz", visibility_is = "rvr";
-    int channel = 0;
-    std::vector<std::string> projectors;
-    long long frames = 0;
-    std::string log, capture, port_file;
-    bool log_light_ids = false, video = false, json = false;
+namespace {
+
+struct IgArgs {
+  ConditionArgs conditions;
+  std::string display = "default";
+  int cigi_port = 8004, host_port = 8005;
+  std::string bind = "127.0.0.1";
+  bool allow_remote = false;
+  std::string sync = "host", rate = "60Hz", visibility_is = "rvr";
+  int channel = 0;
+  std::vector<std::string> projectors;
+  long long frames = 0;
+  std::string log, capture, port_file;
+  bool log_light_ids = false, video = false, json = false;
+};
+
+void ig_command(const IgArgs& args) {
+  if (!args.conditions.eye.empty() || !args.conditions.eye_distance.empty()) {
+    throw UsageError("--eye: the host places the eye (the ownship, entity 0)");
+  }
+  PipelineSetup setup = args.conditions.resolve();
+  const host::DisplaySetup display = display_setup_from_option(args.display);
+  if (args.channel > args.conditions.channels) {
+    throw UsageError("--channel: " + std::to_string(args.channel) + " of " +
+                     std::to_string(args.conditions.channels) + " channels");
+  }
+  const auto hybrid = host_of_display(setup, display.profile, display.projector,
+                                      args.conditions.channels, {}, args.channel - 1);
+  std::unique_ptr<host::HybridHost> raster_only;
+  if (display.projector) {
+    raster_only = std::make_unique<host::HybridHost>(setup.scene, setup.channels, display.profile,
+                                                     std::nullopt, *setup.threshold);
+  }
+  const std::size_t channels = setup.channels.size();
+  if (!args.projectors.empty() && !display.projector) {
+    throw UsageError("--projector: the display " + args.display +
+                     " has no [calligraphic] table to drive a projector with");
+  }
+  host::IgLoopOptions options;
+  options.listen.address = address_option("--bind", args.bind, args.allow_remote);
+  options.listen.port = static_cast<std::uint16_t>(args.cigi_port);
+  options.host_port = static_cast<std::uint16_t>(args.host_port);
+  options.sync = args.sync == "host" ? host::SyncMode::host : host::SyncMode::free;
+  options.free_rate_hz = parse_option("--rate", args.rate, parse_frequency_hz);
+  if (options.free_rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
+  options.host_frames = args.frames;
+  options.video = args.video;
+  if (!args.capture.empty()) options.capture = args.capture;
+  options.on_listening = [&](const protocol::UdpEndpoint& at) {
+    std::fprintf(stderr, "caligo ig: CIGI on %s:%u, %s sync\n",
+                 protocol::format_ipv4(at.address).c_str(), at.port, args.sync.c_str());
+    if (!args.port_file.empty()) {
+      std::ofstream f(args.port_file);
+      f << at.port << "\n";
+      if (!f) throw UsageError("--port-file: cannot write " + args.port_file);
+    }
   };
-  auto args = std::make_shared<Args>();
+  std::vector<std::unique_ptr<host::FieldLink>> links =
+      open_projector_links(args.projectors, channels, display);
+  std::ofstream log = open_output("--log", args.log);
+  host::IgSessionOptions session_options;
+  session_options.visibility_is =
+      args.visibility_is == "rvr" ? host::VisibilityMeaning::rvr : host::VisibilityMeaning::mor;
+  host::IgSession session(setup.scene, *setup.threshold, setup.inputs, session_options);
+  const std::atomic<bool>& stop = stop_on_signals();
+  const auto start = Clock::now();
+  auto last_progress = start;
+  const int first_channel = args.channel > 0 ? args.channel - 1 : 0;
+  const auto on_frame = [&](const host::IgFrame& f) {
+    if (log) {
+      Json line = frame_log_line(f.loop);
+      line["host_frame"] = f.host_frame;
+      line["ig_frame"] = f.ig_frame;
+      line["cigi_packets"] = f.cigi_packets;
+      line["cigi_bad"] = f.cigi_bad;
+      line["calligraphic"] = f.calligraphic;
+      if (args.log_light_ids) {
+        Json raster = Json::array(), beam = Json::array();
+        for (const host::HostChannel& c : f.loop.frame->channels) {
+          for (const ScheduledLight& l : c.raster_lights) raster.push_back(l.id);
+          for (const ScheduledLight& l : c.calligraphic_lights) beam.push_back(l.id);
+        }
+        line["light_ids"] = {{"raster", raster}, {"calligraphic", beam}};
+        line["channel"] = first_channel + 1;
+      }
+      log << line.dump() << "\n";
+    }
+    if (Clock::now() - last_progress >= 1s) {
+      last_progress = Clock::now();
+      std::fprintf(stderr, "\rcaligo ig: host frame %u, %lld frames drawn   ", f.host_frame,
+                   static_cast<long long>(f.loop.number + 1));
+      std::fflush(stderr);
+    }
+  };
+  host::IgSummary s;
+  try {
+    s = host::run_image_generator(*hybrid, raster_only.get(), session, links, options, stop,
+                                  on_frame);
+  } catch (const host::LinkError& e) {
+    throw UsageError(std::string("--projector: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("--cigi-port: ") + e.what());
+  }
+  std::fprintf(stderr, "\n");
+  for (const std::string& e : s.link_errors) std::fprintf(stderr, "caligo ig: %s\n", e.c_str());
+  Json out;
+  out["host_frames"] = s.host_frames;
+  out["ig_frames"] = s.ig_frames;
+  out["frames_skipped"] = s.frames_skipped;
+  out["sof_sent"] = s.sof_sent;
+  out["cigi_packets"] = s.cigi_packets;
+  out["cigi_bad"] = s.cigi_bad;
+  out["cigi_skipped"] = s.cigi_skipped;
+  out["cigi_ignored"] = s.cigi_ignored;
+  out["bad_reasons"] = s.bad_reasons;
+  out["ig_messages"] = s.messages;
+  out["sof_latency_p50_s"] = s.sof_latency_p50_s;
+  out["sof_latency_p99_s"] = s.sof_latency_p99_s;
+  out["sof_latency_max_s"] = s.sof_latency_max_s;
+  out.update(host::link_stats_result(s.total));
+  Json projectors = Json::array();
+  for (std::size_t c = 0; c < links.size(); ++c) {
+    if (!links[c]) continue;
+    Json p = {{"channel", first_channel + static_cast<int>(c) + 1},
+              {"projector", args.projectors[c]}};
+    p.update(host::link_stats_result(s.links[c]));
+    p["failure"] = links[c]->failure() ? Json(*links[c]->failure()) : Json();
+    projectors.push_back(p);
+  }
+  out["projectors"] = projectors;
+  out["link_errors"] = s.link_errors;
+  out["interrupted"] = s.interrupted;
+  out["elapsed_s"] = s.elapsed_s;
+  out["channels_drawn"] = channels;
+  print_result(out, args.json);
+}
+
+}  // namespace
+
+void add_ig(CLI::App& app) {
+  auto args = std::make_shared<IgArgs>();
   auto* cmd = app.add_subcommand(
       "ig",
       "caligo as a CIGI 3.3 image generator: a simulator host sends the ownship, the time and "
@@ -101,143 +227,125 @@ void add_ig(CLI::App& app) {
   cmd->add_option("--port-file", args->port_file, "write the CIGI port received on to this file");
   cmd->add_flag("--video", args->video, "render each frame's raster video too");
   cmd->add_flag("--json", args->json, "print the summary as JSON");
-  cmd->callback([args] {
-    if (!args->conditions.eye.empty() || !args->conditions.eye_distance.empty()) {
-      throw UsageError("--eye: the host places the eye (the ownship, entity 0)");
-    }
-    PipelineSetup setup = args->conditions.resolve();
-    const host::DisplaySetup display = display_setup_from_option(args->display);
-    if (args->channel > args->conditions.channels) {
-      throw UsageError("--channel: " + std::to_string(args->channel) + " of " +
-                       std::to_string(args->conditions.channels) + " channels");
-    }
-    const auto hybrid = host_of_display(setup, display.profile, display.projector,
-                                        args->conditions.channels, {}, args->channel - 1);
-    std::unique_ptr<host::HybridHost> raster_only;
-    if (display.projector) {
-      raster_only = std::make_unique<host::HybridHost>(setup.scene, setup.channels, display.profile,
-                                                       std::nullopt, *setup.threshold);
-    }
-    const std::size_t channels = setup.channels.size();
-    if (!args->projectors.empty() && !display.projector) {
-      throw UsageError("--projector: the display " + args->display +
-                       " has no [calligraphic] table to drive a projector with");
-    }
-    host::IgLoopOptions options;
-    options.listen.address = address_option("--bind", args->bind, args->allow_remote);
-    options.listen.port = static_cast<std::uint16_t>(args->cigi_port);
-    options.host_port = static_cast<std::uint16_t>(args->host_port);
-    options.sync = args->sync == "host" ? host::SyncMode::host : host::SyncMode::free;
-    options.free_rate_hz = parse_option("--rate", args->rate, parse_frequency_hz);
-    if (options.free_rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
-    options.host_frames = args->frames;
-    options.video = args->video;
-    if (!args->capture.empty()) options.capture = args->capture;
-    options.on_listening = [&](const protocol::UdpEndpoint& at) {
-      std::fprintf(stderr, "caligo ig: CIGI on %s:%u, %s sync\n",
-                   protocol::format_ipv4(at.address).c_str(), at.port, args->sync.c_str());
-      if (!args->port_file.empty()) {
-        std::ofstream f(args->port_file);
-        f << at.port << "\n";
-        if (!f) throw UsageError("--port-file: cannot write " + args->port_file);
-      }
-    };
-    std::vector<std::unique_ptr<host::FieldLink>> links =
-        open_projector_links(args->projectors, channels, display);
-    std::ofstream log = open_output("--log", args->log);
-    host::IgSessionOptions session_options;
-    session_options.visibility_is =
-        args->visibility_is == "rvr" ? host::VisibilityMeaning::rvr : host::VisibilityMeaning::mor;
-    host::IgSession session(setup.scene, *setup.threshold, setup.inputs, session_options);
-    const std::atomic<bool>& stop = stop_on_signals();
-    const auto start = Clock::now();
-    auto last_progress = start;
-    const int first_channel = args->channel > 0 ? args->channel - 1 : 0;
-    const auto on_frame = [&](const host::IgFrame& f) {
-      if (log) {
-        Json line = frame_log_line(f.loop);
-        line["host_frame"] = f.host_frame;
-        line["ig_frame"] = f.ig_frame;
-        line["cigi_packets"] = f.cigi_packets;
-        line["cigi_bad"] = f.cigi_bad;
-        line["calligraphic"] = f.calligraphic;
-        if (args->log_light_ids) {
-          Json raster = Json::array(), beam = Json::array();
-          for (const host::HostChannel& c : f.loop.frame->channels) {
-            for (const ScheduledLight& l : c.raster_lights) raster.push_back(l.id);
-            for (const ScheduledLight& l : c.calligraphic_lights) beam.push_back(l.id);
-          }
-          line["light_ids"] = {{"raster", raster}, {"calligraphic", beam}};
-          line["channel"] = first_channel + 1;
-        }
-        log << line.dump() << "\n";
-      }
-      if (Clock::now() - last_progress >= 1s) {
-        last_progress = Clock::now();
-        std::fprintf(stderr, "\rcaligo ig: host frame %u, %lld frames drawn   ", f.host_frame,
-                     static_cast<long long>(f.loop.number + 1));
-        std::fflush(stderr);
-      }
-    };
-    host::IgSummary s;
-    try {
-      s = host::run_image_generator(*hybrid, raster_only.get(), session, links, options, stop,
-                                    on_frame);
-    } catch (const host::LinkError& e) {
-      throw UsageError(std::string("--projector: ") + e.what());
-    } catch (const std::runtime_error& e) {
-      throw UsageError(std::string("--cigi-port: ") + e.what());
-    }
-    std::fprintf(stderr, "\n");
-    for (const std::string& e : s.link_errors) std::fprintf(stderr, "caligo ig: %s\n", e.c_str());
-    Json out;
-    out["host_frames"] = s.host_frames;
-    out["ig_frames"] = s.ig_frames;
-    out["frames_skipped"] = s.frames_skipped;
-    out["sof_sent"] = s.sof_sent;
-    out["cigi_packets"] = s.cigi_packets;
-    out["cigi_bad"] = s.cigi_bad;
-    out["cigi_skipped"] = s.cigi_skipped;
-    out["cigi_ignored"] = s.cigi_ignored;
-    out["bad_reasons"] = s.bad_reasons;
-    out["ig_messages"] = s.messages;
-    out["sof_latency_p50_s"] = s.sof_latency_p50_s;
-    out["sof_latency_p99_s"] = s.sof_latency_p99_s;
-    out["sof_latency_max_s"] = s.sof_latency_max_s;
-    out.update(host::link_stats_result(s.total));
-    Json projectors = Json::array();
-    for (std::size_t c = 0; c < links.size(); ++c) {
-      if (!links[c]) continue;
-      Json p = {{"channel", first_channel + static_cast<int>(c) + 1},
-                {"projector", args->projectors[c]}};
-      p.update(host::link_stats_result(s.links[c]));
-      p["failure"] = links[c]->failure() ? Json(*links[c]->failure()) : Json();
-      projectors.push_back(p);
-    }
-    out["projectors"] = projectors;
-    out["link_errors"] = s.link_errors;
-    out["interrupted"] = s.interrupted;
-    out["elapsed_s"] = s.elapsed_s;
-    out["channels_drawn"] = channels;
-    print_result(out, args->json);
-  });
+  cmd->callback([args] { ig_command(*args); });
 }
 
-void add_cigi_host(CLI::App& app) {
-  struct Args {
-    SceneArgs scene;
-    std::string runway;
-    std::vector<std::string> to{"127.0.0.1:8004"};
-    std::string listen = "127.0.0.1:8005";
-    std::string approach_from = "5km", glide_slope = "3deg", speed = "70m/s", trajectory;
-    std::string visibility = "1200ft", time;
-    int step = 0;
-    std::string rate = "60Hz", pace = "realtime", byte_order = "big";
-    long long frames = 0;
-    std::string log;
-    bool json = false;
+namespace {
+
+struct CigiHostArgs {
+  SceneArgs scene;
+  std::string runway;
+  std::vector<std::string> to{"127.0.0.1:8004"};
+  std::string listen = "127.0.0.1:8005";
+  std::string approach_from = "5km", glide_slope = "3deg", speed = "70m/s", trajectory;
+  std::string visibility = "1200ft", time;
+  int step = 0;
+  std::string rate = "60Hz", pace = "realtime", byte_order = "big";
+  long long frames = 0;
+  std::string log;
+  bool json = false;
+};
+
+void cigi_host_command(const CigiHostArgs& args) {
+  const Scene scene = args.scene.load();
+  if (scene.runway_ends.empty()) throw UsageError("--scene: the scene has no runway to fly to");
+  std::size_t end = 0;
+  if (!args.runway.empty()) {
+    const std::optional<std::size_t> found = find_runway_end(scene, args.runway);
+    if (!found) throw UsageError("--runway: the scene has no runway end '" + args.runway + "'");
+    end = *found;
+  }
+  host::ApproachPath path;
+  path.from_m = parse_option("--approach-from", args.approach_from, parse_length).value();
+  path.glide_slope_deg = parse_option("--glide-slope", args.glide_slope, parse_degrees);
+  path.speed_m_s = parse_option("--speed", args.speed, parse_speed_m_s);
+  host::Trajectory trajectory = host::Trajectory::fixed({});
+  if (!args.trajectory.empty()) {
+    try {
+      trajectory = host::Trajectory::from_csv(args.trajectory);
+    } catch (const host::TimelineError& e) {
+      throw UsageError(std::string("--trajectory: ") + e.what());
+    }
+  } else {
+    try {
+      trajectory = host::Trajectory::approach(scene.runway_ends[end], path);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--approach-from: ") + e.what());
+    }
+  }
+  host::CigiHostScript script;
+  script.rate_hz = parse_option("--rate", args.rate, parse_frequency_hz);
+  if (script.rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
+  script.visibility_m = parse_option("--visibility", args.visibility, parse_length).value();
+  if (!args.time.empty()) script.time = parse_option("--time", args.time, parse_iso8601);
+  if (args.step > 0) script.light_step = args.step;
+  script.order =
+      args.byte_order == "big" ? protocol::cigi::ByteOrder::big : protocol::cigi::ByteOrder::little;
+  host::CigiHostOptions options;
+  options.to.clear();
+  for (const std::string& t : args.to) {
+    options.to.push_back(parse_option(
+        "--to", t, [](const std::string& s) { return protocol::parse_udp_endpoint(s); }));
+  }
+  try {
+    options.listen = protocol::parse_udp_endpoint(args.listen, true);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--listen: ") + e.what());
+  }
+  options.frames = args.frames;
+  options.pace = args.pace == "sof" ? host::HostPace::start_of_frame : host::HostPace::realtime;
+  std::ofstream log = open_output("--log", args.log);
+  const geodesy::SceneFrame frame(scene.origin);
+  const std::atomic<bool>& stop = stop_on_signals();
+  auto last_progress = Clock::now();
+  const auto on_frame = [&](const host::HostFrameSent& f) {
+    if (log) {
+      log << Json{{"host_frame", f.host_frame},
+                  {"t_s", f.t_s},
+                  {"eye",
+                   {{"east_m", f.eye.east_m},
+                    {"north_m", f.eye.north_m},
+                    {"up_m", f.eye.up_m},
+                    {"heading_deg", f.eye.heading_deg},
+                    {"pitch_deg", f.eye.pitch_deg}}},
+                  {"ownship",
+                   {{"lat", f.ownship.lat_deg},
+                    {"lon", f.ownship.lon_deg},
+                    {"alt_m", f.ownship.height_m},
+                    {"yaw_deg", f.attitude.yaw_deg},
+                    {"pitch_deg", f.attitude.pitch_deg},
+                    {"roll_deg", f.attitude.roll_deg}}}}
+                 .dump()
+          << "\n";
+    }
+    if (Clock::now() - last_progress >= 1s) {
+      last_progress = Clock::now();
+      std::fprintf(stderr, "\rcaligo cigi-host: host frame %u, %.1f s   ", f.host_frame, f.t_s);
+      std::fflush(stderr);
+    }
   };
-  auto args = std::make_shared<Args>();
+  host::CigiHostSummary s;
+  try {
+    s = host::run_cigi_host(script, frame, trajectory, options, stop, on_frame);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(std::string("--listen: ") + e.what());
+  }
+  std::fprintf(stderr, "\n");
+  Json out;
+  out["frames_sent"] = s.frames_sent;
+  out["sof_received"] = s.sof_received;
+  out["frames_acknowledged"] = s.frames_acknowledged;
+  out["bad_datagrams"] = s.bad_datagrams;
+  out["ig_messages"] = s.ig_messages;
+  out["interrupted"] = s.interrupted;
+  out["elapsed_s"] = s.elapsed_s;
+  print_result(out, args.json);
+}
+
+}  // namespace
+
+void add_cigi_host(CLI::App& app) {
+  auto args = std::make_shared<CigiHostArgs>();
   auto* cmd = app.add_subcommand(
       "cigi-host",
       "a small CIGI 3.3 host: a straight-in approach sent as IG Control + Entity Control each "
@@ -280,101 +388,7 @@ void add_cigi_host(CLI::App& app) {
                   "one JSON object per host frame sent: host_frame, t_s, the eye meant in the "
                   "scene frame, the ownship sent (lat, lon, alt_m, yaw/pitch/roll)");
   cmd->add_flag("--json", args->json, "print the summary as JSON");
-  cmd->callback([args] {
-    const Scene scene = args->scene.load();
-    if (scene.runway_ends.empty()) throw UsageError("--scene: the scene has no runway to fly to");
-    std::size_t end = 0;
-    if (!args->runway.empty()) {
-      const std::optional<std::size_t> found = find_runway_end(scene, args->runway);
-      if (!found) throw UsageError("--runway: the scene has no runway end '" + args->runway + "'");
-      end = *found;
-    }
-    host::ApproachPath path;
-    path.from_m = parse_option("--approach-from", args->approach_from, parse_length).value();
-    path.glide_slope_deg = parse_option("--glide-slope", args->glide_slope, parse_degrees);
-    path.speed_m_s = parse_option("--speed", args->speed, parse_speed_m_s);
-    host::Trajectory trajectory = host::Trajectory::fixed({});
-    if (!args->trajectory.empty()) {
-      try {
-        trajectory = host::Trajectory::from_csv(args->trajectory);
-      } catch (const host::TimelineError& e) {
-        throw UsageError(std::string("--trajectory: ") + e.what());
-      }
-    } else {
-      try {
-        trajectory = host::Trajectory::approach(scene.runway_ends[end], path);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--approach-from: ") + e.what());
-      }
-    }
-    host::CigiHostScript script;
-    script.rate_hz = parse_option("--rate", args->rate, parse_frequency_hz);
-    if (script.rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
-    script.visibility_m = parse_option("--visibility", args->visibility, parse_length).value();
-    if (!args->time.empty()) script.time = parse_option("--time", args->time, parse_iso8601);
-    if (args->step > 0) script.light_step = args->step;
-    script.order = args->byte_order == "big" ? protocol::cigi::ByteOrder::big
-                                             : protocol::cigi::ByteOrder::little;
-    host::CigiHostOptions options;
-    options.to.clear();
-    for (const std::string& t : args->to) {
-      options.to.push_back(parse_option(
-          "--to", t, [](const std::string& s) { return protocol::parse_udp_endpoint(s); }));
-    }
-    try {
-      options.listen = protocol::parse_udp_endpoint(args->listen, true);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--listen: ") + e.what());
-    }
-    options.frames = args->frames;
-    options.pace = args->pace == "sof" ? host::HostPace::start_of_frame : host::HostPace::realtime;
-    std::ofstream log = open_output("--log", args->log);
-    const geodesy::SceneFrame frame(scene.origin);
-    const std::atomic<bool>& stop = stop_on_signals();
-    auto last_progress = Clock::now();
-    const auto on_frame = [&](const host::HostFrameSent& f) {
-      if (log) {
-        log << Json{{"host_frame", f.host_frame},
-                    {"t_s", f.t_s},
-                    {"eye",
-                     {{"east_m", f.eye.east_m},
-                      {"north_m", f.eye.north_m},
-                      {"up_m", f.eye.up_m},
-                      {"heading_deg", f.eye.heading_deg},
-                      {"pitch_deg", f.eye.pitch_deg}}},
-                    {"ownship",
-                     {{"lat", f.ownship.lat_deg},
-                      {"lon", f.ownship.lon_deg},
-                      {"alt_m", f.ownship.height_m},
-                      {"yaw_deg", f.attitude.yaw_deg},
-                      {"pitch_deg", f.attitude.pitch_deg},
-                      {"roll_deg", f.attitude.roll_deg}}}}
-                   .dump()
-            << "\n";
-      }
-      if (Clock::now() - last_progress >= 1s) {
-        last_progress = Clock::now();
-        std::fprintf(stderr, "\rcaligo cigi-host: host frame %u, %.1f s   ", f.host_frame, f.t_s);
-        std::fflush(stderr);
-      }
-    };
-    host::CigiHostSummary s;
-    try {
-      s = host::run_cigi_host(script, frame, trajectory, options, stop, on_frame);
-    } catch (const std::runtime_error& e) {
-      throw UsageError(std::string("--listen: ") + e.what());
-    }
-    std::fprintf(stderr, "\n");
-    Json out;
-    out["frames_sent"] = s.frames_sent;
-    out["sof_received"] = s.sof_received;
-    out["frames_acknowledged"] = s.frames_acknowledged;
-    out["bad_datagrams"] = s.bad_datagrams;
-    out["ig_messages"] = s.ig_messages;
-    out["interrupted"] = s.interrupted;
-    out["elapsed_s"] = s.elapsed_s;
-    print_result(out, args->json);
-  });
+  cmd->callback([args] { cigi_host_command(*args); });
 }
 
 }  // namespace

@@ -261,26 +261,125 @@ void serve_ether_dream(protocol::StreamListener& listener, bool once, const std:
 
 }  // namespace
 
+namespace {
+
+struct ProjectordArgs {
+  std::string listen = "127.0.0.1:7700";
+  bool allow_remote = false;
+  bool once = false;
+  std::string port_file, log;
+  std::string usb_vid, usb_pid, device_file;
+  int drop_every = 0;
+  int max_version = protocol::kMaxVersion;
+  bool ether_dream = false;
+  bool helios = false;
+  std::string helios_name = "caligo Helios";
+  std::uint64_t unplug_after_bytes = 0;
+  std::string composite_out;
+  std::string display = "default";
+  std::string points_out;
+  firmware::EtherDreamFaults faults;
+  bool json = false;
+};
+
+void projectord_command(const ProjectordArgs& args) {
+  if (!args.composite_out.empty() && !args.ether_dream && !args.helios) {
+    throw UsageError("--composite-out goes with --etherdream or --helios");
+  }
+  if (!args.points_out.empty() && !args.ether_dream && !args.helios) {
+    throw UsageError("--points-out goes with --etherdream or --helios");
+  }
+  if (args.unplug_after_bytes != 0 && !args.helios) {
+    throw UsageError("--unplug-after-bytes goes with --helios");
+  }
+  if (args.helios) {
+    if (args.ether_dream || !args.usb_vid.empty() || args.drop_every != 0 ||
+        args.max_version != protocol::kMaxVersion) {
+      throw UsageError(
+          "--helios takes none of --etherdream, --usb-vid, --drop-every, --max-version");
+    }
+    serve_helios(args.helios_name, args.device_file, args.points_out, args.unplug_after_bytes,
+                 dac_composite(args.composite_out, args.display), args.once, args.json);
+    return;
+  }
+  if (!args.ether_dream &&
+      (args.faults.emergency_stop_after_points != 0 || args.faults.silent_after_commands != 0)) {
+    throw UsageError("--estop-after-points and --silent-after-commands go with --etherdream");
+  }
+  if (args.ether_dream && (!args.usb_vid.empty() || args.drop_every != 0 ||
+                           args.max_version != protocol::kMaxVersion)) {
+    throw UsageError("--etherdream takes none of --usb-vid, --drop-every, --max-version");
+  }
+  if (!args.usb_vid.empty() || !args.usb_pid.empty()) {
+    if (args.max_version != protocol::kMaxVersion) {
+      throw UsageError("--max-version: the emulated USB device speaks every version");
+    }
+    serve_usb(args.usb_vid, args.usb_pid, args.device_file, args.log, args.once, args.json);
+    return;
+  }
+  // (Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.)
+  host::HostPort where;
+  try {
+    where = host::parse_host_port(args.listen);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--listen: ") + e.what());
+  }
+  const std::string host = where.host;
+  const int port = where.port;
+  if (host != "127.0.0.1" && !args.allow_remote) {
+    throw UsageError("--listen: " + host + " is not loopback; add --allow-remote to serve it");
+  }
+  protocol::StreamListener listener = [&] {
+    try {
+      return protocol::StreamListener::tcp(host, port);
+    } catch (const protocol::TransportError& e) {
+      throw UsageError(std::string("--listen: ") + e.what());
+    }
+  }();
+  if (!args.port_file.empty()) {
+    std::ofstream f(args.port_file);
+    f << listener.port() << "\n";
+    if (!f) throw UsageError("--port-file: cannot write " + args.port_file);
+  }
+  if (args.ether_dream) {
+    serve_ether_dream(listener, args.once, args.log, args.points_out, args.faults,
+                      dac_composite(args.composite_out, args.display), args.json);
+    return;
+  }
+  std::ofstream log = open_output("--log", args.log);
+  const std::atomic<bool>& stop = stop_on_signals();
+  firmware::FirmwareConfig config;
+  config.max_version = static_cast<std::uint8_t>(args.max_version);
+  firmware::ProjectorFirmware fw(config);
+  firmware::ProjectorServeFaults faults;
+  faults.drop_every = static_cast<std::uint32_t>(args.drop_every);
+  firmware::ProjectorServeCounts counts;
+  int hosts = 0;
+  while (!stop) {
+    std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
+    if (!link) continue;
+    ++hosts;
+    if (log) log << "host " << link->name() << " connected\n";
+    const std::string gone =
+        firmware::serve_projector(*link, fw, stop, faults, counts, log_events(log));
+    if (log && !gone.empty()) log << "host gone: " << gone << "\n";
+    if (args.once) break;
+  }
+  const protocol::Status s = fw.status();
+  Json out;
+  out["port"] = listener.port();
+  out["hosts"] = hosts;
+  out["frames_dropped"] = counts.frames_dropped;
+  out["max_version"] = args.max_version;
+  out["fields_in_colour"] = counts.fields_in_colour;
+  out.update(host::projector_status_result(s));
+  print_result(out, args.json);
+}
+
+}  // namespace
+
 void add_projectord_command(CLI::App& app) {
-  struct Args {
-    std::string listen = "127.0.0.1:7700";
-    bool allow_remote = false;
-    bool once = false;
-    std::string port_file, log;
-    std::string usb_vid, usb_pid, device_file;
-    int drop_every = 0;
-    int max_version = protocol::kMaxVersion;
-    bool ether_dream = false;
-    bool helios = false;
-    std::string helios_name = "caligo Helios";
-    std::uint64_t unplug_after_bytes = 0;
-    std::string composite_out;
-    std::string display = "default";
-    std::string points_out;
-    firmware::EtherDreamFaults faults;
-    bool json = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<ProjectordArgs>();
   auto* cmd = app.add_subcommand(
       "projectord",
       "the emulated projector: the firmware stub behind a TCP listener (or an emulated USB "
@@ -335,99 +434,7 @@ void add_projectord_command(CLI::App& app) {
                   "geometry the DAC is emulated with, or 'default'")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "print the summary at exit as JSON");
-  cmd->callback([args] {
-    if (!args->composite_out.empty() && !args->ether_dream && !args->helios) {
-      throw UsageError("--composite-out goes with --etherdream or --helios");
-    }
-    if (!args->points_out.empty() && !args->ether_dream && !args->helios) {
-      throw UsageError("--points-out goes with --etherdream or --helios");
-    }
-    if (args->unplug_after_bytes != 0 && !args->helios) {
-      throw UsageError("--unplug-after-bytes goes with --helios");
-    }
-    if (args->helios) {
-      if (args->ether_dream || !args->usb_vid.empty() || args->drop_every != 0 ||
-          args->max_version != protocol::kMaxVersion) {
-        throw UsageError(
-            "--helios takes none of --etherdream, --usb-vid, --drop-every, --max-version");
-      }
-      serve_helios(args->helios_name, args->device_file, args->points_out, args->unplug_after_bytes,
-                   dac_composite(args->composite_out, args->display), args->once, args->json);
-      return;
-    }
-    if (!args->ether_dream && (args->faults.emergency_stop_after_points != 0 ||
-                               args->faults.silent_after_commands != 0)) {
-      throw UsageError("--estop-after-points and --silent-after-commands go with --etherdream");
-    }
-    if (args->ether_dream && (!args->usb_vid.empty() || args->drop_every != 0 ||
-                              args->max_version != protocol::kMaxVersion)) {
-      throw UsageError("--etherdream takes none of --usb-vid, --drop-every, --max-version");
-    }
-    if (!args->usb_vid.empty() || !args->usb_pid.empty()) {
-      if (args->max_version != protocol::kMaxVersion) {
-        throw UsageError("--max-version: the emulated USB device speaks every version");
-      }
-      serve_usb(args->usb_vid, args->usb_pid, args->device_file, args->log, args->once, args->json);
-      return;
-    }
-    // (Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.)
-    host::HostPort where;
-    try {
-      where = host::parse_host_port(args->listen);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--listen: ") + e.what());
-    }
-    const std::string host = where.host;
-    const int port = where.port;
-    if (host != "127.0.0.1" && !args->allow_remote) {
-      throw UsageError("--listen: " + host + " is not loopback; add --allow-remote to serve it");
-    }
-    protocol::StreamListener listener = [&] {
-      try {
-        return protocol::StreamListener::tcp(host, port);
-      } catch (const protocol::TransportError& e) {
-        throw UsageError(std::string("--listen: ") + e.what());
-      }
-    }();
-    if (!args->port_file.empty()) {
-      std::ofstream f(args->port_file);
-      f << listener.port() << "\n";
-      if (!f) throw UsageError("--port-file: cannot write " + args->port_file);
-    }
-    if (args->ether_dream) {
-      serve_ether_dream(listener, args->once, args->log, args->points_out, args->faults,
-                        dac_composite(args->composite_out, args->display), args->json);
-      return;
-    }
-    std::ofstream log = open_output("--log", args->log);
-    const std::atomic<bool>& stop = stop_on_signals();
-    firmware::FirmwareConfig config;
-    config.max_version = static_cast<std::uint8_t>(args->max_version);
-    firmware::ProjectorFirmware fw(config);
-    firmware::ProjectorServeFaults faults;
-    faults.drop_every = static_cast<std::uint32_t>(args->drop_every);
-    firmware::ProjectorServeCounts counts;
-    int hosts = 0;
-    while (!stop) {
-      std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
-      if (!link) continue;
-      ++hosts;
-      if (log) log << "host " << link->name() << " connected\n";
-      const std::string gone =
-          firmware::serve_projector(*link, fw, stop, faults, counts, log_events(log));
-      if (log && !gone.empty()) log << "host gone: " << gone << "\n";
-      if (args->once) break;
-    }
-    const protocol::Status s = fw.status();
-    Json out;
-    out["port"] = listener.port();
-    out["hosts"] = hosts;
-    out["frames_dropped"] = counts.frames_dropped;
-    out["max_version"] = args->max_version;
-    out["fields_in_colour"] = counts.fields_in_colour;
-    out.update(host::projector_status_result(s));
-    print_result(out, args->json);
-  });
+  cmd->callback([args] { projectord_command(*args); });
 }
 
 void add_send_command(CLI::App& app) {

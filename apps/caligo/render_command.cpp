@@ -67,18 +67,72 @@ Json load_surface_images(const std::string& path, const std::string& layer,
 
 }  // namespace
 
+namespace {
+
+struct RenderArgs {
+  ConditionArgs conditions;
+  std::string display = "default";
+  std::uint64_t frame = 0;
+  int samples = 1;
+  bool all_raster = false;
+  std::string out, exr;
+  std::string background_exr, background_layer = "scene.Y";
+  bool json = false;
+};
+
+void render_command(const RenderArgs& args) {
+  PipelineSetup setup = args.conditions.resolve();
+  const host::DisplaySetup display_setup = display_setup_from_option(args.display);
+  const raster::DisplayProfile& display = display_setup.profile;
+  Json background_source;
+  if (!args.background_exr.empty()) {
+    background_source =
+        load_surface_images(args.background_exr, args.background_layer, display, setup);
+  }
+  // The host frame: every channel a display of this profile, side by side; with the display's
+  // projector (unless --all-raster, or the file has none) the calligraphic lights go to the
+  // beam and the video is what is drawn under them.
+  host::HostOptions options;
+  options.samples = args.samples;
+  const auto host =
+      host_of_display(setup, display, args.all_raster ? std::nullopt : display_setup.projector,
+                      args.conditions.channels, options);
+  const host::HostFrame frame = host->frame(setup.conditions, setup.eye, args.frame);
+
+  const host::FrameImages images = host::frame_images(frame, display, !args.exr.empty());
+  host::FrameSummary summary = host::frame_summary(frame, display, setup.channels);
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    raster::write_png_rgb8(args.out, images.width, images.height, images.video);
+    if (!args.exr.empty()) {
+      std::vector<raster::ExrNamedAttribute> attrs = exr_condition_attributes(setup, display);
+      attrs.push_back({"caligo.display_background_cd_m2", summary.display_background_cd_m2});
+      attrs.push_back({"caligo.frame", static_cast<double>(args.frame)});
+      attrs.push_back({"caligo.channels", static_cast<double>(frame.channels.size())});
+      raster::write_exr(args.exr, images.width, images.height, images.exr_layers(), attrs);
+    }
+  } catch (const raster::ImageError& e) {
+    throw UsageError(e.what());
+  }
+  const double write_s = seconds_since(t0);
+
+  Json& out = summary.result;
+  out["frame"] = args.frame;
+  out["out"] = args.out;
+  if (!args.exr.empty()) out["exr"] = args.exr;
+  if (!background_source.is_null()) out["background_exr"] = background_source;
+  out["stage_s"] = {{"schedule", frame.stage_s.schedule}, {"field", frame.stage_s.field},
+                    {"surfaces", frame.stage_s.surfaces}, {"lights", frame.stage_s.lights},
+                    {"video", frame.stage_s.video},       {"write", write_s}};
+  out["channels"] = summary.channels;
+  out["conditions"] = conditions_json(setup);
+  print_result(out, args.json);
+}
+
+}  // namespace
+
 void add_render_command(CLI::App& app) {
-  struct Args {
-    ConditionArgs conditions;
-    std::string display = "default";
-    std::uint64_t frame = 0;
-    int samples = 1;
-    bool all_raster = false;
-    std::string out, exr;
-    std::string background_exr, background_layer = "scene.Y";
-    bool json = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand(
       "render",
       "one frame of the raster HDR path: surfaces in fog and the raster lights (with the "
@@ -107,54 +161,7 @@ void add_render_command(CLI::App& app) {
                   "the layer of --background-exr that holds the luminance")
       ->capture_default_str();
   cmd->add_flag("--json", args->json, "print JSON");
-  cmd->callback([args] {
-    PipelineSetup setup = args->conditions.resolve();
-    const host::DisplaySetup display_setup = display_setup_from_option(args->display);
-    const raster::DisplayProfile& display = display_setup.profile;
-    Json background_source;
-    if (!args->background_exr.empty()) {
-      background_source =
-          load_surface_images(args->background_exr, args->background_layer, display, setup);
-    }
-    // The host frame: every channel a display of this profile, side by side; with the display's
-    // projector (unless --all-raster, or the file has none) the calligraphic lights go to the
-    // beam and the video is what is drawn under them.
-    host::HostOptions options;
-    options.samples = args->samples;
-    const auto host =
-        host_of_display(setup, display, args->all_raster ? std::nullopt : display_setup.projector,
-                        args->conditions.channels, options);
-    const host::HostFrame frame = host->frame(setup.conditions, setup.eye, args->frame);
-
-    const host::FrameImages images = host::frame_images(frame, display, !args->exr.empty());
-    host::FrameSummary summary = host::frame_summary(frame, display, setup.channels);
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      raster::write_png_rgb8(args->out, images.width, images.height, images.video);
-      if (!args->exr.empty()) {
-        std::vector<raster::ExrNamedAttribute> attrs = exr_condition_attributes(setup, display);
-        attrs.push_back({"caligo.display_background_cd_m2", summary.display_background_cd_m2});
-        attrs.push_back({"caligo.frame", static_cast<double>(args->frame)});
-        attrs.push_back({"caligo.channels", static_cast<double>(frame.channels.size())});
-        raster::write_exr(args->exr, images.width, images.height, images.exr_layers(), attrs);
-      }
-    } catch (const raster::ImageError& e) {
-      throw UsageError(e.what());
-    }
-    const double write_s = seconds_since(t0);
-
-    Json& out = summary.result;
-    out["frame"] = args->frame;
-    out["out"] = args->out;
-    if (!args->exr.empty()) out["exr"] = args->exr;
-    if (!background_source.is_null()) out["background_exr"] = background_source;
-    out["stage_s"] = {{"schedule", frame.stage_s.schedule}, {"field", frame.stage_s.field},
-                      {"surfaces", frame.stage_s.surfaces}, {"lights", frame.stage_s.lights},
-                      {"video", frame.stage_s.video},       {"write", write_s}};
-    out["channels"] = summary.channels;
-    out["conditions"] = conditions_json(setup);
-    print_result(out, args->json);
-  });
+  cmd->callback([args] { render_command(*args); });
 }
 
 }  // namespace caligo::cli

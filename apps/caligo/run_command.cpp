@@ -33,21 +33,195 @@ double seconds_since(Clock::time_point t0) {
 
 }  // namespace
 
-void add_run_command(CLI::App& app) {
-  struct Args {
-    ConditionArgs conditions;
-    std::string display = "default";
-    std::string timeline, trajectory;
-    std::string approach_from, glide_slope = "3deg", speed = "70m/s";
-    int frames = 0;
-    std::string duration;
-    std::string rate = "60Hz";
-    bool realtime = false;
-    std::vector<std::string> projectors;
-    std::string video_dir, log;
-    bool json = false;
+namespace {
+
+struct RunArgs {
+  ConditionArgs conditions;
+  std::string display = "default";
+  std::string timeline, trajectory;
+  std::string approach_from, glide_slope = "3deg", speed = "70m/s";
+  int frames = 0;
+  std::string duration;
+  std::string rate = "60Hz";
+  bool realtime = false;
+  std::vector<std::string> projectors;
+  std::string video_dir, log;
+  bool json = false;
+};
+
+// The eye over time: --trajectory's file, --approach-from's approach, or the fixed eye.
+host::Trajectory trajectory_of(const RunArgs& args, const PipelineSetup& setup) {
+  const bool fixed_eye = !args.conditions.eye.empty() || !args.conditions.eye_distance.empty();
+  if (!args.trajectory.empty() && (fixed_eye || !args.approach_from.empty())) {
+    throw UsageError(
+        "--trajectory: give it alone, without --eye, --eye-distance or "
+        "--approach-from");
+  }
+  if (fixed_eye && !args.approach_from.empty()) {
+    throw UsageError("--approach-from: give it or --eye/--eye-distance, not both");
+  }
+  host::Trajectory trajectory = host::Trajectory::fixed(setup.eye);
+  if (!args.trajectory.empty()) {
+    try {
+      trajectory = host::Trajectory::from_csv(args.trajectory);
+    } catch (const host::TimelineError& e) {
+      throw UsageError(std::string("--trajectory: ") + e.what());
+    }
+  } else if (!fixed_eye) {
+    if (setup.scene.runway_ends.empty()) {
+      throw UsageError("--approach-from: the scene has no runway; give --eye or --trajectory");
+    }
+    host::ApproachPath path;
+    path.from_m = args.approach_from.empty()
+                      ? 3000.0
+                      : parse_option("--approach-from", args.approach_from, parse_length).value();
+    path.glide_slope_deg = parse_option("--glide-slope", args.glide_slope, parse_degrees);
+    path.speed_m_s = parse_option("--speed", args.speed, parse_speed_m_s);
+    try {
+      trajectory =
+          host::Trajectory::approach(setup.scene.runway_ends[setup.conditions.runway_end], path);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--approach-from: ") + e.what());
+    }
+  }
+  return trajectory;
+}
+
+// How many frames: --frames, --duration at the rate, or the timeline's or trajectory's length.
+long long frame_count(const RunArgs& args, double rate_hz, const host::ConditionTimeline& timeline,
+                      const host::Trajectory& trajectory) {
+  if (args.frames > 0 && !args.duration.empty()) {
+    throw UsageError("--frames: give --frames or --duration, not both");
+  }
+  long long frames = args.frames;
+  if (!args.duration.empty()) {
+    const double d = parse_option("--duration", args.duration, parse_duration_s);
+    frames = std::max(1LL, static_cast<long long>(std::ceil(d * rate_hz)));
+  } else if (frames == 0) {
+    const double d = timeline.duration_s ? *timeline.duration_s : trajectory.duration_s();
+    if (!(d > 0.0)) {
+      throw UsageError(
+          "--frames: the eye is fixed and no timeline gives a duration; give "
+          "--frames or --duration");
+    }
+    frames = static_cast<long long>(std::floor(d * rate_hz)) + 1;
+  }
+
+  return frames;
+}
+
+void run_command(const RunArgs& args) {
+  PipelineSetup setup = args.conditions.resolve();
+  const host::DisplaySetup display = display_setup_from_option(args.display);
+  const auto host =
+      host_of_display(setup, display.profile, display.projector, args.conditions.channels);
+  const std::size_t channels = setup.channels.size();
+  if (!args.projectors.empty() && !display.projector) {
+    throw UsageError("--projector: the display " + args.display +
+                     " has no [calligraphic] table to drive a projector with");
+  }
+  const double rate_hz = parse_option("--rate", args.rate, parse_frequency_hz);
+  if (rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
+
+  const host::Trajectory trajectory = trajectory_of(args, setup);
+  host::ConditionTimeline timeline;
+  if (!args.timeline.empty()) {
+    try {
+      timeline = host::ConditionTimeline::load(args.timeline);
+    } catch (const host::TimelineError& e) {
+      throw UsageError(std::string("--timeline: ") + e.what());
+    }
+  }
+  const long long frames = frame_count(args, rate_hz, timeline, trajectory);
+
+  // The projectors, one per channel in order.
+  std::vector<std::unique_ptr<host::FieldLink>> links =
+      open_projector_links(args.projectors, channels, display);
+  std::ofstream log = open_output("--log", args.log);
+  if (!args.video_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(args.video_dir, ec);
+    if (ec) throw UsageError("--video-dir: cannot create " + args.video_dir);
+  }
+  host::FrameLoopOptions options;
+  options.rate_hz = rate_hz;
+  options.frames = frames;
+  options.realtime = args.realtime;
+  options.video = !args.video_dir.empty();
+  const std::atomic<bool>& stop = stop_on_signals();
+  const auto start = Clock::now();
+  auto last_progress = start;
+  // What each frame leaves: its video, its log line, the progress.
+  const auto on_frame = [&](const host::LoopFrame& lf) {
+    const host::HostFrame& f = *lf.frame;
+    if (options.video) {
+      const host::FrameImages images = host::frame_images(f, display.profile, false);
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%06lld.png", lf.number);
+      try {
+        raster::write_png_rgb8((std::filesystem::path(args.video_dir) / name).string(),
+                               images.width, images.height, images.video);
+      } catch (const raster::ImageError& e) {
+        throw UsageError(std::string("--video-dir: ") + e.what());
+      }
+    }
+    if (log) log << frame_log_line(lf).dump() << "\n";
+    const long long done = lf.number + 1;
+    if (Clock::now() - last_progress >= 1s || done == frames) {
+      last_progress = Clock::now();
+      const double elapsed = seconds_since(start);
+      std::fprintf(stderr, "\rcaligo run: frame %lld/%lld, %.1f frames/s   ", done, frames,
+                   elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0);
+      std::fflush(stderr);
+    }
   };
-  auto args = std::make_shared<Args>();
+  host::LoopSummary summary;
+  try {
+    summary = host::run_frames(*host, setup.scene, *setup.threshold, setup.inputs, trajectory,
+                               timeline, links, options, stop, on_frame);
+  } catch (const std::domain_error& e) {
+    throw UsageError(std::string("--timeline: ") + e.what());
+  } catch (const host::LinkError& e) {
+    throw UsageError(std::string("--projector: ") + e.what());
+  }
+  std::fprintf(stderr, "\n");
+  for (const std::string& e : summary.link_errors) {
+    std::fprintf(stderr, "caligo run: %s\n", e.c_str());
+  }
+  Json projectors = Json::array();
+  for (std::size_t c = 0; c < links.size(); ++c) {
+    if (!links[c]) continue;
+    const host::LinkStats& s = summary.links[c];
+    Json p = {{"channel", c}, {"projector", args.projectors[c]}};
+    p.update(host::link_stats_result(s));
+    p["failure"] = links[c]->failure() ? Json(*links[c]->failure()) : Json();
+    host::add_device_counts(p, *links[c]);
+    projectors.push_back(std::move(p));
+  }
+  Json out;
+  const host::LinkStats& total = summary.total;
+  out["frames"] = summary.frames;
+  out["frames_asked"] = frames;
+  out["interrupted"] = summary.interrupted;
+  out["rate_hz"] = rate_hz;
+  out["channel_count"] = channels;
+  out.update(host::link_stats_result(total));
+  out["link_errors"] = summary.link_errors;
+  out["stage_s"] = {
+      {"schedule", summary.stage_s.schedule}, {"background", summary.stage_s.background},
+      {"field", summary.stage_s.field},       {"raster", summary.stage_s.raster},
+      {"send", summary.stage_s.send},         {"frame", summary.stage_s.frame}};
+  out["elapsed_s"] = summary.elapsed_s;
+  out["projectors"] = projectors;
+  if (!args.log.empty()) out["log"] = args.log;
+  out["conditions"] = conditions_json(setup);
+  print_result(out, args.json);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand(
       "run",
       "the frame loop: the eye on an approach (or a trajectory), the conditions of a timeline, "
@@ -79,163 +253,7 @@ void add_run_command(CLI::App& app) {
                   "write each frame's video (every channel side by side) as PNG here");
   cmd->add_option("--log", args->log, "one JSON object per frame (JSON Lines)");
   cmd->add_flag("--json", args->json, "print the summary as JSON");
-  cmd->callback([args] {
-    PipelineSetup setup = args->conditions.resolve();
-    const host::DisplaySetup display = display_setup_from_option(args->display);
-    const auto host =
-        host_of_display(setup, display.profile, display.projector, args->conditions.channels);
-    const std::size_t channels = setup.channels.size();
-    if (!args->projectors.empty() && !display.projector) {
-      throw UsageError("--projector: the display " + args->display +
-                       " has no [calligraphic] table to drive a projector with");
-    }
-    const double rate_hz = parse_option("--rate", args->rate, parse_frequency_hz);
-    if (rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
-
-    // The eye over time.
-    const bool fixed_eye = !args->conditions.eye.empty() || !args->conditions.eye_distance.empty();
-    if (!args->trajectory.empty() && (fixed_eye || !args->approach_from.empty())) {
-      throw UsageError(
-          "--trajectory: give it alone, without --eye, --eye-distance or "
-          "--approach-from");
-    }
-    if (fixed_eye && !args->approach_from.empty()) {
-      throw UsageError("--approach-from: give it or --eye/--eye-distance, not both");
-    }
-    host::Trajectory trajectory = host::Trajectory::fixed(setup.eye);
-    if (!args->trajectory.empty()) {
-      try {
-        trajectory = host::Trajectory::from_csv(args->trajectory);
-      } catch (const host::TimelineError& e) {
-        throw UsageError(std::string("--trajectory: ") + e.what());
-      }
-    } else if (!fixed_eye) {
-      if (setup.scene.runway_ends.empty()) {
-        throw UsageError("--approach-from: the scene has no runway; give --eye or --trajectory");
-      }
-      host::ApproachPath path;
-      path.from_m =
-          args->approach_from.empty()
-              ? 3000.0
-              : parse_option("--approach-from", args->approach_from, parse_length).value();
-      path.glide_slope_deg = parse_option("--glide-slope", args->glide_slope, parse_degrees);
-      path.speed_m_s = parse_option("--speed", args->speed, parse_speed_m_s);
-      try {
-        trajectory =
-            host::Trajectory::approach(setup.scene.runway_ends[setup.conditions.runway_end], path);
-      } catch (const std::invalid_argument& e) {
-        throw UsageError(std::string("--approach-from: ") + e.what());
-      }
-    }
-    host::ConditionTimeline timeline;
-    if (!args->timeline.empty()) {
-      try {
-        timeline = host::ConditionTimeline::load(args->timeline);
-      } catch (const host::TimelineError& e) {
-        throw UsageError(std::string("--timeline: ") + e.what());
-      }
-    }
-    // How long.
-    if (args->frames > 0 && !args->duration.empty()) {
-      throw UsageError("--frames: give --frames or --duration, not both");
-    }
-    long long frames = args->frames;
-    if (!args->duration.empty()) {
-      const double d = parse_option("--duration", args->duration, parse_duration_s);
-      frames = std::max(1LL, static_cast<long long>(std::ceil(d * rate_hz)));
-    } else if (frames == 0) {
-      const double d = timeline.duration_s ? *timeline.duration_s : trajectory.duration_s();
-      if (!(d > 0.0)) {
-        throw UsageError(
-            "--frames: the eye is fixed and no timeline gives a duration; give "
-            "--frames or --duration");
-      }
-      frames = static_cast<long long>(std::floor(d * rate_hz)) + 1;
-    }
-
-    // The projectors, one per channel in order.
-    std::vector<std::unique_ptr<host::FieldLink>> links =
-        open_projector_links(args->projectors, channels, display);
-    std::ofstream log = open_output("--log", args->log);
-    if (!args->video_dir.empty()) {
-      std::error_code ec;
-      std::filesystem::create_directories(args->video_dir, ec);
-      if (ec) throw UsageError("--video-dir: cannot create " + args->video_dir);
-    }
-    host::FrameLoopOptions options;
-    options.rate_hz = rate_hz;
-    options.frames = frames;
-    options.realtime = args->realtime;
-    options.video = !args->video_dir.empty();
-    const std::atomic<bool>& stop = stop_on_signals();
-    const auto start = Clock::now();
-    auto last_progress = start;
-    // What each frame leaves: its video, its log line, the progress.
-    const auto on_frame = [&](const host::LoopFrame& lf) {
-      const host::HostFrame& f = *lf.frame;
-      if (options.video) {
-        const host::FrameImages images = host::frame_images(f, display.profile, false);
-        char name[32];
-        std::snprintf(name, sizeof name, "frame_%06lld.png", lf.number);
-        try {
-          raster::write_png_rgb8((std::filesystem::path(args->video_dir) / name).string(),
-                                 images.width, images.height, images.video);
-        } catch (const raster::ImageError& e) {
-          throw UsageError(std::string("--video-dir: ") + e.what());
-        }
-      }
-      if (log) log << frame_log_line(lf).dump() << "\n";
-      const long long done = lf.number + 1;
-      if (Clock::now() - last_progress >= 1s || done == frames) {
-        last_progress = Clock::now();
-        const double elapsed = seconds_since(start);
-        std::fprintf(stderr, "\rcaligo run: frame %lld/%lld, %.1f frames/s   ", done, frames,
-                     elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0);
-        std::fflush(stderr);
-      }
-    };
-    host::LoopSummary summary;
-    try {
-      summary = host::run_frames(*host, setup.scene, *setup.threshold, setup.inputs, trajectory,
-                                 timeline, links, options, stop, on_frame);
-    } catch (const std::domain_error& e) {
-      throw UsageError(std::string("--timeline: ") + e.what());
-    } catch (const host::LinkError& e) {
-      throw UsageError(std::string("--projector: ") + e.what());
-    }
-    std::fprintf(stderr, "\n");
-    for (const std::string& e : summary.link_errors) {
-      std::fprintf(stderr, "caligo run: %s\n", e.c_str());
-    }
-    Json projectors = Json::array();
-    for (std::size_t c = 0; c < links.size(); ++c) {
-      if (!links[c]) continue;
-      const host::LinkStats& s = summary.links[c];
-      Json p = {{"channel", c}, {"projector", args->projectors[c]}};
-      p.update(host::link_stats_result(s));
-      p["failure"] = links[c]->failure() ? Json(*links[c]->failure()) : Json();
-      host::add_device_counts(p, *links[c]);
-      projectors.push_back(std::move(p));
-    }
-    Json out;
-    const host::LinkStats& total = summary.total;
-    out["frames"] = summary.frames;
-    out["frames_asked"] = frames;
-    out["interrupted"] = summary.interrupted;
-    out["rate_hz"] = rate_hz;
-    out["channel_count"] = channels;
-    out.update(host::link_stats_result(total));
-    out["link_errors"] = summary.link_errors;
-    out["stage_s"] = {
-        {"schedule", summary.stage_s.schedule}, {"background", summary.stage_s.background},
-        {"field", summary.stage_s.field},       {"raster", summary.stage_s.raster},
-        {"send", summary.stage_s.send},         {"frame", summary.stage_s.frame}};
-    out["elapsed_s"] = summary.elapsed_s;
-    out["projectors"] = projectors;
-    if (!args->log.empty()) out["log"] = args->log;
-    out["conditions"] = conditions_json(setup);
-    print_result(out, args->json);
-  });
+  cmd->callback([args] { run_command(*args); });
 }
 
 }  // namespace caligo::cli

@@ -76,6 +76,104 @@ Json pick_json(const viewer::Pick& p) {
 
 }  // namespace
 
+namespace {
+
+void view_command(const ViewArgs& args) {
+  viewer::ViewerSetup setup;
+  PipelineSetup pipeline = args.conditions.resolve();
+  std::optional<viewer::Script> script;
+  try {
+    if (!args.script.empty()) script = viewer::load_script(args.script);
+  } catch (const viewer::ScriptError& e) {
+    throw UsageError(std::string("--script: ") + e.what());
+  }
+  if (!args.timeline.empty()) {
+    try {
+      setup.timeline = host::ConditionTimeline::load(args.timeline);
+    } catch (const std::exception& e) {
+      throw UsageError(std::string("--timeline: ") + e.what());
+    }
+  }
+  try {
+    setup.mode = emulator::parse_draw_mode(args.mode);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--mode: ") + e.what());
+  }
+  if (args.fields < 1 || args.fields > 64) throw UsageError("--fields: must lie in 1..64");
+  viewer::WindowOptions window;
+  if (std::sscanf(args.window.c_str(), "%dx%d", &window.width_px, &window.height_px) != 2 ||
+      window.width_px < 16 || window.height_px < 16 || window.width_px > 16384 ||
+      window.height_px > 16384) {
+    throw UsageError("--window: must be WIDTHxHEIGHT, 16..16384 pixels a side, e.g. 1600x900");
+  }
+  window.visible = !args.offscreen;
+  // The scene as loaded and the overrides apart: the light tool edits them over the scene.
+  setup.scene = setup::load_scene_setting(args.conditions.scene, args.conditions.scene_within,
+                                          args.conditions.scene_of);
+  setup.scene_name = args.conditions.scene;
+  if (!args.conditions.light_overrides.empty()) {
+    try {
+      setup.overrides = load_light_overrides(args.conditions.light_overrides);
+    } catch (const LightOverridesError& e) {
+      throw UsageError(std::string("--light-overrides: ") + e.what());
+    }
+  }
+  setup.author = args.author;
+  if (setup.author.empty()) {
+    const char* user = std::getenv("USER");
+    setup.author = user != nullptr ? user : "caligo view";
+  }
+  const host::DisplaySetup display = display_setup_from_option(args.display);
+  setup.display = display.profile;
+  setup.projector = projector_of(display);
+  setup.threshold = pipeline.threshold.get();
+  setup.inputs = pipeline.inputs;
+  setup.eye = pipeline.eye;
+  setup.channels = args.conditions.channels;
+  setup.integration_fields = args.fields;
+  try {
+    viewer::Viewer v(std::move(setup), window);
+    std::fprintf(stderr, "caligo view: OpenGL %s on %s\n", v.window().version().c_str(),
+                 v.window().renderer().c_str());
+    v.run(
+        script,
+        [](const viewer::ViewerEvent& e) {
+          Json j;
+          j["t_s"] = e.t_s;
+          j["line"] = e.line;
+          j["action"] = std::string(viewer::to_string(e.kind));
+          if (e.pick) j["pick"] = pick_json(*e.pick);
+          if (!e.path.empty() && e.width_px > 0) {
+            j["screenshot"] = e.path;
+            j["width_px"] = e.width_px;
+            j["height_px"] = e.height_px;
+          }
+          if (!e.error.empty()) j["error"] = e.error;
+          if (!e.path.empty() && e.width_px == 0 && e.verification == nullptr) {
+            j["file"] = e.path;
+          }
+          if (e.verification != nullptr) {
+            Json modes;
+            modes[std::string(emulator::to_string(e.verification->mode))] =
+                emulator::measurements_result(*e.verification);
+            write_text(e.path, modes.dump(1) + "\n", "dump-lights");
+            j["lights"] = e.path;
+          }
+          j["overlay"] = overlay_json(e.overlay);
+          std::cout << j.dump() << "\n" << std::flush;
+        },
+        args.screenshot);
+  } catch (const viewer::ViewerError& e) {
+    throw UsageError(e.what());
+  } catch (const viewer::ScriptError& e) {
+    throw UsageError(std::string("--script: ") + e.what());
+  } catch (const raster::ImageError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+}  // namespace
+
 void add_view_command(CLI::App& app) {
   auto args = std::make_shared<ViewArgs>();
   CLI::App* cmd = app.add_subcommand(
@@ -106,99 +204,7 @@ void add_view_command(CLI::App& app) {
   cmd->add_option("--author", args->author,
                   "who refines: recorded in the [history] of the threshold and light files saved "
                   "(default: $USER)");
-  cmd->callback([args] {
-    viewer::ViewerSetup setup;
-    PipelineSetup pipeline = args->conditions.resolve();
-    std::optional<viewer::Script> script;
-    try {
-      if (!args->script.empty()) script = viewer::load_script(args->script);
-    } catch (const viewer::ScriptError& e) {
-      throw UsageError(std::string("--script: ") + e.what());
-    }
-    if (!args->timeline.empty()) {
-      try {
-        setup.timeline = host::ConditionTimeline::load(args->timeline);
-      } catch (const std::exception& e) {
-        throw UsageError(std::string("--timeline: ") + e.what());
-      }
-    }
-    try {
-      setup.mode = emulator::parse_draw_mode(args->mode);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--mode: ") + e.what());
-    }
-    if (args->fields < 1 || args->fields > 64) throw UsageError("--fields: must lie in 1..64");
-    viewer::WindowOptions window;
-    if (std::sscanf(args->window.c_str(), "%dx%d", &window.width_px, &window.height_px) != 2 ||
-        window.width_px < 16 || window.height_px < 16 || window.width_px > 16384 ||
-        window.height_px > 16384) {
-      throw UsageError("--window: must be WIDTHxHEIGHT, 16..16384 pixels a side, e.g. 1600x900");
-    }
-    window.visible = !args->offscreen;
-    // The scene as loaded and the overrides apart: the light tool edits them over the scene.
-    setup.scene = setup::load_scene_setting(args->conditions.scene, args->conditions.scene_within,
-                                            args->conditions.scene_of);
-    setup.scene_name = args->conditions.scene;
-    if (!args->conditions.light_overrides.empty()) {
-      try {
-        setup.overrides = load_light_overrides(args->conditions.light_overrides);
-      } catch (const LightOverridesError& e) {
-        throw UsageError(std::string("--light-overrides: ") + e.what());
-      }
-    }
-    setup.author = args->author;
-    if (setup.author.empty()) {
-      const char* user = std::getenv("USER");
-      setup.author = user != nullptr ? user : "caligo view";
-    }
-    const host::DisplaySetup display = display_setup_from_option(args->display);
-    setup.display = display.profile;
-    setup.projector = projector_of(display);
-    setup.threshold = pipeline.threshold.get();
-    setup.inputs = pipeline.inputs;
-    setup.eye = pipeline.eye;
-    setup.channels = args->conditions.channels;
-    setup.integration_fields = args->fields;
-    try {
-      viewer::Viewer v(std::move(setup), window);
-      std::fprintf(stderr, "caligo view: OpenGL %s on %s\n", v.window().version().c_str(),
-                   v.window().renderer().c_str());
-      v.run(
-          script,
-          [](const viewer::ViewerEvent& e) {
-            Json j;
-            j["t_s"] = e.t_s;
-            j["line"] = e.line;
-            j["action"] = std::string(viewer::to_string(e.kind));
-            if (e.pick) j["pick"] = pick_json(*e.pick);
-            if (!e.path.empty() && e.width_px > 0) {
-              j["screenshot"] = e.path;
-              j["width_px"] = e.width_px;
-              j["height_px"] = e.height_px;
-            }
-            if (!e.error.empty()) j["error"] = e.error;
-            if (!e.path.empty() && e.width_px == 0 && e.verification == nullptr) {
-              j["file"] = e.path;
-            }
-            if (e.verification != nullptr) {
-              Json modes;
-              modes[std::string(emulator::to_string(e.verification->mode))] =
-                  emulator::measurements_result(*e.verification);
-              write_text(e.path, modes.dump(1) + "\n", "dump-lights");
-              j["lights"] = e.path;
-            }
-            j["overlay"] = overlay_json(e.overlay);
-            std::cout << j.dump() << "\n" << std::flush;
-          },
-          args->screenshot);
-    } catch (const viewer::ViewerError& e) {
-      throw UsageError(e.what());
-    } catch (const viewer::ScriptError& e) {
-      throw UsageError(std::string("--script: ") + e.what());
-    } catch (const raster::ImageError& e) {
-      throw UsageError(e.what());
-    }
-  });
+  cmd->callback([args] { view_command(*args); });
 }
 
 }  // namespace caligo::cli
