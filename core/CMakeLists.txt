@@ -10,6 +10,7 @@ add_library(caligo_core
   src/illumination.cpp
   src/time.cpp
   src/instrument.cpp
+  src/instrument_results.cpp
   src/light_overrides.cpp
   src/lightpoint.cpp
   src/scene.cpp

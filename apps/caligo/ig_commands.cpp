@@ -143,30 +143,9 @@ void ig_command(const IgArgs& args) {
   }
   std::fprintf(stderr, "\n");
   for (const std::string& e : s.link_errors) std::fprintf(stderr, "caligo ig: %s\n", e.c_str());
-  Json out;
-  out["host_frames"] = s.host_frames;
-  out["ig_frames"] = s.ig_frames;
-  out["frames_skipped"] = s.frames_skipped;
-  out["sof_sent"] = s.sof_sent;
-  out["cigi_packets"] = s.cigi_packets;
-  out["cigi_bad"] = s.cigi_bad;
-  out["cigi_skipped"] = s.cigi_skipped;
-  out["cigi_ignored"] = s.cigi_ignored;
-  out["bad_reasons"] = s.bad_reasons;
-  out["ig_messages"] = s.messages;
-  out["sof_latency_p50_s"] = s.sof_latency_p50_s;
-  out["sof_latency_p99_s"] = s.sof_latency_p99_s;
-  out["sof_latency_max_s"] = s.sof_latency_max_s;
-  out.update(host::link_stats_result(s.total));
-  Json projectors = Json::array();
-  for (std::size_t c = 0; c < links.size(); ++c) {
-    if (!links[c]) continue;
-    Json p = {{"channel", first_channel + static_cast<int>(c) + 1},
-              {"projector", args.projectors[c]}};
-    p.update(host::link_stats_result(s.links[c]));
-    p["failure"] = links[c]->failure() ? Json(*links[c]->failure()) : Json();
-    projectors.push_back(p);
-  }
+  Json out = host::ig_result(s);
+  const Json projectors =
+      host::projector_results(links, s.links, args.projectors, first_channel + 1);
   out["projectors"] = projectors;
   out["link_errors"] = s.link_errors;
   out["interrupted"] = s.interrupted;
@@ -331,15 +310,7 @@ void cigi_host_command(const CigiHostArgs& args) {
     throw UsageError(std::string("--listen: ") + e.what());
   }
   std::fprintf(stderr, "\n");
-  Json out;
-  out["frames_sent"] = s.frames_sent;
-  out["sof_received"] = s.sof_received;
-  out["frames_acknowledged"] = s.frames_acknowledged;
-  out["bad_datagrams"] = s.bad_datagrams;
-  out["ig_messages"] = s.ig_messages;
-  out["interrupted"] = s.interrupted;
-  out["elapsed_s"] = s.elapsed_s;
-  print_result(out, args.json);
+  print_result(host::cigi_host_result(s), args.json);
 }
 
 }  // namespace

@@ -188,16 +188,7 @@ void run_command(const RunArgs& args) {
   for (const std::string& e : summary.link_errors) {
     std::fprintf(stderr, "caligo run: %s\n", e.c_str());
   }
-  Json projectors = Json::array();
-  for (std::size_t c = 0; c < links.size(); ++c) {
-    if (!links[c]) continue;
-    const host::LinkStats& s = summary.links[c];
-    Json p = {{"channel", c}, {"projector", args.projectors[c]}};
-    p.update(host::link_stats_result(s));
-    p["failure"] = links[c]->failure() ? Json(*links[c]->failure()) : Json();
-    host::add_device_counts(p, *links[c]);
-    projectors.push_back(std::move(p));
-  }
+  const Json projectors = host::projector_results(links, summary.links, args.projectors, 0);
   Json out;
   const host::LinkStats& total = summary.total;
   out["frames"] = summary.frames;

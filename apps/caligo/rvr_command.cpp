@@ -9,6 +9,7 @@
 #include "caligo/core/approach_categories.hpp"
 #include "caligo/core/atmosphere.hpp"
 #include "caligo/core/instrument.hpp"
+#include "caligo/core/instrument_results.hpp"
 #include "caligo/core/threshold.hpp"
 #include "cli_support.hpp"
 #include "instrument_args.hpp"
@@ -88,21 +89,6 @@ void add_threshold(CLI::App& rvr) {
   });
 }
 
-Json reported_json(Metres rvr, ReportingRules rules, const std::string& runway) {
-  const ReportedRvr rep = report_rvr(rvr, rules);
-  Json r;
-  r["rules"] = std::string(to_string(rules));
-  r["text"] = rep.text;
-  r["value"] = rep.value;
-  r["unit"] = rep.in_feet ? "ft" : "m";
-  r["value_m"] = rep.value_m.value();
-  r["bound"] = rep.bound == ReportedRvr::Bound::below_minimum   ? "below_minimum"
-               : rep.bound == ReportedRvr::Bound::above_maximum ? "above_maximum"
-                                                                : "none";
-  if (!runway.empty()) r["metar"] = metar_rvr_group(runway, rep);
-  return r;
-}
-
 // --- rvr forward --------------------------------------------------------------------------------
 
 void add_forward(CLI::App& rvr) {
@@ -145,19 +131,12 @@ void add_forward(CLI::App& rvr) {
     const auto model = args->threshold.build();
     const Candela light = args->light.intensity();
     const RvrReading r = instrument_rvr(sigma, b, light, *model, args->instrument.options());
-    Json out;
-    out["sigma_per_m"] = r.sigma.value();
-    out["mor_m"] = r.mor.value();
-    out["koschmieder_m"] = r.koschmieder.value();
-    out["allard_m"] = r.allard.value();
-    out["rvr_m"] = r.rvr.value();
-    out["rvr_ft"] = to_feet(r.rvr);
-    out["governing"] = std::string(to_string(r.governing));
+    Json out = rvr_reading_result(r);
     out["threshold_model"] = std::string(model->name());
     out["threshold_lx"] = r.threshold.value();
     out["background_cd_m2"] = b.value();
     out["light_cd"] = light.value();
-    out["reported"] = reported_json(r.rvr, parse_reporting_rules(args->rules), args->runway);
+    out["reported"] = reported_rvr_result(r.rvr, parse_reporting_rules(args->rules), args->runway);
     if (!sky.empty()) out["sky"] = sky["sky"];
     print_result(out, args->json);
   });
@@ -195,12 +174,7 @@ void add_inverse(CLI::App& rvr) {
     } catch (const std::domain_error& e) {
       throw UsageError(std::string("--rvr: ") + e.what());
     }
-    Json out;
-    out["sigma_per_m"] = s.sigma.value();
-    out["mor_m"] = s.mor.value();
-    out["governing"] = std::string(to_string(s.governing));
-    out["sigma_koschmieder_per_m"] = s.sigma_koschmieder.value();
-    out["sigma_allard_per_m"] = s.sigma_allard.value();
+    Json out = extinction_setting_result(s);
     out["threshold_model"] = std::string(model->name());
     out["threshold_lx"] = s.threshold.value();
     out["rvr_m"] = rvr_m.value();
@@ -241,33 +215,7 @@ void add_table(CLI::App& rvr) {
       const CandelaPerM2 b = args->background.resolve(sky);
       lightings = {StandardLighting{sky.empty() ? "given" : "sky", b}};
     }
-    Json rows = Json::array();
-    for (const ApproachCategory& c : kApproachCategories) {
-      for (const StandardLighting& l : lightings) {
-        const Metres rvr_m = feet(c.minimum_rvr_ft);
-        const CandelaPerM2 b = l.background;
-        Json row;
-        row["category"] = c.name;
-        row["rvr_ft"] = c.minimum_rvr_ft;
-        row["rvr_m"] = rvr_m.value();
-        row["lighting"] = l.name;
-        row["background_cd_m2"] = b.value();
-        try {
-          const ExtinctionSetting s =
-              extinction_for_rvr(rvr_m, b, light, *model, args->instrument.options());
-          row["sigma_per_m"] = s.sigma.value();
-          row["mor_m"] = s.mor.value();
-          row["governing"] = std::string(to_string(s.governing));
-          row["threshold_lx"] = s.threshold.value();
-        } catch (const std::domain_error&) {
-          row["sigma_per_m"] = nullptr;
-          row["mor_m"] = nullptr;
-          row["governing"] = "unreachable";
-          row["threshold_lx"] = model->threshold(b).value();
-        }
-        rows.push_back(row);
-      }
-    }
+    const Json rows = rvr_table_rows(lightings, light, *model, args->instrument.options());
     if (args->json) {
       Json out;
       out["threshold_model"] = std::string(model->name());

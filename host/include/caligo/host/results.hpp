@@ -1,8 +1,14 @@
 // The host's results in the one vocabulary every command prints them in (core/result.hpp).
 #pragma once
 
+#include <memory>
+#include <string>
+#include <vector>
 #include "caligo/core/result.hpp"
+
+#include "caligo/host/cigi_host.hpp"
 #include "caligo/host/field_link.hpp"
+#include "caligo/host/image_generator.hpp"
 #include "caligo/protocol/messages.hpp"
 
 namespace caligo::host {
@@ -14,6 +20,20 @@ Result link_stats_result(const LinkStats& stats);
 
 // The link's device counts (FieldLink::device_counts), by their own names, into `out`.
 void add_device_counts(Result& out, const FieldLink& link);
+
+// Each channel's projector link as `run` and `ig` print it in `projectors[]`: `channel` (the
+// slot's index plus `first_channel`), `projector` (its URL), the ledger's keys, `failure` (the
+// link's error or null) and the device's own counts. Slots without a link are left out.
+Result projector_results(const std::vector<std::unique_ptr<FieldLink>>& links,
+                         const std::vector<LinkStats>& stats, const std::vector<std::string>& urls,
+                         int first_channel);
+
+// `caligo ig`'s summary: host and IG frames, CIGI counts and bad reasons, Start of Frame
+// latencies, the links' total ledger (without projectors[] and what the command adds).
+Result ig_result(const IgSummary& s);
+
+// `caligo cigi-host`'s summary.
+Result cigi_host_result(const CigiHostSummary& s);
 
 // A projector's own counts (its STATUS): fields, fields_drawn, current_list, frames_rejected,
 // lists_lost, watchdog_blanks — what `projectord` prints at exit.
