@@ -129,151 +129,137 @@ void IgSession::apply(const cigi::DecodedMessage& message, double now_s) {
   update_visibility();
 }
 
+// Each packet the session reads changes its state and is counted applied, or is counted ignored
+// (with a message where the host sent something wrong); Component Control counts itself.
 void IgSession::apply(const cigi::Packet& packet) {
-  if (const auto* c = std::get_if<cigi::IgControl>(&packet)) {
-    const bool was_running = mode_ != cigi::IgMode::reset_standby;
-    mode_ = c->ig_mode;
-    if (mode_ == cigi::IgMode::reset_standby && was_running) reset();
-    host_frame_ = c->host_frame;
-    if (mode_ != cigi::IgMode::reset_standby) read_timestamp(*c);
-    if (c->database_number > 0) database_ = c->database_number;  // the scene is always loaded
-    ++applied_;
-    return;
+  const Taken t = std::visit([this](const auto& p) { return take(p); }, packet);
+  if (t == Taken::applied) ++applied_;
+  if (t == Taken::ignored) ++ignored_;
+}
+
+IgSession::Taken IgSession::take(const cigi::IgControl& c) {
+  const bool was_running = mode_ != cigi::IgMode::reset_standby;
+  mode_ = c.ig_mode;
+  if (mode_ == cigi::IgMode::reset_standby && was_running) reset();
+  host_frame_ = c.host_frame;
+  if (mode_ != cigi::IgMode::reset_standby) read_timestamp(c);
+  if (c.database_number > 0) database_ = c.database_number;  // the scene is always loaded
+  return Taken::applied;
+}
+
+IgSession::Taken IgSession::take(const cigi::EntityControl& e) {
+  if (e.entity_id != 0) return Taken::ignored;  // caligo draws no other entities
+  if (e.attach_state) {
+    say("caligo: the ownship (entity 0) cannot be attached to another entity; ignored");
+    return Taken::ignored;
   }
-  if (const auto* e = std::get_if<cigi::EntityControl>(&packet)) {
-    if (e->entity_id != 0) {
-      ++ignored_;  // caligo draws no other entities
-      return;
-    }
-    if (e->attach_state) {
-      say("caligo: the ownship (entity 0) cannot be attached to another entity; ignored");
-      ++ignored_;
-      return;
-    }
-    if (!(std::fabs(e->lat_deg) <= 90.0) || !(std::fabs(e->lon_deg) <= 180.0) ||
-        !(std::fabs(e->alt_m) <= 1e6) || !std::isfinite(e->yaw_deg) ||
-        !std::isfinite(e->pitch_deg) || !std::isfinite(e->roll_deg)) {
-      say("caligo: the ownship's position or attitude is off the Earth or not a number; "
+  if (!(std::fabs(e.lat_deg) <= 90.0) || !(std::fabs(e.lon_deg) <= 180.0) ||
+      !(std::fabs(e.alt_m) <= 1e6) || !std::isfinite(e.yaw_deg) || !std::isfinite(e.pitch_deg) ||
+      !std::isfinite(e.roll_deg)) {
+    say("caligo: the ownship's position or attitude is off the Earth or not a number; "
+        "ignored");
+    return Taken::ignored;
+  }
+  if (e.entity_state == 2) {
+    ownship_.reset();
+    ownship_rates_.reset();
+  } else {
+    ownship_ =
+        Ownship{{e.lat_deg, e.lon_deg, e.alt_m}, {e.yaw_deg, e.pitch_deg, e.roll_deg}, message_s_};
+  }
+  return Taken::applied;
+}
+
+IgSession::Taken IgSession::take(const cigi::ViewControl& v) {
+  if (v.entity_id != 0) return Taken::ignored;
+  for (const float x : {v.x_m, v.y_m, v.z_m, v.roll_deg, v.pitch_deg, v.yaw_deg}) {
+    if (!std::isfinite(x) || std::fabs(x) > 1e4f) {
+      say("caligo: a View Control offset is not a finite number of metres or degrees; "
           "ignored");
-      ++ignored_;
-      return;
+      return Taken::ignored;
     }
-    if (e->entity_state == 2) {
-      ownship_.reset();
-      ownship_rates_.reset();
-    } else {
-      ownship_ = Ownship{
-          {e->lat_deg, e->lon_deg, e->alt_m}, {e->yaw_deg, e->pitch_deg, e->roll_deg}, message_s_};
-    }
-    ++applied_;
-    return;
   }
-  if (const auto* v = std::get_if<cigi::ViewControl>(&packet)) {
-    if (v->entity_id != 0) {
-      ++ignored_;
-      return;
+  // Only the fields the host enables change (ICD: each enable flag).
+  if (v.x_enable) view_.x_m = v.x_m;
+  if (v.y_enable) view_.y_m = v.y_m;
+  if (v.z_enable) view_.z_m = v.z_m;
+  if (v.roll_enable) view_.rotation.roll_deg = v.roll_deg;
+  if (v.pitch_enable) view_.rotation.pitch_deg = v.pitch_deg;
+  if (v.yaw_enable) view_.rotation.yaw_deg = v.yaw_deg;
+  return Taken::applied;
+}
+
+IgSession::Taken IgSession::take(const cigi::CelestialSphereControl& s) {
+  if (!s.ephemeris_enable) {
+    inputs_.time = base_.time;  // no ephemeris: the background stays as set
+  } else if (s.date_time_valid) {
+    const unsigned month = s.date_mmddyyyy / 1000000U;
+    const unsigned day = s.date_mmddyyyy / 10000U % 100U;
+    const unsigned year = s.date_mmddyyyy % 10000U;
+    char iso[40];
+    std::snprintf(iso, sizeof iso, "%04u-%02u-%02uT%02u:%02u:00Z", year, month, day,
+                  static_cast<unsigned>(s.hour), static_cast<unsigned>(s.minute));
+    try {
+      inputs_.time = parse_iso8601(iso);
+    } catch (const std::exception&) {
+      say("caligo: Celestial Sphere Control date " + std::to_string(s.date_mmddyyyy) +
+          " is not a date MMDDYYYY; ignored");
+      return Taken::ignored;
     }
-    for (const float x : {v->x_m, v->y_m, v->z_m, v->roll_deg, v->pitch_deg, v->yaw_deg}) {
-      if (!std::isfinite(x) || std::fabs(x) > 1e4f) {
-        say("caligo: a View Control offset is not a finite number of metres or degrees; "
-            "ignored");
-        ++ignored_;
-        return;
-      }
-    }
-    // Only the fields the host enables change (ICD: each enable flag).
-    if (v->x_enable) view_.x_m = v->x_m;
-    if (v->y_enable) view_.y_m = v->y_m;
-    if (v->z_enable) view_.z_m = v->z_m;
-    if (v->roll_enable) view_.rotation.roll_deg = v->roll_deg;
-    if (v->pitch_enable) view_.rotation.pitch_deg = v->pitch_deg;
-    if (v->yaw_enable) view_.rotation.yaw_deg = v->yaw_deg;
-    ++applied_;
-    return;
   }
-  if (const auto* s = std::get_if<cigi::CelestialSphereControl>(&packet)) {
-    if (!s->ephemeris_enable) {
-      inputs_.time = base_.time;  // no ephemeris: the background stays as set
-    } else if (s->date_time_valid) {
-      const unsigned month = s->date_mmddyyyy / 1000000U;
-      const unsigned day = s->date_mmddyyyy / 10000U % 100U;
-      const unsigned year = s->date_mmddyyyy % 10000U;
-      char iso[40];
-      std::snprintf(iso, sizeof iso, "%04u-%02u-%02uT%02u:%02u:00Z", year, month, day,
-                    static_cast<unsigned>(s->hour), static_cast<unsigned>(s->minute));
-      try {
-        inputs_.time = parse_iso8601(iso);
-      } catch (const std::exception&) {
-        say("caligo: Celestial Sphere Control date " + std::to_string(s->date_mmddyyyy) +
-            " is not a date MMDDYYYY; ignored");
-        ++ignored_;
-        return;
-      }
-    }
-    ++applied_;
-    return;
+  return Taken::applied;
+}
+
+IgSession::Taken IgSession::take(const cigi::AtmosphereControl& a) {
+  if (!std::isfinite(a.visibility_m) || !(a.visibility_m > 0.0f)) {
+    say("caligo: Atmosphere Control visibility " + metres(a.visibility_m) +
+        " is not a positive range; ignored");
+    return Taken::ignored;
   }
-  if (const auto* a = std::get_if<cigi::AtmosphereControl>(&packet)) {
-    if (std::isfinite(a->visibility_m) && a->visibility_m > 0.0f) {
-      global_visibility_m_ = a->visibility_m;
-    } else {
-      say("caligo: Atmosphere Control visibility " + metres(a->visibility_m) +
-          " is not a positive range; ignored");
-      ++ignored_;
-      return;
-    }
-    ++applied_;
-    return;
+  global_visibility_m_ = a.visibility_m;
+  return Taken::applied;
+}
+
+IgSession::Taken IgSession::take(const cigi::WeatherControl& w) {
+  if (w.layer_id != 0 || w.scope != 0) {
+    return Taken::ignored;  // clouds, precipitation and regional weather: not modelled
   }
-  if (const auto* w = std::get_if<cigi::WeatherControl>(&packet)) {
-    if (w->layer_id != 0 || w->scope != 0) {
-      ++ignored_;  // clouds, precipitation and regional weather: not modelled
-      return;
-    }
-    if (!w->weather_enable) {
-      ground_fog_.reset();
-    } else if (std::isfinite(w->visibility_m) && w->visibility_m > 0.0f &&
-               std::isfinite(w->base_elevation_m) && std::isfinite(w->thickness_m) &&
-               w->thickness_m >= 0.0f) {
-      ground_fog_ = *w;
-    } else {
-      say("caligo: Weather Control ground fog needs a positive visibility and thickness; ignored");
-      ++ignored_;
-      return;
-    }
-    ++applied_;
-    return;
+  if (!w.weather_enable) {
+    ground_fog_.reset();
+  } else if (std::isfinite(w.visibility_m) && w.visibility_m > 0.0f &&
+             std::isfinite(w.base_elevation_m) && std::isfinite(w.thickness_m) &&
+             w.thickness_m >= 0.0f) {
+    ground_fog_ = w;
+  } else {
+    say("caligo: Weather Control ground fog needs a positive visibility and thickness; ignored");
+    return Taken::ignored;
   }
-  if (const auto* c = std::get_if<cigi::ComponentControl>(&packet)) {
-    component(c->component_class, c->component_id, c->instance_id, c->component_state);
-    return;
-  }
-  if (const auto* c = std::get_if<cigi::ShortComponentControl>(&packet)) {
-    component(c->component_class, c->component_id, c->instance_id, c->component_state);
-    return;
-  }
-  if (const auto* r = std::get_if<cigi::RateControl>(&packet)) {
-    if (r->entity_id != 0 || r->apply_to_articulated_part) {
-      ++ignored_;
-      return;
+  return Taken::applied;
+}
+
+IgSession::Taken IgSession::take(const cigi::ComponentControl& c) {
+  component(c.component_class, c.component_id, c.instance_id, c.component_state);
+  return Taken::counted;
+}
+
+IgSession::Taken IgSession::take(const cigi::ShortComponentControl& c) {
+  component(c.component_class, c.component_id, c.instance_id, c.component_state);
+  return Taken::counted;
+}
+
+IgSession::Taken IgSession::take(const cigi::RateControl& r) {
+  if (r.entity_id != 0 || r.apply_to_articulated_part) return Taken::ignored;
+  for (const float x : {r.x_m_s, r.y_m_s, r.z_m_s, r.roll_deg_s, r.pitch_deg_s, r.yaw_deg_s}) {
+    if (!std::isfinite(x) || std::fabs(x) > 1e4f) {
+      say("caligo: a Rate Control rate is not a finite number; ignored");
+      return Taken::ignored;
     }
-    for (const float x :
-         {r->x_m_s, r->y_m_s, r->z_m_s, r->roll_deg_s, r->pitch_deg_s, r->yaw_deg_s}) {
-      if (!std::isfinite(x) || std::fabs(x) > 1e4f) {
-        say("caligo: a Rate Control rate is not a finite number; ignored");
-        ++ignored_;
-        return;
-      }
-    }
-    // The new rates run from where the old ones have taken the ownship by now (ICD: rates hold
-    // until new rates are sent).
-    if (ownship_) ownship_ = moved(*ownship_, message_s_);
-    ownship_rates_ = *r;
-    ++applied_;
-    return;
   }
-  // Environmental Region Control, View Definition: read, not used (docs/cigi.md).
-  ++ignored_;
+  // The new rates run from where the old ones have taken the ownship by now (ICD: rates hold
+  // until new rates are sent).
+  if (ownship_) ownship_ = moved(*ownship_, message_s_);
+  ownship_rates_ = r;
+  return Taken::applied;
 }
 
 void IgSession::component(std::uint8_t cls, std::uint16_t id, std::uint16_t instance,

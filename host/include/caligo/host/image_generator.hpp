@@ -85,6 +85,22 @@ class IgSession {
 
  private:
   void apply(const protocol::cigi::Packet& p);
+  // One packet kind each (image_generator.cpp); a packet the session does not use (Environmental
+  // Region Control, View Definition, what only an IG sends: docs/cigi.md) is ignored.
+  enum class Taken { applied, ignored, counted };
+  Taken take(const protocol::cigi::IgControl& c);
+  Taken take(const protocol::cigi::EntityControl& e);
+  Taken take(const protocol::cigi::ViewControl& v);
+  Taken take(const protocol::cigi::CelestialSphereControl& s);
+  Taken take(const protocol::cigi::AtmosphereControl& a);
+  Taken take(const protocol::cigi::WeatherControl& w);
+  Taken take(const protocol::cigi::ComponentControl& c);
+  Taken take(const protocol::cigi::ShortComponentControl& c);
+  Taken take(const protocol::cigi::RateControl& r);
+  template <class Unused>
+  Taken take(const Unused&) {
+    return Taken::ignored;
+  }
   void reset();
   void component(std::uint8_t cls, std::uint16_t id, std::uint16_t instance, std::uint8_t state);
   void say(std::string text);
