@@ -14,6 +14,7 @@
 
 #include "caligo/core/result.hpp"
 #include "caligo/core/units.hpp"
+#include "caligo/setup/settings.hpp"
 
 namespace caligo::cli {
 
@@ -36,15 +37,11 @@ class CheckFailed : public std::exception {
 
 using Json = Result;  // core/result.hpp: the one vocabulary of results
 
-// Parse `text`, given for `option`, with one of the core unit parsers; a failure becomes a
-// UsageError naming the option.
+// Parse `text`, given for `option`, with one of the core unit parsers: setup::read_setting, whose
+// SettingError names the option (exit 2, as every bad input).
 template <class Parser>
 auto parse_option(std::string_view option, const std::string& text, Parser parser) {
-  try {
-    return parser(text);
-  } catch (const std::exception& e) {
-    throw UsageError(std::string(option) + ": " + e.what());
-  }
+  return setup::read_setting(option, text, parser);
 }
 
 // A plain number for an option whose unit is in its name (e.g. --size-arcmin): finite, > 0.
