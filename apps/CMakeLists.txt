@@ -1,13 +1,10 @@
 add_executable(caligo
   caligo/main.cpp
+  caligo/options.cpp
   caligo/ig_commands.cpp
   caligo/calligraphic_command.cpp
-  caligo/cli_support.cpp
-  caligo/condition_args.cpp
   caligo/display_command.cpp
   caligo/emulate_commands.cpp
-  caligo/frame_log.cpp
-  caligo/instrument_args.cpp
   caligo/projector_commands.cpp
   caligo/qtg_command.cpp
   caligo/render_command.cpp
@@ -15,7 +12,6 @@ add_executable(caligo
   caligo/rvr_command.cpp
   caligo/scene_command.cpp
   caligo/schedule_command.cpp
-  caligo/sky_args.cpp
   caligo/sky_command.cpp
   caligo/view_command.cpp
 )

@@ -5,6 +5,7 @@ add_library(caligo_calligraphic
   src/ordering.cpp
   src/ordering_kernels.cpp
   src/projector.cpp
+  src/results.cpp
 )
 add_library(caligo::calligraphic ALIAS caligo_calligraphic)
 target_include_directories(caligo_calligraphic PUBLIC

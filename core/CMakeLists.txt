@@ -13,7 +13,9 @@ add_library(caligo_core
   src/instrument_results.cpp
   src/light_overrides.cpp
   src/lightpoint.cpp
+  src/result.cpp
   src/scene.cpp
+  src/schedule_results.cpp
   src/scheduler.cpp
   src/threshold.cpp
   src/units.cpp

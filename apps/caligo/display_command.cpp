@@ -1,45 +1,13 @@
 // `caligo display-threshold`: the paper's 12.54 / 8.47 cd/m² check, on any display profile.
-#include "display_command.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <memory>
 
 #include "caligo/raster/display.hpp"
-#include "cli_support.hpp"
-#include "instrument_args.hpp"
 
 namespace caligo::cli {
-
-host::DisplaySetup display_setup_from_option(const std::string& value) {
-  try {
-    return host::load_display_setup(value);
-  } catch (const host::DisplaySetupError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-}
-
-const calligraphic::CalligraphicProjector& projector_of(const host::DisplaySetup& display) {
-  try {
-    return display.require_projector();
-  } catch (const host::DisplaySetupError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-}
-
-std::unique_ptr<host::HybridHost> host_of_display(
-    PipelineSetup& setup, const raster::DisplayProfile& display,
-    std::optional<calligraphic::CalligraphicProjector> projector, int channel_count,
-    host::HostOptions options, int only_channel) {
-  setup.channels = raster::display_channels(display, channel_count);
-  if (only_channel >= 0) {
-    setup.channels = {setup.channels.at(static_cast<std::size_t>(only_channel))};
-  }
-  try {
-    return std::make_unique<host::HybridHost>(setup.scene, setup.channels, display,
-                                              std::move(projector), *setup.threshold, options);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-}
 
 void add_display_command(CLI::App& app) {
   struct Args {

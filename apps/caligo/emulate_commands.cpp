@@ -1,5 +1,7 @@
 // `caligo emulate`, `caligo check` and `caligo demo`: the emulated hybrid display and its verifier.
-#include "emulate_commands.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -19,9 +21,6 @@
 #include "caligo/emulator/verifier.hpp"
 #include "caligo/raster/dither.hpp"
 #include "caligo/raster/image_io.hpp"
-#include "condition_args.hpp"
-#include "display_command.hpp"
-#include "render_command.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -50,13 +49,6 @@ void write_emulation(const emulator::EmulatedFrame& f, const PipelineSetup& setu
 }
 
 }  // namespace
-
-void write_text(const std::string& path, const std::string& text, const std::string& what) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw UsageError(what + ": cannot write " + path);
-}
 
 void add_emulate_command(CLI::App& app) {
   struct Args {

@@ -1,6 +1,8 @@
 // `caligo ig` (caligo as a CIGI 3.3 image generator, host/image_generator.hpp) and
 // `caligo cigi-host` (a small CIGI host, host/cigi_host.hpp): options, progress, logs, summaries.
-#include "ig_commands.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -13,10 +15,6 @@
 #include "caligo/host/cigi_host.hpp"
 #include "caligo/host/image_generator.hpp"
 #include "caligo/host/results.hpp"
-#include "condition_args.hpp"
-#include "display_command.hpp"
-#include "frame_log.hpp"
-#include "projector_commands.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -108,7 +106,7 @@ void ig_command(const IgArgs& args) {
   const int first_channel = args.channel > 0 ? args.channel - 1 : 0;
   const auto on_frame = [&](const host::IgFrame& f) {
     if (log) {
-      Json line = frame_log_line(f.loop);
+      Json line = host::loop_frame_result(f.loop);
       line["host_frame"] = f.host_frame;
       line["ig_frame"] = f.ig_frame;
       line["cigi_packets"] = f.cigi_packets;

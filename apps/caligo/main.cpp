@@ -1,5 +1,8 @@
 // caligo: one executable, one subcommand per job. Exit codes: 0 success, 1 a check failed,
 // 2 bad usage or bad input (the message names the option or file at fault).
+#include "commands.hpp"
+#include "options.hpp"
+
 #include <malloc.h>
 
 #include <cstdio>
@@ -7,21 +10,6 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
-
-#include "calligraphic_command.hpp"
-#include "cli_support.hpp"
-#include "display_command.hpp"
-#include "emulate_commands.hpp"
-#include "ig_commands.hpp"
-#include "projector_commands.hpp"
-#include "qtg_command.hpp"
-#include "render_command.hpp"
-#include "run_command.hpp"
-#include "rvr_command.hpp"
-#include "scene_command.hpp"
-#include "schedule_command.hpp"
-#include "sky_command.hpp"
-#include "view_command.hpp"
 
 int main(int argc, char** argv) {
   using namespace caligo::cli;

@@ -1,6 +1,8 @@
 // `caligo projectord`: the emulated projector (firmware stub) behind a TCP listener.
 // `caligo send`: drives a projector with the calligraphic fields of the scheduler.
-#include "projector_commands.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <algorithm>
 #include <array>
@@ -25,8 +27,6 @@
 #include "caligo/protocol/transport.hpp"
 #include "caligo/protocol/usb_transport.hpp"
 #include "caligo/raster/image_io.hpp"
-#include "condition_args.hpp"
-#include "display_command.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -510,17 +510,6 @@ void add_send_command(CLI::App& app) {
       std::fprintf(stderr, "caligo send: %s\n", e.c_str());
     if (failure) throw CheckFailed();
   });
-}
-
-std::vector<std::unique_ptr<host::FieldLink>> open_projector_links(
-    const std::vector<std::string>& urls, std::size_t channels, const host::DisplaySetup& display) {
-  try {
-    return host::open_field_links(urls, channels, display);
-  } catch (const host::LinkError& e) {
-    throw UsageError(std::string("--projector: ") + e.what());
-  } catch (const host::DisplaySetupError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
 }
 
 }  // namespace caligo::cli

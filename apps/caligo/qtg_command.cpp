@@ -1,6 +1,8 @@
 // `caligo qtg vgs` and `caligo qtg features`: the FAA Part 60 visual tests on the emulated
 // display (emulator/qtg.hpp, docs/qtg.md).
-#include "qtg_command.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <algorithm>
 #include <array>
@@ -17,9 +19,6 @@
 #include "caligo/emulator/report.hpp"
 #include "caligo/emulator/results.hpp"
 #include "caligo/raster/display.hpp"
-#include "condition_args.hpp"
-#include "display_command.hpp"
-#include "emulate_commands.hpp"
 
 namespace caligo::cli {
 namespace {

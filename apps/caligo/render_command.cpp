@@ -1,5 +1,7 @@
 // `caligo render`: one frame of the raster HDR path, every channel side by side.
-#include "render_command.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <algorithm>
 #include <array>
@@ -13,8 +15,6 @@
 #include "caligo/host/hybrid_host.hpp"
 #include "caligo/raster/dither.hpp"
 #include "caligo/raster/image_io.hpp"
-#include "condition_args.hpp"
-#include "display_command.hpp"
 
 namespace caligo::cli {
 namespace {

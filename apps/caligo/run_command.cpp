@@ -1,6 +1,8 @@
 // `caligo run`: the frame loop (host/frame_loop.hpp) from the command line: its eye, timeline and
 // projectors from the options; each frame's video, log line and progress; the summary.
-#include "run_command.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -15,11 +17,6 @@
 #include "caligo/host/frame_loop.hpp"
 #include "caligo/host/results.hpp"
 #include "caligo/raster/image_io.hpp"
-#include "condition_args.hpp"
-#include "display_command.hpp"
-#include "frame_log.hpp"
-#include "projector_commands.hpp"
-#include "render_command.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -165,7 +162,7 @@ void run_command(const RunArgs& args) {
         throw UsageError(std::string("--video-dir: ") + e.what());
       }
     }
-    if (log) log << frame_log_line(lf).dump() << "\n";
+    if (log) log << host::loop_frame_result(lf).dump() << "\n";
     const long long done = lf.number + 1;
     if (Clock::now() - last_progress >= 1s || done == frames) {
       last_progress = Clock::now();

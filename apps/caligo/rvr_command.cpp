@@ -1,5 +1,7 @@
 // `caligo rvr ...`: the RVR instrument model at the command line.
-#include "rvr_command.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <array>
 #include <memory>
@@ -11,9 +13,6 @@
 #include "caligo/core/instrument.hpp"
 #include "caligo/core/instrument_results.hpp"
 #include "caligo/core/threshold.hpp"
-#include "cli_support.hpp"
-#include "instrument_args.hpp"
-#include "sky_args.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -67,24 +66,11 @@ void add_threshold(CLI::App& rvr) {
   cmd->callback([args] {
     const auto model = args->threshold.build();
     const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
-    std::optional<Radians> size;
-    double size_arcmin = 0.0;
+    std::optional<double> size_arcmin;
     if (!args->size_arcmin.empty()) {
       size_arcmin = parse_positive_number("--size-arcmin", args->size_arcmin);
-      size = arc_minutes(size_arcmin);
     }
-    const Lux et = model->threshold(b, size);
-    Json out;
-    out["model"] = std::string(model->name());
-    out["background_cd_m2"] = b.value();
-    out["threshold_lx"] = et.value();
-    if (size) {
-      const Steradians omega = disc_solid_angle(*size);
-      out["size_arcmin"] = size_arcmin;
-      out["solid_angle_sr"] = omega.value();
-      // The luminance a disc of that size must have to be just visible: E_t / Ω above B.
-      out["threshold_luminance_cd_m2"] = threshold_luminance(*model, b, *size).value();
-    }
+    const Json out = threshold_result(*model, b, size_arcmin);
     print_result(out, args->json);
   });
 }
@@ -225,28 +211,10 @@ void add_table(CLI::App& rvr) {
       print_result(out, true);
       return;
     }
-    if (!sky.empty()) {
-      std::printf("sky at %s: sun elevation %.2f deg, ambient %s lx, background %s cd/m2\n",
-                  sky["sky"]["time"].get<std::string>().c_str(),
-                  sky["sky"]["sun"]["elevation_deg"].get<double>(),
-                  format_number(sky["sky"]["ambient_illuminance_lx"].get<double>(), 4).c_str(),
-                  format_number(sky["sky"]["background_luminance_cd_m2"].get<double>(), 4).c_str());
-    }
-    std::printf("RVR inverse: threshold %s, lights %s cd (step %d)\n",
-                std::string(model->name()).c_str(), format_number(light.value(), 6).c_str(),
-                args->light.step);
-    std::printf("%-13s %8s %8s  %-9s %12s %13s %10s  %-11s\n", "category", "RVR ft", "RVR m",
-                "lighting", "B cd/m2", "sigma /m", "MOR m", "governing");
-    for (const Json& r : rows) {
-      const bool ok = !r["sigma_per_m"].is_null();
-      std::printf("%-13s %8.0f %8.1f  %-9s %12.4g %13s %10s  %-11s\n",
-                  r["category"].get<std::string>().c_str(), r["rvr_ft"].get<double>(),
-                  r["rvr_m"].get<double>(), r["lighting"].get<std::string>().c_str(),
-                  r["background_cd_m2"].get<double>(),
-                  ok ? format_number(r["sigma_per_m"].get<double>(), 6).c_str() : "-",
-                  ok ? format_number(r["mor_m"].get<double>(), 6).c_str() : "-",
-                  r["governing"].get<std::string>().c_str());
-    }
+    std::fputs(rvr_table_text(rows, model->name(), light, args->light.step,
+                              sky.empty() ? Json() : sky["sky"])
+                   .c_str(),
+               stdout);
   });
 }
 

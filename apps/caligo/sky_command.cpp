@@ -1,11 +1,11 @@
 // `caligo sky`: the real sky at a place and time, or a series through an interval.
-#include "sky_command.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <memory>
-
-#include "sky_args.hpp"
 
 namespace caligo::cli {
 namespace {

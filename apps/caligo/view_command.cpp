@@ -1,7 +1,9 @@
 // `caligo view`: the window onto the emulated hybrid display, with the GPU raster path, driven by
 // hand or by a script (docs/viewer.md). Each script action's result is printed as one JSON line
 // on stdout (picks, screenshots, the overlay after it).
-#include "view_command.hpp"
+
+#include "commands.hpp"
+#include "options.hpp"
 
 #include <cstdio>
 #include <cstdlib>
@@ -13,10 +15,6 @@
 #include "caligo/host/timeline.hpp"
 #include "caligo/raster/image_io.hpp"
 #include "caligo/viewer/viewer.hpp"
-#include "cli_support.hpp"
-#include "condition_args.hpp"
-#include "display_command.hpp"
-#include "emulate_commands.hpp"
 
 namespace caligo::cli {
 namespace {

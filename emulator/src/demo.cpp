@@ -21,13 +21,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void write_text(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw setup::setting_error("--out", "cannot write " + path);
-}
-
 // A quantity as a setting's text with its unit, read back to the same double ("%.17g").
 std::string with_unit(double value, const char* unit) {
   char text[48];
@@ -144,14 +137,14 @@ DemoRun run_demo(const DemoOptions& o, const std::function<void(const DemoProgre
                     slug + "-split.png",  slug + "-mixed.exr",        slug + "-mixed.ild"};
     rows.push_back(row);
   }
-  write_text(o.out + "/report.html", html_report(report));
+  setup::write_setting_file("--out", o.out + "/report.html", html_report(report));
   Result summary;
   summary["cases"] = rows;
   summary["pass"] = all_pass;
   summary["out"] = o.out;
   summary["report"] = o.out + "/report.html";
   summary["seconds"] = seconds_since(start);
-  write_text(o.out + "/summary.json", summary.dump(2) + "\n");
+  setup::write_setting_file("--out", o.out + "/summary.json", summary.dump(2) + "\n");
   return {summary, report.scene, report.display};
 }
 

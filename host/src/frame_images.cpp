@@ -1,5 +1,7 @@
 #include "caligo/host/frame_images.hpp"
 
+#include "caligo/calligraphic/results.hpp"
+
 #include <algorithm>
 
 #include "caligo/raster/dither.hpp"
@@ -84,6 +86,50 @@ FrameSummary frame_summary(const HostFrame& frame, const raster::DisplayProfile&
   out["shed_to_raster"] = frame.shed();
   out["video_out_of_range_values"] = out_of_range;
   return s;
+}
+
+Result frame_fields_result(const HostFrame& frame, const std::vector<Channel>& channels,
+                           const calligraphic::CalligraphicProjector& projector) {
+  Result per_channel = Result::array();
+  std::size_t points = 0, shed = 0;
+  int clipped = 0;
+  std::uint16_t min_code = 0xffff, max_code = 0;
+  const calligraphic::Field* busiest = nullptr;
+  for (std::size_t k = 0; k < frame.channels.size() && k < channels.size(); ++k) {
+    const calligraphic::Field& f = frame.channels[k].field;
+    points += f.points.size(), shed += f.shed_to_raster.size(), clipped += f.clipped;
+    if (busiest == nullptr || f.used_s > busiest->used_s) busiest = &f;
+    if (!f.points.empty()) {
+      min_code = std::min(min_code, f.min_code), max_code = std::max(max_code, f.max_code);
+    }
+    per_channel.push_back(calligraphic::field_result(channels[k].name, f, projector));
+  }
+  if (points == 0) min_code = 0;
+  Result out;
+  out["display"] = projector.name;
+  out["points"] = points;
+  out["shed_to_raster"] = shed;
+  out["clipped"] = clipped;
+  out["budget_s"] = projector.field_budget_s;
+  out["used_s"] = busiest ? busiest->used_s : 0.0;
+  out["slew_s"] = busiest ? busiest->slew_s : 0.0;
+  out["dwell_s"] = busiest ? busiest->dwell_s : 0.0;
+  out["settle_s"] = busiest ? busiest->settle_s : 0.0;
+  out["max_code"] = max_code;
+  out["min_code"] = min_code;
+  out["scheduled_calligraphic"] = frame.schedule.counts.calligraphic;
+  out["channels"] = per_channel;
+  return out;
+}
+
+std::vector<calligraphic::IldaFrame> frame_ilda(const HostFrame& frame) {
+  std::vector<calligraphic::IldaFrame> frames;
+  const auto n = static_cast<std::uint16_t>(frame.channels.size());
+  for (std::uint16_t k = 0; k < n; ++k) {
+    frames.push_back(calligraphic::field_to_ilda(frame.channels[k].field,
+                                                 "ch " + std::to_string(k + 1), k, n));
+  }
+  return frames;
 }
 
 }  // namespace caligo::host

@@ -1,10 +1,20 @@
 #include "caligo/setup/settings.hpp"
 
+#include <fstream>
+
 #include <cmath>
 
 #include "caligo/core/time.hpp"
 
 namespace caligo::setup {
+
+void write_setting_file(const std::string& option, const std::string& path,
+                        const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) throw setting_error(option, "cannot write " + path);
+}
 
 std::unique_ptr<ThresholdModel> ThresholdSettings::build() const {
   ThresholdOptions o;

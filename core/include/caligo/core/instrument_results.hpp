@@ -2,6 +2,7 @@
 // `caligo rvr forward`, `inverse` and `table` (docs/command-line.md lists the keys).
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string>
 
@@ -28,5 +29,15 @@ Result extinction_setting_result(const ExtinctionSetting& s);
 // extinction, MOR and governing law ("unreachable", nulls, where no atmosphere gives it).
 Result rvr_table_rows(std::span<const StandardLighting> lightings, Candela light,
                       const ThresholdModel& threshold, const InstrumentOptions& options);
+
+// `rvr threshold`: the model, B and E_t; with a light's angular diameter also its solid angle and
+// the luminance a disc of that size must have to be just visible (E_t / Ω above B).
+Result threshold_result(const ThresholdModel& model, CandelaPerM2 background,
+                        std::optional<double> size_arcmin = std::nullopt);
+
+// `rvr table`'s rows as the text table a reader scans: a heading with the model and the light,
+// one line a row ('-' where unreachable); `sky` (a sky_result, or null) heads it when given.
+std::string rvr_table_text(const Result& rows, std::string_view model, Candela light, int step,
+                           const Result& sky);
 
 }  // namespace caligo

@@ -5,10 +5,16 @@
 // docs/command-line.md lists them (docs/changelog.md the ones renamed).
 #pragma once
 
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 namespace caligo {
 
 using Result = nlohmann::ordered_json;
+
+// The text form: one aligned "key  value" line a value, nested objects flattened with dots
+// ("a.b"), numbers to 7 significant digits, arrays as JSON.
+std::string result_text(const Result& r);
 
 }  // namespace caligo

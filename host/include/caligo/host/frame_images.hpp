@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "caligo/calligraphic/ilda.hpp"
+#include "caligo/calligraphic/projector.hpp"
 #include "caligo/core/result.hpp"
 #include "caligo/host/hybrid_host.hpp"
 #include "caligo/raster/display.hpp"
@@ -41,5 +43,15 @@ struct FrameSummary {
 };
 FrameSummary frame_summary(const HostFrame& frame, const raster::DisplayProfile& display,
                            const std::vector<Channel>& channels);
+
+// What `calligraphic --json` says of a frame's fields: the projector's name, the points, shed and
+// clipped lights of every channel, the busiest field's time (used, slew, dwell, settle) against
+// the budget, the code range, the scheduler's calligraphic count, and each channel's field
+// (calligraphic::field_result) in `channels`.
+Result frame_fields_result(const HostFrame& frame, const std::vector<Channel>& channels,
+                           const calligraphic::CalligraphicProjector& projector);
+
+// The frame's fields as ILDA format-5 frames, one a channel ("ch 1", "ch 2", ...).
+std::vector<calligraphic::IldaFrame> frame_ilda(const HostFrame& frame);
 
 }  // namespace caligo::host

@@ -8,6 +8,7 @@
 
 #include "caligo/host/cigi_host.hpp"
 #include "caligo/host/field_link.hpp"
+#include "caligo/host/frame_loop.hpp"
 #include "caligo/host/image_generator.hpp"
 #include "caligo/protocol/messages.hpp"
 
@@ -38,5 +39,10 @@ Result cigi_host_result(const CigiHostSummary& s);
 // A projector's own counts (its STATUS): fields, fields_drawn, current_list, frames_rejected,
 // lists_lost, watchdog_blanks — what `projectord` prints at exit.
 Result projector_status_result(const protocol::Status& status);
+
+// One frame of a --log file (JSON Lines; docs/command-line.md, `caligo run`, `caligo ig`): the
+// frame, its time, the eye, the conditions, the lights drawn by path, the farthest visible light
+// of each kind, the field's beam time and the stage times.
+Result loop_frame_result(const LoopFrame& frame);
 
 }  // namespace caligo::host

@@ -48,6 +48,11 @@ auto read_setting(std::string_view option, const std::string& text, Parser parse
   }
 }
 
+// Writes `text` (bytes as they are) to the file `path` an option names; SettingError "OPTION:
+// cannot write PATH" when it cannot be written whole.
+void write_setting_file(const std::string& option, const std::string& path,
+                        const std::string& text);
+
 // --threshold (or --model), --calibration, --field-factor, --night-switch.
 struct ThresholdSettings {
   std::string model = "icao";  // faa, icao, custom, blackwell
