@@ -19,6 +19,7 @@ add_executable(caligo_core_tests
   core/threshold_test.cpp
   core/time_test.cpp
   core/units_test.cpp
+  core/results_test.cpp
 )
 target_link_libraries(caligo_core_tests PRIVATE caligo::core GTest::gtest_main caligo::warnings)
 target_compile_definitions(caligo_core_tests PRIVATE

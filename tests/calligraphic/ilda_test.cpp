@@ -1,5 +1,7 @@
 #include "caligo/calligraphic/ilda.hpp"
 
+#include "caligo/calligraphic/results.hpp"
+
 #include <unistd.h>
 
 #include <filesystem>
@@ -123,6 +125,26 @@ TEST(Ilda, HostileFilesAreNamedErrors) {
   // A file without the end header still reads.
   const std::vector<std::uint8_t> open_end(bytes.begin(), bytes.end() - 32);
   EXPECT_EQ(decode_ilda(open_end, "open").frames.size(), 1u);
+}
+
+// `ilda info`: points and blanked points counted over the frames, one format or the list met.
+TEST(IldaFileResult, CountsEveryFramesPointsAndListsTheFormatsMet) {
+  IldaFile file;
+  IldaFrame a, b;
+  a.format = 5;
+  a.points = {IldaPoint{.blanked = true}, IldaPoint{}, IldaPoint{}};
+  b.format = 1;
+  b.points = {IldaPoint{.blanked = true}};
+  file.frames = {a, b, a};
+  file.palette = {{1, 2, 3}, {4, 5, 6}};
+  const Result r = ilda_file_result("x.ild", file);
+  EXPECT_EQ(r["frames"], 3);
+  EXPECT_EQ(r["points"], 7);
+  EXPECT_EQ(r["blanked"], 3);
+  EXPECT_EQ(r["format"], Result({5, 1}));
+  EXPECT_EQ(r["palette_colours"], 2);
+  file.frames = {a};
+  EXPECT_EQ(ilda_file_result("x.ild", file)["format"], 5);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // offsets, the Earth's curvature drop, meridian convergence, and the eye's axes against
 // core/view.hpp's own basis.
 #include "caligo/geodesy/geodesy.hpp"
+#include "caligo/geodesy/scene_info.hpp"
 
 #include <gtest/gtest.h>
 
@@ -127,6 +128,30 @@ TEST(SceneFrame, TheDefaultSceneHasAnOrigin) {
   EXPECT_DOUBLE_EQ(s.origin.latitude_deg, 47.45);
   EXPECT_DOUBLE_EQ(s.origin.longitude_deg, 8.56);
   EXPECT_DOUBLE_EQ(s.origin.elevation.value(), 430.0);
+}
+
+// `scene info`: each runway from physical end to physical end on the ellipsoid — for the default
+// scene's runway (no displaced threshold) its length and the reciprocal ends' headings.
+TEST(SceneInfo, ARunwaysGeodesicLengthAndHeadingAreItsEnds) {
+  const Scene scene = default_scene();
+  const Result r = scene_info_result(scene);
+  ASSERT_EQ(r["runways"].size(), scene.runway_ends.size() / 2);
+  const RunwayEnd& e = scene.runway_ends[0];
+  const Result& runway = r["runways"][0];
+  EXPECT_EQ(runway["designators"][0], e.designator);
+  // The ends lie at the field's elevation h, the geodesic on the ellipsoid: shorter by R/(R+h)
+  // (R the earth's mean radius). The scene frame's north is the origin's meridian, so the true
+  // heading at an end is the grid heading plus the meridians' convergence (λ − λ0)·sin φ.
+  const double h = r["runways"][0]["ends"][0]["elevation_m"].get<double>();
+  EXPECT_NEAR(runway["length_m"].get<double>(), e.length.value() * 6371000.0 / (6371000.0 + h),
+              0.01);
+  const double lat = runway["ends"][0]["lat"].get<double>(), lon = runway["ends"][0]["lon"];
+  const double convergence = (lon - scene.origin.longitude_deg) * std::sin(lat * kDeg);
+  EXPECT_NEAR(runway["true_heading_deg"].get<double>(), e.heading_deg + convergence, 1e-4);
+  EXPECT_EQ(r["lights"], scene.lights.size());
+  std::size_t per_kind = 0;
+  for (const auto& [kind, n] : r["lights_per_kind"].items()) per_kind += n.get<std::size_t>();
+  EXPECT_EQ(per_kind, scene.lights.size());
 }
 
 }  // namespace

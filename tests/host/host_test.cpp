@@ -15,6 +15,7 @@
 #include "caligo/calligraphic/ilda.hpp"
 #include "caligo/core/conditions.hpp"
 #include "caligo/emulator/emulator.hpp"
+#include "caligo/host/frame_images.hpp"
 #include "caligo/raster/image_io.hpp"
 
 namespace caligo::host {
@@ -64,6 +65,43 @@ TEST(HybridHost, BackgroundsWithoutVideoAreTheFramesBits) {
     lights += static_cast<int>(a.calligraphic_lights.size());
   }
   EXPECT_GT(lights, 20);
+}
+
+// calligraphic's result and its ILDA file are the frame's fields: the totals the channels' sums,
+// the busiest field's time, each point's code and its energy under the projector's encoding.
+TEST(FrameFieldsResult, TotalsAndPointsAreTheFieldsOwn) {
+  const Airport s(1200.0, 500.0);
+  const raster::DisplayProfile display = raster::default_display();
+  const std::vector<Channel> channels = raster::display_channels(display, 3);
+  const calligraphic::CalligraphicProjector projector = calligraphic::default_projector();
+  const HybridHost host(s.scene, channels, display, projector, s.threshold);
+  const HostFrame f = host.frame(s.conditions, s.eye, 0, nullptr, false);
+  const Result r = frame_fields_result(f, channels, projector);
+  std::size_t points = 0;
+  double busiest = 0.0;
+  for (const HostChannel& c : f.channels) {
+    points += c.field.points.size();
+    busiest = std::max(busiest, c.field.used_s);
+  }
+  ASSERT_GT(points, 20u);
+  EXPECT_EQ(r["points"], points);
+  EXPECT_DOUBLE_EQ(r["used_s"].get<double>(), busiest);
+  EXPECT_EQ(r["scheduled_calligraphic"], f.schedule.counts.calligraphic);
+  ASSERT_EQ(r["channels"].size(), 3u);
+  const calligraphic::Field& middle = f.channels[1].field;
+  const Result& field = r["channels"][1]["field"];
+  ASSERT_EQ(field.size(), middle.points.size());
+  for (std::size_t i = 0; i < middle.points.size(); ++i) {
+    EXPECT_EQ(field[i]["light_id"], middle.points[i].light_id);
+    EXPECT_EQ(field[i]["code"], middle.points[i].code);
+    EXPECT_DOUBLE_EQ(field[i]["code_energy_lx"].get<double>(),
+                     projector.encoding().energy(middle.points[i].code));
+  }
+  const std::vector<calligraphic::IldaFrame> ilda = frame_ilda(f);
+  ASSERT_EQ(ilda.size(), 3u);
+  EXPECT_EQ(ilda[2].name, "ch 3");
+  EXPECT_EQ(ilda[2].total, 3);
+  EXPECT_EQ(ilda[1], calligraphic::field_to_ilda(middle, "ch 2", 1, 3));
 }
 
 // render's video and calligraphic's fields are the host frame's, byte for byte and point for
