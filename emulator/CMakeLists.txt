@@ -1,4 +1,5 @@
 add_library(caligo_emulator
+  src/dac_emulation.cpp
   src/demo.cpp
   src/display_emulation.cpp
   src/emulator.cpp

@@ -119,6 +119,7 @@ add_executable(caligo_emulator_tests
   emulator/verifier_test.cpp
   emulator/colour_verification_test.cpp
   emulator/qtg_run_test.cpp
+  emulator/dac_emulation_test.cpp
 )
 target_link_libraries(caligo_emulator_tests PRIVATE caligo::emulator GTest::gtest_main caligo::warnings)
 target_compile_definitions(caligo_emulator_tests PRIVATE

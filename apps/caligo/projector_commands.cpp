@@ -12,7 +12,7 @@
 #include <memory>
 #include <thread>
 
-#include "caligo/emulator/display_emulation.hpp"
+#include "caligo/emulator/dac_emulation.hpp"
 #include "caligo/emulator/results.hpp"
 #include "caligo/firmware/ether_dream_dac.hpp"
 #include "caligo/firmware/field_clock.hpp"
@@ -59,33 +59,18 @@ firmware::ProjectorServeEvents log_events(std::ofstream& log) {
 void serve_usb(const std::string& vid, const std::string& pid, const std::string& device_file,
                const std::string& log_path, bool once, bool json) {
   if (vid.empty() || pid.empty()) throw UsageError("--usb-vid and --usb-pid go together");
-  protocol::UsbDeviceId id;
-  try {
-    id = protocol::parse_usb_id(vid + ":" + pid);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--usb-vid/--usb-pid: ") + e.what());
-  }
+  const protocol::UsbDeviceId id =
+      parse_option("--usb-vid/--usb-pid", vid + ":" + pid, protocol::parse_usb_id);
   if (!firmware::EmulatedUsbProjector::available()) {
     throw UsageError(
         "--usb-vid: the emulated USB device needs umockdev: run 'umockdev-wrapper caligo "
         "projectord ...'");
   }
-  std::unique_ptr<firmware::EmulatedUsbProjector> device;
-  try {
-    device = std::make_unique<firmware::EmulatedUsbProjector>(id.vendor, id.product);
-  } catch (const std::exception& e) {
-    throw UsageError(std::string("--usb-vid: ") + e.what());
-  }
-  if (!device_file.empty()) {
-    std::ofstream f(device_file);
-    f << device->root_dir() << "\n";
-    if (!f) throw UsageError("--device-file: cannot write " + device_file);
-  }
-  std::ofstream log;
-  if (!log_path.empty()) {
-    log.open(log_path);
-    if (!log) throw UsageError("--log: cannot write " + log_path);
-  }
+  const auto device = parse_option("--usb-vid", vid, [&](const std::string&) {
+    return std::make_unique<firmware::EmulatedUsbProjector>(id.vendor, id.product);
+  });
+  if (!device_file.empty()) write_text(device_file, device->root_dir() + "\n", "--device-file");
+  std::ofstream log = open_output("--log", log_path);
   firmware::serve_usb_projector(*device, stop_on_signals(), once, log_events(log));
   protocol::Status s;
   device->with_firmware([&](firmware::ProjectorFirmware& fw) { s = fw.status(); });
@@ -98,166 +83,109 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
   print_result(out, json);
 }
 
-// A point the emulated Ether Dream played, into the composite's recorder (its context).
-void played_into_recorder(void* recorder, const protocol::ether_dream::Point& p) {
-  static_cast<emulator::DacFieldRecorder*>(recorder)->played({p.x, p.y, p.r, p.g, p.b, p.i});
+// "host NAME connected" and "host gone[: WHY]" lines of --log (context: the log).
+firmware::HostEvents log_hosts(std::ofstream& log) {
+  firmware::HostEvents e;
+  if (!log) return e;
+  e.context = &log;
+  e.connected = [](void* c, const std::string& host) {
+    *static_cast<std::ofstream*>(c) << "host " << host << " connected\n";
+  };
+  e.gone = [](void* c, const std::string& why) {
+    *static_cast<std::ofstream*>(c) << "host gone" << (why.empty() ? "" : ": " + why) << "\n";
+  };
+  return e;
 }
 
-// A point the emulated Helios played, into the composite's recorder (its context).
-void helios_into_recorder(void* recorder, const protocol::helios::Point& p) {
-  static_cast<emulator::DacFieldRecorder*>(recorder)->played(host::from_helios(p));
+// A DAC's points as received, "x y r g b i" a line in its own units (--points-out).
+template <class Point>
+void write_point(void* file, const Point& p) {
+  *static_cast<std::ofstream*>(file)
+      << p.x << ' ' << p.y << ' ' << +p.r << ' ' << +p.g << ' ' << +p.b << ' ' << +p.i << '\n';
 }
 
-// What a laser DAC emulation drew (--composite-out): its last whole field through the beam
-// emulator, the beam alone in cd/m² at the eye ("beam.X/Y/Z" layers), and the summary's keys.
-struct DacComposite {
-  std::unique_ptr<emulator::DacFieldRecorder> recorder;
-  std::string path;
-};
-
-DacComposite dac_composite(const std::string& path, const std::string& display_option) {
-  DacComposite c;
-  if (path.empty()) return c;
+// --composite-out: the DAC emulated on the display's [dac], projector and first channel.
+std::unique_ptr<emulator::DacComposite> dac_composite(const std::string& path,
+                                                      const std::string& display_option) {
+  if (path.empty()) return nullptr;
   const host::DisplaySetup display = display_setup_from_option(display_option);
   const std::vector<Channel> channels = raster::display_channels(display.profile, 1);
-  try {
-    c.recorder = std::make_unique<emulator::DacFieldRecorder>(
-        display.dac_or_default(), projector_of(display), channels.front());
-  } catch (const calligraphic::ProjectorError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-  c.path = path;
-  return c;
+  const calligraphic::CalligraphicProjector& projector = projector_of(display);
+  return parse_option("--display", display_option, [&](const std::string&) {
+    return std::make_unique<emulator::DacComposite>(display.dac_or_default(), projector,
+                                                    channels.front());
+  });
 }
 
-void finish_dac_composite(const DacComposite& c, Json& out) {
-  if (!c.recorder) return;
-  emulator::BeamFieldReport r;
-  const raster::HdrFrame frame = c.recorder->composite(&r);
-  std::vector<float> x(frame.luminance().size()), z(frame.luminance().size());
-  frame.tristimulus_xz(x, z);
-  const raster::ExrLayer layers[] = {{"beam.X", x}, {"beam.Y", frame.luminance()}, {"beam.Z", z}};
-  const std::vector<raster::ExrNamedAttribute> attrs = {
-      {"caligo.units", std::string("cd/m2 at the eye")},
-      {"caligo.source", std::string("the laser DAC's last whole field played")}};
-  try {
-    raster::write_exr(c.path, frame.width(), frame.height(), layers, attrs);
-  } catch (const raster::ImageError& e) {
-    throw UsageError(std::string("--composite-out: ") + e.what());
-  }
-  out["composite_field"] = c.recorder->has_field();
-  out["composite_spots"] = r.points;
-  out["composite_energy_lx"] = r.energy_lx;
-  out["composite_landed_lx"] = frame.excess_illuminance(CandelaPerM2(0.0)).value();
+void finish_dac_composite(const emulator::DacComposite* c, const std::string& path, Json& out) {
+  if (c != nullptr)
+    out.update(
+        parse_option("--composite-out", path, [&](const std::string& p) { return c->write(p); }));
 }
 
 // `projectord --helios`: a Helios laser DAC behind a USB device emulated with umockdev, its frames
 // played on the wall clock, until SIGINT/SIGTERM (or, with --once, until the host lets it go).
 void serve_helios(const std::string& name, const std::string& device_file,
                   const std::string& points_out, std::uint64_t unplug_after,
-                  const DacComposite& composite, bool once, bool json) {
+                  emulator::DacComposite* composite, const std::string& composite_out, bool once,
+                  bool json) {
   if (!firmware::EmulatedHeliosDac::available()) {
     throw UsageError(
         "--helios: the emulated USB device needs umockdev: run 'umockdev-wrapper caligo "
         "projectord ...'");
   }
-  std::unique_ptr<firmware::EmulatedHeliosDac> device;
-  try {
-    device = std::make_unique<firmware::EmulatedHeliosDac>(name);
-  } catch (const std::exception& e) {
-    throw UsageError(std::string("--helios: ") + e.what());
-  }
-  if (!device_file.empty()) {
-    std::ofstream f(device_file);
-    f << device->device().root_dir() << "\n";
-    if (!f) throw UsageError("--device-file: cannot write " + device_file);
-  }
+  const auto device = parse_option("--helios", name, [](const std::string& n) {
+    return std::make_unique<firmware::EmulatedHeliosDac>(n);
+  });
+  if (!device_file.empty())
+    write_text(device_file, device->device().root_dir() + "\n", "--device-file");
   std::ofstream points = open_output("--points-out", points_out);
   if (points) {
     device->with_dac([&](firmware::HeliosDac& dac) {
-      dac.observe_received(
-          [](void* context, const protocol::helios::Point& p) {
-            *static_cast<std::ofstream*>(context) << p.x << ' ' << p.y << ' ' << +p.r << ' ' << +p.g
-                                                  << ' ' << +p.b << ' ' << +p.i << '\n';
-          },
-          &points);
+      dac.observe_received(write_point<protocol::helios::Point>, &points);
     });
   }
   if (unplug_after > 0) device->device().unplug_after(unplug_after);
   firmware::serve_helios(*device, stop_on_signals(), once,
-                         composite.recorder ? helios_into_recorder : nullptr,
-                         composite.recorder.get());
+                         composite ? emulator::DacComposite::played_helios : nullptr, composite);
   Json out;
-  device->with_dac([&](firmware::HeliosDac& dac) {
-    const firmware::HeliosDacCounters& c = dac.counters();
-    out["devnode"] = device->device().devnode();
-    out["name"] = dac.name();
-    out["frames_received"] = c.frames_received;
-    out["points_received"] = c.points_received;
-    out["points_played"] = c.points_played;
-    out["point_rate_pps"] = dac.point_rate();
-    out["underruns"] = 0;  // a Helios plays its frame again while no other has come
-    out["overflows"] = c.frames_refused;
-    out["bad_frames"] = c.bad_frames;
-    out["naks"] = 0;
-    out["emergency_stops"] = 0;
-    out["status_polls"] = c.status_polls;
-    out["stops"] = c.stops;
-  });
+  out["devnode"] = device->device().devnode();
+  device->with_dac([&](firmware::HeliosDac& dac) { out.update(emulator::helios_dac_result(dac)); });
   out["out_bytes"] = device->device().out_bytes();
-  finish_dac_composite(composite, out);
+  finish_dac_composite(composite, composite_out, out);
   print_result(out, json);
 }
 
 // `projectord --etherdream`: an Ether Dream DAC behind the TCP listener (docs/ether-dream.md).
 // Each host gets the DAC's greeting, then its commands are answered as they come while the DAC's
 // clock plays the buffer at the point rate on the wall clock. A host that goes (or is closed)
-// stops the DAC, as the real one does. Every point received is written to `points_out` (x y r g
-// b i a line) when given.
-void serve_ether_dream(protocol::StreamListener& listener, bool once, const std::string& log_path,
-                       const std::string& points_out, const firmware::EtherDreamFaults& faults,
-                       const DacComposite& composite, bool json) {
-  std::ofstream log = open_output("--log", log_path);
-  std::ofstream points = open_output("--points-out", points_out);
-  const std::atomic<bool>& stop = stop_on_signals();
+// stops the DAC, as the real one does.
+struct EtherDreamServer {
   firmware::EtherDreamDac dac;
-  if (points) {
-    dac.observe_received(
-        [](void* context, const protocol::ether_dream::Point& p) {
-          *static_cast<std::ofstream*>(context)
-              << p.x << ' ' << p.y << ' ' << p.r << ' ' << p.g << ' ' << p.b << ' ' << p.i << '\n';
-        },
-        &points);
+  firmware::EtherDreamFaults faults;
+  emulator::DacComposite* composite = nullptr;
+  const std::atomic<bool>* stop = nullptr;
+  static std::string serve(void* self, protocol::StreamTransport& link) {
+    auto& s = *static_cast<EtherDreamServer*>(self);
+    if (s.composite != nullptr) s.composite->restart();  // each host's stream counts from its start
+    return firmware::serve_ether_dream(
+        link, s.dac, *s.stop, s.faults,
+        s.composite ? emulator::DacComposite::played_ether_dream : nullptr, s.composite);
   }
-  int hosts = 0;
-  while (!stop) {
-    std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
-    if (!link) continue;
-    ++hosts;
-    if (log) log << "host " << link->name() << " connected\n";
-    // Each host's stream counts its fields from its start.
-    if (composite.recorder) composite.recorder->restart();
-    const std::string gone = firmware::serve_ether_dream(
-        *link, dac, stop, faults, composite.recorder ? played_into_recorder : nullptr,
-        composite.recorder.get());
-    if (log) log << "host gone" << (gone.empty() ? "" : ": " + gone) << "\n";
-    if (once) break;
+};
+
+// `projectord` over TCP: the firmware, its state kept across hosts.
+struct ProjectorServer {
+  firmware::ProjectorFirmware fw;
+  firmware::ProjectorServeFaults faults;
+  firmware::ProjectorServeCounts counts;
+  firmware::ProjectorServeEvents events;
+  const std::atomic<bool>* stop = nullptr;
+  static std::string serve(void* self, protocol::StreamTransport& link) {
+    auto& s = *static_cast<ProjectorServer*>(self);
+    return firmware::serve_projector(link, s.fw, *s.stop, s.faults, s.counts, s.events);
   }
-  const firmware::EtherDreamDacCounters& c = dac.counters();
-  Json out;
-  out["port"] = listener.port();
-  out["hosts"] = hosts;
-  out["points_received"] = c.points_received;
-  out["points_played"] = c.points_played;
-  out["point_rate_pps"] = dac.last_point_rate();
-  out["underruns"] = c.underruns;
-  out["overflows"] = c.overflows;
-  out["naks"] = c.naks;
-  out["emergency_stops"] = c.emergency_stops;
-  out["invalid_bytes"] = c.invalid_bytes;
-  finish_dac_composite(composite, out);
-  print_result(out, json);
-}
+};
 
 }  // namespace
 
@@ -298,8 +226,9 @@ void projectord_command(const ProjectordArgs& args) {
       throw UsageError(
           "--helios takes none of --etherdream, --usb-vid, --drop-every, --max-version");
     }
+    const auto composite = dac_composite(args.composite_out, args.display);
     serve_helios(args.helios_name, args.device_file, args.points_out, args.unplug_after_bytes,
-                 dac_composite(args.composite_out, args.display), args.once, args.json);
+                 composite.get(), args.composite_out, args.once, args.json);
     return;
   }
   if (!args.ether_dream &&
@@ -318,61 +247,44 @@ void projectord_command(const ProjectordArgs& args) {
     return;
   }
   // (Plain variables, not a structured binding: clang 14 cannot capture those in a lambda.)
-  host::HostPort where;
-  try {
-    where = host::parse_host_port(args.listen);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--listen: ") + e.what());
-  }
+  const host::HostPort where = parse_option("--listen", args.listen, host::parse_host_port);
   const std::string host = where.host;
   const int port = where.port;
   if (host != "127.0.0.1" && !args.allow_remote) {
     throw UsageError("--listen: " + host + " is not loopback; add --allow-remote to serve it");
   }
-  protocol::StreamListener listener = [&] {
-    try {
-      return protocol::StreamListener::tcp(host, port);
-    } catch (const protocol::TransportError& e) {
-      throw UsageError(std::string("--listen: ") + e.what());
-    }
-  }();
+  protocol::StreamListener listener =
+      parse_option("--listen", args.listen,
+                   [&](const std::string&) { return protocol::StreamListener::tcp(host, port); });
   if (!args.port_file.empty()) {
-    std::ofstream f(args.port_file);
-    f << listener.port() << "\n";
-    if (!f) throw UsageError("--port-file: cannot write " + args.port_file);
-  }
-  if (args.ether_dream) {
-    serve_ether_dream(listener, args.once, args.log, args.points_out, args.faults,
-                      dac_composite(args.composite_out, args.display), args.json);
-    return;
+    write_text(args.port_file, std::to_string(listener.port()) + "\n", "--port-file");
   }
   std::ofstream log = open_output("--log", args.log);
   const std::atomic<bool>& stop = stop_on_signals();
-  firmware::FirmwareConfig config;
-  config.max_version = static_cast<std::uint8_t>(args.max_version);
-  firmware::ProjectorFirmware fw(config);
-  firmware::ProjectorServeFaults faults;
-  faults.drop_every = static_cast<std::uint32_t>(args.drop_every);
-  firmware::ProjectorServeCounts counts;
-  int hosts = 0;
-  while (!stop) {
-    std::unique_ptr<protocol::StreamTransport> link = listener.accept(200ms);
-    if (!link) continue;
-    ++hosts;
-    if (log) log << "host " << link->name() << " connected\n";
-    const std::string gone =
-        firmware::serve_projector(*link, fw, stop, faults, counts, log_events(log));
-    if (log && !gone.empty()) log << "host gone: " << gone << "\n";
-    if (args.once) break;
-  }
-  const protocol::Status s = fw.status();
   Json out;
   out["port"] = listener.port();
-  out["hosts"] = hosts;
-  out["frames_dropped"] = counts.frames_dropped;
+  if (args.ether_dream) {
+    std::ofstream points = open_output("--points-out", args.points_out);
+    const auto composite = dac_composite(args.composite_out, args.display);
+    EtherDreamServer server{firmware::EtherDreamDac(), args.faults, composite.get(), &stop};
+    if (points) server.dac.observe_received(write_point<protocol::ether_dream::Point>, &points);
+    out["hosts"] = firmware::serve_hosts(listener, stop, args.once, EtherDreamServer::serve,
+                                         &server, log_hosts(log));
+    out.update(emulator::ether_dream_dac_result(server.dac));
+    finish_dac_composite(composite.get(), args.composite_out, out);
+    print_result(out, args.json);
+    return;
+  }
+  firmware::FirmwareConfig config;
+  config.max_version = static_cast<std::uint8_t>(args.max_version);
+  ProjectorServer server{firmware::ProjectorFirmware(config), {}, {}, log_events(log), &stop};
+  server.faults.drop_every = static_cast<std::uint32_t>(args.drop_every);
+  out["hosts"] = firmware::serve_hosts(listener, stop, args.once, ProjectorServer::serve, &server,
+                                       log_hosts(log));
+  out["frames_dropped"] = server.counts.frames_dropped;
   out["max_version"] = args.max_version;
-  out["fields_in_colour"] = counts.fields_in_colour;
-  out.update(host::projector_status_result(s));
+  out["fields_in_colour"] = server.counts.fields_in_colour;
+  out.update(host::projector_status_result(server.fw.status()));
   print_result(out, args.json);
 }
 

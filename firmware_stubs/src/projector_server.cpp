@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <memory>
 #include <vector>
 
 #include "caligo/firmware/field_clock.hpp"
@@ -72,6 +73,22 @@ std::string serve_projector(protocol::Transport& link, ProjectorFirmware& fw,
     gone = e.what();
   }
   return gone;
+}
+
+int serve_hosts(protocol::StreamListener& listener, const std::atomic<bool>& stop, bool once,
+                ServeHost serve, void* serve_context, const HostEvents& events) {
+  int hosts = 0;
+  while (!stop) {
+    std::unique_ptr<protocol::StreamTransport> link =
+        listener.accept(std::chrono::milliseconds(200));
+    if (!link) continue;
+    ++hosts;
+    if (events.connected != nullptr) events.connected(events.context, link->name());
+    const std::string gone = serve(serve_context, *link);
+    if (events.gone != nullptr) events.gone(events.context, gone);
+    if (once) break;
+  }
+  return hosts;
 }
 
 }  // namespace caligo::firmware

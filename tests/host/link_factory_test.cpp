@@ -6,12 +6,14 @@
 
 #include <sys/socket.h>
 
+#include <array>
 #include <atomic>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <array>
 
 #include "caligo/firmware/projector_server.hpp"
 #include "caligo/host/display_setup.hpp"
@@ -208,11 +210,18 @@ TEST(LinkFactory, ATcpUrlDrivesTheServedProjector) {
   std::atomic<bool> stop{false};
   firmware::ProjectorServeCounts counts;
   Ledger ledger;
-  std::thread projector([&] {
-    std::unique_ptr<protocol::StreamTransport> t;
-    while (!t && !stop) t = listener.accept(100ms);
-    if (t) (void)firmware::serve_projector(*t, fw, stop, {}, counts, ledger.events());
-  });
+  struct Served {
+    firmware::ProjectorFirmware* fw;
+    const std::atomic<bool>* stop;
+    firmware::ProjectorServeCounts* counts;
+    firmware::ProjectorServeEvents events;
+    static std::string serve(void* self, protocol::StreamTransport& t) {
+      auto& s = *static_cast<Served*>(self);
+      return firmware::serve_projector(t, *s.fw, *s.stop, {}, *s.counts, s.events);
+    }
+  } served{&fw, &stop, &counts, ledger.events()};
+  std::thread projector(
+      [&] { (void)firmware::serve_hosts(listener, stop, true, Served::serve, &served); });
   const auto links = open_field_links({"tcp://127.0.0.1:" + std::to_string(listener.port())}, 2,
                                       load_display_setup("default"));
   ASSERT_NE(links[0], nullptr);
@@ -222,6 +231,77 @@ TEST(LinkFactory, ATcpUrlDrivesTheServedProjector) {
   stop = true;
   projector.join();
   EXPECT_TRUE(ledger.drew(id));
+}
+
+// projectord's accept loop: each host served in turn by the function given, told who came and
+// how each went (what the function returned); with `once` it ends after the first.
+struct HostRecord {
+  std::mutex m;
+  std::vector<std::string> came, went;
+  firmware::HostEvents events() {
+    firmware::HostEvents e;
+    e.context = this;
+    e.connected = [](void* c, const std::string& host) {
+      auto& r = *static_cast<HostRecord*>(c);
+      const std::lock_guard lock(r.m);
+      r.came.push_back(host);
+    };
+    e.gone = [](void* c, const std::string& why) {
+      auto& r = *static_cast<HostRecord*>(c);
+      const std::lock_guard lock(r.m);
+      r.went.push_back(why);
+    };
+    return e;
+  }
+  std::size_t gone() {
+    const std::lock_guard lock(m);
+    return went.size();
+  }
+};
+
+// Reads what the host says first and returns it as how the host went.
+std::string says(void*, protocol::StreamTransport& t) {
+  std::array<std::uint8_t, 16> buf{};
+  for (int i = 0; i < 50; ++i) {
+    const std::size_t n = t.receive(buf, 100ms);
+    if (n > 0) return "said " + std::string(buf.begin(), buf.begin() + static_cast<long>(n));
+  }
+  return "said nothing";
+}
+
+void host_says(int port, const std::string& text, HostRecord& record, std::size_t gone_before) {
+  auto t = protocol::StreamTransport::connect_tcp("127.0.0.1", port);
+  t->send(std::span(reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  for (int i = 0; i < 100 && record.gone() == gone_before; ++i) std::this_thread::sleep_for(20ms);
+  t->close();
+}
+
+TEST(ServeHosts, ServesEachHostInTurnAndTellsWhoCameAndHowTheyWent) {
+  protocol::StreamListener listener = protocol::StreamListener::tcp("127.0.0.1", 0);
+  std::atomic<bool> stop{false};
+  HostRecord record;
+  int hosts = 0;
+  std::thread server([&] {
+    hosts = firmware::serve_hosts(listener, stop, false, says, nullptr, record.events());
+  });
+  host_says(listener.port(), "a", record, 0);
+  host_says(listener.port(), "b", record, 1);
+  stop = true;
+  server.join();
+  EXPECT_EQ(hosts, 2);
+  ASSERT_EQ(record.came.size(), 2u);
+  EXPECT_EQ(record.went, (std::vector<std::string>{"said a", "said b"}));
+  EXPECT_FALSE(record.came[0].empty());
+
+  // With `once`: the first host alone, and the loop ends without being stopped.
+  HostRecord once;
+  std::atomic<bool> never{false};
+  std::thread first(
+      [&] { hosts = firmware::serve_hosts(listener, never, true, says, nullptr, once.events()); });
+  host_says(listener.port(), "c", once, 0);
+  first.join();
+  EXPECT_EQ(hosts, 1);
+  EXPECT_EQ(once.went, (std::vector<std::string>{"said c"}));
 }
 
 TEST(DisplaySetup, ReadsEveryTableOfOneFileAndSaysWhatIsMissing) {

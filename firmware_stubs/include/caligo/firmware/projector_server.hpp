@@ -46,4 +46,18 @@ std::string serve_projector(protocol::Transport& link, ProjectorFirmware& fw,
                             const std::atomic<bool>& stop, const ProjectorServeFaults& faults,
                             ProjectorServeCounts& counts, const ProjectorServeEvents& events = {});
 
+// A listener's hosts, one at a time, as `caligo projectord` serves them: each host accepted is
+// served by `serve(context, link)` (serve_projector, serve_ether_dream, ...), which returns how
+// it went; then the next, until `stop` is set or, with `once`, after the first. The listener is
+// polled every 200 ms, so `stop` is seen within that. `connected` and `gone` (optional) are told
+// each host's name and how it went. Returns the number of hosts served.
+struct HostEvents {
+  void* context = nullptr;
+  void (*connected)(void* context, const std::string& host) = nullptr;
+  void (*gone)(void* context, const std::string& why) = nullptr;
+};
+using ServeHost = std::string (*)(void* context, protocol::StreamTransport& link);
+int serve_hosts(protocol::StreamListener& listener, const std::atomic<bool>& stop, bool once,
+                ServeHost serve, void* serve_context, const HostEvents& events = {});
+
 }  // namespace caligo::firmware
