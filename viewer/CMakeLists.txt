@@ -26,6 +26,7 @@ add_library(caligo_viewer
   src/gl_objects.cpp
   src/gl_window.cpp
   src/gpu_raster.cpp
+  src/results.cpp
   src/script.cpp
   src/viewer.cpp
   ${shader_cpp}

@@ -15,6 +15,7 @@
 #include "caligo/host/cigi_host.hpp"
 #include "caligo/host/image_generator.hpp"
 #include "caligo/host/results.hpp"
+#include "caligo/setup/run_settings.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -79,8 +80,7 @@ void ig_command(const IgArgs& args) {
   options.listen.port = static_cast<std::uint16_t>(args.cigi_port);
   options.host_port = static_cast<std::uint16_t>(args.host_port);
   options.sync = args.sync == "host" ? host::SyncMode::host : host::SyncMode::free;
-  options.free_rate_hz = parse_option("--rate", args.rate, parse_frequency_hz);
-  if (options.free_rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
+  options.free_rate_hz = setup::read_rate_setting("--rate", args.rate);
   options.host_frames = args.frames;
   options.video = args.video;
   if (!args.capture.empty()) options.capture = args.capture;
@@ -106,22 +106,7 @@ void ig_command(const IgArgs& args) {
   const int first_channel = args.channel > 0 ? args.channel - 1 : 0;
   const auto on_frame = [&](const host::IgFrame& f) {
     if (log) {
-      Json line = host::loop_frame_result(f.loop);
-      line["host_frame"] = f.host_frame;
-      line["ig_frame"] = f.ig_frame;
-      line["cigi_packets"] = f.cigi_packets;
-      line["cigi_bad"] = f.cigi_bad;
-      line["calligraphic"] = f.calligraphic;
-      if (args.log_light_ids) {
-        Json raster = Json::array(), beam = Json::array();
-        for (const host::HostChannel& c : f.loop.frame->channels) {
-          for (const ScheduledLight& l : c.raster_lights) raster.push_back(l.id);
-          for (const ScheduledLight& l : c.calligraphic_lights) beam.push_back(l.id);
-        }
-        line["light_ids"] = {{"raster", raster}, {"calligraphic", beam}};
-        line["channel"] = first_channel + 1;
-      }
-      log << line.dump() << "\n";
+      log << host::ig_frame_result(f, args.log_light_ids, first_channel + 1).dump() << "\n";
     }
     if (Clock::now() - last_progress >= 1s) {
       last_progress = Clock::now();
@@ -214,7 +199,7 @@ struct CigiHostArgs {
   std::string runway;
   std::vector<std::string> to{"127.0.0.1:8004"};
   std::string listen = "127.0.0.1:8005";
-  std::string approach_from = "5km", glide_slope = "3deg", speed = "70m/s", trajectory;
+  setup::TrajectorySettings path{"", "5km"};
   std::string visibility = "1200ft", time;
   int step = 0;
   std::string rate = "60Hz", pace = "realtime", byte_order = "big";
@@ -232,27 +217,9 @@ void cigi_host_command(const CigiHostArgs& args) {
     if (!found) throw UsageError("--runway: the scene has no runway end '" + args.runway + "'");
     end = *found;
   }
-  host::ApproachPath path;
-  path.from_m = parse_option("--approach-from", args.approach_from, parse_length).value();
-  path.glide_slope_deg = parse_option("--glide-slope", args.glide_slope, parse_degrees);
-  path.speed_m_s = parse_option("--speed", args.speed, parse_speed_m_s);
-  host::Trajectory trajectory = host::Trajectory::fixed({});
-  if (!args.trajectory.empty()) {
-    try {
-      trajectory = host::Trajectory::from_csv(args.trajectory);
-    } catch (const host::TimelineError& e) {
-      throw UsageError(std::string("--trajectory: ") + e.what());
-    }
-  } else {
-    try {
-      trajectory = host::Trajectory::approach(scene.runway_ends[end], path);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--approach-from: ") + e.what());
-    }
-  }
+  const host::Trajectory trajectory = args.path.resolve(&scene.runway_ends[end], "5km");
   host::CigiHostScript script;
-  script.rate_hz = parse_option("--rate", args.rate, parse_frequency_hz);
-  if (script.rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
+  script.rate_hz = setup::read_rate_setting("--rate", args.rate);
   script.visibility_m = parse_option("--visibility", args.visibility, parse_length).value();
   if (!args.time.empty()) script.time = parse_option("--time", args.time, parse_iso8601);
   if (args.step > 0) script.light_step = args.step;
@@ -276,25 +243,7 @@ void cigi_host_command(const CigiHostArgs& args) {
   const std::atomic<bool>& stop = stop_on_signals();
   auto last_progress = Clock::now();
   const auto on_frame = [&](const host::HostFrameSent& f) {
-    if (log) {
-      log << Json{{"host_frame", f.host_frame},
-                  {"t_s", f.t_s},
-                  {"eye",
-                   {{"east_m", f.eye.east_m},
-                    {"north_m", f.eye.north_m},
-                    {"up_m", f.eye.up_m},
-                    {"heading_deg", f.eye.heading_deg},
-                    {"pitch_deg", f.eye.pitch_deg}}},
-                  {"ownship",
-                   {{"lat", f.ownship.lat_deg},
-                    {"lon", f.ownship.lon_deg},
-                    {"alt_m", f.ownship.height_m},
-                    {"yaw_deg", f.attitude.yaw_deg},
-                    {"pitch_deg", f.attitude.pitch_deg},
-                    {"roll_deg", f.attitude.roll_deg}}}}
-                 .dump()
-          << "\n";
-    }
+    if (log) log << host::host_frame_sent_result(f).dump() << "\n";
     if (Clock::now() - last_progress >= 1s) {
       last_progress = Clock::now();
       std::fprintf(stderr, "\rcaligo cigi-host: host frame %u, %.1f s   ", f.host_frame, f.t_s);
@@ -325,14 +274,16 @@ void add_cigi_host(CLI::App& app) {
       ->capture_default_str();
   args->scene.add(*cmd, std::string(kSceneHelp) + ": the runway flown to");
   cmd->add_option("--runway", args->runway, "landing end (default: the scene's first)");
-  cmd->add_option("--approach-from", args->approach_from,
+  cmd->add_option("--approach-from", args->path.approach_from,
                   "start this far before the threshold (m, km, ft, NM)")
       ->capture_default_str();
-  cmd->add_option("--glide-slope", args->glide_slope, "glide slope (deg)")->capture_default_str();
-  cmd->add_option("--trajectory", args->trajectory,
+  cmd->add_option("--glide-slope", args->path.glide_slope, "glide slope (deg)")
+      ->capture_default_str();
+  cmd->add_option("--trajectory", args->path.trajectory,
                   "fly this eye instead of the approach (CSV t_s,east_m,north_m,up_m,"
                   "heading_deg,pitch_deg,roll_deg in the scene frame, docs/timeline.md)");
-  cmd->add_option("--speed", args->speed, "ground speed (m/s, km/h, kt)")->capture_default_str();
+  cmd->add_option("--speed", args->path.speed, "ground speed (m/s, km/h, kt)")
+      ->capture_default_str();
   cmd->add_option("--visibility", args->visibility,
                   "the visibility sent in Atmosphere Control (m, ft)")
       ->capture_default_str();

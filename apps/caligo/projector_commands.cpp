@@ -187,10 +187,6 @@ struct ProjectorServer {
   }
 };
 
-}  // namespace
-
-namespace {
-
 struct ProjectordArgs {
   std::string listen = "127.0.0.1:7700";
   bool allow_remote = false;

@@ -23,10 +23,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-}  // namespace
-
-namespace {
-
 // An image generator's frame as each channel's surfaces: the file's layer (scene-linear cd/m²),
 // every channel side by side as `render --exr` writes scene.Y, split and checked by the raster
 // library. Returns what the JSON reports of it.
@@ -64,10 +60,6 @@ Json load_surface_images(const std::string& path, const std::string& layer,
   }
   return out;
 }
-
-}  // namespace
-
-namespace {
 
 struct RenderArgs {
   ConditionArgs conditions;

@@ -17,6 +17,7 @@
 #include "caligo/host/frame_loop.hpp"
 #include "caligo/host/results.hpp"
 #include "caligo/raster/image_io.hpp"
+#include "caligo/setup/run_settings.hpp"
 
 namespace caligo::cli {
 namespace {
@@ -28,15 +29,11 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-}  // namespace
-
-namespace {
-
 struct RunArgs {
   ConditionArgs conditions;
   std::string display = "default";
-  std::string timeline, trajectory;
-  std::string approach_from, glide_slope = "3deg", speed = "70m/s";
+  std::string timeline;
+  setup::TrajectorySettings path;
   int frames = 0;
   std::string duration;
   std::string rate = "60Hz";
@@ -49,62 +46,16 @@ struct RunArgs {
 // The eye over time: --trajectory's file, --approach-from's approach, or the fixed eye.
 host::Trajectory trajectory_of(const RunArgs& args, const PipelineSetup& setup) {
   const bool fixed_eye = !args.conditions.eye.empty() || !args.conditions.eye_distance.empty();
-  if (!args.trajectory.empty() && (fixed_eye || !args.approach_from.empty())) {
+  if (!args.path.trajectory.empty() && (fixed_eye || !args.path.approach_from.empty())) {
     throw UsageError(
-        "--trajectory: give it alone, without --eye, --eye-distance or "
-        "--approach-from");
+        "--trajectory: give it alone, without --eye, --eye-distance or --approach-from");
   }
-  if (fixed_eye && !args.approach_from.empty()) {
+  if (fixed_eye && !args.path.approach_from.empty()) {
     throw UsageError("--approach-from: give it or --eye/--eye-distance, not both");
   }
-  host::Trajectory trajectory = host::Trajectory::fixed(setup.eye);
-  if (!args.trajectory.empty()) {
-    try {
-      trajectory = host::Trajectory::from_csv(args.trajectory);
-    } catch (const host::TimelineError& e) {
-      throw UsageError(std::string("--trajectory: ") + e.what());
-    }
-  } else if (!fixed_eye) {
-    if (setup.scene.runway_ends.empty()) {
-      throw UsageError("--approach-from: the scene has no runway; give --eye or --trajectory");
-    }
-    host::ApproachPath path;
-    path.from_m = args.approach_from.empty()
-                      ? 3000.0
-                      : parse_option("--approach-from", args.approach_from, parse_length).value();
-    path.glide_slope_deg = parse_option("--glide-slope", args.glide_slope, parse_degrees);
-    path.speed_m_s = parse_option("--speed", args.speed, parse_speed_m_s);
-    try {
-      trajectory =
-          host::Trajectory::approach(setup.scene.runway_ends[setup.conditions.runway_end], path);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--approach-from: ") + e.what());
-    }
-  }
-  return trajectory;
-}
-
-// How many frames: --frames, --duration at the rate, or the timeline's or trajectory's length.
-long long frame_count(const RunArgs& args, double rate_hz, const host::ConditionTimeline& timeline,
-                      const host::Trajectory& trajectory) {
-  if (args.frames > 0 && !args.duration.empty()) {
-    throw UsageError("--frames: give --frames or --duration, not both");
-  }
-  long long frames = args.frames;
-  if (!args.duration.empty()) {
-    const double d = parse_option("--duration", args.duration, parse_duration_s);
-    frames = std::max(1LL, static_cast<long long>(std::ceil(d * rate_hz)));
-  } else if (frames == 0) {
-    const double d = timeline.duration_s ? *timeline.duration_s : trajectory.duration_s();
-    if (!(d > 0.0)) {
-      throw UsageError(
-          "--frames: the eye is fixed and no timeline gives a duration; give "
-          "--frames or --duration");
-    }
-    frames = static_cast<long long>(std::floor(d * rate_hz)) + 1;
-  }
-
-  return frames;
+  if (fixed_eye) return host::Trajectory::fixed(setup.eye);
+  const auto& ends = setup.scene.runway_ends;
+  return args.path.resolve(ends.empty() ? nullptr : &ends[setup.conditions.runway_end], "3km");
 }
 
 void run_command(const RunArgs& args) {
@@ -117,19 +68,15 @@ void run_command(const RunArgs& args) {
     throw UsageError("--projector: the display " + args.display +
                      " has no [calligraphic] table to drive a projector with");
   }
-  const double rate_hz = parse_option("--rate", args.rate, parse_frequency_hz);
-  if (rate_hz > 1000.0) throw UsageError("--rate: at most 1000 Hz");
+  const double rate_hz = setup::read_rate_setting("--rate", args.rate);
 
   const host::Trajectory trajectory = trajectory_of(args, setup);
-  host::ConditionTimeline timeline;
-  if (!args.timeline.empty()) {
-    try {
-      timeline = host::ConditionTimeline::load(args.timeline);
-    } catch (const host::TimelineError& e) {
-      throw UsageError(std::string("--timeline: ") + e.what());
-    }
-  }
-  const long long frames = frame_count(args, rate_hz, timeline, trajectory);
+  const host::ConditionTimeline timeline =
+      args.timeline.empty()
+          ? host::ConditionTimeline()
+          : parse_option("--timeline", args.timeline, host::ConditionTimeline::load);
+  const long long frames = setup::resolve_frame_count(args.frames, args.duration, rate_hz,
+                                                      timeline.duration_s, trajectory.duration_s());
 
   // The projectors, one per channel in order.
   std::vector<std::unique_ptr<host::FieldLink>> links =
@@ -186,20 +133,7 @@ void run_command(const RunArgs& args) {
     std::fprintf(stderr, "caligo run: %s\n", e.c_str());
   }
   const Json projectors = host::projector_results(links, summary.links, args.projectors, 0);
-  Json out;
-  const host::LinkStats& total = summary.total;
-  out["frames"] = summary.frames;
-  out["frames_asked"] = frames;
-  out["interrupted"] = summary.interrupted;
-  out["rate_hz"] = rate_hz;
-  out["channel_count"] = channels;
-  out.update(host::link_stats_result(total));
-  out["link_errors"] = summary.link_errors;
-  out["stage_s"] = {
-      {"schedule", summary.stage_s.schedule}, {"background", summary.stage_s.background},
-      {"field", summary.stage_s.field},       {"raster", summary.stage_s.raster},
-      {"send", summary.stage_s.send},         {"frame", summary.stage_s.frame}};
-  out["elapsed_s"] = summary.elapsed_s;
+  Json out = host::loop_result(summary, frames, rate_hz, channels);
   out["projectors"] = projectors;
   if (!args.log.empty()) out["log"] = args.log;
   out["conditions"] = conditions_json(setup);
@@ -219,14 +153,14 @@ void add_run_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--timeline", args->timeline,
                   "conditions over time: RVR, background, light step (TOML, docs/timeline.md)");
-  cmd->add_option("--trajectory", args->trajectory,
+  cmd->add_option("--trajectory", args->path.trajectory,
                   "the eye over time (CSV t_s,east_m,north_m,up_m,heading_deg,pitch_deg,roll_deg)");
-  cmd->add_option("--approach-from", args->approach_from,
+  cmd->add_option("--approach-from", args->path.approach_from,
                   "a straight-in approach from this far before the threshold (m, km, ft; "
                   "default 3km when no --eye, --eye-distance or --trajectory is given)");
-  cmd->add_option("--glide-slope", args->glide_slope, "the approach's glide slope (deg)")
+  cmd->add_option("--glide-slope", args->path.glide_slope, "the approach's glide slope (deg)")
       ->capture_default_str();
-  cmd->add_option("--speed", args->speed, "the approach's ground speed (m/s, km/h, kt)")
+  cmd->add_option("--speed", args->path.speed, "the approach's ground speed (m/s, km/h, kt)")
       ->capture_default_str();
   cmd->add_option("--frames", args->frames, "frames to run (default: the timeline's length)")
       ->check(CLI::Range(1, 100000000));

@@ -14,6 +14,7 @@
 #include "caligo/emulator/results.hpp"
 #include "caligo/host/timeline.hpp"
 #include "caligo/raster/image_io.hpp"
+#include "caligo/viewer/results.hpp"
 #include "caligo/viewer/viewer.hpp"
 
 namespace caligo::cli {
@@ -30,73 +31,15 @@ struct ViewArgs {
   std::string author;
 };
 
-Json overlay_json(const viewer::Overlay& o) {
-  Json j;
-  j["t_s"] = o.t_s;
-  j["mode"] = std::string(emulator::to_string(o.mode));
-  j["rvr_set_m"] = o.rvr_set_m;
-  j["rvr_seen_m"] = o.rvr_seen_m;
-  j["farthest_seen_m"] = emulator::farthest_result(o.farthest_seen_m);
-  j["lights_drawn"] = o.lights_drawn;
-  j["lights_seen"] = o.lights_seen;
-  j["raster_lights"] = o.raster_lights;
-  j["calligraphic_lights"] = o.calligraphic_lights;
-  j["emulate_s"] = o.emulate_s;
-  return j;
-}
-
-Json pick_json(const viewer::Pick& p) {
-  Json j;
-  j["found"] = p.found;
-  j["channel"] = p.channel;
-  j["x_px"] = p.x_px;
-  j["y_px"] = p.y_px;
-  if (!p.found) return j;
-  const emulator::LightMeasurement& m = p.light;
-  j["id"] = m.id;
-  j["kind"] = std::string(to_string(m.kind));
-  j["path"] = std::string(to_string(m.path));
-  j["distance_m"] = m.range_m;
-  j["illuminance_lx"] = p.illuminance_lx;
-  j["visibility"] = m.visibility;
-  j["delivered_lx"] = m.delivered_lx;
-  j["background_cd_m2"] = m.background_cd_m2;
-  j["display_visibility"] = m.display_visibility;
-  j["seen"] = m.seen;
-  j["resolved"] = m.resolved;
-  j["sigma_px"] = p.sigma_px;
-  j["radius_px"] = p.radius_px;
-  j["fwhm_arcmin"] = p.fwhm_arcmin;
-  if (m.path == DisplayPath::calligraphic) j["dwell_s"] = p.dwell_s;
-  j["offset_px"] = p.distance_px;
-  return j;
-}
-
-}  // namespace
-
-namespace {
-
 void view_command(const ViewArgs& args) {
   viewer::ViewerSetup setup;
   PipelineSetup pipeline = args.conditions.resolve();
   std::optional<viewer::Script> script;
-  try {
-    if (!args.script.empty()) script = viewer::load_script(args.script);
-  } catch (const viewer::ScriptError& e) {
-    throw UsageError(std::string("--script: ") + e.what());
-  }
+  if (!args.script.empty()) script = parse_option("--script", args.script, viewer::load_script);
   if (!args.timeline.empty()) {
-    try {
-      setup.timeline = host::ConditionTimeline::load(args.timeline);
-    } catch (const std::exception& e) {
-      throw UsageError(std::string("--timeline: ") + e.what());
-    }
+    setup.timeline = parse_option("--timeline", args.timeline, host::ConditionTimeline::load);
   }
-  try {
-    setup.mode = emulator::parse_draw_mode(args.mode);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--mode: ") + e.what());
-  }
+  setup.mode = parse_option("--mode", args.mode, emulator::parse_draw_mode);
   if (args.fields < 1 || args.fields > 64) throw UsageError("--fields: must lie in 1..64");
   viewer::WindowOptions window;
   if (std::sscanf(args.window.c_str(), "%dx%d", &window.width_px, &window.height_px) != 2 ||
@@ -110,11 +53,8 @@ void view_command(const ViewArgs& args) {
                                           args.conditions.scene_of);
   setup.scene_name = args.conditions.scene;
   if (!args.conditions.light_overrides.empty()) {
-    try {
-      setup.overrides = load_light_overrides(args.conditions.light_overrides);
-    } catch (const LightOverridesError& e) {
-      throw UsageError(std::string("--light-overrides: ") + e.what());
-    }
+    setup.overrides =
+        parse_option("--light-overrides", args.conditions.light_overrides, load_light_overrides);
   }
   setup.author = args.author;
   if (setup.author.empty()) {
@@ -136,29 +76,13 @@ void view_command(const ViewArgs& args) {
     v.run(
         script,
         [](const viewer::ViewerEvent& e) {
-          Json j;
-          j["t_s"] = e.t_s;
-          j["line"] = e.line;
-          j["action"] = std::string(viewer::to_string(e.kind));
-          if (e.pick) j["pick"] = pick_json(*e.pick);
-          if (!e.path.empty() && e.width_px > 0) {
-            j["screenshot"] = e.path;
-            j["width_px"] = e.width_px;
-            j["height_px"] = e.height_px;
-          }
-          if (!e.error.empty()) j["error"] = e.error;
-          if (!e.path.empty() && e.width_px == 0 && e.verification == nullptr) {
-            j["file"] = e.path;
-          }
           if (e.verification != nullptr) {
             Json modes;
             modes[std::string(emulator::to_string(e.verification->mode))] =
                 emulator::measurements_result(*e.verification);
             write_text(e.path, modes.dump(1) + "\n", "dump-lights");
-            j["lights"] = e.path;
           }
-          j["overlay"] = overlay_json(e.overlay);
-          std::cout << j.dump() << "\n" << std::flush;
+          std::cout << viewer::event_result(e).dump() << "\n" << std::flush;
         },
         args.screenshot);
   } catch (const viewer::ViewerError& e) {

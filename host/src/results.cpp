@@ -117,5 +117,58 @@ Result loop_frame_result(const LoopFrame& lf) {
         {"send", lf.send_s}}}};
 }
 
+Result ig_frame_result(const IgFrame& f, bool light_ids, int channel) {
+  Result line = loop_frame_result(f.loop);
+  line["host_frame"] = f.host_frame;
+  line["ig_frame"] = f.ig_frame;
+  line["cigi_packets"] = f.cigi_packets;
+  line["cigi_bad"] = f.cigi_bad;
+  line["calligraphic"] = f.calligraphic;
+  if (light_ids) {
+    Result raster = Result::array(), beam = Result::array();
+    for (const HostChannel& c : f.loop.frame->channels) {
+      for (const ScheduledLight& l : c.raster_lights) raster.push_back(l.id);
+      for (const ScheduledLight& l : c.calligraphic_lights) beam.push_back(l.id);
+    }
+    line["light_ids"] = {{"raster", raster}, {"calligraphic", beam}};
+    line["channel"] = channel;
+  }
+  return line;
+}
+
+Result host_frame_sent_result(const HostFrameSent& f) {
+  return {{"host_frame", f.host_frame},
+          {"t_s", f.t_s},
+          {"eye",
+           {{"east_m", f.eye.east_m},
+            {"north_m", f.eye.north_m},
+            {"up_m", f.eye.up_m},
+            {"heading_deg", f.eye.heading_deg},
+            {"pitch_deg", f.eye.pitch_deg}}},
+          {"ownship",
+           {{"lat", f.ownship.lat_deg},
+            {"lon", f.ownship.lon_deg},
+            {"alt_m", f.ownship.height_m},
+            {"yaw_deg", f.attitude.yaw_deg},
+            {"pitch_deg", f.attitude.pitch_deg},
+            {"roll_deg", f.attitude.roll_deg}}}};
+}
+
+Result loop_result(const LoopSummary& s, long long frames_asked, double rate_hz,
+                   std::size_t channels) {
+  Result out;
+  out["frames"] = s.frames;
+  out["frames_asked"] = frames_asked;
+  out["interrupted"] = s.interrupted;
+  out["rate_hz"] = rate_hz;
+  out["channel_count"] = channels;
+  out.update(link_stats_result(s.total));
+  out["link_errors"] = s.link_errors;
+  out["stage_s"] = {{"schedule", s.stage_s.schedule}, {"background", s.stage_s.background},
+                    {"field", s.stage_s.field},       {"raster", s.stage_s.raster},
+                    {"send", s.stage_s.send},         {"frame", s.stage_s.frame}};
+  out["elapsed_s"] = s.elapsed_s;
+  return out;
+}
 
 }  // namespace caligo::host

@@ -2,6 +2,7 @@
 // test matrices share. Values against independent ones (the unit factors' definitions, the
 // scene's own runway), and each error naming the option at fault, word for word.
 #include "caligo/setup/pipeline_setup.hpp"
+#include "caligo/setup/run_settings.hpp"
 
 #include <gtest/gtest.h>
 
@@ -129,6 +130,42 @@ TEST(Settings, ReadTheirUnitsOnce) {
   ThresholdSettings t;
   t.night_switch = "dusk";
   EXPECT_EQ(error_of([&] { (void)t.build(); }).first, "--night-switch");
+}
+
+// A run's settings: the approach at its distance, speed and slope; a missing runway, a bad file,
+// a rate above 1000 Hz and an open-ended fixed eye each named by their option.
+TEST(RunSettings, TheApproachFramesAndRateFromTheirSettings) {
+  const Scene scene = default_scene();
+  TrajectorySettings s;
+  s.speed = "70m/s";
+  const host::Trajectory t = s.resolve(&scene.runway_ends[0], "3km");
+  // 3 km to the threshold at 70 m/s, then the roll-out: at least 3000 / 70 s.
+  EXPECT_GE(t.duration_s(), 3000.0 / 70.0);
+  s.approach_from = "6km";
+  EXPECT_GE(s.resolve(&scene.runway_ends[0], "3km").duration_s(), 6000.0 / 70.0);
+  EXPECT_EQ(error_of([&] { (void)s.resolve(nullptr, "3km"); }),
+            std::make_pair(std::string("--approach-from"),
+                           std::string("--approach-from: the scene has no runway; give --eye or "
+                                       "--trajectory")));
+  s.approach_from = "far";
+  EXPECT_EQ(error_of([&] { (void)s.resolve(&scene.runway_ends[0], "3km"); }).first,
+            "--approach-from");
+  s.trajectory = "/nonexistent.csv";
+  EXPECT_EQ(error_of([&] { (void)s.resolve(&scene.runway_ends[0], "3km"); }).first, "--trajectory");
+
+  EXPECT_DOUBLE_EQ(read_rate_setting("--rate", "1kHz"), 1000.0);
+  EXPECT_EQ(error_of([] { (void)read_rate_setting("--rate", "2kHz"); }),
+            std::make_pair(std::string("--rate"), std::string("--rate: at most 1000 Hz")));
+
+  // --duration rounds up at the rate; a timeline or trajectory runs to its end inclusive.
+  EXPECT_EQ(resolve_frame_count(0, "1.01s", 60.0, std::nullopt, 0.0), 61);
+  EXPECT_EQ(resolve_frame_count(0, "", 60.0, 2.0, 50.0), 121);
+  EXPECT_EQ(resolve_frame_count(0, "", 60.0, std::nullopt, 0.5), 31);
+  EXPECT_EQ(resolve_frame_count(7, "", 60.0, std::nullopt, 0.0), 7);
+  EXPECT_EQ(error_of([] { (void)resolve_frame_count(7, "1s", 60.0, std::nullopt, 0.0); }).first,
+            "--frames");
+  EXPECT_EQ(error_of([] { (void)resolve_frame_count(0, "", 60.0, std::nullopt, 0.0); }).first,
+            "--frames");
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The viewer script's grammar (docs/viewer.md): every action with its arguments, and the
-// errors a bad line gets, naming the file and line.
+// errors a bad line gets, naming the file and line; and the line each action prints.
 #include "caligo/viewer/script.hpp"
+
+#include "caligo/viewer/results.hpp"
 
 #include <gtest/gtest.h>
 
@@ -125,6 +127,48 @@ TEST(ViewerScript, ReadsTheRefinementActions) {
 
 TEST(ViewerScript, AnUnreadableFileIsNamed) {
   EXPECT_THROW((void)load_script("/nonexistent/session.script"), ScriptError);
+}
+
+// An action's JSON line: a screenshot's size, a pick's light with a calligraphic light's dwell, a
+// dump's file under `lights` (not `file`), the overlay always.
+TEST(EventResult, EachActionsLineHasWhatItDid) {
+  ViewerEvent shot;
+  shot.kind = ActionKind::screenshot;
+  shot.path = "a.png";
+  shot.width_px = 640;
+  shot.height_px = 480;
+  shot.overlay.rvr_set_m = 550.0;
+  const Result r = event_result(shot);
+  EXPECT_EQ(r["screenshot"], "a.png");
+  EXPECT_EQ(r["width_px"], 640);
+  EXPECT_FALSE(r.contains("file"));
+  EXPECT_DOUBLE_EQ(r["overlay"]["rvr_set_m"].get<double>(), 550.0);
+
+  Pick p;
+  p.found = true;
+  p.light.id = 42;
+  p.light.path = DisplayPath::calligraphic;
+  p.dwell_s = 2e-5;
+  ViewerEvent pick;
+  pick.kind = ActionKind::pick;
+  pick.pick = p;
+  const Result q = event_result(pick);
+  EXPECT_EQ(q["pick"]["id"], 42);
+  EXPECT_EQ(q["pick"]["path"], "calligraphic");
+  EXPECT_DOUBLE_EQ(q["pick"]["dwell_s"].get<double>(), 2e-5);
+  p.light.path = DisplayPath::raster;
+  EXPECT_FALSE(pick_result(p).contains("dwell_s"));
+  p.found = false;
+  EXPECT_FALSE(pick_result(p).contains("id"));
+
+  emulator::ModeVerification dump;
+  ViewerEvent lights;
+  lights.kind = ActionKind::dump_lights;
+  lights.path = "l.json";
+  lights.verification = &dump;
+  const Result l = event_result(lights);
+  EXPECT_EQ(l["lights"], "l.json");
+  EXPECT_FALSE(l.contains("file"));
 }
 
 }  // namespace

@@ -45,4 +45,19 @@ Result projector_status_result(const protocol::Status& status);
 // of each kind, the field's beam time and the stage times.
 Result loop_frame_result(const LoopFrame& frame);
 
+// One frame of `caligo ig --log`: loop_frame_result's keys with host_frame, ig_frame,
+// cigi_packets, cigi_bad, calligraphic; with `light_ids` the ids drawn by path and `channel` (the
+// 1-based channel drawn).
+Result ig_frame_result(const IgFrame& f, bool light_ids, int channel);
+
+// One frame of `caligo cigi-host --log`: host_frame, t_s, the eye meant in the scene frame and the
+// ownship sent (lat, lon, alt_m, yaw/pitch/roll).
+Result host_frame_sent_result(const HostFrameSent& f);
+
+// `caligo run`'s summary before its projectors[] and conditions: frames run and asked, whether
+// interrupted, the rate, the channels, the links' total ledger, their errors, the stage times
+// and the time elapsed.
+Result loop_result(const LoopSummary& s, long long frames_asked, double rate_hz,
+                   std::size_t channels);
+
 }  // namespace caligo::host
