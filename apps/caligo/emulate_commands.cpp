@@ -125,29 +125,19 @@ void add_check_command(CLI::App& app) {
     const auto emu = make_emulator(setup, args->display, args->conditions.channels);
     const emulator::Verification v = emulator::verify(*emu, setup.conditions, setup.eye);
     if (!args->dump_lights.empty()) {
-      Json modes = Json::object();
-      for (const emulator::ModeVerification& m : v.modes) {
-        modes[std::string(emulator::to_string(m.mode))] = emulator::measurements_result(m);
-      }
-      write_text(args->dump_lights, modes.dump(1) + "\n", "--dump-lights");
+      write_text(args->dump_lights, emulator::lights_by_mode_result(v.modes).dump(1) + "\n",
+                 "--dump-lights");
     }
     if (!args->report.empty()) {
-      const auto curves = emulator::report_curves(*setup.threshold);
-      emulator::ReportInput r =
-          emulator::report_input(setup.scene.name, *setup.threshold, *emu, curves);
-      r.title = "caligo check";
-      r.cases.push_back(
-          {"RVR " + std::to_string(static_cast<int>(std::lround(setup.conditions.rvr.value()))) +
-               " m",
-           v, setup.conditions.background.value(), setup.conditions.extinction.sigma.value()});
-      write_text(args->report, emulator::html_report(r), "--report");
+      write_text(args->report,
+                 emulator::check_report_html(setup.scene.name, *setup.threshold, *emu, v,
+                                             setup.conditions),
+                 "--report");
     }
     Json out = emulator::verification_result(v);
     if (args->json) {  // every light drawn in each mode, as intended and as measured
-      for (const emulator::ModeVerification& m : v.modes) {
-        out["modes"][std::string(emulator::to_string(m.mode))]["lights"] =
-            emulator::measurements_result(m);
-      }
+      const Json by_mode = emulator::lights_by_mode_result(v.modes);
+      for (const auto& [mode, lights] : by_mode.items()) out["modes"][mode]["lights"] = lights;
     }
     if (!args->report.empty()) out["report"] = args->report;
     out["conditions"] = conditions_json(setup);
@@ -199,50 +189,9 @@ void add_demo_command(CLI::App& app) {
         std::fprintf(stderr, " %s (%.1f s)\n", p.pass ? "pass" : "FAIL", p.seconds);
       }
     });
-    const Json& summary = run.summary;
-    const Json& rows = summary["cases"];
-    const bool all_pass = summary["pass"].get<bool>();
-    if (args->json) {
-      std::cout << summary.dump(2) << "\n";
-    } else {
-      constexpr double kFt = 0.3048;
-      std::printf("\ncaligo demo: %s, eye on the runway (5 m up, at the aiming point)\n",
-                  run.scene.c_str());
-      std::printf("display: %s\n\n", run.display.c_str());
-      std::printf("%-18s %-9s %-37s %-21s %-12s %s\n", "case", "RVR set", "RVR seen on the display",
-                  "lights raster / beam", "energy diff", "result");
-      std::printf("%-18s %-9s %-37s %-21s %-12s\n", "", "", "raster / calligraphic / mixed / split",
-                  "mixed; split", "(max)");
-      for (const Json& r : rows) {
-        const Json& m = r["modes"];
-        char seen[80], lights[48], err[24];
-        std::snprintf(seen, sizeof seen, "%.0f / %.0f / %.0f / %.0f ft",
-                      m["raster"]["rvr_seen_m"].get<double>() / kFt,
-                      m["calligraphic"]["rvr_seen_m"].get<double>() / kFt,
-                      m["mixed"]["rvr_seen_m"].get<double>() / kFt,
-                      m["split"]["rvr_seen_m"].get<double>() / kFt);
-        std::snprintf(
-            lights, sizeof lights, "%d / %d; %d / %d", m["mixed"]["raster_lights"].get<int>(),
-            m["mixed"]["calligraphic_lights"].get<int>(), m["split"]["raster_lights"].get<int>(),
-            m["split"]["calligraphic_lights"].get<int>());
-        std::snprintf(err, sizeof err, "%.2f %%",
-                      100.0 * std::max({r["max_energy_error"].get<double>(),
-                                        r["mixed_max_energy_error"].get<double>(),
-                                        r["split_max_energy_error"].get<double>()}));
-        std::printf(
-            "%-18s %-9s %-37s %-21s %-12s %s\n", r["case"].get<std::string>().c_str(),
-            (std::to_string(static_cast<int>(r["rvr_set_ft"].get<double>())) + " ft").c_str(), seen,
-            lights, err, r["pass"].get<bool>() ? "pass" : "FAIL");
-      }
-      std::printf(
-          "\nRVR seen: the farthest runway edge light the verifier measures at or above "
-          "threshold on the emulated display (one edge-light spacing is 60 m = 197 ft).\n");
-      std::printf(
-          "files: %s/ (PNG previews, OpenEXR composites, ILDA fields, report.html, "
-          "summary.json); %.1f s\n",
-          args->out.c_str(), seconds_since(start));
-    }
-    if (!all_pass) throw CheckFailed();
+    std::cout << (args->json ? run.summary.dump(2) + "\n"
+                             : emulator::demo_table_text(run, seconds_since(start)));
+    if (!run.summary["pass"].get<bool>()) throw CheckFailed();
   });
 }
 

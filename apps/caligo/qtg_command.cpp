@@ -155,21 +155,7 @@ void add_features(CLI::App& qtg) {
     if (args->json) {
       print_result(r.result, true);
     } else {
-      // One row an item: its distance, seen or not in each mode.
-      std::printf("%-5s %10s  %-14s %-14s %-14s %s\n", "item", "distance", "raster", "calligraphic",
-                  "mixed", "result");
-      for (const emulator::FeatureResult& f : results) {
-        const auto cell = [&](std::size_t k) {
-          return !f.applicable ? "-" : (f.modes[k].seen ? "seen" : "NOT SEEN");
-        };
-        std::printf("%-5s %8.0f m  %-14s %-14s %-14s %s  %s\n", f.item.item.c_str(),
-                    f.item.distance_m, cell(0), cell(1), cell(2),
-                    !f.applicable ? "n/a" : (f.pass ? "pass" : "FAIL"), f.item.description.c_str());
-      }
-      std::printf("visibility %.0f m (%s), RVR read %.0f m: %s\n",
-                  r.result["visibility_m"].get<double>(),
-                  r.result["visibility_as"] == "mor" ? "MOR" : "flight visibility",
-                  r.result["conditions"]["rvr_m"].get<double>(), r.pass ? "pass" : "FAIL");
+      std::fputs(emulator::features_table_text(results, r).c_str(), stdout);
     }
     if (!r.pass) throw CheckFailed();
   });

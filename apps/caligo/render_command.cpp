@@ -23,44 +23,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// An image generator's frame as each channel's surfaces: the file's layer (scene-linear cd/m²),
-// every channel side by side as `render --exr` writes scene.Y, split and checked by the raster
-// library. Returns what the JSON reports of it.
-Json load_surface_images(const std::string& path, const std::string& layer,
-                         const raster::DisplayProfile& display, PipelineSetup& setup) {
-  const auto n = static_cast<int>(setup.channels.size());
-  const int w = display.width_px;
-  raster::ExrImage image;
-  try {
-    image = raster::read_exr(path);
-  } catch (const raster::ImageError& e) {
-    throw UsageError(std::string("--background-exr: ") + e.what());
-  }
-  if (std::find(image.channel_names.begin(), image.channel_names.end(), layer) ==
-      image.channel_names.end()) {
-    std::string have;
-    for (const std::string& c : image.channel_names) have += (have.empty() ? "" : ", ") + c;
-    throw UsageError("--background-layer: " + path + " has no layer '" + layer + "' (it has " +
-                     have + ")");
-  }
-  const std::vector<float>& cd_m2 = image.channel(layer);
-  try {
-    setup.conditions.surface_images =
-        std::make_shared<const std::vector<SurfaceImage>>(raster::surface_images_side_by_side(
-            cd_m2, image.width, image.height, n, w, path + ":" + layer));
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--background-exr: ") + e.what());
-  }
-  Json out = {{"path", path}, {"layer", layer}, {"width", image.width}, {"height", image.height}};
-  // What the frame says of itself, where it is one of ours (its conditions' attributes).
-  for (const raster::ExrNamedAttribute& a : image.attributes) {
-    if (a.name.rfind("caligo.", 0) != 0) continue;
-    if (const auto* d = std::get_if<double>(&a.value)) out["attributes"][a.name] = *d;
-    if (const auto* t = std::get_if<std::string>(&a.value)) out["attributes"][a.name] = *t;
-  }
-  return out;
-}
-
 struct RenderArgs {
   ConditionArgs conditions;
   std::string display = "default";
@@ -79,7 +41,7 @@ void render_command(const RenderArgs& args) {
   Json background_source;
   if (!args.background_exr.empty()) {
     background_source =
-        load_surface_images(args.background_exr, args.background_layer, display, setup);
+        setup::load_background_exr(args.background_exr, args.background_layer, display, setup);
   }
   // The host frame: every channel a display of this profile, side by side; with the display's
   // projector (unless --all-raster, or the file has none) the calligraphic lights go to the

@@ -18,29 +18,17 @@ namespace caligo::cli {
 namespace {
 
 // The background luminance B: given directly, or from the real sky at a place and time.
-struct BackgroundArgs {
-  std::string background;
-  SkyArgs sky;
-
+struct BackgroundArgs : setup::BackgroundSettings {
   void add(CLI::App& cmd) {
     cmd.add_option("--background", background,
                    "background luminance B (cd/m2, nt, fL); or give --lat/--lon/--time");
-    sky.add(cmd);
+    add_sky_options(cmd, sky);
   }
-  [[nodiscard]] bool given() const { return !background.empty() || sky.given(); }
-
   // B, and the sky it came from (when it did) into `out["sky"]`.
   CandelaPerM2 resolve(Json& out) const {
-    if (!background.empty() && sky.given()) {
-      throw UsageError("--background: give it or --lat/--lon/--time, not both");
-    }
-    if (background.empty() && !sky.given()) {
-      throw UsageError("--background is required (cd/m2, nt, fL), or --lat/--lon/--time");
-    }
-    if (!background.empty()) return parse_option("--background", background, parse_luminance);
-    const SkyState s = sky.evaluate();
-    out["sky"] = sky_json(s);
-    return s.background;
+    const Resolved r = BackgroundSettings::resolve();
+    if (r.sky) out["sky"] = sky_json(*r.sky);
+    return r.background;
   }
 };
 

@@ -13,20 +13,11 @@ namespace {
 constexpr double kMaxRows = 1e6;
 
 void print_csv_header() {
-  std::printf(
-      "time,sun_azimuth_deg,sun_elevation_deg,sun_illuminance_lx,moon_azimuth_deg,"
-      "moon_elevation_deg,moon_phase_angle_deg,moon_illuminated_fraction,moon_illuminance_lx,"
-      "ambient_illuminance_lx,background_luminance_cd_m2\n");
+  std::fputs(setup::sky_csv_header().c_str(), stdout);
 }
 
 void print_csv_row(const SkyState& s) {
-  const HorizontalPosition& sun = s.ephemeris.sun_horizontal;
-  const HorizontalPosition& moon = s.ephemeris.moon_horizontal;
-  std::printf("%s,%.6f,%.6f,%.6g,%.6f,%.6f,%.6f,%.6f,%.6g,%.6g,%.6g\n",
-              format_iso8601(s.time).c_str(), sun.azimuth_deg, sun.elevation_deg,
-              s.sun_illuminance.value(), moon.azimuth_deg, moon.elevation_deg,
-              s.ephemeris.phase.phase_angle_deg, s.ephemeris.phase.illuminated_fraction,
-              s.moon_illuminance.value(), s.ambient_illuminance.value(), s.background.value());
+  std::fputs(setup::sky_csv_row(s).c_str(), stdout);
 }
 
 }  // namespace

@@ -77,10 +77,8 @@ void view_command(const ViewArgs& args) {
         script,
         [](const viewer::ViewerEvent& e) {
           if (e.verification != nullptr) {
-            Json modes;
-            modes[std::string(emulator::to_string(e.verification->mode))] =
-                emulator::measurements_result(*e.verification);
-            write_text(e.path, modes.dump(1) + "\n", "dump-lights");
+            write_text(e.path, emulator::lights_by_mode_result({e.verification, 1}).dump(1) + "\n",
+                       "dump-lights");
           }
           std::cout << viewer::event_result(e).dump() << "\n" << std::flush;
         },

@@ -148,4 +148,55 @@ DemoRun run_demo(const DemoOptions& o, const std::function<void(const DemoProgre
   return {summary, report.scene, report.display};
 }
 
+namespace {
+
+// printf into a string.
+template <class... A>
+void appendf(std::string& out, const char* format, A... a) {
+  char line[256];
+  std::snprintf(line, sizeof line, format, a...);
+  out += line;
+}
+
+}  // namespace
+
+std::string demo_table_text(const DemoRun& run, double seconds) {
+  constexpr double kFt = 0.3048;
+  std::string t;
+  appendf(t, "\ncaligo demo: %s, eye on the runway (5 m up, at the aiming point)\n",
+          run.scene.c_str());
+  appendf(t, "display: %s\n\n", run.display.c_str());
+  appendf(t, "%-18s %-9s %-37s %-21s %-12s %s\n", "case", "RVR set", "RVR seen on the display",
+          "lights raster / beam", "energy diff", "result");
+  appendf(t, "%-18s %-9s %-37s %-21s %-12s\n", "", "", "raster / calligraphic / mixed / split",
+          "mixed; split", "(max)");
+  for (const Result& r : run.summary["cases"]) {
+    const Result& m = r["modes"];
+    const auto seen_ft = [&](const char* mode) {
+      return m[mode]["rvr_seen_m"].get<double>() / kFt;
+    };
+    char seen[80], lights[48], err[24];
+    std::snprintf(seen, sizeof seen, "%.0f / %.0f / %.0f / %.0f ft", seen_ft("raster"),
+                  seen_ft("calligraphic"), seen_ft("mixed"), seen_ft("split"));
+    std::snprintf(lights, sizeof lights, "%d / %d; %d / %d", m["mixed"]["raster_lights"].get<int>(),
+                  m["mixed"]["calligraphic_lights"].get<int>(),
+                  m["split"]["raster_lights"].get<int>(),
+                  m["split"]["calligraphic_lights"].get<int>());
+    std::snprintf(err, sizeof err, "%.2f %%",
+                  100.0 * std::max({r["max_energy_error"].get<double>(),
+                                    r["mixed_max_energy_error"].get<double>(),
+                                    r["split_max_energy_error"].get<double>()}));
+    appendf(t, "%-18s %-9s %-37s %-21s %-12s %s\n", r["case"].get<std::string>().c_str(),
+            (std::to_string(static_cast<int>(r["rvr_set_ft"].get<double>())) + " ft").c_str(), seen,
+            lights, err, r["pass"].get<bool>() ? "pass" : "FAIL");
+  }
+  t += "\nRVR seen: the farthest runway edge light the verifier measures at or above threshold on "
+       "the emulated display (one edge-light spacing is 60 m = 197 ft).\n";
+  appendf(t,
+          "files: %s/ (PNG previews, OpenEXR composites, ILDA fields, report.html, "
+          "summary.json); %.1f s\n",
+          run.summary["out"].get<std::string>().c_str(), seconds);
+  return t;
+}
+
 }  // namespace caligo::emulator

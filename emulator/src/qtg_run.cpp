@@ -300,4 +300,26 @@ std::string qtg_matrix_report_html(const std::vector<Result>& lines) {
   return s.str();
 }
 
+std::string features_table_text(std::span<const FeatureResult> items, const QtgCaseResult& r) {
+  std::string t;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-5s %10s  %-14s %-14s %-14s %s\n", "item", "distance",
+                "raster", "calligraphic", "mixed", "result");
+  t += line;
+  for (const FeatureResult& f : items) {
+    const auto cell = [&](std::size_t k) {
+      return !f.applicable ? "-" : (f.modes[k].seen ? "seen" : "NOT SEEN");
+    };
+    std::snprintf(line, sizeof line, "%-5s %8.0f m  %-14s %-14s %-14s %s  %s\n",
+                  f.item.item.c_str(), f.item.distance_m, cell(0), cell(1), cell(2),
+                  !f.applicable ? "n/a" : (f.pass ? "pass" : "FAIL"), f.item.description.c_str());
+    t += line;
+  }
+  std::snprintf(line, sizeof line, "visibility %.0f m (%s), RVR read %.0f m: %s\n",
+                r.result["visibility_m"].get<double>(),
+                r.result["visibility_as"] == "mor" ? "MOR" : "flight visibility",
+                r.result["conditions"]["rvr_m"].get<double>(), r.pass ? "pass" : "FAIL");
+  return t + line;
+}
+
 }  // namespace caligo::emulator

@@ -483,4 +483,16 @@ ReportInput report_input(const std::string& scene, const ThresholdModel& chosen,
   return r;
 }
 
+std::string check_report_html(const std::string& scene, const ThresholdModel& chosen,
+                              const HybridEmulator& emulator, const Verification& v,
+                              const Conditions& conditions) {
+  const ReportCurves curves = report_curves(chosen);
+  ReportInput r = report_input(scene, chosen, emulator, curves);
+  r.title = "caligo check";
+  r.cases.push_back(
+      {"RVR " + std::to_string(static_cast<int>(std::lround(conditions.rvr.value()))) + " m", v,
+       conditions.background.value(), conditions.extinction.sigma.value()});
+  return html_report(r);
+}
+
 }  // namespace caligo::emulator

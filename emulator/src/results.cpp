@@ -242,4 +242,11 @@ Result features_result(const std::vector<FeatureResult>& results) {
   return out;
 }
 
+Result lights_by_mode_result(std::span<const ModeVerification> modes) {
+  Result out = Result::object();
+  for (const ModeVerification& m : modes)
+    out[std::string(to_string(m.mode))] = measurements_result(m);
+  return out;
+}
+
 }  // namespace caligo::emulator

@@ -1,8 +1,8 @@
 #include "caligo/setup/settings.hpp"
 
-#include <fstream>
-
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 
 #include "caligo/core/time.hpp"
 
@@ -143,6 +143,37 @@ Result sky_result(const SkyState& s) {
   out["background_luminance_cd_m2"] = s.background.value();
   out["background_model"] = std::string(s.background_model);
   return out;
+}
+
+BackgroundSettings::Resolved BackgroundSettings::resolve() const {
+  if (!background.empty() && sky.given()) {
+    throw setting_error("--background", "give it or --lat/--lon/--time, not both");
+  }
+  if (background.empty() && !sky.given()) {
+    throw SettingError("--background",
+                       "--background is required (cd/m2, nt, fL), or --lat/--lon/--time");
+  }
+  if (!background.empty()) return {read_setting("--background", background, parse_luminance), {}};
+  const SkyState s = sky.evaluate();
+  return {s.background, s};
+}
+
+std::string sky_csv_header() {
+  return "time,sun_azimuth_deg,sun_elevation_deg,sun_illuminance_lx,moon_azimuth_deg,"
+         "moon_elevation_deg,moon_phase_angle_deg,moon_illuminated_fraction,moon_illuminance_lx,"
+         "ambient_illuminance_lx,background_luminance_cd_m2\n";
+}
+
+std::string sky_csv_row(const SkyState& s) {
+  const HorizontalPosition& sun = s.ephemeris.sun_horizontal;
+  const HorizontalPosition& moon = s.ephemeris.moon_horizontal;
+  char line[512];
+  std::snprintf(line, sizeof line, "%s,%.6f,%.6f,%.6g,%.6f,%.6f,%.6f,%.6f,%.6g,%.6g,%.6g\n",
+                format_iso8601(s.time).c_str(), sun.azimuth_deg, sun.elevation_deg,
+                s.sun_illuminance.value(), moon.azimuth_deg, moon.elevation_deg,
+                s.ephemeris.phase.phase_angle_deg, s.ephemeris.phase.illuminated_fraction,
+                s.moon_illuminance.value(), s.ambient_illuminance.value(), s.background.value());
+  return line;
 }
 
 }  // namespace caligo::setup

@@ -52,4 +52,9 @@ struct DemoRun {
 DemoRun run_demo(const DemoOptions& options,
                  const std::function<void(const DemoProgress&)>& progress = {});
 
+// The demo's table as printed without --json: the scene and display, one row a case (RVR set, the
+// RVR seen in each mode in ft, the lights on each path mixed and split, the largest energy error,
+// pass or FAIL), what "RVR seen" means, and where the files are after `seconds`.
+std::string demo_table_text(const DemoRun& run, double seconds);
+
 }  // namespace caligo::emulator

@@ -4,6 +4,8 @@
 // test suite, a job runner or the Python module can make.
 #pragma once
 
+#include <span>
+
 #include <functional>
 #include <ostream>
 #include <stdexcept>
@@ -39,6 +41,10 @@ QtgCaseResult run_vgs_case(const setup::ConditionSettings& settings,
 QtgCaseResult run_features_case(const setup::ConditionSettings& settings,
                                 const std::string& visibility, const host::DisplaySetup& display,
                                 std::vector<FeatureResult>* items_out = nullptr);
+
+// `qtg features` without --json: one row an item (its distance, seen or not in each mode, its
+// verdict and description), then the visibility, what it is, the RVR read and the verdict.
+std::string features_table_text(std::span<const FeatureResult> items, const QtgCaseResult& r);
 
 // A matrix's shard: each of its cases run on `base` with the matrix's axes in place of the
 // settings they replace, one JSON line a case to `lines` (case, cases, matrix, test, parameters,

@@ -49,6 +49,12 @@ ReportCurves report_curves(const ThresholdModel& chosen);
 ReportInput report_input(const std::string& scene, const ThresholdModel& chosen,
                          const HybridEmulator& emulator, const ReportCurves& curves);
 
+// `caligo check --report`: one case, the verification `v` of the emulator's frame under
+// `conditions` (its RVR the case's name, its background and extinction), on report_input's head.
+std::string check_report_html(const std::string& scene, const ThresholdModel& chosen,
+                              const HybridEmulator& emulator, const Verification& v,
+                              const Conditions& conditions);
+
 // Text for HTML: & < > " as entities (every report's one escape).
 std::string html_escape(std::string_view text);
 

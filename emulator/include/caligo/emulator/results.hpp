@@ -3,6 +3,8 @@
 // `qtg features`. docs/command-line.md lists the keys.
 #pragma once
 
+#include <span>
+
 #include <array>
 #include <vector>
 
@@ -21,6 +23,8 @@ Result drawn_lights_result(const EmulatedFrame& frame, const ThresholdModel& thr
 Result verification_result(const Verification& v);
 // One mode's per-light measurements (check --dump-lights).
 Result measurements_result(const ModeVerification& m);
+// Each mode's measurements under the mode's name (check --dump-lights, view's dump-lights).
+Result lights_by_mode_result(std::span<const ModeVerification> modes);
 // The farthest light seen of each kind, by the kind's name (metres; 0 where none).
 Result farthest_result(const std::array<double, kLightKindCount>& farthest_m);
 // The Part 60 visual ground segment test.

@@ -98,6 +98,20 @@ struct SkySettings {
   [[nodiscard]] SkyState evaluate() const;
 };
 
+// The background luminance B of the rvr commands: --background, or the sky at --lat/--lon/--time
+// (one of them, not both).
+struct BackgroundSettings {
+  std::string background;
+  SkySettings sky;
+  [[nodiscard]] bool given() const { return !background.empty() || sky.given(); }
+  // B, with the sky it came from when it did (the caller reports it as `sky`).
+  struct Resolved {
+    CandelaPerM2 background;
+    std::optional<SkyState> sky;
+  };
+  [[nodiscard]] Resolved resolve() const;
+};
+
 // --fog-top and its companions (docs/rvr-model.md, "Fog with height").
 struct FogSettings {
   std::string top;  // empty: one sigma everywhere
@@ -111,5 +125,8 @@ struct FogSettings {
 
 // A sky evaluation in its documented keys (`caligo sky`, the conditions' `sky`).
 Result sky_result(const SkyState& s);
+// The same as CSV (`caligo sky --csv`): the header line, and one line an instant.
+std::string sky_csv_header();
+std::string sky_csv_row(const SkyState& s);
 
 }  // namespace caligo::setup
