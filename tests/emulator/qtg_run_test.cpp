@@ -3,6 +3,8 @@
 // whose settings cannot be taken names --matrix, the case and its parameters.
 #include "caligo/emulator/qtg_run.hpp"
 
+#include "caligo/emulator/demo.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -100,6 +102,57 @@ TEST(QtgShards, ACaseThatCannotBeSetUpNamesTheMatrixAndTheCase) {
         << w;
   }
   EXPECT_EQ(lines.str(), "");
+}
+
+// The tables printed without --json hold the result's values: a features item's verdict per mode,
+// a demo case's RVR seen in feet in each mode and its largest energy error.
+TEST(TextTables, TheFeaturesAndDemoTablesShowTheResultsValues) {
+  FeatureResult f;
+  f.item.item = "2a";
+  f.item.distance_m = 1852.0;
+  f.item.description = "approach lights";
+  f.applicable = true;
+  f.pass = false;
+  f.modes[0].seen = true;
+  f.modes[1].seen = false;
+  f.modes[2].seen = true;
+  QtgCaseResult r;
+  r.result = {
+      {"visibility_m", 1609.0}, {"visibility_as", "mor"}, {"conditions", {{"rvr_m", 1200.0}}}};
+  const std::string features = features_table_text({&f, 1}, r);
+  EXPECT_NE(features.find("2a        1852 m  seen           NOT SEEN       seen           FAIL  "
+                          "approach lights"),
+            std::string::npos)
+      << features;
+  EXPECT_NE(features.find("visibility 1609 m (MOR), RVR read 1200 m: FAIL"), std::string::npos);
+
+  const auto mode = [](double seen_m, int raster, int beam) {
+    return Result{{"rvr_seen_m", seen_m}, {"raster_lights", raster}, {"calligraphic_lights", beam}};
+  };
+  DemoRun run;
+  run.scene = "s";
+  run.display = "d";
+  run.summary = {{"cases",
+                  {{{"case", "CAT I night"},
+                    {"rvr_set_ft", 1800.0},
+                    {"modes",
+                     {{"raster", mode(548.64, 1, 0)},
+                      {"calligraphic", mode(0.3048 * 1700, 0, 1)},
+                      {"mixed", mode(0.3048 * 1790, 40, 20)},
+                      {"split", mode(0.3048 * 1810, 30, 30)}}},
+                    {"max_energy_error", 0.001},
+                    {"mixed_max_energy_error", 0.0123},
+                    {"split_max_energy_error", 0.002},
+                    {"pass", true}}}},
+                 {"out", "demo-out"}};
+  const std::string demo = demo_table_text(run, 12.34);
+  EXPECT_NE(demo.find("CAT I night        1800 ft   1800 / 1700 / 1790 / 1810 ft"),
+            std::string::npos)
+      << demo;
+  EXPECT_NE(demo.find("40 / 20; 30 / 30"), std::string::npos);
+  EXPECT_NE(demo.find("1.23 %"), std::string::npos);
+  EXPECT_NE(demo.find("files: demo-out/"), std::string::npos);
+  EXPECT_NE(demo.find("; 12.3 s"), std::string::npos);
 }
 
 }  // namespace

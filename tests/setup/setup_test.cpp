@@ -1,12 +1,17 @@
 // caligo::setup: a pipeline from a user's settings, the one reading the command line, Python and
 // test matrices share. Values against independent ones (the unit factors' definitions, the
 // scene's own runway), and each error naming the option at fault, word for word.
+#include "caligo/setup/frame_attributes.hpp"
 #include "caligo/setup/pipeline_setup.hpp"
 #include "caligo/setup/run_settings.hpp"
 
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <functional>
+#include <sstream>
 
 namespace caligo::setup {
 namespace {
@@ -166,6 +171,70 @@ TEST(RunSettings, TheApproachFramesAndRateFromTheirSettings) {
             "--frames");
   EXPECT_EQ(error_of([] { (void)resolve_frame_count(0, "", 60.0, std::nullopt, 0.0); }).first,
             "--frames");
+}
+
+// B given or from the sky, never both; the sky's CSV line carries the values its result does.
+TEST(BackgroundSettings, GivenOrFromTheSkyAndTheSkyAsCsv) {
+  BackgroundSettings b;
+  EXPECT_EQ(error_of([&] { (void)b.resolve(); }),
+            std::make_pair(std::string("--background"),
+                           std::string("--background is required (cd/m2, nt, fL), or "
+                                       "--lat/--lon/--time")));
+  b.background = "2fL";
+  EXPECT_NEAR(b.resolve().background.value(), 2.0 * 3.4262591, 1e-6);  // 1 fL = 1/π cd/ft²
+  EXPECT_FALSE(b.resolve().sky);
+  b.sky.lat = "47.45";
+  b.sky.lon = "8.56";
+  b.sky.time = "2026-12-13T12:00Z";
+  EXPECT_EQ(error_of([&] { (void)b.resolve(); }).first, "--background");
+  b.background.clear();
+  const BackgroundSettings::Resolved r = b.resolve();
+  ASSERT_TRUE(r.sky);
+  EXPECT_EQ(r.background.value(), r.sky->background.value());
+  const Result sky = sky_result(*r.sky);
+  std::istringstream csv(sky_csv_row(*r.sky));
+  std::string time, field;
+  std::getline(csv, time, ',');
+  std::getline(csv, field, ',');  // sun azimuth
+  std::getline(csv, field, ',');  // sun elevation, to 6 decimals
+  EXPECT_NEAR(std::stod(field), sky["sun"]["elevation_deg"].get<double>(), 1e-6);
+  const std::string header = sky_csv_header();
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 10);
+}
+
+// An image generator's frame as the surfaces: split into the channels, its layer checked by name,
+// its own attributes reported back.
+TEST(BackgroundExr, TheLayerSplitIntoChannelsAndItsAttributesReported) {
+  ConditionSettings settings;
+  settings.channels = 2;
+  PipelineSetup setup = settings.resolve();
+  raster::DisplayProfile display = raster::default_display();
+  display.width_px = 4;
+  display.height_px = 2;
+  std::vector<float> y(8 * 2);
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = static_cast<float>(i);
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("caligo_background_" + std::to_string(::getpid()) + ".exr");
+  const raster::ExrLayer layers[] = {{"scene.Y", y}};
+  const std::vector<raster::ExrNamedAttribute> attrs = {{"caligo.rvr_m", 550.0}};
+  raster::write_exr(path.string(), 8, 2, layers, attrs);
+  const Result r = load_background_exr(path.string(), "scene.Y", display, setup);
+  EXPECT_EQ(r["width"], 8);
+  EXPECT_DOUBLE_EQ(r["attributes"]["caligo.rvr_m"].get<double>(), 550.0);
+  ASSERT_TRUE(setup.conditions.surface_images);
+  ASSERT_EQ(setup.conditions.surface_images->size(), 2u);
+  // The second channel starts 4 pixels (one display width) into the row.
+  EXPECT_EQ((*setup.conditions.surface_images)[1].cd_m2[0], 4.0f);
+  EXPECT_EQ((*setup.conditions.surface_images)[1].cd_m2[4], 12.0f);
+  const auto [option, message] =
+      error_of([&] { (void)load_background_exr(path.string(), "scene.Z", display, setup); });
+  EXPECT_EQ(option, "--background-layer");
+  EXPECT_NE(message.find("has no layer 'scene.Z' (it has scene.Y)"), std::string::npos);
+  EXPECT_EQ(error_of([&] {
+              (void)load_background_exr("/nonexistent.exr", "scene.Y", display, setup);
+            }).first,
+            "--background-exr");
+  std::filesystem::remove(path);
 }
 
 }  // namespace
