@@ -33,27 +33,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-// The served projector's events as lines of --log (none when it is not open).
-firmware::ProjectorServeEvents log_events(std::ofstream& log) {
-  firmware::ProjectorServeEvents e;
-  if (!log) return e;
-  e.context = &log;
-  e.frame = [](void* c, const protocol::Decoded& d, bool dropped) {
-    *static_cast<std::ofstream*>(c)
-        << (dropped ? "dropped " : "frame ") << protocol::to_string(d.header.type) << " seq "
-        << d.header.sequence << "\n";
-  };
-  e.field = [](void* c, std::uint32_t field, std::uint32_t list) {
-    *static_cast<std::ofstream*>(c) << "field " << field << " list " << list << "\n";
-  };
-  e.watchdog = [](void* c, std::uint32_t field, std::uint64_t silence_ns) {
-    *static_cast<std::ofstream*>(c)
-        << "watchdog blank field " << field << " after " << static_cast<double>(silence_ns) * 1e-6
-        << " ms of host silence\n";
-  };
-  return e;
-}
-
 // `projectord --usb-vid/--usb-pid`: the firmware behind a USB device emulated with umockdev, its
 // fields at 60 Hz, until SIGINT/SIGTERM (or, with --once, until the host lets the device go).
 void serve_usb(const std::string& vid, const std::string& pid, const std::string& device_file,
@@ -71,7 +50,8 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
   });
   if (!device_file.empty()) write_text(device_file, device->root_dir() + "\n", "--device-file");
   std::ofstream log = open_output("--log", log_path);
-  firmware::serve_usb_projector(*device, stop_on_signals(), once, log_events(log));
+  firmware::serve_usb_projector(*device, stop_on_signals(), once,
+                                firmware::log_projector_events(log));
   protocol::Status s;
   device->with_firmware([&](firmware::ProjectorFirmware& fw) { s = fw.status(); });
   Json out;
@@ -81,20 +61,6 @@ void serve_usb(const std::string& vid, const std::string& pid, const std::string
   out["in_bytes"] = device->in_bytes();
   out.update(host::projector_status_result(s));
   print_result(out, json);
-}
-
-// "host NAME connected" and "host gone[: WHY]" lines of --log (context: the log).
-firmware::HostEvents log_hosts(std::ofstream& log) {
-  firmware::HostEvents e;
-  if (!log) return e;
-  e.context = &log;
-  e.connected = [](void* c, const std::string& host) {
-    *static_cast<std::ofstream*>(c) << "host " << host << " connected\n";
-  };
-  e.gone = [](void* c, const std::string& why) {
-    *static_cast<std::ofstream*>(c) << "host gone" << (why.empty() ? "" : ": " + why) << "\n";
-  };
-  return e;
 }
 
 // A DAC's points as received, "x y r g b i" a line in its own units (--points-out).
@@ -265,7 +231,7 @@ void projectord_command(const ProjectordArgs& args) {
     EtherDreamServer server{firmware::EtherDreamDac(), args.faults, composite.get(), &stop};
     if (points) server.dac.observe_received(write_point<protocol::ether_dream::Point>, &points);
     out["hosts"] = firmware::serve_hosts(listener, stop, args.once, EtherDreamServer::serve,
-                                         &server, log_hosts(log));
+                                         &server, firmware::log_host_events(log));
     out.update(emulator::ether_dream_dac_result(server.dac));
     finish_dac_composite(composite.get(), args.composite_out, out);
     print_result(out, args.json);
@@ -273,10 +239,11 @@ void projectord_command(const ProjectordArgs& args) {
   }
   firmware::FirmwareConfig config;
   config.max_version = static_cast<std::uint8_t>(args.max_version);
-  ProjectorServer server{firmware::ProjectorFirmware(config), {}, {}, log_events(log), &stop};
+  ProjectorServer server{
+      firmware::ProjectorFirmware(config), {}, {}, firmware::log_projector_events(log), &stop};
   server.faults.drop_every = static_cast<std::uint32_t>(args.drop_every);
   out["hosts"] = firmware::serve_hosts(listener, stop, args.once, ProjectorServer::serve, &server,
-                                       log_hosts(log));
+                                       firmware::log_host_events(log));
   out["frames_dropped"] = server.counts.frames_dropped;
   out["max_version"] = args.max_version;
   out["fields_in_colour"] = server.counts.fields_in_colour;
@@ -383,32 +350,23 @@ void add_send_command(CLI::App& app) {
       throw UsageError("--channel: there are " + std::to_string(setup.channels.size()) +
                        " channels (0.." + std::to_string(setup.channels.size() - 1) + ")");
     }
-    // The frame loop from a fixed eye, with this channel's projector alone.
-    std::vector<std::unique_ptr<host::FieldLink>> links(setup.channels.size());
-    links[static_cast<std::size_t>(ch)] =
+    std::unique_ptr<host::FieldLink> link =
         std::move(open_projector_links({args->projector}, 1, display).front());
-    host::FrameLoopOptions options;
-    options.frames = args->frames;
-    const std::atomic<bool> never{false};
-    std::size_t points = 0;
-    host::LoopSummary summary;
+    host::SendSummary sent;
     try {
-      summary = host::run_frames(
-          *host, setup.scene, *setup.threshold, setup.inputs, host::Trajectory::fixed(setup.eye),
-          {}, links, options, never, [&](const host::LoopFrame& f) {
-            points = f.frame->channels[static_cast<std::size_t>(ch)].display_list.size();
-          });
+      sent = host::send_from_fixed_eye(*host, setup.scene, *setup.threshold, setup.inputs, setup.eye, link,
+                               static_cast<std::size_t>(ch), args->frames);
     } catch (const host::LinkError& e) {
       throw UsageError(e.what());
     }
-    const host::LinkStats& s = summary.links[static_cast<std::size_t>(ch)];
+    const host::LoopSummary& summary = sent.loop;
     Json out;
     out["projector"] = args->projector;
-    out["points_per_list"] = points;
-    out.update(host::link_stats_result(s));
+    out["points_per_list"] = sent.points_per_list;
+    out.update(host::link_stats_result(summary.links[static_cast<std::size_t>(ch)]));
     out["elapsed_s"] = summary.elapsed_s;
-    host::add_device_counts(out, *links[static_cast<std::size_t>(ch)]);
-    const std::optional<std::string> failure = links[static_cast<std::size_t>(ch)]->failure();
+    host::add_device_counts(out, *link);
+    const std::optional<std::string> failure = link->failure();
     out["failure"] = failure ? Json(*failure) : Json();
     out["conditions"] = conditions_json(setup);
     print_result(out, args->json);

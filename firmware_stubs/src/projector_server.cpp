@@ -91,4 +91,37 @@ int serve_hosts(protocol::StreamListener& listener, const std::atomic<bool>& sto
   return hosts;
 }
 
+ProjectorServeEvents log_projector_events(std::ostream& log) {
+  ProjectorServeEvents e;
+  if (!log) return e;
+  e.context = &log;
+  e.frame = [](void* c, const protocol::Decoded& d, bool dropped) {
+    *static_cast<std::ostream*>(c)
+        << (dropped ? "dropped " : "frame ") << protocol::to_string(d.header.type) << " seq "
+        << d.header.sequence << "\n";
+  };
+  e.field = [](void* c, std::uint32_t field, std::uint32_t list) {
+    *static_cast<std::ostream*>(c) << "field " << field << " list " << list << "\n";
+  };
+  e.watchdog = [](void* c, std::uint32_t field, std::uint64_t silence_ns) {
+    *static_cast<std::ostream*>(c)
+        << "watchdog blank field " << field << " after " << static_cast<double>(silence_ns) * 1e-6
+        << " ms of host silence\n";
+  };
+  return e;
+}
+
+HostEvents log_host_events(std::ostream& log) {
+  HostEvents e;
+  if (!log) return e;
+  e.context = &log;
+  e.connected = [](void* c, const std::string& host) {
+    *static_cast<std::ostream*>(c) << "host " << host << " connected\n";
+  };
+  e.gone = [](void* c, const std::string& why) {
+    *static_cast<std::ostream*>(c) << "host gone" << (why.empty() ? "" : ": " + why) << "\n";
+  };
+  return e;
+}
+
 }  // namespace caligo::firmware

@@ -165,4 +165,26 @@ LoopSummary run_frames(const HybridHost& host, const Scene& scene, const Thresho
   return out;
 }
 
+SendSummary send_from_fixed_eye(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,
+                        const ConditionInputs& base, const EyePoint& eye,
+                        std::unique_ptr<FieldLink>& link, std::size_t channel, long long frames) {
+  std::vector<std::unique_ptr<FieldLink>> links(host.channels().size());
+  links.at(channel) = std::move(link);
+  FrameLoopOptions options;
+  options.frames = frames;
+  const std::atomic<bool> never{false};
+  SendSummary s;
+  try {
+    s.loop = run_frames(host, scene, threshold, base, Trajectory::fixed(eye), {}, links, options,
+                        never, [&](const LoopFrame& f) {
+                          s.points_per_list = f.frame->channels[channel].display_list.size();
+                        });
+  } catch (...) {
+    link = std::move(links[channel]);
+    throw;
+  }
+  link = std::move(links[channel]);
+  return s;
+}
+
 }  // namespace caligo::host

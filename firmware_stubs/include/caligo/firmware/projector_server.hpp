@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <ostream>
 #include <string>
 
 #include "caligo/firmware/projector_firmware.hpp"
@@ -59,5 +60,11 @@ struct HostEvents {
 using ServeHost = std::string (*)(void* context, protocol::StreamTransport& link);
 int serve_hosts(protocol::StreamListener& listener, const std::atomic<bool>& stop, bool once,
                 ServeHost serve, void* serve_context, const HostEvents& events = {});
+
+// The events as text lines into `log` (`projectord --log`, docs/command-line.md): "frame TYPE seq
+// N" (or "dropped ..."), "field N list ID", "watchdog blank field N after T ms of host silence";
+// "host NAME connected", "host gone[: WHY]". None when `log` is not good (not open).
+ProjectorServeEvents log_projector_events(std::ostream& log);
+HostEvents log_host_events(std::ostream& log);
 
 }  // namespace caligo::firmware

@@ -88,4 +88,14 @@ LoopSummary run_frames(const HybridHost& host, const Scene& scene, const Thresho
                        const FrameLoopOptions& options, const std::atomic<bool>& stop,
                        const std::function<void(const LoopFrame&)>& on_frame = {});
 
+// `caligo send`: `frames` fields from a fixed eye, paced by the projector's field clock, on the
+// link of channel `channel` alone; the summary, and the points of each list sent (the last).
+struct SendSummary {
+  LoopSummary loop;
+  std::size_t points_per_list = 0;
+};
+SendSummary send_from_fixed_eye(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,
+                        const ConditionInputs& base, const EyePoint& eye,
+                        std::unique_ptr<FieldLink>& link, std::size_t channel, long long frames);
+
 }  // namespace caligo::host
