@@ -27,6 +27,7 @@ add_library(caligo_viewer
   src/gl_window.cpp
   src/gpu_raster.cpp
   src/results.cpp
+  src/view_settings.cpp
   src/script.cpp
   src/viewer.cpp
   ${shader_cpp}

@@ -15,6 +15,7 @@
 #include "caligo/host/timeline.hpp"
 #include "caligo/raster/image_io.hpp"
 #include "caligo/viewer/results.hpp"
+#include "caligo/viewer/view_settings.hpp"
 #include "caligo/viewer/viewer.hpp"
 
 namespace caligo::cli {
@@ -22,55 +23,16 @@ namespace {
 
 struct ViewArgs {
   ConditionArgs conditions;
-  std::string display = "default";
-  std::string timeline, script, screenshot;
-  std::string mode = "mixed";
-  bool offscreen = false;
-  int fields = 8;
-  std::string window = "1600x900";
-  std::string author;
+  viewer::ViewSettings view;
+  std::string script, screenshot;
 };
 
 void view_command(const ViewArgs& args) {
-  viewer::ViewerSetup setup;
-  PipelineSetup pipeline = args.conditions.resolve();
+  viewer::ViewStart start = viewer::view_start(args.conditions, args.view);
   std::optional<viewer::Script> script;
   if (!args.script.empty()) script = parse_option("--script", args.script, viewer::load_script);
-  if (!args.timeline.empty()) {
-    setup.timeline = parse_option("--timeline", args.timeline, host::ConditionTimeline::load);
-  }
-  setup.mode = parse_option("--mode", args.mode, emulator::parse_draw_mode);
-  if (args.fields < 1 || args.fields > 64) throw UsageError("--fields: must lie in 1..64");
-  viewer::WindowOptions window;
-  if (std::sscanf(args.window.c_str(), "%dx%d", &window.width_px, &window.height_px) != 2 ||
-      window.width_px < 16 || window.height_px < 16 || window.width_px > 16384 ||
-      window.height_px > 16384) {
-    throw UsageError("--window: must be WIDTHxHEIGHT, 16..16384 pixels a side, e.g. 1600x900");
-  }
-  window.visible = !args.offscreen;
-  // The scene as loaded and the overrides apart: the light tool edits them over the scene.
-  setup.scene = setup::load_scene_setting(args.conditions.scene, args.conditions.scene_within,
-                                          args.conditions.scene_of);
-  setup.scene_name = args.conditions.scene;
-  if (!args.conditions.light_overrides.empty()) {
-    setup.overrides =
-        parse_option("--light-overrides", args.conditions.light_overrides, load_light_overrides);
-  }
-  setup.author = args.author;
-  if (setup.author.empty()) {
-    const char* user = std::getenv("USER");
-    setup.author = user != nullptr ? user : "caligo view";
-  }
-  const host::DisplaySetup display = display_setup_from_option(args.display);
-  setup.display = display.profile;
-  setup.projector = projector_of(display);
-  setup.threshold = pipeline.threshold.get();
-  setup.inputs = pipeline.inputs;
-  setup.eye = pipeline.eye;
-  setup.channels = args.conditions.channels;
-  setup.integration_fields = args.fields;
   try {
-    viewer::Viewer v(std::move(setup), window);
+    viewer::Viewer v(std::move(start.setup), start.window);
     std::fprintf(stderr, "caligo view: OpenGL %s on %s\n", v.window().version().c_str(),
                  v.window().renderer().c_str());
     v.run(
@@ -102,26 +64,26 @@ void add_view_command(CLI::App& app) {
       "the beam's spots, V_d per light; fly the eye, change the RVR, pick lights "
       "(docs/viewer.md)");
   args->conditions.add(*cmd);
-  cmd->add_option("--display", args->display,
+  cmd->add_option("--display", args->view.display,
                   "display profile (TOML, docs/display-format.md) or 'default'")
       ->capture_default_str();
-  cmd->add_option("--timeline", args->timeline,
+  cmd->add_option("--timeline", args->view.timeline,
                   "conditions over time: RVR, background, light step (TOML, docs/timeline.md)");
-  cmd->add_option("--mode", args->mode, "drawing: raster, calligraphic, mixed or split")
+  cmd->add_option("--mode", args->view.mode, "drawing: raster, calligraphic, mixed or split")
       ->capture_default_str();
-  cmd->add_option("--fields", args->fields,
+  cmd->add_option("--fields", args->view.fields,
                   "fields of video the eye integrates per frame (the emulator's, 1..64)")
       ->capture_default_str();
-  cmd->add_option("--window", args->window, "window size, WIDTHxHEIGHT pixels")
+  cmd->add_option("--window", args->view.window, "window size, WIDTHxHEIGHT pixels")
       ->capture_default_str();
-  cmd->add_flag("--offscreen", args->offscreen,
+  cmd->add_flag("--offscreen", args->view.offscreen,
                 "a hidden window: with --script the clock jumps from action to action; "
                 "without, one frame (for --screenshot) and exit");
   cmd->add_option("--script", args->script,
                   "timed UI actions to run (docs/viewer.md); each one's result as a JSON line");
   cmd->add_option("--screenshot", args->screenshot,
                   "write the window as PNG when the session ends");
-  cmd->add_option("--author", args->author,
+  cmd->add_option("--author", args->view.author,
                   "who refines: recorded in the [history] of the threshold and light files saved "
                   "(default: $USER)");
   cmd->callback([args] { view_command(*args); });

@@ -3,6 +3,7 @@
 #include "caligo/viewer/script.hpp"
 
 #include "caligo/viewer/results.hpp"
+#include "caligo/viewer/view_settings.hpp"
 
 #include <gtest/gtest.h>
 
@@ -169,6 +170,42 @@ TEST(EventResult, EachActionsLineHasWhatItDid) {
   const Result l = event_result(lights);
   EXPECT_EQ(l["lights"], "l.json");
   EXPECT_FALSE(l.contains("file"));
+}
+
+// `caligo view`'s settings: the window's size read, each bad setting named by its option.
+TEST(ViewStart, TheWindowAndTheSessionFromTheirSettings) {
+  setup::ConditionSettings conditions;
+  ViewSettings view;
+  view.window = "800x600";
+  view.offscreen = true;
+  view.author = "instructor";
+  const ViewStart start = view_start(conditions, view);
+  EXPECT_EQ(start.window.width_px, 800);
+  EXPECT_EQ(start.window.height_px, 600);
+  EXPECT_FALSE(start.window.visible);
+  EXPECT_EQ(start.setup.author, "instructor");
+  EXPECT_EQ(start.setup.threshold, start.pipeline.threshold.get());
+  EXPECT_EQ(start.setup.channels, conditions.channels);
+  const auto option_of = [&](const ViewSettings& v) {
+    try {
+      (void)view_start(conditions, v);
+    } catch (const setup::SettingError& e) {
+      return e.option();
+    }
+    return std::string("no error");
+  };
+  ViewSettings bad = view;
+  bad.window = "8x8";
+  EXPECT_EQ(option_of(bad), "--window");
+  bad = view;
+  bad.fields = 65;
+  EXPECT_EQ(option_of(bad), "--fields");
+  bad = view;
+  bad.mode = "vector";
+  EXPECT_EQ(option_of(bad), "--mode");
+  bad = view;
+  bad.display = "/nonexistent.toml";
+  EXPECT_EQ(option_of(bad), "--display");
 }
 
 }  // namespace
