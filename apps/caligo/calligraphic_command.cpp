@@ -53,11 +53,11 @@ void add_calligraphic_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
-    const host::DisplaySetup display_setup = display_setup_from_option(args->display);
+    const host::DisplaySetup display_setup = load_display_setting(args->display);
     const raster::DisplayProfile& display = display_setup.profile;
-    const calligraphic::CalligraphicProjector& projector = projector_of(display_setup);
+    const calligraphic::CalligraphicProjector& projector = require_projector_setting(display_setup);
     // The host frame without video: the fields over the displayed background at each light.
-    const auto host = host_of_display(setup, display, projector, args->conditions.channels);
+    const auto host = make_pipeline_host(setup, display, projector, args->conditions.channels);
     const host::HostFrame frame = host->frame(setup.conditions, setup.eye, 0, nullptr, false);
 
     if (!args->ilda.empty()) {
@@ -71,7 +71,7 @@ void add_calligraphic_command(CLI::App& app) {
     out.erase("channels");
     if (!args->ilda.empty()) out["ilda"] = args->ilda;
     out["channels"] = channels;
-    out["conditions"] = conditions_json(setup);
+    out["conditions"] = conditions_result(setup);
     print_result(out, args->json);
   });
 }

@@ -34,7 +34,7 @@ void add_display_command(CLI::App& app) {
   args->threshold.add(*cmd, "--threshold", false);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
-    const raster::DisplayProfile display = display_setup_from_option(args->display).profile;
+    const raster::DisplayProfile display = load_display_setting(args->display).profile;
     const CandelaPerM2 b = parse_option("--background", args->background, parse_luminance);
     const double size = parse_positive_number("--size-arcmin", args->size_arcmin);
     const auto model = args->threshold.build();

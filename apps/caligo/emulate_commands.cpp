@@ -32,10 +32,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 std::unique_ptr<emulator::HybridEmulator> make_emulator(PipelineSetup& setup,
                                                         const std::string& display_option,
                                                         int channel_count) {
-  const host::DisplaySetup display = display_setup_from_option(display_option);
+  const host::DisplaySetup display = load_display_setting(display_option);
   setup.channels = raster::display_channels(display.profile, channel_count);
   return std::make_unique<emulator::HybridEmulator>(setup.scene, setup.channels, display.profile,
-                                                    projector_of(display), *setup.threshold);
+                                                    require_projector_setting(display),
+                                                    *setup.threshold);
 }
 
 void write_emulation(const emulator::EmulatedFrame& f, const PipelineSetup& setup,
@@ -96,7 +97,7 @@ void add_emulate_command(CLI::App& app) {
     out["exr"] = args->exr;
     if (!args->png.empty()) out["png"] = args->png;
     out["stage_s"]["write"] = seconds_since(t0);
-    out["conditions"] = conditions_json(setup);
+    out["conditions"] = conditions_result(setup);
     print_result(out, args->json);
   });
 }
@@ -140,7 +141,7 @@ void add_check_command(CLI::App& app) {
       for (const auto& [mode, lights] : by_mode.items()) out["modes"][mode]["lights"] = lights;
     }
     if (!args->report.empty()) out["report"] = args->report;
-    out["conditions"] = conditions_json(setup);
+    out["conditions"] = conditions_result(setup);
     print_result(out, args->json);
     if (!v.pass) throw CheckFailed();
   });
@@ -178,7 +179,7 @@ void add_demo_command(CLI::App& app) {
     o.base.threshold.model = args->threshold;
     o.base.threshold.calibration = args->calibration;
     o.base.light_overrides = args->light_overrides;
-    o.display = display_setup_from_option(args->display);
+    o.display = load_display_setting(args->display);
     const auto start = std::chrono::steady_clock::now();
     const emulator::DemoRun run = emulator::run_demo(o, [](const emulator::DemoProgress& p) {
       if (!p.done) {

@@ -58,13 +58,13 @@ void ig_command(const IgArgs& args) {
     throw UsageError("--eye: the host places the eye (the ownship, entity 0)");
   }
   PipelineSetup setup = args.conditions.resolve();
-  const host::DisplaySetup display = display_setup_from_option(args.display);
+  const host::DisplaySetup display = load_display_setting(args.display);
   if (args.channel > args.conditions.channels) {
     throw UsageError("--channel: " + std::to_string(args.channel) + " of " +
                      std::to_string(args.conditions.channels) + " channels");
   }
-  const auto hybrid = host_of_display(setup, display.profile, display.projector,
-                                      args.conditions.channels, {}, args.channel - 1);
+  const auto hybrid = make_pipeline_host(setup, display.profile, display.projector,
+                                         args.conditions.channels, {}, args.channel - 1);
   std::unique_ptr<host::HybridHost> raster_only;
   if (display.projector) {
     raster_only = std::make_unique<host::HybridHost>(setup.scene, setup.channels, display.profile,
@@ -94,7 +94,7 @@ void ig_command(const IgArgs& args) {
     }
   };
   std::vector<std::unique_ptr<host::FieldLink>> links =
-      open_projector_links(args.projectors, channels, display);
+      open_projector_setting(args.projectors, channels, display);
   std::ofstream log = open_output("--log", args.log);
   host::IgSessionOptions session_options;
   session_options.visibility_is =

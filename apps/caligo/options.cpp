@@ -5,8 +5,6 @@
 #include <csignal>
 #include <iostream>
 
-#include "caligo/host/link_factory.hpp"
-
 namespace caligo::cli {
 
 double parse_positive_number(std::string_view option, const std::string& text) {
@@ -200,49 +198,6 @@ void add_scene_options(CLI::App& cmd, std::string& scene, std::string& within, s
 
 void SceneArgs::add(CLI::App& cmd, const std::string& help) {
   add_scene_options(cmd, scene, within, of, help.empty() ? std::string(kSceneHelp) : help);
-}
-
-host::DisplaySetup display_setup_from_option(const std::string& value) {
-  try {
-    return host::load_display_setup(value);
-  } catch (const host::DisplaySetupError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-}
-
-const calligraphic::CalligraphicProjector& projector_of(const host::DisplaySetup& display) {
-  try {
-    return display.require_projector();
-  } catch (const host::DisplaySetupError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-}
-
-std::unique_ptr<host::HybridHost> host_of_display(
-    PipelineSetup& setup, const raster::DisplayProfile& display,
-    std::optional<calligraphic::CalligraphicProjector> projector, int channel_count,
-    host::HostOptions options, int only_channel) {
-  setup.channels = raster::display_channels(display, channel_count);
-  if (only_channel >= 0) {
-    setup.channels = {setup.channels.at(static_cast<std::size_t>(only_channel))};
-  }
-  try {
-    return std::make_unique<host::HybridHost>(setup.scene, setup.channels, display,
-                                              std::move(projector), *setup.threshold, options);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
-}
-
-std::vector<std::unique_ptr<host::FieldLink>> open_projector_links(
-    const std::vector<std::string>& urls, std::size_t channels, const host::DisplaySetup& display) {
-  try {
-    return host::open_field_links(urls, channels, display);
-  } catch (const host::LinkError& e) {
-    throw UsageError(std::string("--projector: ") + e.what());
-  } catch (const host::DisplaySetupError& e) {
-    throw UsageError(std::string("--display: ") + e.what());
-  }
 }
 
 }  // namespace caligo::cli

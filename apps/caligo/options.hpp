@@ -14,13 +14,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "caligo/calligraphic/projector.hpp"
 #include "caligo/core/result.hpp"
 #include "caligo/core/units.hpp"
-#include "caligo/host/display_setup.hpp"
-#include "caligo/host/field_link.hpp"
-#include "caligo/host/hybrid_host.hpp"
-#include "caligo/raster/display.hpp"
+#include "caligo/setup/display_settings.hpp"
 #include "caligo/setup/frame_attributes.hpp"
 #include "caligo/setup/pipeline_setup.hpp"
 #include "caligo/setup/settings.hpp"
@@ -110,10 +106,7 @@ struct SkyArgs : setup::SkySettings {
   void add(CLI::App& cmd, bool with_time = true) { add_sky_options(cmd, *this, with_time); }
 };
 
-// The documented JSON fields of a sky evaluation.
-inline Json sky_json(const SkyState& s) {
-  return setup::sky_result(s);
-}
+using setup::sky_result;
 
 using setup::PipelineSetup;
 
@@ -141,33 +134,14 @@ inline constexpr const char* kSceneHelp =
     "scene: a file (TOML, docs/scene-format.md), 'default', or an airport of an X-Plane apt.dat "
     "(.dat or .dat.gz): PATH:ICAO[:RUNWAY], or PATH:* with --within and --of (docs/apt-dat.md)";
 
-// The conditions of a setup as JSON (`conditions` object of every pipeline command).
-inline Json conditions_json(const PipelineSetup& setup) {
-  return setup::conditions_result(setup);
-}
+using setup::conditions_result;  // the `conditions` object of every pipeline command
 
 using setup::exr_condition_attributes;
 
-// --- the display and the projectors --------------------------------------------------------------
-
-// The display a --display option names (a TOML file or "default"), read once: its profile,
-// projector and DAC (host/display_setup.hpp); errors become UsageError "--display: ...".
-host::DisplaySetup display_setup_from_option(const std::string& option_value);
-// Its calligraphic projector; UsageError "--display: FILE has no [calligraphic] table" without.
-const calligraphic::CalligraphicProjector& projector_of(const host::DisplaySetup& display);
-
-// The hybrid host every pipeline command runs: `channel_count` channels of `display` side by side
-// (also written to setup.channels), drawing on `projector` where there is one; with
-// `only_channel` (0-based) that channel of the layout alone (one channel of a multi-machine
-// visual system).
-std::unique_ptr<host::HybridHost> host_of_display(
-    PipelineSetup& setup, const raster::DisplayProfile& display,
-    std::optional<calligraphic::CalligraphicProjector> projector, int channel_count,
-    host::HostOptions options = {}, int only_channel = -1);
-
-// A link to each --projector URL, in channel order, in `channels` slots (null where a channel has
-// none): host::open_field_links, its errors as UsageError naming --projector (or --display).
-std::vector<std::unique_ptr<host::FieldLink>> open_projector_links(
-    const std::vector<std::string>& urls, std::size_t channels, const host::DisplaySetup& display);
+// The display, the pipeline's host and the projector links (setup/display_settings.hpp).
+using setup::load_display_setting;
+using setup::make_pipeline_host;
+using setup::open_projector_setting;
+using setup::require_projector_setting;
 
 }  // namespace caligo::cli

@@ -74,9 +74,9 @@ void write_point(void* file, const Point& p) {
 std::unique_ptr<emulator::DacComposite> dac_composite(const std::string& path,
                                                       const std::string& display_option) {
   if (path.empty()) return nullptr;
-  const host::DisplaySetup display = display_setup_from_option(display_option);
+  const host::DisplaySetup display = load_display_setting(display_option);
   const std::vector<Channel> channels = raster::display_channels(display.profile, 1);
-  const calligraphic::CalligraphicProjector& projector = projector_of(display);
+  const calligraphic::CalligraphicProjector& projector = require_projector_setting(display);
   return parse_option("--display", display_option, [&](const std::string&) {
     return std::make_unique<emulator::DacComposite>(display.dac_or_default(), projector,
                                                     channels.front());
@@ -342,20 +342,20 @@ void add_send_command(CLI::App& app) {
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     PipelineSetup setup = args->conditions.resolve();
-    const host::DisplaySetup display = display_setup_from_option(args->display);
-    const auto host =
-        host_of_display(setup, display.profile, projector_of(display), args->conditions.channels);
+    const host::DisplaySetup display = load_display_setting(args->display);
+    const auto host = make_pipeline_host(setup, display.profile, require_projector_setting(display),
+                                         args->conditions.channels);
     const int ch = args->channel < 0 ? static_cast<int>(setup.channels.size()) / 2 : args->channel;
     if (ch >= static_cast<int>(setup.channels.size())) {
       throw UsageError("--channel: there are " + std::to_string(setup.channels.size()) +
                        " channels (0.." + std::to_string(setup.channels.size() - 1) + ")");
     }
     std::unique_ptr<host::FieldLink> link =
-        std::move(open_projector_links({args->projector}, 1, display).front());
+        std::move(open_projector_setting({args->projector}, 1, display).front());
     host::SendSummary sent;
     try {
-      sent = host::send_from_fixed_eye(*host, setup.scene, *setup.threshold, setup.inputs, setup.eye, link,
-                               static_cast<std::size_t>(ch), args->frames);
+      sent = host::send_from_fixed_eye(*host, setup.scene, *setup.threshold, setup.inputs,
+                                       setup.eye, link, static_cast<std::size_t>(ch), args->frames);
     } catch (const host::LinkError& e) {
       throw UsageError(e.what());
     }
@@ -368,7 +368,7 @@ void add_send_command(CLI::App& app) {
     host::add_device_counts(out, *link);
     const std::optional<std::string> failure = link->failure();
     out["failure"] = failure ? Json(*failure) : Json();
-    out["conditions"] = conditions_json(setup);
+    out["conditions"] = conditions_result(setup);
     print_result(out, args->json);
     // The projector's link failed during the run (the DAC stopped, went silent, the cable was
     // pulled): said, and the command fails.

@@ -107,7 +107,7 @@ void add_vgs(CLI::App& qtg) {
     }
     const emulator::QtgCaseResult r =
         emulator::run_vgs_case(args->conditions, args->aircraft, args->height,
-                               display_setup_from_option(args->display), true, args->report);
+                               load_display_setting(args->display), true, args->report);
     if (!args->report.empty()) write_text(args->report, r.report_html, "--report");
     if (args->json) {
       print_result(r.result, true);
@@ -151,7 +151,7 @@ void add_features(CLI::App& qtg) {
     }
     std::vector<emulator::FeatureResult> results;
     const emulator::QtgCaseResult r = emulator::run_features_case(
-        args->conditions, args->visibility, display_setup_from_option(args->display), &results);
+        args->conditions, args->visibility, load_display_setting(args->display), &results);
     if (args->json) {
       print_result(r.result, true);
     } else {

@@ -36,7 +36,7 @@ struct RenderArgs {
 
 void render_command(const RenderArgs& args) {
   PipelineSetup setup = args.conditions.resolve();
-  const host::DisplaySetup display_setup = display_setup_from_option(args.display);
+  const host::DisplaySetup display_setup = load_display_setting(args.display);
   const raster::DisplayProfile& display = display_setup.profile;
   Json background_source;
   if (!args.background_exr.empty()) {
@@ -49,8 +49,8 @@ void render_command(const RenderArgs& args) {
   host::HostOptions options;
   options.samples = args.samples;
   const auto host =
-      host_of_display(setup, display, args.all_raster ? std::nullopt : display_setup.projector,
-                      args.conditions.channels, options);
+      make_pipeline_host(setup, display, args.all_raster ? std::nullopt : display_setup.projector,
+                         args.conditions.channels, options);
   const host::HostFrame frame = host->frame(setup.conditions, setup.eye, args.frame);
 
   const host::FrameImages images = host::frame_images(frame, display, !args.exr.empty());
@@ -79,7 +79,7 @@ void render_command(const RenderArgs& args) {
                     {"surfaces", frame.stage_s.surfaces}, {"lights", frame.stage_s.lights},
                     {"video", frame.stage_s.video},       {"write", write_s}};
   out["channels"] = summary.channels;
-  out["conditions"] = conditions_json(setup);
+  out["conditions"] = conditions_result(setup);
   print_result(out, args.json);
 }
 

@@ -60,9 +60,9 @@ host::Trajectory trajectory_of(const RunArgs& args, const PipelineSetup& setup) 
 
 void run_command(const RunArgs& args) {
   PipelineSetup setup = args.conditions.resolve();
-  const host::DisplaySetup display = display_setup_from_option(args.display);
+  const host::DisplaySetup display = load_display_setting(args.display);
   const auto host =
-      host_of_display(setup, display.profile, display.projector, args.conditions.channels);
+      make_pipeline_host(setup, display.profile, display.projector, args.conditions.channels);
   const std::size_t channels = setup.channels.size();
   if (!args.projectors.empty() && !display.projector) {
     throw UsageError("--projector: the display " + args.display +
@@ -80,7 +80,7 @@ void run_command(const RunArgs& args) {
 
   // The projectors, one per channel in order.
   std::vector<std::unique_ptr<host::FieldLink>> links =
-      open_projector_links(args.projectors, channels, display);
+      open_projector_setting(args.projectors, channels, display);
   std::ofstream log = open_output("--log", args.log);
   if (!args.video_dir.empty()) {
     std::error_code ec;
@@ -136,7 +136,7 @@ void run_command(const RunArgs& args) {
   Json out = host::loop_result(summary, frames, rate_hz, channels);
   out["projectors"] = projectors;
   if (!args.log.empty()) out["log"] = args.log;
-  out["conditions"] = conditions_json(setup);
+  out["conditions"] = conditions_result(setup);
   print_result(out, args.json);
 }
 

@@ -27,7 +27,7 @@ struct BackgroundArgs : setup::BackgroundSettings {
   // B, and the sky it came from (when it did) into `out["sky"]`.
   CandelaPerM2 resolve(Json& out) const {
     const Resolved r = BackgroundSettings::resolve();
-    if (r.sky) out["sky"] = sky_json(*r.sky);
+    if (r.sky) out["sky"] = sky_result(*r.sky);
     return r.background;
   }
 };

@@ -39,11 +39,11 @@ void add_schedule_command(CLI::App& app) {
     options.scheduler_threads = args->threads;
     options.draw_visibility_ratio = args->draw_ratio;
     const auto host =
-        host_of_display(setup, raster::default_display(), calligraphic::default_projector(),
-                        args->conditions.channels, options);
+        make_pipeline_host(setup, raster::default_display(), calligraphic::default_projector(),
+                           args->conditions.channels, options);
     const FrameSchedule frame = host->schedule(setup.conditions, setup.eye);
     Json out = schedule_result(frame, setup.channels, args->draw_ratio);
-    out["conditions"] = conditions_json(setup);
+    out["conditions"] = conditions_result(setup);
     if (!args->dump.empty()) {
       std::ofstream file = open_output("--dump-lights", args->dump);
       file << scheduled_lights_result(frame).dump(1) << "\n";

@@ -49,7 +49,7 @@ void add_sky_command(CLI::App& app) {
         print_csv_header();
         print_csv_row(s);
       } else {
-        print_result(sky_json(s), args->json);
+        print_result(sky_result(s), args->json);
       }
       return;
     }
@@ -76,7 +76,7 @@ void add_sky_command(CLI::App& app) {
       const UtcTime t{t0.unix_seconds + static_cast<double>(i) * step};
       const SkyState s = evaluate_sky(t, observer, options);
       if (args->json) {
-        all.push_back(sky_json(s));
+        all.push_back(sky_result(s));
       } else {
         print_csv_row(s);
       }

@@ -1,6 +1,7 @@
 // caligo::setup: a pipeline from a user's settings, the one reading the command line, Python and
 // test matrices share. Values against independent ones (the unit factors' definitions, the
 // scene's own runway), and each error naming the option at fault, word for word.
+#include "caligo/setup/display_settings.hpp"
 #include "caligo/setup/frame_attributes.hpp"
 #include "caligo/setup/pipeline_setup.hpp"
 #include "caligo/setup/run_settings.hpp"
@@ -235,6 +236,25 @@ TEST(BackgroundExr, TheLayerSplitIntoChannelsAndItsAttributesReported) {
             }).first,
             "--background-exr");
   std::filesystem::remove(path);
+}
+
+// The display read once; the pipeline's host on its channels, or one of them; the projector
+// links; each error named by --display or --projector.
+TEST(DisplaySettings, TheHostOnTheDisplaysChannelsAndErrorsNamed) {
+  const host::DisplaySetup display = load_display_setting("default");
+  PipelineSetup setup = ConditionSettings().resolve();
+  const auto all = make_pipeline_host(setup, display.profile, display.projector, 3);
+  EXPECT_EQ(setup.channels.size(), 3u);
+  EXPECT_EQ(all->channels().size(), 3u);
+  const std::vector<Channel> three = setup.channels;
+  const auto one = make_pipeline_host(setup, display.profile, display.projector, 3, {}, 2);
+  ASSERT_EQ(setup.channels.size(), 1u);
+  EXPECT_EQ(setup.channels[0].name, three[2].name);
+  EXPECT_EQ(error_of([] { (void)load_display_setting("/nonexistent.toml"); }).first, "--display");
+  EXPECT_EQ(error_of([&] { (void)open_projector_setting({"tcp://nowhere"}, 3, display); }),
+            std::make_pair(std::string("--projector"),
+                           std::string("--projector: give HOST:PORT, e.g. 127.0.0.1:7700")));
+  EXPECT_EQ(open_projector_setting({}, 3, display).size(), 3u);
 }
 
 }  // namespace
