@@ -14,7 +14,7 @@ void add_display_command(CLI::App& app) {
     std::string display = "default";
     std::string background;
     std::string size_arcmin = "5";
-    ThresholdArgs threshold;
+    setup::ThresholdSettings threshold;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
@@ -31,7 +31,7 @@ void add_display_command(CLI::App& app) {
       ->required();
   cmd->add_option("--size-arcmin", args->size_arcmin, "angular diameter of the light (arc-minutes)")
       ->capture_default_str();
-  args->threshold.add(*cmd, "--threshold", false);
+  add_threshold_options(*cmd, args->threshold, "--threshold", false);
   cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     const raster::DisplayProfile display = load_display_setting(args->display).profile;

@@ -82,29 +82,9 @@ void add_light_options(CLI::App& cmd, setup::LightSettings& s, bool required,
 // --koschmieder-cutoff.
 void add_instrument_options(CLI::App& cmd, setup::InstrumentSettings& s);
 
-struct ThresholdArgs : setup::ThresholdSettings {
-  void add(CLI::App& cmd, const std::string& option_name, bool required,
-           const std::string& default_model = "icao") {
-    add_threshold_options(cmd, *this, option_name, required, default_model);
-  }
-};
-struct LightArgs : setup::LightSettings {
-  void add(CLI::App& cmd, bool required, const std::string& default_light = "10000cd",
-           bool by_circuit = false) {
-    add_light_options(cmd, *this, required, default_light, by_circuit);
-  }
-};
-struct InstrumentArgs : setup::InstrumentSettings {
-  void add(CLI::App& cmd) { add_instrument_options(cmd, *this); }
-};
-
 // Adds --lat, --lon, --elevation, --pressure, --temperature, --sky, --background-model,
 // --delta-t and, when `with_time`, --time.
 void add_sky_options(CLI::App& cmd, setup::SkySettings& s, bool with_time = true);
-
-struct SkyArgs : setup::SkySettings {
-  void add(CLI::App& cmd, bool with_time = true) { add_sky_options(cmd, *this, with_time); }
-};
 
 using setup::sky_result;
 

@@ -17,18 +17,40 @@
 namespace caligo::cli {
 namespace {
 
-// The background luminance B: given directly, or from the real sky at a place and time.
-struct BackgroundArgs : setup::BackgroundSettings {
-  void add(CLI::App& cmd) {
-    cmd.add_option("--background", background,
+// The instrument's options of rvr forward, inverse and table: the threshold model, the lights,
+// the instrument's own options and the background B (given, or from the real sky).
+struct InstrumentRun {
+  setup::ThresholdSettings threshold;
+  setup::LightSettings light;
+  setup::InstrumentSettings instrument;
+  setup::BackgroundSettings background;
+  bool json = false;
+
+  void add(CLI::App& cmd, bool required) {
+    cmd.add_option("--background", background.background,
                    "background luminance B (cd/m2, nt, fL); or give --lat/--lon/--time");
-    add_sky_options(cmd, sky);
+    add_sky_options(cmd, background.sky);
+    add_light_options(cmd, light, required);
+    add_threshold_options(cmd, threshold, "--threshold", required);
+    add_instrument_options(cmd, instrument);
+    cmd.add_flag("--json", json, "print JSON");
   }
-  // B, and the sky it came from (when it did) into `out["sky"]`.
-  CandelaPerM2 resolve(Json& out) const {
-    const Resolved r = BackgroundSettings::resolve();
-    if (r.sky) out["sky"] = sky_result(*r.sky);
-    return r.background;
+  // What the options give, read in this order (the first error is the one reported).
+  struct Read {
+    CandelaPerM2 b;
+    std::optional<SkyState> sky;
+    std::unique_ptr<ThresholdModel> model;
+    Candela light;
+  };
+  [[nodiscard]] Read read(bool need_background = true) const {
+    Read r{CandelaPerM2(0.0), std::nullopt, nullptr, Candela(0.0)};
+    if (need_background || background.given()) {
+      const setup::BackgroundSettings::Resolved b = background.resolve();
+      r.b = b.background, r.sky = b.sky;
+    }
+    r.model = threshold.build();
+    r.light = light.intensity();
+    return r;
   }
 };
 
@@ -36,14 +58,14 @@ struct BackgroundArgs : setup::BackgroundSettings {
 
 void add_threshold(CLI::App& rvr) {
   struct Args {
-    ThresholdArgs threshold;
+    setup::ThresholdSettings threshold;
     std::string background;
     std::string size_arcmin;
     bool json = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = rvr.add_subcommand("threshold", "visual threshold illuminance E_t at a background");
-  args->threshold.add(*cmd, "--model", true);
+  add_threshold_options(*cmd, args->threshold, "--model", true);
   cmd->add_option("--background", args->background,
                   "background luminance B (cd/m2, nt, fL), e.g. 8cd/m2")
       ->required();
@@ -66,13 +88,8 @@ void add_threshold(CLI::App& rvr) {
 // --- rvr forward --------------------------------------------------------------------------------
 
 void add_forward(CLI::App& rvr) {
-  struct Args {
-    ThresholdArgs threshold;
-    LightArgs light;
-    InstrumentArgs instrument;
-    BackgroundArgs background;
+  struct Args : InstrumentRun {
     std::string sigma, mor, rules = "faa", runway;
-    bool json = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = rvr.add_subcommand("forward", "what the RVR instrument reports for an atmosphere");
@@ -80,10 +97,7 @@ void add_forward(CLI::App& rvr) {
   auto* mor_opt = cmd->add_option("--mor", args->mor, "meteorological optical range (m, km, ft)");
   sigma_opt->excludes(mor_opt);
   mor_opt->excludes(sigma_opt);
-  args->background.add(*cmd);
-  args->light.add(*cmd, true);
-  args->threshold.add(*cmd, "--threshold", true);
-  args->instrument.add(*cmd);
+  args->add(*cmd, true);
   cmd->add_option("--rules", args->rules, "reporting rules: faa (ft), faa-legacy (ft), icao (m)")
       ->capture_default_str()
       ->check(CLI::IsMember({"faa", "faa-legacy", "icao"}));
@@ -92,7 +106,6 @@ void add_forward(CLI::App& rvr) {
         return is_runway_designator(s) ? std::string()
                                        : "'" + s + "' is not 01..36 with an optional L, C or R";
       });
-  cmd->add_flag("--json", args->json, "print JSON");
   cmd->callback([args] {
     if (args->sigma.empty() == args->mor.empty()) {
       throw UsageError("give exactly one of --sigma (/m, /km) or --mor (m, km, ft)");
@@ -100,18 +113,16 @@ void add_forward(CLI::App& rvr) {
     const PerMetre sigma = args->sigma.empty()
                                ? extinction_from_mor(parse_option("--mor", args->mor, parse_length))
                                : parse_option("--sigma", args->sigma, parse_extinction);
-    Json sky;
-    const CandelaPerM2 b = args->background.resolve(sky);
-    const auto model = args->threshold.build();
-    const Candela light = args->light.intensity();
-    const RvrReading r = instrument_rvr(sigma, b, light, *model, args->instrument.options());
+    const InstrumentRun::Read in = args->read();
+    const RvrReading r =
+        instrument_rvr(sigma, in.b, in.light, *in.model, args->instrument.options());
     Json out = rvr_reading_result(r);
-    out["threshold_model"] = std::string(model->name());
+    out["threshold_model"] = std::string(in.model->name());
     out["threshold_lx"] = r.threshold.value();
-    out["background_cd_m2"] = b.value();
-    out["light_cd"] = light.value();
+    out["background_cd_m2"] = in.b.value();
+    out["light_cd"] = in.light.value();
     out["reported"] = reported_rvr_result(r.rvr, parse_reporting_rules(args->rules), args->runway);
-    if (!sky.empty()) out["sky"] = sky["sky"];
+    if (in.sky) out["sky"] = sky_result(*in.sky);
     print_result(out, args->json);
   });
 }
@@ -119,42 +130,27 @@ void add_forward(CLI::App& rvr) {
 // --- rvr inverse --------------------------------------------------------------------------------
 
 void add_inverse(CLI::App& rvr) {
-  struct Args {
-    ThresholdArgs threshold;
-    LightArgs light;
-    InstrumentArgs instrument;
-    BackgroundArgs background;
+  struct Args : InstrumentRun {
     std::string rvr;
-    bool json = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = rvr.add_subcommand(
       "inverse", "the extinction a simulator must render for the instrument to read an RVR");
   cmd->add_option("--rvr", args->rvr, "runway visual range to simulate (m, km, ft)")->required();
-  args->background.add(*cmd);
-  args->light.add(*cmd, true);
-  args->threshold.add(*cmd, "--threshold", true);
-  args->instrument.add(*cmd);
-  cmd->add_flag("--json", args->json, "print JSON");
+  args->add(*cmd, true);
   cmd->callback([args] {
     const Metres rvr_m = parse_option("--rvr", args->rvr, parse_length);
-    Json sky;
-    const CandelaPerM2 b = args->background.resolve(sky);
-    const auto model = args->threshold.build();
-    const Candela light = args->light.intensity();
-    ExtinctionSetting s;
-    try {
-      s = extinction_for_rvr(rvr_m, b, light, *model, args->instrument.options());
-    } catch (const std::domain_error& e) {
-      throw UsageError(std::string("--rvr: ") + e.what());
-    }
+    const InstrumentRun::Read in = args->read();
+    const ExtinctionSetting s = parse_option("--rvr", args->rvr, [&](const std::string&) {
+      return extinction_for_rvr(rvr_m, in.b, in.light, *in.model, args->instrument.options());
+    });
     Json out = extinction_setting_result(s);
-    out["threshold_model"] = std::string(model->name());
+    out["threshold_model"] = std::string(in.model->name());
     out["threshold_lx"] = s.threshold.value();
     out["rvr_m"] = rvr_m.value();
-    out["background_cd_m2"] = b.value();
-    out["light_cd"] = light.value();
-    if (!sky.empty()) out["sky"] = sky["sky"];
+    out["background_cd_m2"] = in.b.value();
+    out["light_cd"] = in.light.value();
+    if (in.sky) out["sky"] = sky_result(*in.sky);
     print_result(out, args->json);
   });
 }
@@ -162,46 +158,29 @@ void add_inverse(CLI::App& rvr) {
 // --- rvr table ----------------------------------------------------------------------------------
 
 void add_table(CLI::App& rvr) {
-  struct Args {
-    ThresholdArgs threshold;
-    LightArgs light;
-    InstrumentArgs instrument;
-    BackgroundArgs background;
-    bool json = false;
-  };
-  auto args = std::make_shared<Args>();
+  auto args = std::make_shared<InstrumentRun>();
   auto* cmd = rvr.add_subcommand(
       "table",
       "extinction for each approach category's minimum RVR, by day, twilight and night (or at "
       "--background, or under the sky at --lat/--lon/--time)");
-  args->threshold.add(*cmd, "--threshold", false);
-  args->light.add(*cmd, false);
-  args->instrument.add(*cmd);
-  args->background.add(*cmd);
-  cmd->add_flag("--json", args->json, "print JSON");
+  args->add(*cmd, false);
   cmd->callback([args] {
-    const auto model = args->threshold.build();
-    const Candela light = args->light.intensity();
+    const InstrumentRun::Read in = args->read(false);
     // The three standard lightings, or the one background given.
     std::vector<StandardLighting> lightings(kStandardLightings.begin(), kStandardLightings.end());
-    Json sky;
-    if (args->background.given()) {
-      const CandelaPerM2 b = args->background.resolve(sky);
-      lightings = {StandardLighting{sky.empty() ? "given" : "sky", b}};
-    }
-    const Json rows = rvr_table_rows(lightings, light, *model, args->instrument.options());
+    if (args->background.given()) lightings = {StandardLighting{in.sky ? "sky" : "given", in.b}};
+    const Json rows = rvr_table_rows(lightings, in.light, *in.model, args->instrument.options());
+    const Json sky = in.sky ? sky_result(*in.sky) : Json();
     if (args->json) {
       Json out;
-      out["threshold_model"] = std::string(model->name());
-      out["light_cd"] = light.value();
-      if (!sky.empty()) out["sky"] = sky["sky"];
+      out["threshold_model"] = std::string(in.model->name());
+      out["light_cd"] = in.light.value();
+      if (in.sky) out["sky"] = sky;
       out["rows"] = rows;
       print_result(out, true);
       return;
     }
-    std::fputs(rvr_table_text(rows, model->name(), light, args->light.step,
-                              sky.empty() ? Json() : sky["sky"])
-                   .c_str(),
+    std::fputs(rvr_table_text(rows, in.model->name(), in.light, args->light.step, sky).c_str(),
                stdout);
   });
 }

@@ -24,14 +24,14 @@ void print_csv_row(const SkyState& s) {
 
 void add_sky_command(CLI::App& app) {
   struct Args {
-    SkyArgs sky;
+    setup::SkySettings sky;
     std::string from, to, step;
     bool json = false, csv = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "sky", "sun and moon position, illuminance and background luminance at a place and time");
-  args->sky.add(*cmd);
+  add_sky_options(*cmd, args->sky);
   cmd->add_option("--from", args->from, "series start, ISO 8601");
   cmd->add_option("--to", args->to, "series end (inclusive), ISO 8601");
   cmd->add_option("--step", args->step, "series step (s, min, h, d), e.g. 10min");
