@@ -25,10 +25,6 @@
 namespace caligo::cli {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 std::unique_ptr<emulator::HybridEmulator> make_emulator(PipelineSetup& setup,
                                                         const std::string& display_option,
                                                         int channel_count) {
@@ -88,7 +84,7 @@ void add_emulate_command(CLI::App& app) {
     const auto emu = make_emulator(setup, args->display, args->conditions.channels);
     const emulator::EmulatedFrame f = emu->emulate(
         setup.conditions, setup.eye, emulator::parse_draw_mode(args->mode), args->frame);
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch writing;
     write_emulation(f, setup, emu->display(), args->exr, args->png);
     Json out = emulator::emulation_result(f);
     if (args->json) out["lights"] = emulator::drawn_lights_result(f, *setup.threshold);
@@ -96,7 +92,7 @@ void add_emulate_command(CLI::App& app) {
     out["height"] = emu->display().height_px;
     out["exr"] = args->exr;
     if (!args->png.empty()) out["png"] = args->png;
-    out["stage_s"]["write"] = seconds_since(t0);
+    out["stage_s"]["write"] = writing.seconds();
     out["conditions"] = conditions_result(setup);
     print_result(out, args->json);
   });
@@ -180,7 +176,7 @@ void add_demo_command(CLI::App& app) {
     o.base.threshold.calibration = args->calibration;
     o.base.light_overrides = args->light_overrides;
     o.display = load_display_setting(args->display);
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch clock;
     const emulator::DemoRun run = emulator::run_demo(o, [](const emulator::DemoProgress& p) {
       if (!p.done) {
         std::fprintf(stderr, "caligo demo: [%zu/%zu] %s by %s, RVR %.0fft ...", p.index + 1,
@@ -191,7 +187,7 @@ void add_demo_command(CLI::App& app) {
       }
     });
     std::cout << (args->json ? run.summary.dump(2) + "\n"
-                             : emulator::demo_table_text(run, seconds_since(start)));
+                             : emulator::demo_table_text(run, clock.seconds()));
     if (!run.summary["pass"].get<bool>()) throw CheckFailed();
   });
 }

@@ -20,9 +20,6 @@
 namespace caligo::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-using namespace std::chrono_literals;
-
 std::uint32_t address_option(const std::string& option, const std::string& text,
                              bool allow_remote) {
   std::uint32_t a = 0;
@@ -101,15 +98,13 @@ void ig_command(const IgArgs& args) {
       args.visibility_is == "rvr" ? host::VisibilityMeaning::rvr : host::VisibilityMeaning::mor;
   host::IgSession session(setup.scene, *setup.threshold, setup.inputs, session_options);
   const std::atomic<bool>& stop = stop_on_signals();
-  const auto start = Clock::now();
-  auto last_progress = start;
+  Stopwatch clock;
   const int first_channel = args.channel > 0 ? args.channel - 1 : 0;
   const auto on_frame = [&](const host::IgFrame& f) {
     if (log) {
       log << host::ig_frame_result(f, args.log_light_ids, first_channel + 1).dump() << "\n";
     }
-    if (Clock::now() - last_progress >= 1s) {
-      last_progress = Clock::now();
+    if (clock.progress_due()) {
       std::fprintf(stderr, "\rcaligo ig: host frame %u, %lld frames drawn   ", f.host_frame,
                    static_cast<long long>(f.loop.number + 1));
       std::fflush(stderr);
@@ -241,11 +236,10 @@ void cigi_host_command(const CigiHostArgs& args) {
   std::ofstream log = open_output("--log", args.log);
   const geodesy::SceneFrame frame(scene.origin);
   const std::atomic<bool>& stop = stop_on_signals();
-  auto last_progress = Clock::now();
+  Stopwatch clock;
   const auto on_frame = [&](const host::HostFrameSent& f) {
     if (log) log << host::host_frame_sent_result(f).dump() << "\n";
-    if (Clock::now() - last_progress >= 1s) {
-      last_progress = Clock::now();
+    if (clock.progress_due()) {
       std::fprintf(stderr, "\rcaligo cigi-host: host frame %u, %.1f s   ", f.host_frame, f.t_s);
       std::fflush(stderr);
     }

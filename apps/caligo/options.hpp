@@ -4,6 +4,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -59,6 +60,23 @@ void print_result(const Json& doc, bool json);
 // A file opened for writing, for `option` (an empty path: not opened); UsageError "OPTION: cannot
 // write PATH" when it cannot be.
 std::ofstream open_output(std::string_view option, const std::string& path);
+
+// The time since it was made (s), and whether a progress line is due: at most once a second.
+class Stopwatch {
+ public:
+  [[nodiscard]] double seconds() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+  bool progress_due(bool force = false) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - last_ < std::chrono::seconds(1)) return false;
+    last_ = now;
+    return true;
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_ = start_;
+};
 
 // SIGINT and SIGTERM set the flag this returns (a long-running command polls it and ends cleanly).
 const std::atomic<bool>& stop_on_signals();

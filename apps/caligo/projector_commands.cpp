@@ -31,8 +31,6 @@
 namespace caligo::cli {
 namespace {
 
-using namespace std::chrono_literals;
-
 // `projectord --usb-vid/--usb-pid`: the firmware behind a USB device emulated with umockdev, its
 // fields at 60 Hz, until SIGINT/SIGTERM (or, with --once, until the host lets the device go).
 void serve_usb(const std::string& vid, const std::string& pid, const std::string& device_file,

@@ -19,10 +19,6 @@
 namespace caligo::cli {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 struct RenderArgs {
   ConditionArgs conditions;
   std::string display = "default";
@@ -55,7 +51,7 @@ void render_command(const RenderArgs& args) {
 
   const host::FrameImages images = host::frame_images(frame, display, !args.exr.empty());
   host::FrameSummary summary = host::frame_summary(frame, display, setup.channels);
-  const auto t0 = std::chrono::steady_clock::now();
+  const Stopwatch writing;
   try {
     raster::write_png_rgb8(args.out, images.width, images.height, images.video);
     if (!args.exr.empty()) {
@@ -68,7 +64,7 @@ void render_command(const RenderArgs& args) {
   } catch (const raster::ImageError& e) {
     throw UsageError(e.what());
   }
-  const double write_s = seconds_since(t0);
+  const double write_s = writing.seconds();
 
   Json& out = summary.result;
   out["frame"] = args.frame;

@@ -22,13 +22,6 @@
 namespace caligo::cli {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-using namespace std::chrono_literals;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 struct RunArgs {
   ConditionArgs conditions;
   std::string display = "default";
@@ -93,27 +86,18 @@ void run_command(const RunArgs& args) {
   options.realtime = args.realtime;
   options.video = !args.video_dir.empty();
   const std::atomic<bool>& stop = stop_on_signals();
-  const auto start = Clock::now();
-  auto last_progress = start;
+  Stopwatch clock;
   // What each frame leaves: its video, its log line, the progress.
   const auto on_frame = [&](const host::LoopFrame& lf) {
-    const host::HostFrame& f = *lf.frame;
     if (options.video) {
-      const host::FrameImages images = host::frame_images(f, display.profile, false);
-      char name[32];
-      std::snprintf(name, sizeof name, "frame_%06lld.png", lf.number);
-      try {
-        raster::write_png_rgb8((std::filesystem::path(args.video_dir) / name).string(),
-                               images.width, images.height, images.video);
-      } catch (const raster::ImageError& e) {
-        throw UsageError(std::string("--video-dir: ") + e.what());
-      }
+      parse_option("--video-dir", args.video_dir, [&](const std::string& dir) {
+        return host::write_video_png(dir, lf.number, *lf.frame, display.profile);
+      });
     }
     if (log) log << host::loop_frame_result(lf).dump() << "\n";
     const long long done = lf.number + 1;
-    if (Clock::now() - last_progress >= 1s || done == frames) {
-      last_progress = Clock::now();
-      const double elapsed = seconds_since(start);
+    if (clock.progress_due(done == frames)) {
+      const double elapsed = clock.seconds();
       std::fprintf(stderr, "\rcaligo run: frame %lld/%lld, %.1f frames/s   ", done, frames,
                    elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0);
       std::fflush(stderr);

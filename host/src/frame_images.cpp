@@ -1,9 +1,10 @@
 #include "caligo/host/frame_images.hpp"
 
-#include "caligo/calligraphic/results.hpp"
-
 #include <algorithm>
+#include <cstdio>
+#include <filesystem>
 
+#include "caligo/calligraphic/results.hpp"
 #include "caligo/raster/dither.hpp"
 #include "caligo/raster/side_by_side.hpp"
 
@@ -126,10 +127,20 @@ std::vector<calligraphic::IldaFrame> frame_ilda(const HostFrame& frame) {
   std::vector<calligraphic::IldaFrame> frames;
   const auto n = static_cast<std::uint16_t>(frame.channels.size());
   for (std::uint16_t k = 0; k < n; ++k) {
-    frames.push_back(calligraphic::field_to_ilda(frame.channels[k].field,
-                                                 "ch " + std::to_string(k + 1), k, n));
+    frames.push_back(
+        calligraphic::field_to_ilda(frame.channels[k].field, "ch " + std::to_string(k + 1), k, n));
   }
   return frames;
+}
+
+std::string write_video_png(const std::string& dir, long long number, const HostFrame& frame,
+                            const raster::DisplayProfile& display) {
+  const FrameImages images = frame_images(frame, display, false);
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%06lld.png", number);
+  const std::string path = (std::filesystem::path(dir) / name).string();
+  raster::write_png_rgb8(path, images.width, images.height, images.video);
+  return path;
 }
 
 }  // namespace caligo::host

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "caligo/calligraphic/ilda.hpp"
@@ -30,6 +31,11 @@ struct FrameImages {
 // The frame's video (every channel with raster video) and, with `hdr_layers`, its HDR layers.
 FrameImages frame_images(const HostFrame& frame, const raster::DisplayProfile& display,
                          bool hdr_layers);
+
+// `run --video-dir`: the frame's video as DIR/frame_NNNNNN.png (`number` six digits);
+// raster::ImageError naming the file when it cannot be written. Returns the path.
+std::string write_video_png(const std::string& dir, long long number, const HostFrame& frame,
+                            const raster::DisplayProfile& display);
 
 // What `render --json` says of a frame before its file names and timings: width, height,
 // channel_count, display, display_peak_cd_m2, peak_cd_m2, background_cd_m2, raster_lights,
