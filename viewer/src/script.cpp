@@ -58,6 +58,185 @@ std::optional<double> number(std::string_view s) {
   return v;
 }
 
+// One line of a script, its words, and the errors that name its file and line.
+struct Line {
+  const std::string& name;
+  int number;
+  std::vector<std::string> w;
+  [[noreturn]] void fail(const std::string& why) const { viewer::fail(name, number, why); }
+  [[nodiscard]] double number_of(const std::string& s, const char* what) const {
+    const auto v = viewer::number(s);
+    if (!v) fail("'" + s + "' is not a number (" + what + ")");
+    return *v;
+  }
+  [[nodiscard]] const std::string& arg() const { return w[2]; }
+};
+
+// The line's time (not before `last_t`), its action and the number of its arguments.
+const Kind& read_head(const Line& l, double& last_t, ScriptAction& a) {
+  std::string t_text = l.w[0];
+  if (!t_text.empty() && t_text.back() == 's') t_text.pop_back();
+  const auto t = number(t_text);
+  if (!t || *t < 0.0 || *t > 1e6) {
+    l.fail("'" + l.w[0] + "' is not a time in seconds (0..1e6), e.g. 0 or 2.5s");
+  }
+  if (*t < last_t) l.fail("time " + l.w[0] + " is before the action above it");
+  last_t = *t;
+  if (l.w.size() < 2) l.fail("a time needs an action after it");
+  const Kind* kind = nullptr;
+  for (const Kind& k : kKinds) {
+    if (k.name == l.w[1]) kind = &k;
+  }
+  if (kind == nullptr) {
+    std::string names;
+    for (const Kind& k : kKinds) names += (names.empty() ? "" : ", ") + std::string(k.name);
+    l.fail("unknown action '" + l.w[1] + "' (one of: " + names + ")");
+  }
+  const int args = static_cast<int>(l.w.size()) - 2;
+  if (args < kind->min_args || args > kind->max_args) {
+    l.fail(std::string(kind->name) + " takes " + std::to_string(kind->min_args) +
+           (kind->max_args != kind->min_args ? ".." + std::to_string(kind->max_args) : "") +
+           " argument(s), not " + std::to_string(args));
+  }
+  a.t_s = *t, a.kind = kind->kind, a.line = l.number;
+  return *kind;
+}
+
+// eye E,N,U in metres.
+void read_eye(const Line& l, ScriptAction& a) {
+  const std::string& arg = l.arg();
+  double v[3];
+  std::size_t at = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::size_t comma = arg.find(',', at);
+    if ((k < 2) != (comma != std::string::npos)) l.fail("eye needs E,N,U in metres, e.g. 0,-300,5");
+    v[k] = l.number_of(arg.substr(at, comma == std::string::npos ? std::string::npos : comma - at),
+                       "metres");
+    at = comma + 1;
+  }
+  a.east_m = v[0], a.north_m = v[1], a.up_m = v[2];
+}
+
+// threshold-point K LOG10_B LOG10_E, threshold-remove K, threshold-add LOG10_B LOG10_E.
+void read_threshold_edit(const Line& l, ScriptAction& a) {
+  if (a.kind != ActionKind::threshold_add) {
+    const double k = l.number_of(l.arg(), "a control point, from 1");
+    if (!(k >= 1.0 && k <= 1000.0 && k == std::floor(k))) {
+      l.fail("a control point is a number 1, 2, ... (from the lowest B)");
+    }
+    a.point = static_cast<int>(k);
+    if (a.kind == ActionKind::threshold_remove) return;
+  }
+  const std::size_t first = a.kind == ActionKind::threshold_add ? 2 : 3;
+  a.log10_background = l.number_of(l.w[first], "log10 cd/m2");
+  a.log10_threshold = l.number_of(l.w[first + 1], "log10 lx");
+}
+
+// light KIND|id=N PROPERTY VALUE.
+void read_light_edit(const Line& l, ScriptAction& a) {
+  const std::string& arg = l.arg();
+  if (arg.rfind("id=", 0) == 0) {
+    const double id = l.number_of(arg.substr(3), "a light id");
+    if (!(id >= 0.0 && id <= 4294967295.0 && id == std::floor(id))) {
+      l.fail("a light id is id=0, id=1, ...");
+    }
+    a.by_id = true, a.light_id = static_cast<std::uint32_t>(id);
+  } else {
+    (void)parse_light_kind(arg);  // refused here, naming the kinds
+    a.text = arg;
+  }
+  a.property = l.w[3];
+  if (a.property != "candela" && a.property != "lens" && a.property != "beam-h" &&
+      a.property != "beam-v") {
+    l.fail("light property must be candela, lens, beam-h or beam-v");
+  }
+  a.value = l.number_of(l.w[4], a.property == "candela" ? "cd"
+                                : a.property == "lens"  ? "metres"
+                                                        : "degrees");
+  if (!(a.value > 0.0)) l.fail("a light property must be > 0");
+}
+
+// The action's arguments by its kind (their count already checked).
+void read_arguments(const Line& l, ScriptAction& a) {
+  const std::string arg = l.w.size() > 2 ? l.w[2] : "";
+  switch (a.kind) {
+    case ActionKind::rvr:
+      a.value = parse_length(arg).value();
+      break;
+    case ActionKind::time:
+      a.time = parse_iso8601(arg);
+      break;
+    case ActionKind::background:
+      a.value = l.number_of(arg, "cd/m2");
+      if (!(a.value > 0.0)) l.fail("background must be > 0 cd/m2");
+      break;
+    case ActionKind::mode:
+      a.mode = emulator::parse_draw_mode(arg);
+      break;
+    case ActionKind::eye:
+      read_eye(l, a);
+      break;
+    case ActionKind::heading:
+    case ActionKind::pitch:
+      a.value = l.number_of(arg, "degrees");
+      if (a.kind == ActionKind::pitch && std::fabs(a.value) > 89.0) {
+        l.fail("pitch must lie in -89..89 degrees");
+      }
+      break;
+    case ActionKind::forward:
+    case ActionKind::climb: {
+      const bool negative = !arg.empty() && arg[0] == '-';
+      const double m = parse_length(negative ? arg.substr(1) : arg).value();
+      a.value = negative ? -m : m;
+      break;
+    }
+    case ActionKind::channel:
+      if (arg == "all") break;
+      a.channel = static_cast<int>(l.number_of(arg, "channel"));
+      if (a.channel < 0 || std::to_string(a.channel) != arg) {
+        l.fail("channel must be a channel number (0, 1, ...) or 'all'");
+      }
+      break;
+    case ActionKind::view:
+      if (arg != "display" && arg != "visibility") l.fail("view must be 'display' or 'visibility'");
+      a.visibility_view = arg == "visibility";
+      break;
+    case ActionKind::pick:
+      a.x_px = l.number_of(l.w[2], "pixels");
+      a.y_px = l.number_of(l.w[3], "pixels");
+      a.channel = l.w.size() == 5 ? static_cast<int>(l.number_of(l.w[4], "channel")) : 0;
+      if (a.channel < 0) l.fail("channel must be 0 or more");
+      break;
+    case ActionKind::seek:
+      a.value = l.number_of(arg, "seconds");
+      if (a.value < 0.0) l.fail("seek must be >= 0 s");
+      break;
+    case ActionKind::threshold_point:
+    case ActionKind::threshold_remove:
+    case ActionKind::threshold_add:
+      read_threshold_edit(l, a);
+      break;
+    case ActionKind::light:
+      read_light_edit(l, a);
+      break;
+    case ActionKind::step:
+    case ActionKind::screenshot:
+    case ActionKind::save_threshold:
+    case ActionKind::save_lights:
+    case ActionKind::load_threshold:
+    case ActionKind::load_lights:
+    case ActionKind::dump_lights:
+      a.text = arg;
+      break;
+    case ActionKind::play:
+    case ActionKind::pause:
+    case ActionKind::quit:
+    case ActionKind::undo:
+    case ActionKind::redo:
+      break;
+  }
+}
+
 }  // namespace
 
 std::string_view to_string(ActionKind kind) {
@@ -72,176 +251,23 @@ Script parse_script(std::string_view text, const std::string& name) {
   script.name = name;
   std::istringstream in{std::string(text)};
   std::string raw;
-  int line = 0;
+  int number = 0;
   double last_t = 0.0;
   while (std::getline(in, raw)) {
-    ++line;
+    ++number;
     if (const auto hash = raw.find('#'); hash != std::string::npos) raw.resize(hash);
+    Line line{name, number, {}};
     std::istringstream words(raw);
-    std::vector<std::string> w;
-    for (std::string s; words >> s;) w.push_back(s);
-    if (w.empty()) continue;
-    std::string t_text = w[0];
-    if (!t_text.empty() && t_text.back() == 's') t_text.pop_back();
-    const auto t = number(t_text);
-    if (!t || *t < 0.0 || *t > 1e6) {
-      fail(name, line, "'" + w[0] + "' is not a time in seconds (0..1e6), e.g. 0 or 2.5s");
-    }
-    if (*t < last_t) fail(name, line, "time " + w[0] + " is before the action above it");
-    last_t = *t;
-    if (w.size() < 2) fail(name, line, "a time needs an action after it");
-    const Kind* kind = nullptr;
-    for (const Kind& k : kKinds) {
-      if (k.name == w[1]) kind = &k;
-    }
-    if (kind == nullptr) {
-      std::string names;
-      for (const Kind& k : kKinds) names += (names.empty() ? "" : ", ") + std::string(k.name);
-      fail(name, line, "unknown action '" + w[1] + "' (one of: " + names + ")");
-    }
-    const int args = static_cast<int>(w.size()) - 2;
-    if (args < kind->min_args || args > kind->max_args) {
-      fail(name, line,
-           std::string(kind->name) + " takes " + std::to_string(kind->min_args) +
-               (kind->max_args != kind->min_args ? ".." + std::to_string(kind->max_args) : "") +
-               " argument(s), not " + std::to_string(args));
-    }
+    for (std::string s; words >> s;) line.w.push_back(s);
+    if (line.w.empty()) continue;
     ScriptAction a;
-    a.t_s = *t, a.kind = kind->kind, a.line = line;
-    const std::string arg = args > 0 ? w[2] : "";
-    const auto need_number = [&](const std::string& s, const char* what) {
-      const auto v = number(s);
-      if (!v) fail(name, line, "'" + s + "' is not a number (" + what + ")");
-      return *v;
-    };
+    (void)read_head(line, last_t, a);
     try {
-      switch (a.kind) {
-        case ActionKind::rvr:
-          a.value = parse_length(arg).value();
-          break;
-        case ActionKind::time:
-          a.time = parse_iso8601(arg);
-          break;
-        case ActionKind::background:
-          a.value = need_number(arg, "cd/m2");
-          if (!(a.value > 0.0)) fail(name, line, "background must be > 0 cd/m2");
-          break;
-        case ActionKind::step:
-        case ActionKind::screenshot:
-          a.text = arg;
-          break;
-        case ActionKind::mode:
-          a.mode = emulator::parse_draw_mode(arg);
-          break;
-        case ActionKind::eye: {
-          double v[3];
-          std::size_t at = 0;
-          for (int k = 0; k < 3; ++k) {
-            const std::size_t comma = arg.find(',', at);
-            if ((k < 2) != (comma != std::string::npos)) {
-              fail(name, line, "eye needs E,N,U in metres, e.g. 0,-300,5");
-            }
-            v[k] = need_number(
-                arg.substr(at, comma == std::string::npos ? std::string::npos : comma - at),
-                "metres");
-            at = comma + 1;
-          }
-          a.east_m = v[0], a.north_m = v[1], a.up_m = v[2];
-          break;
-        }
-        case ActionKind::heading:
-        case ActionKind::pitch:
-          a.value = need_number(arg, "degrees");
-          if (a.kind == ActionKind::pitch && std::fabs(a.value) > 89.0) {
-            fail(name, line, "pitch must lie in -89..89 degrees");
-          }
-          break;
-        case ActionKind::forward:
-        case ActionKind::climb: {
-          const bool negative = !arg.empty() && arg[0] == '-';
-          const double m = parse_length(negative ? arg.substr(1) : arg).value();
-          a.value = negative ? -m : m;
-          break;
-        }
-        case ActionKind::channel:
-          if (arg == "all") break;
-          a.channel = static_cast<int>(need_number(arg, "channel"));
-          if (a.channel < 0 || std::to_string(a.channel) != arg) {
-            fail(name, line, "channel must be a channel number (0, 1, ...) or 'all'");
-          }
-          break;
-        case ActionKind::view:
-          if (arg != "display" && arg != "visibility") {
-            fail(name, line, "view must be 'display' or 'visibility'");
-          }
-          a.visibility_view = arg == "visibility";
-          break;
-        case ActionKind::pick:
-          a.x_px = need_number(w[2], "pixels");
-          a.y_px = need_number(w[3], "pixels");
-          a.channel = args == 3 ? static_cast<int>(need_number(w[4], "channel")) : 0;
-          if (a.channel < 0) fail(name, line, "channel must be 0 or more");
-          break;
-        case ActionKind::seek:
-          a.value = need_number(arg, "seconds");
-          if (a.value < 0.0) fail(name, line, "seek must be >= 0 s");
-          break;
-        case ActionKind::play:
-        case ActionKind::pause:
-        case ActionKind::quit:
-        case ActionKind::undo:
-        case ActionKind::redo:
-          break;
-        case ActionKind::threshold_point:
-        case ActionKind::threshold_remove: {
-          const double k = need_number(arg, "a control point, from 1");
-          if (!(k >= 1.0 && k <= 1000.0 && k == std::floor(k))) {
-            fail(name, line, "a control point is a number 1, 2, ... (from the lowest B)");
-          }
-          a.point = static_cast<int>(k);
-          if (a.kind == ActionKind::threshold_remove) break;
-          a.log10_background = need_number(w[3], "log10 cd/m2");
-          a.log10_threshold = need_number(w[4], "log10 lx");
-          break;
-        }
-        case ActionKind::threshold_add:
-          a.log10_background = need_number(w[2], "log10 cd/m2");
-          a.log10_threshold = need_number(w[3], "log10 lx");
-          break;
-        case ActionKind::light: {
-          if (arg.rfind("id=", 0) == 0) {
-            const double id = need_number(arg.substr(3), "a light id");
-            if (!(id >= 0.0 && id <= 4294967295.0 && id == std::floor(id))) {
-              fail(name, line, "a light id is id=0, id=1, ...");
-            }
-            a.by_id = true, a.light_id = static_cast<std::uint32_t>(id);
-          } else {
-            (void)parse_light_kind(arg);  // refused here, naming the kinds
-            a.text = arg;
-          }
-          a.property = w[3];
-          if (a.property != "candela" && a.property != "lens" && a.property != "beam-h" &&
-              a.property != "beam-v") {
-            fail(name, line, "light property must be candela, lens, beam-h or beam-v");
-          }
-          a.value = need_number(w[4], a.property == "candela" ? "cd"
-                                      : a.property == "lens"  ? "metres"
-                                                              : "degrees");
-          if (!(a.value > 0.0)) fail(name, line, "a light property must be > 0");
-          break;
-        }
-        case ActionKind::save_threshold:
-        case ActionKind::save_lights:
-        case ActionKind::load_threshold:
-        case ActionKind::load_lights:
-        case ActionKind::dump_lights:
-          a.text = arg;
-          break;
-      }
+      read_arguments(line, a);
     } catch (const ScriptError&) {
       throw;
     } catch (const std::exception& e) {
-      fail(name, line, e.what());
+      line.fail(e.what());
     }
     script.actions.push_back(std::move(a));
   }
