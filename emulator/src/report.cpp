@@ -333,9 +333,10 @@ std::string chromaticity_diagram(const ReportInput& in, const std::string& signa
   return p.svg();
 }
 
-std::string html_report(const ReportInput& in) {
-  std::ostringstream h;
-  int plot_index = 0;
+namespace {
+
+// The page's head: its style, title, what it shows of and how its figures are measured.
+void report_head(std::ostringstream& h, const ReportInput& in) {
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
     << html_escape(in.title) << "</title>\n<style>\n"
     << "body{font-family:sans-serif;margin:24px;color:#222;max-width:1000px}"
@@ -353,8 +354,10 @@ std::string html_report(const ReportInput& in) {
        "path, <b>calligraphic</b> every light on the beam, <b>mixed</b> the hybrid display as it "
        "runs (the scheduler's own path for every light), <b>split</b> the same with every light "
        "of odd id held to raster, so that both paths draw side by side.</p>\n";
+}
 
-  // Summary table.
+// One row a case: the RVR set and seen in each mode, the lights compared, the verdict.
+void summary_table(std::ostringstream& h, const ReportInput& in) {
   h << "<h2>Summary</h2>\n<table><tr><th class=\"l\">case</th><th>RVR set (m)</th>"
        "<th>RVR seen raster (m)</th><th>calligraphic (m)</th><th>mixed (m)</th><th>split (m)</th>"
        "<th>lights compared</th><th>max energy difference</th><th>result</th></tr>\n";
@@ -367,93 +370,106 @@ std::string html_report(const ReportInput& in) {
       << "<td class=\"" << (v.pass ? "pass\">pass" : "fail\">FAIL") << "</td></tr>\n";
   }
   h << "</table>\n";
+}
 
-  // Threshold functions.
-  {
-    Plot p("Visual threshold E_t against background luminance B", signature_colour(plot_index++),
-           1e-4, 1e4, true, 1e-7, 1e-2, true, "background luminance B (cd/m²)",
-           "threshold illuminance E_t (lx)");
-    int k = 0;
-    for (const auto& [label, model] : in.thresholds) {
-      std::vector<std::pair<double, double>> pts;
-      for (int i = 0; i <= 160; ++i) {
-        const double b = std::pow(10.0, -4.0 + 8.0 * i / 160.0);
-        pts.emplace_back(b, model->threshold(CandelaPerM2(b)).value());
-      }
-      p.line(pts, kColours[(3 + k++) % 6], label);
+// Every threshold function the report compares, over B = 1e-4..1e4 cd/m².
+void threshold_plot(std::ostringstream& h, const ReportInput& in, int& plot_index) {
+  Plot p("Visual threshold E_t against background luminance B", signature_colour(plot_index++),
+         1e-4, 1e4, true, 1e-7, 1e-2, true, "background luminance B (cd/m²)",
+         "threshold illuminance E_t (lx)");
+  int k = 0;
+  for (const auto& [label, model] : in.thresholds) {
+    std::vector<std::pair<double, double>> pts;
+    for (int i = 0; i <= 160; ++i) {
+      const double b = std::pow(10.0, -4.0 + 8.0 * i / 160.0);
+      pts.emplace_back(b, model->threshold(CandelaPerM2(b)).value());
     }
-    h << "<h2>Threshold functions</h2>\n" << p.svg();
+    p.line(pts, kColours[(3 + k++) % 6], label);
   }
+  h << "<h2>Threshold functions</h2>\n" << p.svg();
+}
+
+// A case: its conditions, each mode's counts and farthest lights, and its two plots (V_d against
+// distance; the calligraphic against the raster illuminance).
+void case_section(std::ostringstream& h, const ReportCase& c, int& plot_index) {
+  const Verification& v = c.verification;
+  h << "<h2>" << html_escape(c.label) << "</h2>\n<p>RVR set " << num(v.rvr_set_m, 4)
+    << " m; horizon luminance " << num(c.background_cd_m2, 3) << " cd/m²; extinction "
+    << num(c.sigma_per_m, 4) << " /m; "
+    << (v.lights_govern ? "Allard's law (the lights) governs" : "Koschmieder's law governs")
+    << ".</p>\n<table><tr><th class=\"l\">mode</th><th>lights drawn</th><th>raster</th>"
+       "<th>calligraphic</th><th>seen</th><th>unresolved</th><th>cut by the firmware</th>"
+       "<th>beam used / budget (ms)</th>";
+  for (const LightKind k : {LightKind::edge, LightKind::centreline, LightKind::tdz}) {
+    h << "<th>farthest " << kind_name(k) << " (m)</th>";
+  }
+  h << "<th>RVR check</th></tr>\n";
+  for (std::size_t i = 0; i < v.modes.size(); ++i) {
+    const ModeVerification& m = v.modes[i];
+    h << "<tr><td class=\"l\">" << to_string(m.mode) << "</td><td>" << m.lights_drawn << "</td><td>"
+      << m.raster_lights << "</td><td>" << m.calligraphic_lights << "</td><td>" << m.lights_seen
+      << "</td><td>" << m.lights_unresolved << "</td><td>" << m.lights_cut << "</td><td>"
+      << num(m.beam_used_s * 1e3, 3) << " / " << num(m.beam_budget_s * 1e3, 3) << "</td>";
+    for (const LightKind k : {LightKind::edge, LightKind::centreline, LightKind::tdz}) {
+      h << "<td>" << num(m.farthest_seen_m[static_cast<std::size_t>(k)], 4) << "</td>";
+    }
+    h << "<td class=\"" << (v.rvr_pass[i] ? "pass\">pass" : "fail\">FAIL") << "</td></tr>\n";
+  }
+  h << "</table>\n";
+
+  double far = v.rvr_set_m * 1.3;
+  for (const ModeVerification& m : v.modes) {
+    for (const LightMeasurement& l : m.lights) far = std::max(far, l.range_m);
+  }
+  Plot vis("Delivered visibility V_d against distance — " + c.label, signature_colour(plot_index++),
+           0.0, std::ceil(far / 100.0) * 100.0, false, 0.1, 1e4, true, "distance from the eye (m)",
+           "delivered visibility V_d = ΔE / E_t(B_d)");
+  for (std::size_t i = 0; i < v.modes.size(); ++i) {
+    std::vector<std::pair<double, double>> pts;
+    for (const LightMeasurement& l : v.modes[i].lights) {
+      if (l.resolved) pts.emplace_back(l.range_m, std::max(l.display_visibility, 0.1));
+    }
+    vis.points(pts, kColours[i], std::string(to_string(v.modes[i].mode)),
+               3.5 - 0.7 * static_cast<double>(i));
+  }
+  vis.hline(1.0, "#555", "threshold V_d = 1");
+  vis.vline(v.rvr_set_m, "#000", "RVR set");
+  h << vis.svg();
+
+  double worst = 0.05;
+  for (const LightComparison& cmp : v.comparisons) {
+    if (cmp.compared) worst = std::max(worst, 1.2 * 100.0 * cmp.relative_error);
+  }
+  Plot err("Delivered illuminance, calligraphic against raster — " + c.label,
+           signature_colour(plot_index++), 0.0, std::ceil(far / 100.0) * 100.0, false,
+           -std::max(worst, 2.5), std::max(worst, 2.5), false, "distance from the eye (m)",
+           "(E_calligraphic − E_raster) / E_raster (%)");
+  std::vector<std::pair<double, double>> pts;
+  for (const LightComparison& cmp : v.comparisons) {
+    if (!cmp.compared) continue;
+    pts.emplace_back(cmp.range_m, 100.0 * (cmp.calligraphic_lx - cmp.raster_lx) / cmp.raster_lx);
+  }
+  err.points(pts, kColours[4], "lights within both ceilings");
+  err.hline(2.0, "#888888", "±2 % tolerance");
+  err.hline(-2.0, "#888888", "");
+  h << err.svg();
+}
+
+}  // namespace
+
+std::string html_report(const ReportInput& in) {
+  std::ostringstream h;
+  int plot_index = 0;
+  report_head(h, in);
+  summary_table(h, in);
+  threshold_plot(h, in, plot_index);
   h << "<h2>Colour</h2>\n<p>Each light's colour as the scene specifies it (ring, inside its ICAO "
        "Annex 14 region), as its path meant to show it (dot: a colour outside the display's "
        "gamut desaturated toward its white at constant luminance) and as the verifier measured "
        "it on the emulated display (small dots: lights drawn in colour, seen at V_d ≥ 10).</p>\n"
     << chromaticity_diagram(in, signature_colour(plot_index++));
 
-  for (const ReportCase& c : in.cases) {
-    const Verification& v = c.verification;
-    h << "<h2>" << html_escape(c.label) << "</h2>\n<p>RVR set " << num(v.rvr_set_m, 4)
-      << " m; horizon luminance " << num(c.background_cd_m2, 3) << " cd/m²; extinction "
-      << num(c.sigma_per_m, 4) << " /m; "
-      << (v.lights_govern ? "Allard's law (the lights) governs" : "Koschmieder's law governs")
-      << ".</p>\n<table><tr><th class=\"l\">mode</th><th>lights drawn</th><th>raster</th>"
-         "<th>calligraphic</th><th>seen</th><th>unresolved</th><th>cut by the firmware</th>"
-         "<th>beam used / budget (ms)</th>";
-    for (const LightKind k : {LightKind::edge, LightKind::centreline, LightKind::tdz}) {
-      h << "<th>farthest " << kind_name(k) << " (m)</th>";
-    }
-    h << "<th>RVR check</th></tr>\n";
-    for (std::size_t i = 0; i < v.modes.size(); ++i) {
-      const ModeVerification& m = v.modes[i];
-      h << "<tr><td class=\"l\">" << to_string(m.mode) << "</td><td>" << m.lights_drawn
-        << "</td><td>" << m.raster_lights << "</td><td>" << m.calligraphic_lights << "</td><td>"
-        << m.lights_seen << "</td><td>" << m.lights_unresolved << "</td><td>" << m.lights_cut
-        << "</td><td>" << num(m.beam_used_s * 1e3, 3) << " / " << num(m.beam_budget_s * 1e3, 3)
-        << "</td>";
-      for (const LightKind k : {LightKind::edge, LightKind::centreline, LightKind::tdz}) {
-        h << "<td>" << num(m.farthest_seen_m[static_cast<std::size_t>(k)], 4) << "</td>";
-      }
-      h << "<td class=\"" << (v.rvr_pass[i] ? "pass\">pass" : "fail\">FAIL") << "</td></tr>\n";
-    }
-    h << "</table>\n";
-
-    double far = v.rvr_set_m * 1.3;
-    for (const ModeVerification& m : v.modes) {
-      for (const LightMeasurement& l : m.lights) far = std::max(far, l.range_m);
-    }
-    Plot vis("Delivered visibility V_d against distance — " + c.label,
-             signature_colour(plot_index++), 0.0, std::ceil(far / 100.0) * 100.0, false, 0.1, 1e4,
-             true, "distance from the eye (m)", "delivered visibility V_d = ΔE / E_t(B_d)");
-    for (std::size_t i = 0; i < v.modes.size(); ++i) {
-      std::vector<std::pair<double, double>> pts;
-      for (const LightMeasurement& l : v.modes[i].lights) {
-        if (l.resolved) pts.emplace_back(l.range_m, std::max(l.display_visibility, 0.1));
-      }
-      vis.points(pts, kColours[i], std::string(to_string(v.modes[i].mode)),
-                 3.5 - 0.7 * static_cast<double>(i));
-    }
-    vis.hline(1.0, "#555", "threshold V_d = 1");
-    vis.vline(v.rvr_set_m, "#000", "RVR set");
-    h << vis.svg();
-
-    double worst = 0.05;
-    for (const LightComparison& cmp : v.comparisons) {
-      if (cmp.compared) worst = std::max(worst, 1.2 * 100.0 * cmp.relative_error);
-    }
-    Plot err("Delivered illuminance, calligraphic against raster — " + c.label,
-             signature_colour(plot_index++), 0.0, std::ceil(far / 100.0) * 100.0, false,
-             -std::max(worst, 2.5), std::max(worst, 2.5), false, "distance from the eye (m)",
-             "(E_calligraphic − E_raster) / E_raster (%)");
-    std::vector<std::pair<double, double>> pts;
-    for (const LightComparison& cmp : v.comparisons) {
-      if (!cmp.compared) continue;
-      pts.emplace_back(cmp.range_m, 100.0 * (cmp.calligraphic_lx - cmp.raster_lx) / cmp.raster_lx);
-    }
-    err.points(pts, kColours[4], "lights within both ceilings");
-    err.hline(2.0, "#888888", "±2 % tolerance");
-    err.hline(-2.0, "#888888", "");
-    h << err.svg();
-  }
+  for (const ReportCase& c : in.cases) case_section(h, c, plot_index);
   h << "</body></html>\n";
   return h.str();
 }
