@@ -150,140 +150,155 @@ LightDefinition flashing(LightDefinition d, double period_s, double on_s) {
   return d;
 }
 
-void add_approach(EndBuilder& b, ApproachSystem system) {
-  Scene& s = b.scene;
-  if (system == ApproachSystem::none) return;
-  const std::uint32_t centre =
-      define(s, def("approach centreline white", 20000, 0.2, SignalColour::white, kApproachBeam, 5,
-                    kApproachGroup));
-  const std::uint32_t crossbar =
-      define(s, def("approach crossbar white", 20000, 0.2, SignalColour::white, kApproachBeam, 5,
-                    kApproachGroup));
-  const auto flasher = [&] {
-    return define(s, flashing(def("approach sequenced flasher", 20000, 0.15, SignalColour::white,
-                                  kFlasherBeam, 3, kApproachGroup),
-                              0.5, 0.02));
-  };
-  const auto red_bars = [&](std::string name) {
-    return define(
-        s, def(std::move(name), 5000, 0.2, SignalColour::red, kSideRowBeam, 4, kApproachGroup));
-  };
-  const double z = 0.5;
+// The pieces every approach system is built of, on one end: the centreline and crossbar
+// definitions (made first, in that order), flashers and red bars as a system asks for them.
+struct ApproachParts {
+  EndBuilder& b;
+  std::uint32_t centre, crossbar;
+  static constexpr double z = 0.5;
+
+  explicit ApproachParts(EndBuilder& builder)
+      : b(builder),
+        centre(define(b.scene, def("approach centreline white", 20000, 0.2, SignalColour::white,
+                                   kApproachBeam, 5, kApproachGroup))),
+        crossbar(define(b.scene, def("approach crossbar white", 20000, 0.2, SignalColour::white,
+                                     kApproachBeam, 5, kApproachGroup))) {}
+  [[nodiscard]] std::uint32_t red_bars(std::string name) const {
+    return define(b.scene, def(std::move(name), 5000, 0.2, SignalColour::red, kSideRowBeam, 4,
+                               kApproachGroup));
+  }
   // Centreline barrettes: 5 lights, 1.03 m apart (FAA L-850 style), one per station.
-  const auto centreline_stations = [&](double from_ft, double to_ft, double step_ft) {
+  void centreline_stations(double from_ft, double to_ft, double step_ft) const {
     for (double ft = from_ft; ft <= to_ft + 1e-9; ft += step_ft) {
       b.bar(centre, LightKind::approach, -ft * kFoot, -2.06, 1.03, 5, z);
     }
-  };
+  }
   // Sequenced flashers, firing from the outermost toward the threshold twice a second.
-  const auto flashers = [&](double from_ft, double to_ft, double step_ft) {
-    const std::uint32_t d = flasher();
+  void flashers(double from_ft, double to_ft, double step_ft) const {
+    const std::uint32_t d =
+        define(b.scene, flashing(def("approach sequenced flasher", 20000, 0.15, SignalColour::white,
+                                     kFlasherBeam, 3, kApproachGroup),
+                                 0.5, 0.02));
     const int n = static_cast<int>(std::lround((to_ft - from_ft) / step_ft)) + 1;
     for (int k = 0; k < n; ++k) {
       const double ft = to_ft - k * step_ft;
       b.light(d, LightKind::approach_flasher, -ft * kFoot, 0.0, z + 0.3, k * (0.5 / 30.0));
     }
-  };
+  }
   // A crossbar of `per_side` lights each side, 1.5 m apart from 4.5 m out.
-  const auto crossbar_at_m = [&](double x_m, int per_side) {
+  void crossbar_at_m(double x_m, int per_side) const {
     b.bar(crossbar, LightKind::approach_crossbar, -x_m, 4.5, 1.5, per_side, z);
     b.bar(crossbar, LightKind::approach_crossbar, -x_m, -4.5, -1.5, per_side, z);
-  };
-  const auto crossbar_at = [&](double ft, int per_side) { crossbar_at_m(ft * kFoot, per_side); };
+  }
+  void crossbar_at(double ft, int per_side) const { crossbar_at_m(ft * kFoot, per_side); }
+};
+
+// ALSF-2: 2400 ft, CAT II/III.
+void add_alsf2(const ApproachParts& p) {
+  const std::uint32_t side = p.red_bars("approach side row red");
+  p.centreline_stations(100, 2400, 100);
+  for (double ft = 100; ft <= 900 + 1e-9; ft += 100) {  // side rows in line with the TDZ
+    p.b.bar(side, LightKind::approach_side_row, -ft * kFoot, 9.0, 1.5, 3, p.z);
+    p.b.bar(side, LightKind::approach_side_row, -ft * kFoot, -9.0, -1.5, 3, p.z);
+  }
+  // The 500 ft bar fills the gap between the centreline barrette and the side rows: 3 a side
+  // (4.5-7.5 m) ends a spacing short of the side row's first light at 9 m.
+  p.crossbar_at(500, 3);
+  p.crossbar_at(1000, 8);
+  p.flashers(1000, 2400, 100);
+}
+
+// ALSF-1 (2400 ft, CAT I) and SALS (ALSF-1's inner 1500 ft, without flashers).
+void add_alsf1(const ApproachParts& p, ApproachSystem system) {
+  const std::uint32_t terminating = p.red_bars("approach terminating bar red");
+  p.centreline_stations(100, system == ApproachSystem::alsf1 ? 2400 : 1500, 100);
+  p.b.bar(terminating, LightKind::approach_crossbar, -200 * kFoot, 3.5, 1.5, 3, p.z);
+  p.b.bar(terminating, LightKind::approach_crossbar, -200 * kFoot, -3.5, -1.5, 3, p.z);
+  p.crossbar_at(1000, 8);
+  if (system == ApproachSystem::alsf1) p.flashers(1000, 2400, 100);
+}
+
+// The medium-intensity and simplified short systems: 1400 ft of barrettes every 200 ft and a
+// 1000 ft bar; with sequenced flashers on the outer three stations (…F) or runway alignment
+// indicator lights from 1600 to 2400 ft (…R).
+void add_short_system(const ApproachParts& p, ApproachSystem system) {
+  const bool medium = system == ApproachSystem::malsr || system == ApproachSystem::malsf ||
+                      system == ApproachSystem::mals;
+  p.centreline_stations(200, 1400, 200);
+  p.crossbar_at(1000, medium ? 4 : 3);
+  if (system == ApproachSystem::malsr || system == ApproachSystem::ssalr) {
+    p.flashers(1600, 2400, 200);
+  }
+  if (system == ApproachSystem::malsf || system == ApproachSystem::ssalf) {
+    p.flashers(1000, 1400, 200);
+  }
+}
+
+// ODALS: five omnidirectional flashers on the centreline from 1500 ft in to 300 ft, 300 ft
+// apart, then a pair beside the threshold 40 ft outside the edges, once a second.
+void add_odals(const ApproachParts& p) {
+  const std::uint32_t d =
+      define(p.b.scene, flashing(def("ODALS flasher", 5000, 0.15, SignalColour::white,
+                                     omnidirectional(), 3, kApproachGroup),
+                                 1.0, 0.02));
+  const double step_s = 1.0 / 30.0;
+  for (int k = 0; k < 5; ++k) {
+    p.b.light(d, LightKind::approach_flasher, -(1500.0 - 300.0 * k) * kFoot, 0.0, p.z, k * step_s);
+  }
+  const double y = p.b.half_width + 40.0 * kFoot;
+  p.b.light(d, LightKind::approach_flasher, 0.0, y, p.z, 5 * step_s);
+  p.b.light(d, LightKind::approach_flasher, 0.0, -y, p.z, 5 * step_s);
+}
+
+// ICAO CAT I (Annex 14 5.3.4.10-5.3.4.17): a centreline every 30 m to 900 m, distance coded by
+// one, two and three sources over the inner, middle and outer 300 m; five crossbars 150 m apart
+// widening outward (the 300 m bar 30 m long: 4.5 m + 7 x 1.5 m each side), the Calvert pattern.
+// With `calvert2` the CAT II/III inner 300 m (Annex 14 5.3.5): barrettes on the centreline and
+// red side-row barrettes of 3 every 30 m to 270 m, their inner lights 18 m apart.
+void add_calvert(const ApproachParts& p, ApproachSystem system) {
+  const bool inner_cat2 = system == ApproachSystem::calvert2;
+  for (double x = 30.0; x <= 900.0 + 1e-9; x += 30.0) {
+    if (inner_cat2 && x <= 300.0 + 1e-9) {
+      p.b.bar(p.centre, LightKind::approach, -x, -2.06, 1.03, 5, p.z);  // CAT II/III barrettes
+      continue;
+    }
+    const int sources = x <= 300.0 + 1e-9 ? 1 : (x <= 600.0 + 1e-9 ? 2 : 3);
+    p.b.bar(p.centre, LightKind::approach, -x, -0.75 * (sources - 1), 1.5, sources, p.z);
+  }
+  const int per_side[5] = {4, 8, 10, 12, 14};
+  for (int k = 0; k < 5; ++k) p.crossbar_at_m(150.0 * (k + 1), per_side[k]);
+  if (!inner_cat2) return;
+  const std::uint32_t side = p.red_bars("approach side row red");
+  for (double x = 30.0; x <= 270.0 + 1e-9; x += 30.0) {
+    p.b.bar(side, LightKind::approach_side_row, -x, 9.0, 1.5, 3, p.z);
+    p.b.bar(side, LightKind::approach_side_row, -x, -9.0, -1.5, 3, p.z);
+  }
+}
+
+void add_approach(EndBuilder& b, ApproachSystem system) {
+  if (system == ApproachSystem::none) return;
+  const ApproachParts p(b);
   switch (system) {
     case ApproachSystem::none:
       return;
-    case ApproachSystem::alsf2: {  // 2400 ft, CAT II/III
-      const std::uint32_t side = red_bars("approach side row red");
-      centreline_stations(100, 2400, 100);
-      for (double ft = 100; ft <= 900 + 1e-9; ft += 100) {  // side rows in line with the TDZ
-        b.bar(side, LightKind::approach_side_row, -ft * kFoot, 9.0, 1.5, 3, z);
-        b.bar(side, LightKind::approach_side_row, -ft * kFoot, -9.0, -1.5, 3, z);
-      }
-      // The 500 ft bar fills the gap between the centreline barrette and the side rows: 3 a
-      // side (4.5-7.5 m) ends a spacing short of the side row's first light at 9 m.
-      crossbar_at(500, 3);
-      crossbar_at(1000, 8);
-      flashers(1000, 2400, 100);
-      return;
-    }
-    case ApproachSystem::alsf1:   // 2400 ft, CAT I
-    case ApproachSystem::sals: {  // ALSF-1's inner 1500 ft, without flashers
-      const std::uint32_t terminating = red_bars("approach terminating bar red");
-      centreline_stations(100, system == ApproachSystem::alsf1 ? 2400 : 1500, 100);
-      b.bar(terminating, LightKind::approach_crossbar, -200 * kFoot, 3.5, 1.5, 3, z);
-      b.bar(terminating, LightKind::approach_crossbar, -200 * kFoot, -3.5, -1.5, 3, z);
-      crossbar_at(1000, 8);
-      if (system == ApproachSystem::alsf1) flashers(1000, 2400, 100);
-      return;
-    }
-    // The medium-intensity and simplified short systems: 1400 ft of barrettes every 200 ft and
-    // a 1000 ft bar; with sequenced flashers on the outer three stations (…F) or runway
-    // alignment indicator lights from 1600 to 2400 ft (…R).
+    case ApproachSystem::alsf2:
+      return add_alsf2(p);
+    case ApproachSystem::alsf1:
+    case ApproachSystem::sals:
+      return add_alsf1(p, system);
     case ApproachSystem::malsr:
     case ApproachSystem::malsf:
     case ApproachSystem::mals:
     case ApproachSystem::ssalr:
-    case ApproachSystem::ssalf: {
-      const bool medium = system == ApproachSystem::malsr || system == ApproachSystem::malsf ||
-                          system == ApproachSystem::mals;
-      centreline_stations(200, 1400, 200);
-      crossbar_at(1000, medium ? 4 : 3);
-      if (system == ApproachSystem::malsr || system == ApproachSystem::ssalr) {
-        flashers(1600, 2400, 200);
-      }
-      if (system == ApproachSystem::malsf || system == ApproachSystem::ssalf) {
-        flashers(1000, 1400, 200);
-      }
-      return;
-    }
+    case ApproachSystem::ssalf:
+      return add_short_system(p, system);
     case ApproachSystem::rail:  // runway alignment indicator lights alone
-      flashers(1600, 2400, 200);
-      return;
-    case ApproachSystem::odals: {
-      // Five omnidirectional flashers on the centreline from 1500 ft in to 300 ft, 300 ft apart,
-      // then a pair beside the threshold 40 ft outside the edges, once a second.
-      const std::uint32_t d =
-          define(s, flashing(def("ODALS flasher", 5000, 0.15, SignalColour::white,
-                                 omnidirectional(), 3, kApproachGroup),
-                             1.0, 0.02));
-      const double step_s = 1.0 / 30.0;
-      for (int k = 0; k < 5; ++k) {
-        b.light(d, LightKind::approach_flasher, -(1500.0 - 300.0 * k) * kFoot, 0.0, z, k * step_s);
-      }
-      const double y = b.half_width + 40.0 * kFoot;
-      b.light(d, LightKind::approach_flasher, 0.0, y, z, 5 * step_s);
-      b.light(d, LightKind::approach_flasher, 0.0, -y, z, 5 * step_s);
-      return;
-    }
+      return p.flashers(1600, 2400, 200);
+    case ApproachSystem::odals:
+      return add_odals(p);
     case ApproachSystem::calvert:
-    case ApproachSystem::calvert2: {
-      // ICAO CAT I (Annex 14 5.3.4.10-5.3.4.17): a centreline every 30 m to 900 m, distance
-      // coded by one, two and three sources over the inner, middle and outer 300 m; five
-      // crossbars 150 m apart widening outward (the 300 m bar 30 m long: 4.5 m + 7 x 1.5 m each
-      // side), the Calvert pattern.
-      const bool inner_cat2 = system == ApproachSystem::calvert2;
-      for (double x = 30.0; x <= 900.0 + 1e-9; x += 30.0) {
-        if (inner_cat2 && x <= 300.0 + 1e-9) {
-          b.bar(centre, LightKind::approach, -x, -2.06, 1.03, 5, z);  // CAT II/III barrettes
-          continue;
-        }
-        const int sources = x <= 300.0 + 1e-9 ? 1 : (x <= 600.0 + 1e-9 ? 2 : 3);
-        b.bar(centre, LightKind::approach, -x, -0.75 * (sources - 1), 1.5, sources, z);
-      }
-      const int per_side[5] = {4, 8, 10, 12, 14};
-      for (int k = 0; k < 5; ++k) crossbar_at_m(150.0 * (k + 1), per_side[k]);
-      if (inner_cat2) {
-        // The CAT II/III inner 300 m (Annex 14 5.3.5): red side-row barrettes of 3 every 30 m
-        // to 270 m, their inner lights 18 m apart (in line with the touchdown zone).
-        const std::uint32_t side = red_bars("approach side row red");
-        for (double x = 30.0; x <= 270.0 + 1e-9; x += 30.0) {
-          b.bar(side, LightKind::approach_side_row, -x, 9.0, 1.5, 3, z);
-          b.bar(side, LightKind::approach_side_row, -x, -9.0, -1.5, 3, z);
-        }
-      }
-      return;
-    }
+    case ApproachSystem::calvert2:
+      return add_calvert(p, system);
   }
 }
 
