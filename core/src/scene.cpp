@@ -946,15 +946,10 @@ RunwayEndLighting read_end(const Reader& in, const toml::table& t, std::string_v
 
 }  // namespace
 
-Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
-  const Reader in(source_name);
-  const toml::table doc = in.parse(toml_text);
-  in.refuse_unknown_keys(doc, {"format", "version", "name", "origin", "reference", "circuits",
-                               "runway", "definition", "light", "runway_end"});
-  in.require_header(doc, "caligo.scene");
-  Scene scene;
-  scene.name = in.optional_string(doc, "name").value_or(source_name);
-  // The geodetic origin; `[reference]` is its first name, still read.
+namespace {
+
+// The scene's geodetic origin: `[origin]`, or `[reference]` (its first name, still read).
+void read_origin(const Reader& in, const toml::table& doc, Scene& scene) {
   const toml::table* origin = in.optional_table(doc, "origin");
   if (const toml::table* ref = in.optional_table(doc, "reference")) {
     if (origin != nullptr) in.fail(*ref, "reference", "give [origin] or [reference], not both");
@@ -966,6 +961,10 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     scene.origin.longitude_deg = in.number_in(*origin, "longitude_deg", -180, 180, 0);
     scene.origin.elevation = Metres(in.number_in(*origin, "elevation_m", -1000, 10000, 0));
   }
+}
+
+// `[[runway]]`: each runway described, its lighting generated (core/scene.hpp).
+void read_runways(const Reader& in, const toml::table& doc, Scene& scene) {
   in.each_table(doc, "runway", [&](const toml::table& t) {
     in.refuse_unknown_keys(t, {"centre_east_m", "centre_north_m", "heading_deg", "length_m",
                                "width_m", "elevation_m", "first", "second"});
@@ -989,8 +988,11 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
       in.fail(t, "[[runway]]", e.what());
     }
   });
-  // `circuits`: the step circuits' names by index, when the scene names its own (the generated
-  // runway's five come first, and stay so).
+}
+
+// `circuits`: the step circuits' names by index, when the scene names its own (the generated
+// runway's five come first, and stay so).
+void read_circuits(const Reader& in, const toml::table& doc, Scene& scene) {
   if (const toml::node* node = doc.get("circuits")) {
     const toml::array* names = node->as_array();
     if (names == nullptr || names->empty() || names->size() > 64) {
@@ -1019,7 +1021,12 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     }
     scene.step_groups = std::move(listed);
   }
-  if (scene.step_groups.empty()) scene.step_groups = kRunwayCircuits;
+}
+
+// `[[definition]]`: the light definitions listed after the generated ones; every definition's
+// index by its name (names are unique).
+std::map<std::string, std::uint32_t> read_definitions(const Reader& in, const toml::table& doc,
+                                                      Scene& scene) {
   std::map<std::string, std::uint32_t> by_name;
   for (std::size_t i = 0; i < scene.definitions.size(); ++i) {
     by_name[scene.definitions[i].name] = static_cast<std::uint32_t>(i);
@@ -1030,6 +1037,12 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     by_name[d.name] = static_cast<std::uint32_t>(scene.definitions.size());
     scene.definitions.push_back(std::move(d));
   });
+  return by_name;
+}
+
+// `[[light]]`: lights listed one by one, each naming its definition.
+void read_lights(const Reader& in, const toml::table& doc,
+                 const std::map<std::string, std::uint32_t>& by_name, Scene& scene) {
   in.each_table(doc, "light", [&](const toml::table& t) {
     in.refuse_unknown_keys(t, {"definition", "kind", "east_m", "north_m", "up_m",
                                "axis_azimuth_deg", "flash_phase_s"});
@@ -1054,8 +1067,12 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     if (!t.get("east_m") || !t.get("north_m")) in.fail_missing(t, "[[light]]", "east_m/north_m");
     scene.lights.push_back(p);
   });
-  // Runway ends listed (a scene whose lights are listed, `caligo scene import`'s): where the eye
-  // and the instrument find their runway.
+}
+
+// `[[runway_end]]`: runway ends listed (a scene whose lights are listed, `caligo scene import`'s):
+// where the eye and the instrument find their runway.
+void read_runway_ends(const Reader& in, const toml::table& doc,
+                      const std::map<std::string, std::uint32_t>& by_name, Scene& scene) {
   in.each_table(doc, "runway_end", [&](const toml::table& t) {
     in.refuse_unknown_keys(
         t, {"designator", "threshold_east_m", "threshold_north_m", "elevation_m", "heading_deg",
@@ -1083,6 +1100,25 @@ Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
     }
     scene.runway_ends.push_back(std::move(e));
   });
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view toml_text, const std::string& source_name) {
+  const Reader in(source_name);
+  const toml::table doc = in.parse(toml_text);
+  in.refuse_unknown_keys(doc, {"format", "version", "name", "origin", "reference", "circuits",
+                               "runway", "definition", "light", "runway_end"});
+  in.require_header(doc, "caligo.scene");
+  Scene scene;
+  scene.name = in.optional_string(doc, "name").value_or(source_name);
+  read_origin(in, doc, scene);
+  read_runways(in, doc, scene);
+  read_circuits(in, doc, scene);
+  if (scene.step_groups.empty()) scene.step_groups = kRunwayCircuits;
+  const std::map<std::string, std::uint32_t> by_name = read_definitions(in, doc, scene);
+  read_lights(in, doc, by_name, scene);
+  read_runway_ends(in, doc, by_name, scene);
   if (scene.lights.empty()) throw SceneError(source_name + ": the scene has no lights");
   return scene;
 }
