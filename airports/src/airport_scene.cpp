@@ -77,16 +77,20 @@ double wrap360(double deg) {
 
 using Enu = std::array<double, 3>;
 
-// One airport's lights into `scene`, in the frame about the scene's origin.
-void add_airport(Scene& scene, const geodesy::SceneFrame& frame, const AptAirport& a,
-                 const std::string& prefix) {
-  const double ground_height_m = feet(a.elevation_ft).value();
-  // Every point of the airport lies within kAirportReachM of its reference point: a point
-  // farther (a mistyped coordinate) is refused, naming its row's line, before it can lay lights
-  // across a continent.
-  const LatLon ref = *a.reference();
-  const Enu centre = frame.to_scene({ref.lat_deg, ref.lon_deg, ground_height_m});
-  const auto enu_at = [&](const LatLon& p, std::size_t line) {
+// An airport's points in the scene's frame, each at most kAirportReachM from its reference
+// point: a point farther (a mistyped coordinate) is refused, naming its row's line, before it can
+// lay lights across a continent.
+struct AirportFrame {
+  const geodesy::SceneFrame& frame;
+  const AptAirport& a;
+  double ground_height_m;
+  Enu centre;
+  AirportFrame(const geodesy::SceneFrame& f, const AptAirport& airport)
+      : frame(f), a(airport), ground_height_m(feet(airport.elevation_ft).value()) {
+    const LatLon ref = *a.reference();
+    centre = frame.to_scene({ref.lat_deg, ref.lon_deg, ground_height_m});
+  }
+  [[nodiscard]] Enu at(const LatLon& p, std::size_t line) const {
     const Enu q = frame.to_scene({p.lat_deg, p.lon_deg, ground_height_m});
     const double d = std::hypot(q[0] - centre[0], q[1] - centre[1]);
     if (!(d <= kAirportReachM)) {
@@ -96,146 +100,165 @@ void add_airport(Scene& scene, const geodesy::SceneFrame& frame, const AptAirpor
       throw std::invalid_argument(at_line(a, line) + what + " (the most is 30 km)");
     }
     return q;
-  };
-  const std::size_t first_light = scene.lights.size(), first_end = scene.runway_ends.size();
-
-  // Land runways: each end's position in the frame, the runway between them.
-  for (const AptRunway& r : a.runways) {
-    const Enu p1 = enu_at(r.ends[0].position, r.line), p2 = enu_at(r.ends[1].position, r.line);
-    const double de = p2[0] - p1[0], dn = p2[1] - p1[1];
-    RunwayDescription d;
-    d.centre_east_m = (p1[0] + p2[0]) / 2.0;
-    d.centre_north_m = (p1[1] + p2[1]) / 2.0;
-    d.heading_deg = wrap360(std::atan2(de, dn) / kDeg);
-    d.length = Metres(std::hypot(de, dn));
-    d.width = Metres(r.width_m);
-    d.elevation = Metres(0.0);  // set on the ground below
-    const bool precision = r.ends[0].touchdown_zone_lights || r.ends[1].touchdown_zone_lights ||
-                           r.ends[0].approach_lighting == 2 || r.ends[1].approach_lighting == 2 ||
-                           r.ends[0].approach_lighting == 4 || r.ends[1].approach_lighting == 4;
-    for (int k = 0; k < 2; ++k) {
-      const AptRunwayEnd& e = r.ends[static_cast<std::size_t>(k)];
-      RunwayEndLighting& out = k == 0 ? d.first : d.second;
-      out.designator = prefix + e.designator;
-      out.approach = approach_of(e.approach_lighting);
-      out.edge = edge_of(r.edge_lights);
-      // Centreline lights 15 m apart on a CAT II/III runway (touchdown zone lights or a CAT II/III
-      // approach system on either end), 30 m on others (Annex 14 5.3.12.5).
-      if (r.centreline_lights) out.centreline_spacing = Metres(precision ? 15.0 : 30.0);
-      out.touchdown_zone = e.touchdown_zone_lights;
-      out.threshold_bar = out.end_bar = r.edge_lights != 0;
-      out.reil = reil_of(e.reil);
-      out.displaced_threshold = Metres(e.displaced_threshold_m);
-    }
-    try {
-      add_runway_lighting(scene, d);
-    } catch (const std::invalid_argument& error) {
-      throw std::invalid_argument(at_line(a, r.line) + ": runway " + r.ends[0].designator + "/" +
-                                  r.ends[1].designator + ": " + error.what());
-    }
   }
-  // Lighting objects (row 21): the approach's heading is the object's orientation.
-  for (const AptLightingObject& o : a.lighting_objects) {
-    LightingObject object;
-    switch (o.type) {
-      case 1:
-        object.type = LightingObject::Type::vasi;
-        break;
-      case 2:
-        object.type = LightingObject::Type::papi_left;
-        break;
-      case 3:
-        object.type = LightingObject::Type::papi_right;
-        break;
-      case 5:
-        object.type = LightingObject::Type::tricolour_vasi;
-        break;
-      case 6:
-        object.type = LightingObject::Type::runway_guard;
-        break;
-      default:
-        continue;  // 4: the Space Shuttle's PAPI (deprecated), and codes to come
-    }
-    const Enu p = enu_at(o.position, o.line);
-    object.east_m = p[0], object.north_m = p[1], object.up_m = 0.0;
-    object.heading_deg = wrap360(o.orientation_deg);
-    // A path of 0 (runway guards carry none) takes the standard 3°.
-    object.glide_path_deg = o.glide_path_deg == 0.0 ? 3.0 : o.glide_path_deg;
-    try {
-      add_lighting_object(scene, object);
-    } catch (const std::invalid_argument& error) {
-      throw std::invalid_argument(at_line(a, o.line) + ": " + error.what());
-    }
-  }
-  for (const AptBeacon& b : a.beacons) {
-    if (b.type == 0) continue;
-    const Enu p = enu_at(b.position, b.line);
-    add_beacon(scene, static_cast<BeaconType>(b.type - 1), p[0], p[1], 0.0);
-  }
-  // Lit segments of pavements, lines and boundaries: consecutive segments of one lighting type
-  // make one run of lights.
-  for (const AptFeature& f : a.features) {
-    for (const AptChain& c : f.chains) {
-      const std::size_t n = c.nodes.size();
-      const std::size_t segments = c.closed ? n : (n > 0 ? n - 1 : 0);
-      std::vector<Enu> run;
-      int run_type = 0;
-      const auto flush = [&] {
-        if (const auto type = taxiway_of(run_type); type && run.size() >= 2) {
-          add_taxiway_lights(scene, *type, run);
-        }
-        run.clear();
-      };
-      for (std::size_t i = 0; i < segments; ++i) {
-        const AptNode& from = c.nodes[i];
-        const AptNode& to = c.nodes[(i + 1) % n];
-        if (from.lighting != run_type) {
-          flush();
-          run_type = from.lighting;
-        }
-        if (run_type == 0) continue;
-        const Enu p0 = enu_at(from.position, f.line), p3 = enu_at(to.position, f.line);
-        if (run.empty()) run.push_back(p0);
-        if (!from.control && !to.control) {
-          run.push_back(p3);
-          continue;
-        }
-        // A cubic Bezier: the node's control point leads out of it; the next node's is mirrored
-        // about that node to lead into it.
-        const Enu p1 = from.control ? enu_at(*from.control, f.line) : p0;
-        Enu p2 = p3;
-        if (to.control) {
-          const Enu q = enu_at(*to.control, f.line);
-          for (int k = 0; k < 3; ++k) p2[k] = 2.0 * p3[k] - q[k];
-        }
-        for (int s = 1; s <= kBezierSteps; ++s) {
-          const double t = static_cast<double>(s) / kBezierSteps, u = 1.0 - t;
-          Enu q{};
-          for (int k = 0; k < 3; ++k) {
-            q[k] = u * u * u * p0[k] + 3.0 * u * u * t * p1[k] + 3.0 * u * t * t * p2[k] +
-                   t * t * t * p3[k];
-          }
-          run.push_back(q);
-        }
-      }
-      flush();
-    }
-  }
-  // Every light and threshold set on the ground below it: the frame's plane at this point
-  // lifted or lowered to the ellipsoid's surface at the airport's elevation, the light's height
-  // above the ground kept.
-  const auto drape = [&](double& east, double& north, double& up) {
+  // A point set on the ground below it: the frame's plane there lifted or lowered to the
+  // ellipsoid's surface at the airport's elevation, its height above the ground kept.
+  void drape(double& east, double& north, double& up) const {
     const geodesy::GeodeticPoint g = frame.to_geodetic(east, north, 0.0);
     const Enu p = frame.to_scene({g.lat_deg, g.lon_deg, ground_height_m + up});
     east = p[0], north = p[1], up = p[2];
+  }
+};
+
+// A land runway: each end's position in the frame, the runway between them, its lighting.
+void add_runway(Scene& scene, const AirportFrame& at, const AptRunway& r,
+                const std::string& prefix) {
+  const AptAirport& a = at.a;
+  const Enu p1 = at.at(r.ends[0].position, r.line), p2 = at.at(r.ends[1].position, r.line);
+  const double de = p2[0] - p1[0], dn = p2[1] - p1[1];
+  RunwayDescription d;
+  d.centre_east_m = (p1[0] + p2[0]) / 2.0;
+  d.centre_north_m = (p1[1] + p2[1]) / 2.0;
+  d.heading_deg = wrap360(std::atan2(de, dn) / kDeg);
+  d.length = Metres(std::hypot(de, dn));
+  d.width = Metres(r.width_m);
+  d.elevation = Metres(0.0);  // set on the ground below
+  const bool precision = r.ends[0].touchdown_zone_lights || r.ends[1].touchdown_zone_lights ||
+                         r.ends[0].approach_lighting == 2 || r.ends[1].approach_lighting == 2 ||
+                         r.ends[0].approach_lighting == 4 || r.ends[1].approach_lighting == 4;
+  for (int k = 0; k < 2; ++k) {
+    const AptRunwayEnd& e = r.ends[static_cast<std::size_t>(k)];
+    RunwayEndLighting& out = k == 0 ? d.first : d.second;
+    out.designator = prefix + e.designator;
+    out.approach = approach_of(e.approach_lighting);
+    out.edge = edge_of(r.edge_lights);
+    // Centreline lights 15 m apart on a CAT II/III runway (touchdown zone lights or a CAT II/III
+    // approach system on either end), 30 m on others (Annex 14 5.3.12.5).
+    if (r.centreline_lights) out.centreline_spacing = Metres(precision ? 15.0 : 30.0);
+    out.touchdown_zone = e.touchdown_zone_lights;
+    out.threshold_bar = out.end_bar = r.edge_lights != 0;
+    out.reil = reil_of(e.reil);
+    out.displaced_threshold = Metres(e.displaced_threshold_m);
+  }
+  try {
+    add_runway_lighting(scene, d);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(at_line(a, r.line) + ": runway " + r.ends[0].designator + "/" +
+                                r.ends[1].designator + ": " + error.what());
+  }
+}
+
+// A lighting object (row 21): the approach's heading is the object's orientation.
+void add_object(Scene& scene, const AirportFrame& at, const AptLightingObject& o) {
+  const AptAirport& a = at.a;
+  LightingObject object;
+  switch (o.type) {
+    case 1:
+      object.type = LightingObject::Type::vasi;
+      break;
+    case 2:
+      object.type = LightingObject::Type::papi_left;
+      break;
+    case 3:
+      object.type = LightingObject::Type::papi_right;
+      break;
+    case 5:
+      object.type = LightingObject::Type::tricolour_vasi;
+      break;
+    case 6:
+      object.type = LightingObject::Type::runway_guard;
+      break;
+    default:
+      return;  // 4: the Space Shuttle's PAPI (deprecated), and codes to come
+  }
+  const Enu p = at.at(o.position, o.line);
+  object.east_m = p[0], object.north_m = p[1], object.up_m = 0.0;
+  object.heading_deg = wrap360(o.orientation_deg);
+  // A path of 0 (runway guards carry none) takes the standard 3°.
+  object.glide_path_deg = o.glide_path_deg == 0.0 ? 3.0 : o.glide_path_deg;
+  try {
+    add_lighting_object(scene, object);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(at_line(a, o.line) + ": " + error.what());
+  }
+}
+
+// A point of a lit chain at `t` along the cubic Bezier p0 p1 p2 p3.
+Enu bezier(const Enu& p0, const Enu& p1, const Enu& p2, const Enu& p3, double t) {
+  const double u = 1.0 - t;
+  Enu q{};
+  for (int k = 0; k < 3; ++k) {
+    q[k] =
+        u * u * u * p0[k] + 3.0 * u * u * t * p1[k] + 3.0 * u * t * t * p2[k] + t * t * t * p3[k];
+  }
+  return q;
+}
+
+// A chain's lit segments (pavements, lines, boundaries): consecutive segments of one lighting
+// type make one run of lights.
+void add_lit_chain(Scene& scene, const AirportFrame& at, const AptChain& c, std::size_t line) {
+  const std::size_t n = c.nodes.size();
+  const std::size_t segments = c.closed ? n : (n > 0 ? n - 1 : 0);
+  std::vector<Enu> run;
+  int run_type = 0;
+  const auto flush = [&] {
+    if (const auto type = taxiway_of(run_type); type && run.size() >= 2) {
+      add_taxiway_lights(scene, *type, run);
+    }
+    run.clear();
   };
+  for (std::size_t i = 0; i < segments; ++i) {
+    const AptNode& from = c.nodes[i];
+    const AptNode& to = c.nodes[(i + 1) % n];
+    if (from.lighting != run_type) {
+      flush();
+      run_type = from.lighting;
+    }
+    if (run_type == 0) continue;
+    const Enu p0 = at.at(from.position, line), p3 = at.at(to.position, line);
+    if (run.empty()) run.push_back(p0);
+    if (!from.control && !to.control) {
+      run.push_back(p3);
+      continue;
+    }
+    // The node's control point leads out of it; the next node's is mirrored about that node to
+    // lead into it.
+    const Enu p1 = from.control ? at.at(*from.control, line) : p0;
+    Enu p2 = p3;
+    if (to.control) {
+      const Enu q = at.at(*to.control, line);
+      for (int k = 0; k < 3; ++k) p2[k] = 2.0 * p3[k] - q[k];
+    }
+    for (int s = 1; s <= kBezierSteps; ++s) {
+      run.push_back(bezier(p0, p1, p2, p3, static_cast<double>(s) / kBezierSteps));
+    }
+  }
+  flush();
+}
+
+// One airport's lights into `scene`, in the frame about the scene's origin.
+void add_airport(Scene& scene, const geodesy::SceneFrame& frame, const AptAirport& a,
+                 const std::string& prefix) {
+  const AirportFrame at(frame, a);
+  const std::size_t first_light = scene.lights.size(), first_end = scene.runway_ends.size();
+  for (const AptRunway& r : a.runways) add_runway(scene, at, r, prefix);
+  for (const AptLightingObject& o : a.lighting_objects) add_object(scene, at, o);
+  for (const AptBeacon& b : a.beacons) {
+    if (b.type == 0) continue;
+    const Enu p = at.at(b.position, b.line);
+    add_beacon(scene, static_cast<BeaconType>(b.type - 1), p[0], p[1], 0.0);
+  }
+  for (const AptFeature& f : a.features) {
+    for (const AptChain& c : f.chains) add_lit_chain(scene, at, c, f.line);
+  }
+  // Every light and threshold set on the ground below it.
   for (std::size_t i = first_light; i < scene.lights.size(); ++i) {
     LightPoint& l = scene.lights[i];
-    drape(l.east_m, l.north_m, l.up_m);
+    at.drape(l.east_m, l.north_m, l.up_m);
   }
   for (std::size_t i = first_end; i < scene.runway_ends.size(); ++i) {
     RunwayEnd& e = scene.runway_ends[i];
-    drape(e.threshold_east_m, e.threshold_north_m, e.elevation_m);
+    at.drape(e.threshold_east_m, e.threshold_north_m, e.elevation_m);
   }
 }
 
