@@ -1,5 +1,6 @@
 #include "caligo/protocol/codec.hpp"
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -243,6 +244,120 @@ std::vector<std::uint8_t> encode_frame(const Message& m, std::uint32_t sequence,
   return out;
 }
 
+namespace {
+
+// A list chunk's payload (its size already checked against the record size); the offset of the
+// first field that breaks the spec, or none.
+std::optional<std::size_t> read_list_chunk(const std::uint8_t* p, std::size_t len,
+                                           std::uint8_t version, Message& out) {
+  const std::size_t record = point_size(version);
+  ListChunk c;
+  c.list_id = rd32(p), c.chunk_index = rd16(p + 4), c.chunk_count = rd16(p + 6);
+  c.total_points = rd32(p + 8), c.first_point = rd32(p + 12);
+  if (c.list_id == 0) return 0;
+  if (c.chunk_count == 0) return 6;
+  if (c.chunk_index >= c.chunk_count) return 4;
+  const std::span<const std::uint8_t> pts(p + kChunkHeadSize, len - kChunkHeadSize);
+  const std::uint64_t n = pts.size() / record;
+  if (static_cast<std::uint64_t>(c.first_point) + n > c.total_points) return 12;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint8_t* q = &pts[i * record];
+    const std::size_t at = kChunkHeadSize + i * record;
+    if ((q[6] & ~1u) != 0) return at + 6;
+    if (q[7] != 0) return at + 7;
+    if (record == kColourPointSize) {
+      // A lit point needs some beam on some gun.
+      if ((q[6] & 1u) == 0 && rd16(q + 8) == 0 && rd16(q + 10) == 0 && rd16(q + 12) == 0) {
+        return at + 8;
+      }
+      if (rd16(q + 14) != 0) return at + 14;
+    }
+  }
+  c.points = PointsView::wire(pts, version);
+  out = c;
+  return std::nullopt;
+}
+
+// A frame's payload by its type (its length already checked): the message into `out`, or the
+// offset of the first field that breaks the spec.
+std::optional<std::size_t> read_payload(MessageType type, std::uint8_t version,
+                                        const std::uint8_t* p, std::size_t len, Message& out) {
+  switch (type) {
+    case MessageType::hello: {
+      const Hello h{rd16(p), rd16(p + 2)};
+      if (h.min_version == 0 || h.min_version > h.max_version) return 0;
+      out = h;
+      return std::nullopt;
+    }
+    case MessageType::capabilities: {
+      Capabilities c{rd16(p),      rd16(p + 2),  rd32(p + 4), rd32(p + 8),
+                     rd32(p + 12), rd32(p + 16), rd16(p + 20)};
+      if (c.intensity_format != 1) return 20;
+      if (rd16(p + 22) != 0) return 22;
+      out = c;
+      return std::nullopt;
+    }
+    case MessageType::list_chunk:
+      return read_list_chunk(p, len, version, out);
+    case MessageType::commit: {
+      const Commit c{rd32(p), rd32(p + 4), rd32(p + 8), rd32(p + 12)};
+      if (c.list_id == 0) return 0;
+      out = c;
+      return std::nullopt;
+    }
+    case MessageType::ack: {
+      if (!known_type(p[4])) return 4;
+      if (p[5] != 0 || rd16(p + 6) != 0) return 5;
+      out = Ack{rd32(p), static_cast<MessageType>(p[4])};
+      return std::nullopt;
+    }
+    case MessageType::nak: {
+      const std::uint16_t r = rd16(p + 4);
+      if (r < 1 || r > 12) return 4;
+      out = Nak{rd32(p), static_cast<NakReason>(r), rd16(p + 6)};
+      return std::nullopt;
+    }
+    case MessageType::status: {
+      Status s;
+      s.current_list = rd32(p), s.pending_list = rd32(p + 4), s.fields_drawn = rd64(p + 8);
+      s.field = rd32(p + 16), s.frames_rejected = rd32(p + 20), s.lists_lost = rd32(p + 24);
+      s.watchdog_blanks = rd32(p + 28), s.faults = rd32(p + 32);
+      s.deflection_temp_centi_c = static_cast<std::int16_t>(rd16(p + 36));
+      s.supply_temp_centi_c = static_cast<std::int16_t>(rd16(p + 38));
+      s.last_beam_time_ns = rd32(p + 40);
+      s.fields_cut = rd32(p + 44);
+      if ((s.faults & ~0x3fu) != 0) return 32;
+      out = s;
+      return std::nullopt;
+    }
+    case MessageType::heartbeat:
+      out = Heartbeat{rd64(p)};
+      return std::nullopt;
+    case MessageType::param_set:
+    case MessageType::param_value: {
+      if (rd16(p + 2) != 0) return 2;
+      const auto id = static_cast<Parameter>(rd16(p));
+      const auto value = static_cast<std::int32_t>(rd32(p + 4));
+      if (type == MessageType::param_set) {
+        out = ParamSet{id, value};
+      } else {
+        out = ParamValue{id, value};
+      }
+      return std::nullopt;
+    }
+    case MessageType::param_get:
+      if (rd16(p + 2) != 0) return 2;
+      out = ParamGet{static_cast<Parameter>(rd16(p))};
+      return std::nullopt;
+    case MessageType::status_request:
+      out = StatusRequest{};
+      return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 Decoded decode_frame(std::span<const std::uint8_t> b) {
   Decoded d;
   const auto bad = [&](NakReason r, std::uint32_t detail, std::size_t skip) {
@@ -299,104 +414,9 @@ Decoded decode_frame(std::span<const std::uint8_t> b) {
   } else if (len != fixed_payload(d.header.type)) {
     return bad(NakReason::bad_length, static_cast<std::uint32_t>(len), size);
   }
-  const auto field = [&](std::size_t offset) {
-    return bad(NakReason::bad_field, static_cast<std::uint32_t>(offset), size);
-  };
-  switch (d.header.type) {
-    case MessageType::hello: {
-      const Hello h{rd16(p), rd16(p + 2)};
-      if (h.min_version == 0 || h.min_version > h.max_version) return field(0);
-      d.message = h;
-      break;
-    }
-    case MessageType::capabilities: {
-      Capabilities c{rd16(p),      rd16(p + 2),  rd32(p + 4), rd32(p + 8),
-                     rd32(p + 12), rd32(p + 16), rd16(p + 20)};
-      if (c.intensity_format != 1) return field(20);
-      if (rd16(p + 22) != 0) return field(22);
-      d.message = c;
-      break;
-    }
-    case MessageType::list_chunk: {
-      ListChunk c;
-      c.list_id = rd32(p), c.chunk_index = rd16(p + 4), c.chunk_count = rd16(p + 6);
-      c.total_points = rd32(p + 8), c.first_point = rd32(p + 12);
-      if (c.list_id == 0) return field(0);
-      if (c.chunk_count == 0) return field(6);
-      if (c.chunk_index >= c.chunk_count) return field(4);
-      const std::span<const std::uint8_t> pts(p + kChunkHeadSize, len - kChunkHeadSize);
-      const std::uint64_t n = pts.size() / record;
-      if (static_cast<std::uint64_t>(c.first_point) + n > c.total_points) return field(12);
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::uint8_t* q = &pts[i * record];
-        const std::size_t at = kChunkHeadSize + i * record;
-        if ((q[6] & ~1u) != 0) return field(at + 6);
-        if (q[7] != 0) return field(at + 7);
-        if (record == kColourPointSize) {
-          // A lit point needs some beam on some gun.
-          if ((q[6] & 1u) == 0 && rd16(q + 8) == 0 && rd16(q + 10) == 0 && rd16(q + 12) == 0) {
-            return field(at + 8);
-          }
-          if (rd16(q + 14) != 0) return field(at + 14);
-        }
-      }
-      c.points = PointsView::wire(pts, d.header.version);
-      d.message = c;
-      break;
-    }
-    case MessageType::commit: {
-      const Commit c{rd32(p), rd32(p + 4), rd32(p + 8), rd32(p + 12)};
-      if (c.list_id == 0) return field(0);
-      d.message = c;
-      break;
-    }
-    case MessageType::ack: {
-      if (!known_type(p[4])) return field(4);
-      if (p[5] != 0 || rd16(p + 6) != 0) return field(5);
-      d.message = Ack{rd32(p), static_cast<MessageType>(p[4])};
-      break;
-    }
-    case MessageType::nak: {
-      const std::uint16_t r = rd16(p + 4);
-      if (r < 1 || r > 12) return field(4);
-      d.message = Nak{rd32(p), static_cast<NakReason>(r), rd16(p + 6)};
-      break;
-    }
-    case MessageType::status: {
-      Status s;
-      s.current_list = rd32(p), s.pending_list = rd32(p + 4), s.fields_drawn = rd64(p + 8);
-      s.field = rd32(p + 16), s.frames_rejected = rd32(p + 20), s.lists_lost = rd32(p + 24);
-      s.watchdog_blanks = rd32(p + 28), s.faults = rd32(p + 32);
-      s.deflection_temp_centi_c = static_cast<std::int16_t>(rd16(p + 36));
-      s.supply_temp_centi_c = static_cast<std::int16_t>(rd16(p + 38));
-      s.last_beam_time_ns = rd32(p + 40);
-      s.fields_cut = rd32(p + 44);
-      if ((s.faults & ~0x3fu) != 0) return field(32);
-      d.message = s;
-      break;
-    }
-    case MessageType::heartbeat:
-      d.message = Heartbeat{rd64(p)};
-      break;
-    case MessageType::param_set:
-    case MessageType::param_value: {
-      if (rd16(p + 2) != 0) return field(2);
-      const auto id = static_cast<Parameter>(rd16(p));
-      const auto value = static_cast<std::int32_t>(rd32(p + 4));
-      if (d.header.type == MessageType::param_set) {
-        d.message = ParamSet{id, value};
-      } else {
-        d.message = ParamValue{id, value};
-      }
-      break;
-    }
-    case MessageType::param_get:
-      if (rd16(p + 2) != 0) return field(2);
-      d.message = ParamGet{static_cast<Parameter>(rd16(p))};
-      break;
-    case MessageType::status_request:
-      d.message = StatusRequest{};
-      break;
+  if (const std::optional<std::size_t> at =
+          read_payload(d.header.type, d.header.version, p, len, d.message)) {
+    return bad(NakReason::bad_field, static_cast<std::uint32_t>(*at), size);
   }
   d.status = DecodeStatus::frame;
   d.size = size;
