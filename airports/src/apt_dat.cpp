@@ -309,6 +309,93 @@ void AptDatReader::skip_airport() {
   }
 }
 
+namespace {
+
+// Row 100: a land runway, its width, surface and lights, and each end.
+AptRunway read_runway_row(const RowReader& in, const Row& row) {
+  in.need(26,
+          "width, surface, shoulder, smoothness, centreline lights, edge lights, "
+          "distance signs, then per end: designator, lat, lon, displaced threshold, "
+          "blast pad, markings, approach lights, TDZ lights, REIL");
+  AptRunway r;
+  r.width_m = in.number(1, "width (m)", 1, 300);
+  r.surface = in.integer(2, "surface", 0, 99);
+  r.shoulder = in.integer(3, "shoulder", 0, 99);
+  r.smoothness = in.number(4, "smoothness", 0, 1);
+  r.centreline_lights = in.integer(5, "centreline lights", 0, 1) == 1;
+  r.edge_lights = in.integer(6, "edge lights", 0, 3);
+  r.distance_signs = in.integer(7, "distance signs", 0, 1) == 1;
+  for (std::size_t e = 0; e < 2; ++e) {
+    const std::size_t k = 8 + 9 * e;
+    const std::string end = "end " + std::to_string(e + 1);
+    AptRunwayEnd& x = r.ends[e];
+    x.designator = std::string(row.fields[k]);
+    if (x.designator.size() > 8) in.fail("row 100: " + end + "'s designator is too long");
+    x.position = in.position(k + 1, end);
+    x.displaced_threshold_m = in.number(k + 3, end + " displaced threshold (m)", 0, 5000);
+    x.blast_pad_m = in.number(k + 4, end + " blast pad (m)", 0, 5000);
+    x.markings = in.integer(k + 5, end + " markings", 0, 99);
+    x.approach_lighting = in.integer(k + 6, end + " approach lighting", 0, 12);
+    x.touchdown_zone_lights = in.integer(k + 7, end + " TDZ lights", 0, 1) == 1;
+    x.reil = in.integer(k + 8, end + " REIL", 0, 2);
+  }
+  return r;
+}
+
+// Row 21: a lighting object (VASI, PAPI, runway guard) and the runway it serves.
+AptLightingObject read_lighting_object_row(const RowReader& in, const Row& row) {
+  in.need(7, "lat, lon, type, orientation, glide path, runway[, description]");
+  AptLightingObject o;
+  o.position = in.position(1, "position");
+  o.type = in.integer(3, "type", 1, 99);
+  o.orientation_deg = in.number(4, "orientation (deg)", -360, 360);
+  o.glide_path_deg = in.number(5, "glide path (deg)", 0, 90);
+  o.runway = std::string(row.fields[6]);
+  o.description = row.rest(7);
+  return o;
+}
+
+// Row 18: a beacon.
+AptBeacon read_beacon_row(const RowReader& in, const Row& row) {
+  in.need(4, "lat, lon, type[, name]");
+  AptBeacon b;
+  b.position = in.position(1, "position");
+  b.type = in.integer(3, "type", 0, 4);
+  b.name = row.rest(4);
+  return b;
+}
+
+// Rows 111..116: a node of a pavement, line or boundary (112, 114, 116 with a control point).
+AptNode read_node_row(const RowReader& in, const Row& row, int code) {
+  const bool bezier = code == 112 || code == 114 || code == 116;
+  const std::size_t first_attribute = bezier ? 5 : 3;
+  in.need(first_attribute, bezier ? "lat, lon, control lat, control lon[, line, lighting]"
+                                  : "lat, lon[, line, lighting]");
+  AptNode n;
+  n.position = in.position(1, "node");
+  if (bezier) n.control = in.position(3, "control point");
+  for (std::size_t k = first_attribute; k < row.fields.size() && k < first_attribute + 2; ++k) {
+    const int attribute = in.integer(k, "line or lighting type", 0, 999);
+    if (attribute >= 100)
+      n.lighting = attribute;
+    else
+      n.line_type = attribute;
+  }
+  return n;
+}
+
+// Row 1302: metadata, `1302 key value`; the datum gives the reference point.
+void read_metadata_row(const RowReader& in, const Row& row, AptAirport& out) {
+  if (row.fields.size() >= 3 && (row.fields[1] == "datum_lat" || row.fields[1] == "datum_lon")) {
+    const bool lat = row.fields[1] == "datum_lat";
+    const double v = in.number(2, row.fields[1], lat ? -90 : -180, lat ? 90 : 180);
+    if (!out.datum) out.datum = LatLon{};
+    (lat ? out.datum->lat_deg : out.datum->lon_deg) = v;
+  }
+}
+
+}  // namespace
+
 bool AptDatReader::read_airport_rows(AptAirport& out, const Near* near) {
   std::string_view line;
   AptFeature* feature = nullptr;
@@ -351,58 +438,19 @@ bool AptDatReader::read_airport_rows(AptAirport& out, const Near* near) {
     const Row row(line);
     const RowReader in(row, code, name_, line_);
     if (code == 100) {
-      in.need(26,
-              "width, surface, shoulder, smoothness, centreline lights, edge lights, "
-              "distance signs, then per end: designator, lat, lon, displaced threshold, "
-              "blast pad, markings, approach lights, TDZ lights, REIL");
-      AptRunway r;
-      r.width_m = in.number(1, "width (m)", 1, 300);
-      r.surface = in.integer(2, "surface", 0, 99);
-      r.shoulder = in.integer(3, "shoulder", 0, 99);
-      r.smoothness = in.number(4, "smoothness", 0, 1);
-      r.centreline_lights = in.integer(5, "centreline lights", 0, 1) == 1;
-      r.edge_lights = in.integer(6, "edge lights", 0, 3);
-      r.distance_signs = in.integer(7, "distance signs", 0, 1) == 1;
-      for (std::size_t e = 0; e < 2; ++e) {
-        const std::size_t k = 8 + 9 * e;
-        const std::string end = "end " + std::to_string(e + 1);
-        AptRunwayEnd& x = r.ends[e];
-        x.designator = std::string(row.fields[k]);
-        if (x.designator.size() > 8) in.fail("row 100: " + end + "'s designator is too long");
-        x.position = in.position(k + 1, end);
-        x.displaced_threshold_m = in.number(k + 3, end + " displaced threshold (m)", 0, 5000);
-        x.blast_pad_m = in.number(k + 4, end + " blast pad (m)", 0, 5000);
-        x.markings = in.integer(k + 5, end + " markings", 0, 99);
-        x.approach_lighting = in.integer(k + 6, end + " approach lighting", 0, 12);
-        x.touchdown_zone_lights = in.integer(k + 7, end + " TDZ lights", 0, 1) == 1;
-        x.reil = in.integer(k + 8, end + " REIL", 0, 2);
-      }
-      r.line = line_;
-      out.runways.push_back(std::move(r));
+      out.runways.push_back(read_runway_row(in, row));
+      out.runways.back().line = line_;
     } else if (code == 101) {
       ++out.water_runways;
     } else if (code == 102) {
       in.need(4, "designator, lat, lon, ...");
       out.helipads.push_back(in.position(2, "helipad"));
     } else if (code == 21) {
-      in.need(7, "lat, lon, type, orientation, glide path, runway[, description]");
-      AptLightingObject o;
-      o.position = in.position(1, "position");
-      o.type = in.integer(3, "type", 1, 99);
-      o.orientation_deg = in.number(4, "orientation (deg)", -360, 360);
-      o.glide_path_deg = in.number(5, "glide path (deg)", 0, 90);
-      o.runway = std::string(row.fields[6]);
-      o.description = row.rest(7);
-      o.line = line_;
-      out.lighting_objects.push_back(std::move(o));
+      out.lighting_objects.push_back(read_lighting_object_row(in, row));
+      out.lighting_objects.back().line = line_;
     } else if (code == 18) {
-      in.need(4, "lat, lon, type[, name]");
-      AptBeacon b;
-      b.position = in.position(1, "position");
-      b.type = in.integer(3, "type", 0, 4);
-      b.name = row.rest(4);
-      b.line = line_;
-      out.beacons.push_back(std::move(b));
+      out.beacons.push_back(read_beacon_row(in, row));
+      out.beacons.back().line = line_;
     } else if (is_feature_header(code)) {
       AptFeature f;
       f.row_code = code;
@@ -417,20 +465,7 @@ bool AptDatReader::read_airport_rows(AptAirport& out, const Near* near) {
              ": a node outside a pavement (110), line (120) or "
              "boundary (130)");
       }
-      const bool bezier = code == 112 || code == 114 || code == 116;
-      const std::size_t first_attribute = bezier ? 5 : 3;
-      in.need(first_attribute, bezier ? "lat, lon, control lat, control lon[, line, lighting]"
-                                      : "lat, lon[, line, lighting]");
-      AptNode n;
-      n.position = in.position(1, "node");
-      if (bezier) n.control = in.position(3, "control point");
-      for (std::size_t k = first_attribute; k < row.fields.size() && k < first_attribute + 2; ++k) {
-        const int attribute = in.integer(k, "line or lighting type", 0, 999);
-        if (attribute >= 100)
-          n.lighting = attribute;
-        else
-          n.line_type = attribute;
-      }
+      const AptNode n = read_node_row(in, row, code);
       if (!chain_open) {
         feature->chains.emplace_back();
         chain_open = true;
@@ -441,14 +476,7 @@ bool AptDatReader::read_airport_rows(AptAirport& out, const Near* near) {
         chain_open = false;
       }
     } else if (code == 1302) {
-      // Metadata: `1302 key value`; the datum gives the reference point.
-      if (row.fields.size() >= 3 &&
-          (row.fields[1] == "datum_lat" || row.fields[1] == "datum_lon")) {
-        const bool lat = row.fields[1] == "datum_lat";
-        const double v = in.number(2, row.fields[1], lat ? -90 : -180, lat ? 90 : 180);
-        if (!out.datum) out.datum = LatLon{};
-        (lat ? out.datum->lat_deg : out.datum->lon_deg) = v;
-      }
+      read_metadata_row(in, row, out);
     } else {
       ++skipped_;
     }
