@@ -21,7 +21,8 @@ Result runway_result(const Scene& scene, const SceneFrame& frame, std::size_t k)
     physical.push_back(frame.to_geodetic(
         e.threshold_east_m - e.displaced_threshold_m * std::sin(h),
         e.threshold_north_m - e.displaced_threshold_m * std::cos(h), e.elevation_m));
-    const GeodeticPoint g = frame.to_geodetic(e.threshold_east_m, e.threshold_north_m, e.elevation_m);
+    const GeodeticPoint g =
+        frame.to_geodetic(e.threshold_east_m, e.threshold_north_m, e.elevation_m);
     designators.push_back(e.designator);
     ends.push_back({{"designator", e.designator},
                     {"east_m", e.threshold_east_m},
@@ -68,7 +69,8 @@ Result scene_info_result(const Scene& scene) {
   for (const LightPoint& l : scene.lights) ++per_kind[static_cast<std::size_t>(l.kind)];
   Result kinds = Result::object();
   for (int i = 0; i < kLightKindCount; ++i) {
-    kinds[std::string(to_string(static_cast<LightKind>(i)))] = per_kind[static_cast<std::size_t>(i)];
+    kinds[std::string(to_string(static_cast<LightKind>(i)))] =
+        per_kind[static_cast<std::size_t>(i)];
   }
   out["lights_per_kind"] = kinds;
   out["definitions"] = scene.definitions.size();

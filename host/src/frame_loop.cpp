@@ -165,9 +165,10 @@ LoopSummary run_frames(const HybridHost& host, const Scene& scene, const Thresho
   return out;
 }
 
-SendSummary send_from_fixed_eye(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,
-                        const ConditionInputs& base, const EyePoint& eye,
-                        std::unique_ptr<FieldLink>& link, std::size_t channel, long long frames) {
+SendSummary send_from_fixed_eye(const HybridHost& host, const Scene& scene,
+                                const ThresholdModel& threshold, const ConditionInputs& base,
+                                const EyePoint& eye, std::unique_ptr<FieldLink>& link,
+                                std::size_t channel, long long frames) {
   std::vector<std::unique_ptr<FieldLink>> links(host.channels().size());
   links.at(channel) = std::move(link);
   FrameLoopOptions options;

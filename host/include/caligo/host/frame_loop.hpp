@@ -94,8 +94,9 @@ struct SendSummary {
   LoopSummary loop;
   std::size_t points_per_list = 0;
 };
-SendSummary send_from_fixed_eye(const HybridHost& host, const Scene& scene, const ThresholdModel& threshold,
-                        const ConditionInputs& base, const EyePoint& eye,
-                        std::unique_ptr<FieldLink>& link, std::size_t channel, long long frames);
+SendSummary send_from_fixed_eye(const HybridHost& host, const Scene& scene,
+                                const ThresholdModel& threshold, const ConditionInputs& base,
+                                const EyePoint& eye, std::unique_ptr<FieldLink>& link,
+                                std::size_t channel, long long frames);
 
 }  // namespace caligo::host
