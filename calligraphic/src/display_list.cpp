@@ -46,15 +46,14 @@ DisplayListBuilder::Target DisplayListBuilder::target(double v, CandelaPerM2 bac
   return t;
 }
 
-Field DisplayListBuilder::build(const Channel& channel, std::span<const ScheduledLight> lights,
-                                std::span<const double> background, const Field* previous) const {
-  channel.validate();
-  if (background.size() != lights.size()) {
-    throw std::invalid_argument("calligraphic: one background per light");
-  }
-  Field field;
-  field.budget_s = projector_.field_budget_s;
-  // Candidates: every light inside the deflection range, with its target.
+namespace {
+
+// Every light inside the deflection range, with its target (those outside are shed to raster,
+// counted in `field`).
+std::vector<FieldPoint> candidates(const DisplayListBuilder& builder,
+                                   const CalligraphicProjector& projector, const Channel& channel,
+                                   std::span<const ScheduledLight> lights,
+                                   std::span<const double> background, Field& field) {
   std::vector<FieldPoint> cand;
   cand.reserve(lights.size());
   for (std::size_t i = 0; i < lights.size(); ++i) {
@@ -66,14 +65,15 @@ Field DisplayListBuilder::build(const Channel& channel, std::span<const Schedule
     }
     const double nx = 2.0 * l.screen_x_px / channel.width_px - 1.0;
     const double ny = 1.0 - 2.0 * l.screen_y_px / channel.height_px;
-    const std::optional<Deflection> d = projector_.deflect(nx, ny);
+    const std::optional<Deflection> d = projector.deflect(nx, ny);
     if (!d) {
       field.shed_to_raster.push_back(l.id);
       ++field.outside_deflection;
       continue;
     }
-    const BeamColour& c = colour(l.definition);
-    const Target t = target(l.visibility_ratio, CandelaPerM2(background[i]), c);
+    const BeamColour& c = builder.colour(l.definition);
+    const DisplayListBuilder::Target t =
+        builder.target(l.visibility_ratio, CandelaPerM2(background[i]), c);
     FieldPoint p;
     p.colour = c;
     p.light_id = l.id;
@@ -90,9 +90,12 @@ Field DisplayListBuilder::build(const Channel& channel, std::span<const Schedule
     cand.push_back(p);
   }
 
-  // The order, seeded by the previous field's where it had these lights.
-  std::vector<Deflection> where(cand.size());
-  for (std::size_t i = 0; i < cand.size(); ++i) where[i] = cand[i].deflection;
+  return cand;
+}
+
+// The beam order's seed: the previous field's order where it had these lights, the new lights
+// after them (none without a previous field).
+std::vector<std::uint32_t> order_seed(const std::vector<FieldPoint>& cand, const Field* previous) {
   std::vector<std::uint32_t> seed;
   if (previous != nullptr && !cand.empty()) {
     std::unordered_map<std::uint32_t, std::uint32_t> index;
@@ -108,25 +111,28 @@ Field DisplayListBuilder::build(const Channel& channel, std::span<const Schedule
       if (!used[i]) seed.push_back(static_cast<std::uint32_t>(i));
     }
   }
-  std::vector<std::uint32_t> ids(cand.size());
-  for (std::size_t i = 0; i < cand.size(); ++i) ids[i] = cand[i].light_id;
-  const OrderingResult ord = orderer_.order(where, seed, ids);
-  field.improving_moves = ord.improving_moves;
+  return seed;
+}
 
+// The field in `order` fitted to the projector's time budget and point limit: timed park to park
+// as a linked list, so that shedding a point is a local update; the least significant shed first
+// (lowest V, then the highest id), until the field, timed afresh, fits.
+void fit_budget(const CalligraphicProjector& projector, const std::vector<FieldPoint>& cand,
+                const OrderingResult& ord, Field& field) {
   // Timing, park to park, as a linked list so that shedding is a local update.
   const std::size_t n = ord.order.size();
   const auto slew = [&](int a, int b) {  // -1 is the park position
     const Deflection pa = a < 0 ? Deflection{} : cand[ord.order[a]].deflection;
     const Deflection pb = b < 0 ? Deflection{} : cand[ord.order[b]].deflection;
-    return projector_.slew_time(std::hypot(pa.x - pb.x, pa.y - pb.y));
+    return projector.slew_time(std::hypot(pa.x - pb.x, pa.y - pb.y));
   };
   std::vector<int> prev(n), next(n);
   double used = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     prev[k] = static_cast<int>(k) - 1;
     next[k] = k + 1 < n ? static_cast<int>(k) + 1 : -1;
-    used += slew(prev[k], static_cast<int>(k)) + projector_.settle_s +
-            projector_.dwell_s(cand[ord.order[k]].beam);
+    used += slew(prev[k], static_cast<int>(k)) + projector.settle_s +
+            projector.dwell_s(cand[ord.order[k]].beam);
   }
   if (n > 0) used += slew(static_cast<int>(n) - 1, -1);
   std::vector<char> kept(n, 1);
@@ -143,7 +149,7 @@ Field DisplayListBuilder::build(const Channel& channel, std::span<const Schedule
   const auto shed = [&](std::size_t k) {
     const int a = prev[k], b = next[k];
     used -= slew(a, static_cast<int>(k)) + slew(static_cast<int>(k), b) - slew(a, b) +
-            projector_.settle_s + projector_.dwell_s(cand[ord.order[k]].beam);
+            projector.settle_s + projector.dwell_s(cand[ord.order[k]].beam);
     if (a >= 0) next[a] = b;
     if (b >= 0) prev[b] = a;
     kept[k] = 0;
@@ -162,8 +168,8 @@ Field DisplayListBuilder::build(const Channel& channel, std::span<const Schedule
       FieldPoint p = cand[ord.order[k]];
       p.slew_s = slew(last, static_cast<int>(k));
       field.slew_s += p.slew_s;
-      field.settle_s += projector_.settle_s;
-      field.dwell_s += projector_.dwell_s(p.beam);
+      field.settle_s += projector.settle_s;
+      field.dwell_s += projector.dwell_s(p.beam);
       if (p.clipped) ++field.clipped;
       field.min_code = field.points.empty() ? p.code : std::min(field.min_code, p.code);
       field.max_code = std::max(field.max_code, p.code);
@@ -175,14 +181,36 @@ Field DisplayListBuilder::build(const Channel& channel, std::span<const Schedule
   };
   std::size_t s = 0;
   for (;;) {
-    for (; s < n && (used > field.budget_s || count > projector_.max_points); ++s) {
+    for (; s < n && (used > field.budget_s || count > projector.max_points); ++s) {
       shed(by_significance[s]);
     }
     assemble();
     // The running figure and the fresh sum may differ in the last bits: the fresh one decides.
-    if ((field.used_s <= field.budget_s && count <= projector_.max_points) || s >= n) break;
+    if ((field.used_s <= field.budget_s && count <= projector.max_points) || s >= n) break;
     used = field.used_s;
   }
+}
+
+}  // namespace
+
+Field DisplayListBuilder::build(const Channel& channel, std::span<const ScheduledLight> lights,
+                                std::span<const double> background, const Field* previous) const {
+  channel.validate();
+  if (background.size() != lights.size()) {
+    throw std::invalid_argument("calligraphic: one background per light");
+  }
+  Field field;
+  field.budget_s = projector_.field_budget_s;
+  const std::vector<FieldPoint> cand =
+      candidates(*this, projector_, channel, lights, background, field);
+  // The order, seeded by the previous field's where it had these lights.
+  std::vector<Deflection> where(cand.size());
+  std::vector<std::uint32_t> ids(cand.size());
+  for (std::size_t i = 0; i < cand.size(); ++i)
+    where[i] = cand[i].deflection, ids[i] = cand[i].light_id;
+  const OrderingResult ord = orderer_.order(where, order_seed(cand, previous), ids);
+  field.improving_moves = ord.improving_moves;
+  fit_budget(projector_, cand, ord, field);
   return field;
 }
 

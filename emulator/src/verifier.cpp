@@ -149,19 +149,11 @@ void locate(const raster::HdrFrame& lit, const raster::HdrFrame& dark, const Foo
   m.position_error_px = std::hypot(cx - px, cy - py);
 }
 
-}  // namespace
-
-std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
-                                             const raster::HdrFrame& dark,
-                                             std::span<const DrawnLight> lights,
-                                             const ThresholdModel& threshold) {
-  if (lit.width() != dark.width() || lit.height() != dark.height()) {
-    throw std::invalid_argument("verifier: the lit and dark frames differ in size");
-  }
-  const int w = lit.width(), h = lit.height();
-  const std::size_t n = lights.size();
+// Each drawn light's footprint on the display (an empty one for a light cut by the firmware);
+// a light with no finite position or footprint is refused.
+std::vector<Footprint> footprints_of(std::span<const DrawnLight> lights) {
   std::vector<Footprint> fp;
-  fp.reserve(n);
+  fp.reserve(lights.size());
   for (const DrawnLight& l : lights) {
     if (l.cut) {  // not on the display: no footprint to fit
       fp.emplace_back();
@@ -174,7 +166,14 @@ std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
     }
     fp.push_back(footprint_of(l));
   }
-  // Groups: lights whose boxes overlap, through a grid of 16-pixel cells.
+  return fp;
+}
+
+// Lights whose footprints' boxes overlap are fitted together: their groups (by a root light),
+// found through a grid of 16-pixel cells. Cut lights are in none.
+std::unordered_map<int, std::vector<std::size_t>> overlap_groups(std::span<const DrawnLight> lights,
+                                                                 const std::vector<Footprint>& fp) {
+  const std::size_t n = lights.size();
   std::vector<int> parent(n);
   std::iota(parent.begin(), parent.end(), 0);
   constexpr int kCell = 16;
@@ -201,130 +200,178 @@ std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
     if (!lights[i].cut) groups[find_root(parent, static_cast<int>(i))].push_back(i);
   }
 
-  std::vector<LightMeasurement> out(n);
-  std::vector<double> amplitude(n, 0.0), inflation(n, 1e30), inside(n, 0.0), background(n, 0.0);
-  // The X and Z amplitudes, by the same fit of the X and Z excess.
-  std::vector<double> amplitude_x(n, 0.0), amplitude_z(n, 0.0);
-  std::vector<char> alone(n, 0);  // fitted alone: no other footprint overlaps it
-  const glm::dvec3 white = raster::chroma_white();
-  for (auto& [root, members] : groups) {
-    std::sort(members.begin(), members.end());
-    const std::size_t g = members.size();
-    // The group's pixels: the union of its boxes, inside the frame.
-    int bx0 = w, by0 = h, bx1 = -1, by1 = -1;
-    for (const std::size_t i : members) {
-      bx0 = std::min(bx0, std::max(fp[i].x0, 0));
-      by0 = std::min(by0, std::max(fp[i].y0, 0));
-      bx1 = std::max(bx1, std::min(fp[i].x0 + fp[i].size, w) - 1);
-      by1 = std::max(by1, std::min(fp[i].y0 + fp[i].size, h) - 1);
-    }
-    std::vector<double> gram(g * g, 0.0), rhs(g, 0.0), rhs_x(g, 0.0), rhs_z(g, 0.0), inv;
-    for (int y = by0; y <= by1; ++y) {
-      for (int x = bx0; x <= bx1; ++x) {
-        double wsum = 0.0;
-        for (const std::size_t i : members) wsum += fp[i].weight(x, y);
-        if (wsum == 0.0) continue;
-        const float on = lit.at(x, y), off = dark.at(x, y);
-        if (!std::isfinite(on) || !std::isfinite(off)) {
-          throw std::invalid_argument("verifier: non-finite luminance at pixel (" +
-                                      std::to_string(x) + ", " + std::to_string(y) + ")");
-        }
-        const double omega = lit.pixel_solid_angle(x, y).value();
-        const double excess = (static_cast<double>(on) - off) * omega;
-        // X and Z excess: the white's share of the luminance excess plus the chroma planes'.
-        double excess_x = white.x * excess, excess_z = white.z * excess;
-        const std::size_t at = static_cast<std::size_t>(y) * w + x;
-        if (lit.row_has_colour(y)) {
-          excess_x += static_cast<double>(lit.chroma_x()[at]) * omega;
-          excess_z += static_cast<double>(lit.chroma_z()[at]) * omega;
-        }
-        if (dark.row_has_colour(y)) {
-          excess_x -= static_cast<double>(dark.chroma_x()[at]) * omega;
-          excess_z -= static_cast<double>(dark.chroma_z()[at]) * omega;
-        }
-        for (std::size_t a = 0; a < g; ++a) {
-          const double wa = fp[members[a]].weight(x, y);
-          if (wa == 0.0) continue;
-          inside[members[a]] += wa;
-          background[members[a]] += wa * off;
-          rhs[a] += wa * excess;
-          rhs_x[a] += wa * excess_x;
-          rhs_z[a] += wa * excess_z;
-          for (std::size_t b = a; b < g; ++b) {
-            const double wb = fp[members[b]].weight(x, y);
-            gram[a * g + b] += wa * wb;
-          }
-        }
-      }
-    }
-    for (std::size_t a = 0; a < g; ++a) {
-      for (std::size_t b = 0; b < a; ++b) gram[a * g + b] = gram[b * g + a];
-    }
-    const std::vector<double> diag = [&] {
-      std::vector<double> d(g);
-      for (std::size_t a = 0; a < g; ++a) d[a] = gram[a * g + a];
-      return d;
-    }();
-    const double largest = *std::max_element(diag.begin(), diag.end());
-    std::vector<double> solution = rhs, solution_x = rhs_x, solution_z = rhs_z;
-    bool solved = false;
-    if (g <= kLargestJointFit && largest > 0.0) {
-      std::vector<double> a = gram;
-      solved = solve_spd(a, g, 1e-12 * largest, solution, inv);
-      if (solved) cholesky_solve(a, g, solution_x), cholesky_solve(a, g, solution_z);
-    }
-    for (std::size_t a = 0; a < g; ++a) {
-      const std::size_t i = members[a];
-      if (solved) {
-        amplitude[i] = solution[a];
-        amplitude_x[i] = solution_x[a], amplitude_z[i] = solution_z[a];
-        inflation[i] = diag[a] * inv[a];
-      } else {
-        const double d = diag[a] > 0.0 ? diag[a] : 1.0;
-        amplitude[i] = diag[a] > 0.0 ? rhs[a] / d : 0.0;
-        amplitude_x[i] = diag[a] > 0.0 ? rhs_x[a] / d : 0.0;
-        amplitude_z[i] = diag[a] > 0.0 ? rhs_z[a] / d : 0.0;
-        inflation[i] = g == 1 ? 1.0 : 1e30;
-      }
-    }
-    for (const std::size_t i : members) out[i].group = root, alone[i] = g == 1 ? 1 : 0;
-  }
+  for (auto& [root, members] : groups) std::sort(members.begin(), members.end());
+  return groups;
+}
 
-  for (std::size_t i = 0; i < n; ++i) {
-    const DrawnLight& l = lights[i];
-    LightMeasurement& m = out[i];
-    m.id = l.id, m.kind = l.kind, m.path = l.path, m.channel = l.channel;
-    m.range_m = l.range_m, m.visibility = l.visibility, m.target_lx = l.target_lx;
-    m.x_px = l.x_px, m.y_px = l.y_px;
-    if (l.background_cd_m2 > 0.0) {
-      m.intended_display_visibility =
-          l.target_lx / threshold.threshold(CandelaPerM2(l.background_cd_m2)).value();
+// The fits of every light, by index: its amplitude (and the X and Z ones, the same fit of the X
+// and Z excess), its variance inflation, the share of its footprint inside the frame, the dark
+// frame's luminance under it (weighted), its group and whether it was fitted alone.
+struct Fits {
+  explicit Fits(std::size_t n)
+      : amplitude(n, 0.0),
+        amplitude_x(n, 0.0),
+        amplitude_z(n, 0.0),
+        inflation(n, 1e30),
+        inside(n, 0.0),
+        background(n, 0.0),
+        group(n, 0),
+        alone(n, 0) {}
+  std::vector<double> amplitude, amplitude_x, amplitude_z, inflation, inside, background;
+  std::vector<int> group;
+  std::vector<char> alone;
+};
+
+// One group's joint least-squares fit of its lights' amplitudes to the excess light (lit - dark)
+// over the union of their boxes (or, for a group too large or too ill-conditioned, each alone).
+void fit_group(const raster::HdrFrame& lit, const raster::HdrFrame& dark,
+               const std::vector<Footprint>& fp, int root, const std::vector<std::size_t>& members,
+               Fits& fits) {
+  const int w = lit.width(), h = lit.height();
+  const glm::dvec3 white = raster::chroma_white();
+  const std::size_t g = members.size();
+  // The group's pixels: the union of its boxes, inside the frame.
+  int bx0 = w, by0 = h, bx1 = -1, by1 = -1;
+  for (const std::size_t i : members) {
+    bx0 = std::min(bx0, std::max(fp[i].x0, 0));
+    by0 = std::min(by0, std::max(fp[i].y0, 0));
+    bx1 = std::max(bx1, std::min(fp[i].x0 + fp[i].size, w) - 1);
+    by1 = std::max(by1, std::min(fp[i].y0 + fp[i].size, h) - 1);
+  }
+  std::vector<double> gram(g * g, 0.0), rhs(g, 0.0), rhs_x(g, 0.0), rhs_z(g, 0.0), inv;
+  for (int y = by0; y <= by1; ++y) {
+    for (int x = bx0; x <= bx1; ++x) {
+      double wsum = 0.0;
+      for (const std::size_t i : members) wsum += fp[i].weight(x, y);
+      if (wsum == 0.0) continue;
+      const float on = lit.at(x, y), off = dark.at(x, y);
+      if (!std::isfinite(on) || !std::isfinite(off)) {
+        throw std::invalid_argument("verifier: non-finite luminance at pixel (" +
+                                    std::to_string(x) + ", " + std::to_string(y) + ")");
+      }
+      const double omega = lit.pixel_solid_angle(x, y).value();
+      const double excess = (static_cast<double>(on) - off) * omega;
+      // X and Z excess: the white's share of the luminance excess plus the chroma planes'.
+      double excess_x = white.x * excess, excess_z = white.z * excess;
+      const std::size_t at = static_cast<std::size_t>(y) * w + x;
+      if (lit.row_has_colour(y)) {
+        excess_x += static_cast<double>(lit.chroma_x()[at]) * omega;
+        excess_z += static_cast<double>(lit.chroma_z()[at]) * omega;
+      }
+      if (dark.row_has_colour(y)) {
+        excess_x -= static_cast<double>(dark.chroma_x()[at]) * omega;
+        excess_z -= static_cast<double>(dark.chroma_z()[at]) * omega;
+      }
+      for (std::size_t a = 0; a < g; ++a) {
+        const double wa = fp[members[a]].weight(x, y);
+        if (wa == 0.0) continue;
+        fits.inside[members[a]] += wa;
+        fits.background[members[a]] += wa * off;
+        rhs[a] += wa * excess;
+        rhs_x[a] += wa * excess_x;
+        rhs_z[a] += wa * excess_z;
+        for (std::size_t b = a; b < g; ++b) {
+          const double wb = fp[members[b]].weight(x, y);
+          gram[a * g + b] += wa * wb;
+        }
+      }
     }
-    m.clipped = l.clipped;
-    // What reached the eye: the fitted amplitude times the share of the footprint on the frame.
-    m.delivered_lx = amplitude[i] * inside[i];
-    m.background_cd_m2 = inside[i] > 0.0 ? std::max(background[i] / inside[i], 1e-6) : 1e-6;
-    m.display_threshold_lx = threshold.threshold(CandelaPerM2(m.background_cd_m2)).value();
-    m.display_visibility = m.delivered_lx / m.display_threshold_lx;
-    m.resolved = inside[i] > 0.5 && inflation[i] <= kMostVarianceInflation;
-    m.seen = m.resolved && m.display_visibility >= 1.0;
-    m.specified_colour = l.specified_colour, m.shown_colour = l.shown_colour;
-    m.in_gamut = l.in_gamut, m.colour_drawn = l.colour_drawn;
-    const double sum = amplitude_x[i] + amplitude[i] + amplitude_z[i];
-    if (m.resolved && std::isfinite(sum) && sum > 0.0 && amplitude[i] > 0.0) {
-      m.measured_colour = chromaticity_of({amplitude_x[i], amplitude[i], amplitude_z[i]});
-      m.colour_measured = true;
-      m.colour_error_uv = delta_uv(m.measured_colour, m.shown_colour);
-      m.colour_specified_error_uv = delta_uv(m.measured_colour, m.specified_colour);
+  }
+  for (std::size_t a = 0; a < g; ++a) {
+    for (std::size_t b = 0; b < a; ++b) gram[a * g + b] = gram[b * g + a];
+  }
+  const std::vector<double> diag = [&] {
+    std::vector<double> d(g);
+    for (std::size_t a = 0; a < g; ++a) d[a] = gram[a * g + a];
+    return d;
+  }();
+  const double largest = *std::max_element(diag.begin(), diag.end());
+  std::vector<double> solution = rhs, solution_x = rhs_x, solution_z = rhs_z;
+  bool solved = false;
+  if (g <= kLargestJointFit && largest > 0.0) {
+    std::vector<double> a = gram;
+    solved = solve_spd(a, g, 1e-12 * largest, solution, inv);
+    if (solved) cholesky_solve(a, g, solution_x), cholesky_solve(a, g, solution_z);
+  }
+  for (std::size_t a = 0; a < g; ++a) {
+    const std::size_t i = members[a];
+    if (solved) {
+      fits.amplitude[i] = solution[a];
+      fits.amplitude_x[i] = solution_x[a], fits.amplitude_z[i] = solution_z[a];
+      fits.inflation[i] = diag[a] * inv[a];
+    } else {
+      const double d = diag[a] > 0.0 ? diag[a] : 1.0;
+      fits.amplitude[i] = diag[a] > 0.0 ? rhs[a] / d : 0.0;
+      fits.amplitude_x[i] = diag[a] > 0.0 ? rhs_x[a] / d : 0.0;
+      fits.amplitude_z[i] = diag[a] > 0.0 ? rhs_z[a] / d : 0.0;
+      fits.inflation[i] = g == 1 ? 1.0 : 1e30;
     }
-    if (!l.cut && m.resolved && alone[i] != 0 && amplitude[i] > 0.0) {
-      locate(lit, dark, fp[i], l, m);
-    }
-    if (l.cut) {  // known not drawn: nothing delivered, nothing to resolve
-      m.cut = true, m.resolved = true, m.seen = false;
-      m.delivered_lx = 0.0, m.display_visibility = 0.0;
-      m.background_cd_m2 = l.background_cd_m2;
-    }
+  }
+  for (const std::size_t i : members) fits.group[i] = root, fits.alone[i] = g == 1 ? 1 : 0;
+}
+
+// A light's measurement from its fit: what reached the eye, against the display's threshold at
+// the background it was seen on; its colour; where its spot lies when it was fitted alone.
+LightMeasurement measurement_of(const raster::HdrFrame& lit, const raster::HdrFrame& dark,
+                                const DrawnLight& l, const Footprint& f, const Fits& fits,
+                                std::size_t i, const ThresholdModel& threshold) {
+  LightMeasurement m;
+  m.group = fits.group[i];
+  m.id = l.id, m.kind = l.kind, m.path = l.path, m.channel = l.channel;
+  m.range_m = l.range_m, m.visibility = l.visibility, m.target_lx = l.target_lx;
+  m.x_px = l.x_px, m.y_px = l.y_px;
+  if (l.background_cd_m2 > 0.0) {
+    m.intended_display_visibility =
+        l.target_lx / threshold.threshold(CandelaPerM2(l.background_cd_m2)).value();
+  }
+  m.clipped = l.clipped;
+  // What reached the eye: the fitted amplitude times the share of the footprint on the frame.
+  m.delivered_lx = fits.amplitude[i] * fits.inside[i];
+  m.background_cd_m2 =
+      fits.inside[i] > 0.0 ? std::max(fits.background[i] / fits.inside[i], 1e-6) : 1e-6;
+  m.display_threshold_lx = threshold.threshold(CandelaPerM2(m.background_cd_m2)).value();
+  m.display_visibility = m.delivered_lx / m.display_threshold_lx;
+  m.resolved = fits.inside[i] > 0.5 && fits.inflation[i] <= kMostVarianceInflation;
+  m.seen = m.resolved && m.display_visibility >= 1.0;
+  m.specified_colour = l.specified_colour, m.shown_colour = l.shown_colour;
+  m.in_gamut = l.in_gamut, m.colour_drawn = l.colour_drawn;
+  const double sum = fits.amplitude_x[i] + fits.amplitude[i] + fits.amplitude_z[i];
+  if (m.resolved && std::isfinite(sum) && sum > 0.0 && fits.amplitude[i] > 0.0) {
+    m.measured_colour =
+        chromaticity_of({fits.amplitude_x[i], fits.amplitude[i], fits.amplitude_z[i]});
+    m.colour_measured = true;
+    m.colour_error_uv = delta_uv(m.measured_colour, m.shown_colour);
+    m.colour_specified_error_uv = delta_uv(m.measured_colour, m.specified_colour);
+  }
+  if (!l.cut && m.resolved && fits.alone[i] != 0 && fits.amplitude[i] > 0.0) {
+    locate(lit, dark, f, l, m);
+  }
+  if (l.cut) {  // known not drawn: nothing delivered, nothing to resolve
+    m.cut = true, m.resolved = true, m.seen = false;
+    m.delivered_lx = 0.0, m.display_visibility = 0.0;
+    m.background_cd_m2 = l.background_cd_m2;
+  }
+  return m;
+}
+
+}  // namespace
+
+std::vector<LightMeasurement> measure_lights(const raster::HdrFrame& lit,
+                                             const raster::HdrFrame& dark,
+                                             std::span<const DrawnLight> lights,
+                                             const ThresholdModel& threshold) {
+  if (lit.width() != dark.width() || lit.height() != dark.height()) {
+    throw std::invalid_argument("verifier: the lit and dark frames differ in size");
+  }
+  const std::vector<Footprint> fp = footprints_of(lights);
+  Fits fits(lights.size());
+  for (const auto& [root, members] : overlap_groups(lights, fp)) {
+    fit_group(lit, dark, fp, root, members, fits);
+  }
+  std::vector<LightMeasurement> out;
+  out.reserve(lights.size());
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    out.push_back(measurement_of(lit, dark, lights[i], fp[i], fits, i, threshold));
   }
   return out;
 }
