@@ -105,6 +105,16 @@ DacFieldReport DacFieldConverter::convert(std::span<const protocol::WirePoint> f
   // lays the runs of points out in order and cuts at the field's end. Runs are written two
   // points at a time into slack at the end of `out` (cut off before returning).
   DacFieldReport rep;
+  plan_lights(field);
+  lay_out(field, out, rep);
+  rep.field_s = static_cast<double>(points_per_field_) / dac_.point_rate_pps;
+  return rep;
+}
+
+// The first pass: each light alone — its position, settle points, lit points and drive, its
+// delivered energy — with no branch but the loop's, so that the divisions of successive lights
+// overlap.
+void DacFieldConverter::plan_lights(std::span<const protocol::WirePoint> field) const {
   const std::size_t total = points_per_field_;
   const std::size_t n_in = field.size();
   lights_.resize(n_in);
@@ -176,6 +186,15 @@ DacFieldReport DacFieldConverter::convert(std::span<const protocol::WirePoint> f
     l.delivered = dark ? 0.0 : delivered_per_level * lit * q_luminance;
     px = x, py = y;
   }
+}
+
+// The second pass: the runs of points laid out in order, cut at the field's end, each lit run's
+// drive `delay_points_` ahead of its positions.
+void DacFieldConverter::lay_out(std::span<const protocol::WirePoint> field,
+                                std::vector<DacPoint>& out, DacFieldReport& rep) const {
+  const std::size_t total = points_per_field_;
+  const std::size_t n_in = field.size();
+  const Light* L = lights_.data();
   out.resize(total + 2);
   DacPoint* o = out.data();
   // A run of n points at o + k, two at a time (the last pair may run into the slack), blanked.
@@ -236,8 +255,6 @@ DacFieldReport DacFieldConverter::convert(std::span<const protocol::WirePoint> f
     q.r = p.r, q.g = p.g, q.b = p.b, q.i = p.i;
   }
   out.resize(total);
-  rep.field_s = static_cast<double>(total) / dac_.point_rate_pps;
-  return rep;
 }
 
 std::optional<DacModel> parse_dac_model(std::string_view text, const std::string& source) {

@@ -124,6 +124,10 @@ class DacFieldConverter {
     double energy = 0.0, delivered = 0.0;
   };
   mutable std::vector<Light> lights_;
+  // convert's passes: each light alone into lights_, then the runs laid out in order into `out`.
+  void plan_lights(std::span<const protocol::WirePoint> field) const;
+  void lay_out(std::span<const protocol::WirePoint> field, std::vector<DacPoint>& out,
+               DacFieldReport& rep) const;
   // Settle points by the step's larger axis in DAC codes (0..65535): the table's answer for
   // every step there is, looked up rather than interpolated for each light.
   std::vector<std::uint16_t> settle_by_step_;
