@@ -399,7 +399,7 @@ const PacketSpec* spec_of(std::uint8_t id) {
 // not copied); false for a field out of its range.
 template <std::size_t... I>
 bool read_packet(std::size_t index, PacketReader& r, Packet& slot, std::index_sequence<I...>) {
-  ((index == I ? (describe(r, slot.emplace<I>()), true) : false) || ...);
+  (void)((index == I ? (describe(r, slot.emplace<I>()), true) : false) || ...);
   return r.ok();
 }
 
