@@ -6,6 +6,15 @@
 
 namespace caligo {
 
+Result farthest_result(const std::array<double, kLightKindCount>& farthest_m) {
+  Result far = Result::object();
+  for (int k = 0; k < kLightKindCount; ++k) {
+    far[std::string(to_string(static_cast<LightKind>(k)))] =
+        farthest_m[static_cast<std::size_t>(k)];
+  }
+  return far;
+}
+
 Result scheduled_light_result(const ScheduledLight& l) {
   Result j;
   j["id"] = l.id;
@@ -36,11 +45,7 @@ Result schedule_result(const FrameSchedule& frame, std::span<const Channel> chan
   out["evaluated"] = frame.counts.evaluated;
   out["cull_radius_m"] = frame.cull_radius_m;
   out["draw_visibility_ratio"] = draw_visibility_ratio;
-  Result far = Result::object();
-  for (int k = 0; k < kLightKindCount; ++k) {
-    far[std::string(to_string(static_cast<LightKind>(k)))] = frame.farthest_visible_m[k];
-  }
-  out["farthest_visible_m"] = far;
+  out["farthest_visible_m"] = farthest_result(frame.farthest_visible_m);
   Result per_channel = Result::array();
   for (std::size_t c = 0; c < frame.channels.size() && c < channels.size(); ++c) {
     const ChannelLights& l = frame.channels[c];

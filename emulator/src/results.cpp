@@ -1,5 +1,7 @@
 #include "caligo/emulator/results.hpp"
 
+#include "caligo/core/schedule_results.hpp"
+
 #include <algorithm>
 
 namespace caligo::emulator {
@@ -149,15 +151,6 @@ Result measurements_result(const ModeVerification& m) {
     lights.push_back(std::move(j));
   }
   return lights;
-}
-
-Result farthest_result(const std::array<double, kLightKindCount>& farthest_m) {
-  Result far;
-  for (int k = 0; k < kLightKindCount; ++k) {
-    far[std::string(to_string(static_cast<LightKind>(k)))] =
-        farthest_m[static_cast<std::size_t>(k)];
-  }
-  return far;
 }
 
 Result vgs_result(const VgsResult& r) {

@@ -2,7 +2,21 @@
 
 #include <variant>
 
+#include "caligo/core/schedule_results.hpp"
+
 namespace caligo::host {
+namespace {
+
+// An eye in the scene frame, as the log lines give it.
+Result eye_result(const EyePoint& e) {
+  return {{"east_m", e.east_m},
+          {"north_m", e.north_m},
+          {"up_m", e.up_m},
+          {"heading_deg", e.heading_deg},
+          {"pitch_deg", e.pitch_deg}};
+}
+
+}  // namespace
 
 Result link_stats_result(const LinkStats& s) {
   Result r;
@@ -85,29 +99,19 @@ Result projector_status_result(const protocol::Status& s) {
 
 Result loop_frame_result(const LoopFrame& lf) {
   const HostFrame& f = *lf.frame;
-  Result far = Result::object();
-  for (int j = 0; j < kLightKindCount; ++j) {
-    far[std::string(to_string(static_cast<LightKind>(j)))] =
-        f.schedule.farthest_visible_m[static_cast<std::size_t>(j)];
-  }
   double used = 0.0;
   for (const HostChannel& c : f.channels) used = std::max(used, c.field.used_s);
   return {
       {"frame", lf.number},
       {"t_s", lf.t_s},
-      {"eye",
-       {{"east_m", lf.eye.east_m},
-        {"north_m", lf.eye.north_m},
-        {"up_m", lf.eye.up_m},
-        {"heading_deg", lf.eye.heading_deg},
-        {"pitch_deg", lf.eye.pitch_deg}}},
+      {"eye", eye_result(lf.eye)},
       {"rvr_m", lf.conditions->rvr.value()},
       {"sigma_per_m", lf.conditions->extinction.sigma.value()},
       {"background_cd_m2", lf.conditions->background.value()},
       {"light_step", lf.conditions->light_steps.all},
       {"lights_drawn", {{"raster", f.raster_lights()}, {"calligraphic", f.calligraphic_lights()}}},
       {"shed", f.shed()},
-      {"farthest_visible_m", far},
+      {"farthest_visible_m", farthest_result(f.schedule.farthest_visible_m)},
       {"field_time_used_s", used},
       {"stage_s",
        {{"schedule", f.stage_s.schedule},
@@ -139,12 +143,7 @@ Result ig_frame_result(const IgFrame& f, bool light_ids, int channel) {
 Result host_frame_sent_result(const HostFrameSent& f) {
   return {{"host_frame", f.host_frame},
           {"t_s", f.t_s},
-          {"eye",
-           {{"east_m", f.eye.east_m},
-            {"north_m", f.eye.north_m},
-            {"up_m", f.eye.up_m},
-            {"heading_deg", f.eye.heading_deg},
-            {"pitch_deg", f.eye.pitch_deg}}},
+          {"eye", eye_result(f.eye)},
           {"ownship",
            {{"lat", f.ownship.lat_deg},
             {"lon", f.ownship.lon_deg},

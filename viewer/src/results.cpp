@@ -12,7 +12,7 @@ Result overlay_result(const Overlay& o) {
   j["mode"] = std::string(emulator::to_string(o.mode));
   j["rvr_set_m"] = o.rvr_set_m;
   j["rvr_seen_m"] = o.rvr_seen_m;
-  j["farthest_seen_m"] = emulator::farthest_result(o.farthest_seen_m);
+  j["farthest_seen_m"] = farthest_result(o.farthest_seen_m);
   j["lights_drawn"] = o.lights_drawn;
   j["lights_seen"] = o.lights_seen;
   j["raster_lights"] = o.raster_lights;

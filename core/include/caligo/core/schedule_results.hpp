@@ -2,6 +2,7 @@
 // summary and its --dump-lights file (docs/command-line.md lists the keys).
 #pragma once
 
+#include <array>
 #include <span>
 
 #include "caligo/core/result.hpp"
@@ -9,6 +10,9 @@
 #include "caligo/core/view.hpp"
 
 namespace caligo {
+
+// A distance per light kind (the farthest light visible, or seen, of each), by the kinds' names.
+Result farthest_result(const std::array<double, kLightKindCount>& farthest_m);
 
 // One light as scheduled: id, kind, range, intensity, illuminance, V, screen place, size, path,
 // channel.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "caligo/core/result.hpp"
+#include "caligo/core/schedule_results.hpp"
 #include "caligo/emulator/emulator.hpp"
 #include "caligo/emulator/qtg.hpp"
 #include "caligo/emulator/verifier.hpp"
@@ -25,8 +26,8 @@ Result verification_result(const Verification& v);
 Result measurements_result(const ModeVerification& m);
 // Each mode's measurements under the mode's name (check --dump-lights, view's dump-lights).
 Result lights_by_mode_result(std::span<const ModeVerification> modes);
-// The farthest light seen of each kind, by the kind's name (metres; 0 where none).
-Result farthest_result(const std::array<double, kLightKindCount>& farthest_m);
+// The farthest light seen of each kind, by the kind's name (metres; 0 where none): core's.
+using caligo::farthest_result;
 // The Part 60 visual ground segment test.
 Result vgs_result(const VgsResult& r);
 // The Part 60 feature-recognition items.

@@ -28,7 +28,7 @@ struct TrajectorySettings {
 double read_rate_setting(const std::string& option, const std::string& text);
 
 // How many frames: --frames (> 0), or --duration (s, min) at the rate, or else the timeline's
-// duration or the trajectory's (both but one of them may be absent: a fixed eye and no timeline
+// duration or the trajectory's (the timeline's when it has one: a fixed eye and no timeline
 // need --frames or --duration).
 long long resolve_frame_count(long long frames, const std::string& duration, double rate_hz,
                               std::optional<double> timeline_s, double trajectory_s);
